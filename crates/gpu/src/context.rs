@@ -1,0 +1,310 @@
+//! Adapter selection and device creation.
+//!
+//! Real GPUs are preferred over software rasterisers; `WGPU_BACKEND` and
+//! `WGPU_ADAPTER_NAME` are honoured, and an explicit [`BackendChoice`] wins over the
+//! environment. Device errors are collected instead of panicking (see [`ErrorSink`]).
+
+use std::fmt;
+use std::str::FromStr;
+use std::sync::{Arc, Mutex};
+
+use crate::error::GpuError;
+
+/// Which graphics API to run on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BackendChoice {
+    /// Any backend; `WGPU_BACKEND` narrows it when set.
+    #[default]
+    Auto,
+    /// Vulkan (lavapipe when no GPU).
+    Vulkan,
+    /// OpenGL / GLES (llvmpipe when no GPU).
+    Gl,
+    /// Metal (macOS).
+    Metal,
+    /// Direct3D 12 (Windows).
+    Dx12,
+}
+
+impl BackendChoice {
+    /// The wgpu backends this choice allows; `Auto` defers to `WGPU_BACKEND`.
+    pub fn backends(self) -> wgpu::Backends {
+        match self {
+            BackendChoice::Auto => wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all()),
+            BackendChoice::Vulkan => wgpu::Backends::VULKAN,
+            BackendChoice::Gl => wgpu::Backends::GL,
+            BackendChoice::Metal => wgpu::Backends::METAL,
+            BackendChoice::Dx12 => wgpu::Backends::DX12,
+        }
+    }
+}
+
+impl FromStr for BackendChoice {
+    type Err = GpuError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "auto" => Ok(Self::Auto),
+            "vulkan" | "vk" => Ok(Self::Vulkan),
+            "gl" | "gles" | "opengl" => Ok(Self::Gl),
+            "metal" | "mtl" => Ok(Self::Metal),
+            "dx12" | "d3d12" => Ok(Self::Dx12),
+            other => Err(GpuError::UnknownBackend(other.to_string())),
+        }
+    }
+}
+
+impl fmt::Display for BackendChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            BackendChoice::Auto => "auto",
+            BackendChoice::Vulkan => "vulkan",
+            BackendChoice::Gl => "gl",
+            BackendChoice::Metal => "metal",
+            BackendChoice::Dx12 => "dx12",
+        })
+    }
+}
+
+/// What the chosen adapter is, for logs and bench reports.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AdapterSummary {
+    /// Adapter name, e.g. "llvmpipe (LLVM 15.0.7, 256 bits)".
+    pub name: String,
+    /// Backend, e.g. "Vulkan".
+    pub backend: String,
+    /// Device type, e.g. "Cpu" or "DiscreteGpu".
+    pub device_type: String,
+    /// Driver name and version.
+    pub driver: String,
+}
+
+impl AdapterSummary {
+    /// Describes `info`.
+    pub fn of(info: &wgpu::AdapterInfo) -> Self {
+        let driver = match (info.driver.is_empty(), info.driver_info.is_empty()) {
+            (false, false) => format!("{} {}", info.driver, info.driver_info),
+            (false, true) => info.driver.clone(),
+            (true, _) => info.driver_info.clone(),
+        };
+        Self {
+            name: info.name.clone(),
+            backend: format!("{:?}", info.backend),
+            device_type: format!("{:?}", info.device_type),
+            driver,
+        }
+    }
+
+    /// True for a software implementation (lavapipe, llvmpipe, WARP, …).
+    pub fn is_software(&self) -> bool {
+        self.device_type == "Cpu"
+    }
+}
+
+impl fmt::Display for AdapterSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({}, {}, {})", self.name, self.backend, self.device_type, self.driver)
+    }
+}
+
+/// First device error seen outside an error scope, and device loss; checked by the
+/// simulation after each submission so errors become [`GpuError`]s, not panics.
+#[derive(Debug, Default)]
+pub struct ErrorSink {
+    error: Mutex<Option<GpuError>>,
+}
+
+impl ErrorSink {
+    /// Records `e` unless an earlier error is already recorded (the first one is the cause).
+    pub fn record(&self, e: GpuError) {
+        if let Ok(mut slot) = self.error.lock()
+            && slot.is_none()
+        {
+            *slot = Some(e);
+        }
+    }
+
+    /// The recorded error, if any; it stays recorded (a lost device stays lost).
+    pub fn check(&self) -> Result<(), GpuError> {
+        match self.error.lock() {
+            Ok(slot) => match &*slot {
+                Some(e) => Err(e.clone()),
+                None => Ok(()),
+            },
+            Err(_) => Err(GpuError::DeviceLost("error sink poisoned".into())),
+        }
+    }
+}
+
+/// Converts a wgpu error into ours.
+pub fn convert_error(e: wgpu::Error) -> GpuError {
+    match e {
+        wgpu::Error::OutOfMemory { source } => GpuError::OutOfMemory(source.to_string()),
+        wgpu::Error::Validation { description, .. } => GpuError::Validation(description),
+        wgpu::Error::Internal { description, .. } => GpuError::Validation(description),
+    }
+}
+
+/// A wgpu device ready for the simulation kernels.
+#[derive(Debug)]
+pub struct GpuContext {
+    /// The instance the adapter came from.
+    pub instance: wgpu::Instance,
+    /// The chosen adapter.
+    pub adapter: wgpu::Adapter,
+    /// The logical device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// What the adapter is.
+    pub summary: AdapterSummary,
+    /// Errors reported by the device outside error scopes, and device loss.
+    pub errors: Arc<ErrorSink>,
+}
+
+/// Adapter preference: real GPUs first, then virtual ones, then software.
+fn rank(info: &wgpu::AdapterInfo) -> u32 {
+    use wgpu::{Backend, DeviceType};
+    let native = matches!(info.backend, Backend::Vulkan | Backend::Metal | Backend::Dx12);
+    let ty = match info.device_type {
+        DeviceType::DiscreteGpu => 0,
+        DeviceType::IntegratedGpu => 1,
+        DeviceType::VirtualGpu => 2,
+        DeviceType::Other => 3,
+        DeviceType::Cpu => 4,
+    };
+    // A GL driver on a real GPU still beats any software device; among equals, prefer
+    // native APIs (lavapipe over llvmpipe GL: it supports more and is faster).
+    ty * 2 + u32::from(!native)
+}
+
+/// The message for "no adapter": what was looked for and what to install.
+fn no_adapter_hint(backends: wgpu::Backends, name: Option<&str>, seen: &[String]) -> GpuError {
+    let mut hint = String::from(
+        "install a GPU driver or a software one: on Debian/Ubuntu `apt-get install mesa-vulkan-drivers` \
+         (lavapipe, Vulkan) or `libegl1 libgl1-mesa-dri` (llvmpipe, GL); on Fedora `dnf install mesa-vulkan-drivers`",
+    );
+    if let Some(n) = name {
+        hint.push_str(&format!("; WGPU_ADAPTER_NAME={n:?} matched none"));
+    }
+    if !seen.is_empty() {
+        hint.push_str(&format!("; adapters present: {}", seen.join(", ")));
+    }
+    GpuError::NoAdapter {
+        backends: format!("{backends:?}"),
+        hint,
+    }
+}
+
+/// The limits to request: wgpu's defaults where the adapter can do them, and the
+/// adapter's maximum for what large scenes need (storage binding size, buffer size,
+/// workgroup counts, storage buffers per stage).
+pub fn workload_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
+    let mut l = wgpu::Limits::default().or_worse_values_from(adapter);
+    l.max_storage_buffer_binding_size = adapter.max_storage_buffer_binding_size;
+    l.max_buffer_size = adapter.max_buffer_size;
+    l.max_compute_workgroups_per_dimension = adapter.max_compute_workgroups_per_dimension;
+    l.max_storage_buffers_per_shader_stage = adapter.max_storage_buffers_per_shader_stage;
+    l.max_bind_groups = adapter.max_bind_groups;
+    l
+}
+
+impl GpuContext {
+    /// Picks an adapter for `choice` and creates a device with the limits the
+    /// simulation needs. Blocks until the device is ready.
+    pub fn new(choice: BackendChoice) -> Result<GpuContext, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        let backends = choice.backends();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc);
+        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
+        let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
+        let seen: Vec<String> = adapters.iter().map(|a| AdapterSummary::of(&a.get_info()).to_string()).collect();
+        let adapter = adapters
+            .into_iter()
+            .filter(|a| {
+                let info = a.get_info();
+                backends.contains(info.backend.into())
+                    && name
+                        .as_deref()
+                        .is_none_or(|n| info.name.to_lowercase().contains(&n.to_lowercase()))
+            })
+            .min_by_key(|a| rank(&a.get_info()))
+            .ok_or_else(|| no_adapter_hint(backends, name.as_deref(), &seen))?;
+        Self::with_adapter(instance, adapter)
+    }
+
+    /// Creates the device on an adapter already chosen.
+    pub fn with_adapter(instance: wgpu::Instance, adapter: wgpu::Adapter) -> Result<GpuContext, GpuError> {
+        let desc = wgpu::DeviceDescriptor {
+            label: Some("exploder"),
+            required_features: wgpu::Features::empty(),
+            required_limits: workload_limits(&adapter.limits()),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        };
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&desc)).map_err(|e| GpuError::RequestDevice(e.to_string()))?;
+        let ctx = Self::from_existing(instance, adapter, device, queue);
+        let errors = ctx.errors.clone();
+        ctx.device.on_uncaptured_error(Arc::new(move |e| errors.record(convert_error(e))));
+        Ok(ctx)
+    }
+
+    /// Wraps a device created elsewhere (the viewer's egui device). Its uncaptured
+    /// error handler is left alone; the simulation uses error scopes and a device-lost
+    /// callback instead. Its limits may be lower than [`workload_limits`]: large scenes
+    /// are then split into more chunks.
+    pub fn from_existing(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> GpuContext {
+        let summary = AdapterSummary::of(&adapter.get_info());
+        let errors = Arc::new(ErrorSink::default());
+        let sink = errors.clone();
+        device.set_device_lost_callback(move |reason, msg| {
+            if reason != wgpu::DeviceLostReason::Destroyed {
+                sink.record(GpuError::DeviceLost(format!("{reason:?}: {msg}")));
+            }
+        });
+        GpuContext {
+            instance,
+            adapter,
+            device,
+            queue,
+            summary,
+            errors,
+        }
+    }
+
+    /// The device's limits.
+    pub fn limits(&self) -> wgpu::Limits {
+        self.device.limits()
+    }
+
+    /// Blocks until all submitted work is done.
+    pub fn wait_idle(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
+        self.errors.check()
+    }
+
+    /// Runs `f` inside validation and out-of-memory error scopes and returns the first
+    /// error either caught (scopes are per thread, so this works on a shared device).
+    pub fn scoped<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let val = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let out = f();
+        let v = pollster::block_on(val.pop());
+        let o = pollster::block_on(oom.pop());
+        if let Some(e) = v.or(o) {
+            return Err(convert_error(e));
+        }
+        self.errors.check()?;
+        Ok(out)
+    }
+}

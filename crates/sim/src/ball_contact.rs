@@ -1,0 +1,195 @@
+//! Collision via explosion (SPEC §4). CPU twin of `shaders/ball_contact.wgsl`.
+//!
+//! After the RK4 advance of a step from `t` to `t + h`, the ball is placed at
+//! `C(t + h)` and every fragment not yet hit is tested: `Q` is the point of the
+//! fragment's current triangle closest to `C`. On contact (`|Q − C| < R`) a bomb is
+//! spawned at `Q`, the fragment is marked as hit and pushed out of the ball along its
+//! normal. Spawned bombs are ordered by fragment index.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::bomb::Bomb;
+use crate::fragments::{Fragments, LANES};
+
+/// A ball moving at constant velocity (SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ball {
+    /// Centre `C_0` at time `t_0`.
+    pub position: Vec3,
+    /// Constant velocity `v`.
+    pub velocity: Vec3,
+    /// Radius `R > 0`.
+    pub radius: f32,
+    /// Time `t_0` from which the ball exists.
+    pub start: f32,
+    /// Exponent `k` of `|v̂·n̂|^k`.
+    pub k: f32,
+    /// Duration `ε_c` of the spawned bombs.
+    pub duration: f32,
+    /// Base attenuation `a_0, b_0, c_0`.
+    pub abc: [f32; 3],
+    /// Base expansion `p_0`.
+    pub expansion: f32,
+}
+
+impl Ball {
+    /// Centre `C(t) = C_0 + v·(t − t_0)`, or `None` before `t_0`.
+    pub fn centre(&self, t: f32) -> Option<Vec3> {
+        (t >= self.start).then(|| self.position + self.velocity * (t - self.start))
+    }
+
+    /// The bomb a contact at `q` with a fragment of normal `n` spawns at time `t`, or
+    /// `None` when `l = |v̂·n̂|^k · |v|` is 0.
+    pub fn spawned_bomb(&self, q: Vec3, n: Vec3, t: f32) -> Option<Bomb> {
+        let speed = self.velocity.length();
+        if speed == 0.0 {
+            return None;
+        }
+        let vhat = self.velocity / speed;
+        let l = vhat.dot(n).abs().powf(self.k) * speed;
+        if l == 0.0 || !l.is_finite() {
+            return None;
+        }
+        let [a0, b0, c0] = self.abc;
+        Some(Bomb {
+            origin: q.to_array(),
+            start: t,
+            duration: self.duration,
+            a: a0 / l,
+            b: b0 / l,
+            c: c0 / l,
+            expansion: self.expansion * l,
+        })
+    }
+}
+
+/// Which feature of a triangle the closest point lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Region {
+    /// Inside the face.
+    Face,
+    /// On edge `i` (0: v0→v1, 1: v1→v2, 2: v2→v0), strictly between its ends.
+    Edge(u8),
+    /// At vertex `i`.
+    Vertex(u8),
+}
+
+/// The closest point `Q` of triangle `tri` (unit normal `n`) to `p`, with its region
+/// and the in-plane distance `e` from `p`'s projection to `Q` (paper §3.3 steps 1–3).
+pub fn closest_point_on_triangle(p: Vec3, tri: &[Vec3; 3], n: Vec3) -> (Vec3, Region, f32) {
+    let [a, b, c] = *tri;
+    let proj = p - n * (p - a).dot(n);
+    let inside = (b - a).cross(proj - a).dot(n) >= 0.0
+        && (c - b).cross(proj - b).dot(n) >= 0.0
+        && (a - c).cross(proj - c).dot(n) >= 0.0;
+    if inside {
+        return (proj, Region::Face, 0.0);
+    }
+    let mut best = (Vec3::ZERO, Region::Face, f32::INFINITY);
+    for (i, (s, e)) in [(a, b), (b, c), (c, a)].into_iter().enumerate() {
+        let d = e - s;
+        let t = ((p - s).dot(d) / d.dot(d)).clamp(0.0, 1.0);
+        let q = s + d * t;
+        let dist2 = (q - p).length_squared();
+        if dist2 < best.2 {
+            let region = if t <= 0.0 {
+                Region::Vertex(i as u8)
+            } else if t >= 1.0 {
+                Region::Vertex(((i + 1) % 3) as u8)
+            } else {
+                Region::Edge(i as u8)
+            };
+            best = (q, region, dist2);
+        }
+    }
+    let (q, region, _) = best;
+    (q, region, (proj - q).length())
+}
+
+/// The result of testing one fragment against the ball.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Fragment index.
+    pub fragment: usize,
+    /// The closest point `Q` before the push.
+    pub point: Vec3,
+    /// How far the fragment moves along its normal (signed).
+    pub push: f32,
+}
+
+/// Tests one fragment (current vertices `tri`, unit normal `n`) against a ball at `c`
+/// of radius `r` moving with `v`. On contact returns `Q` and the signed push `m` along
+/// `n` that makes the distance of `C` from the plane `sqrt(R² − e²)`.
+pub fn contact(tri: &[Vec3; 3], n: Vec3, c: Vec3, r: f32, v: Vec3) -> Option<(Vec3, f32)> {
+    let (q, _, e) = closest_point_on_triangle(c, tri, n);
+    if (q - c).length() >= r {
+        return None;
+    }
+    let h0 = (c - tri[0]).dot(n);
+    // The side of the plane the ball is on; on the plane itself, the ball pushes the
+    // fragment the way it is moving.
+    let side = if h0 > 0.0 {
+        1.0
+    } else if h0 < 0.0 || v.dot(n) >= 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    let s = (r * r - e * e).max(0.0).sqrt();
+    Some((q, h0 - side * s))
+}
+
+/// The contact pass of one step: the ball at `C(t1)`; contacts are pushed out, marked
+/// hit and their bombs appended to `bombs` in fragment order. Returns how many bombs
+/// were spawned.
+pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec<Bomb>) -> usize {
+    let Some(c) = ball.centre(t1) else { return 0 };
+    let len = frags.len();
+    let Fragments {
+        rest, state, hit, ..
+    } = frags;
+    let per_block: Vec<Vec<Contact>> = rest
+        .par_iter()
+        .zip(state.par_iter_mut())
+        .zip(hit.par_iter_mut())
+        .enumerate()
+        .map(|(bi, ((rb, sb), hb))| {
+            let mut found = Vec::new();
+            if *hb == u8::MAX {
+                return found;
+            }
+            for l in 0..LANES {
+                if *hb & (1 << l) != 0 {
+                    continue;
+                }
+                let i = bi * LANES + l;
+                debug_assert!(i < len, "padding lanes are flagged as hit");
+                let x = Vec3::new(sb.x[0][l], sb.x[1][l], sb.x[2][l]);
+                let r = [0, 1, 2].map(|j| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]));
+                let n = (r[1] - r[0]).cross(r[2] - r[0]).normalize_or_zero();
+                let tri = r.map(|p| p + x);
+                if let Some((q, push)) = contact(&tri, n, c, ball.radius, ball.velocity) {
+                    *hb |= 1 << l;
+                    for k in 0..3 {
+                        sb.x[k][l] += n[k] * push;
+                    }
+                    found.push(Contact {
+                        fragment: i,
+                        point: q,
+                        push,
+                    });
+                }
+            }
+            found
+        })
+        .collect();
+    let before = bombs.len();
+    for contact in per_block.into_iter().flatten() {
+        let n = frags.normal(contact.fragment);
+        if let Some(b) = ball.spawned_bomb(contact.point, n, t1) {
+            bombs.push(b);
+        }
+    }
+    bombs.len() - before
+}

@@ -1,0 +1,59 @@
+//! Bombs (SPEC §2).
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+
+/// A bomb as the simulation sees it: centre `o`, start `t`, active duration `ε`,
+/// attenuation `a, b, c` and expansion rate `p` (may be `+inf`).
+///
+/// Keep in sync with `struct Bomb` in `shaders/accel.wgsl` (nine `f32`, 36 bytes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct Bomb {
+    /// Centre `o_k`.
+    pub origin: [f32; 3],
+    /// Start time `t_k`.
+    pub start: f32,
+    /// Active duration `ε_k > 0`.
+    pub duration: f32,
+    /// Quadratic attenuation `a_k ≥ 0`.
+    pub a: f32,
+    /// Linear attenuation `b_k ≥ 0`.
+    pub b: f32,
+    /// Constant attenuation `c_k > 0`.
+    pub c: f32,
+    /// Expansion rate `p_k > 0`, `+inf` for "everywhere at once".
+    pub expansion: f32,
+}
+
+impl Bomb {
+    /// The centre as a vector.
+    pub fn origin(&self) -> Vec3 {
+        Vec3::from_array(self.origin)
+    }
+
+    /// Whether the bomb pushes at time `t` (`0 ≤ t − t_k < ε`).
+    pub fn is_active(&self, t: f32) -> bool {
+        let delta = t - self.start;
+        delta >= 0.0 && delta < self.duration
+    }
+
+    /// Whether the bomb is spent at time `t` (`t − t_k ≥ ε`).
+    pub fn is_spent(&self, t: f32) -> bool {
+        t - self.start >= self.duration
+    }
+
+    /// How far the front has travelled at time `t` (`δ·p`, `+inf` for `p = +inf`,
+    /// also at `δ = 0`), or `None` when the bomb is not active.
+    pub fn reach(&self, t: f32) -> Option<f32> {
+        let delta = t - self.start;
+        if !self.is_active(t) {
+            return None;
+        }
+        Some(if self.expansion == f32::INFINITY {
+            f32::INFINITY
+        } else {
+            delta * self.expansion
+        })
+    }
+}

@@ -1,0 +1,31 @@
+//! # exploder-sim — the CPU reference of Exploder
+//!
+//! A pure-Rust implementation of the explosion model of `SPEC.md` (after the paper
+//! "Exploding Object via Particle System"): meshes are loaded ([`mesh`]), cut into
+//! `n²` rigid fragments per triangle ([`subdivide`]), pushed by point bombs
+//! ([`bomb`], [`accel`]) through a classical RK4 integrator ([`rk4_step`]) and hit by a
+//! ball that spawns explosions where it touches ([`ball_contact`]). Scenes are TOML
+//! files ([`scene`]).
+//!
+//! Every module that has a WGSL kernel in `shaders/` carries the kernel's name and is
+//! written to read like it; it never shares code with the GPU path, so parity tests
+//! compare two independent implementations.
+
+pub mod accel;
+pub mod ball_contact;
+pub mod bomb;
+pub mod error;
+pub mod fragments;
+pub mod mesh;
+pub mod rk4_step;
+pub mod scene;
+pub mod simulation;
+pub mod subdivide;
+
+pub use ball_contact::Ball;
+pub use bomb::Bomb;
+pub use error::{Result, SimError};
+pub use fragments::Fragments;
+pub use mesh::{LoadReport, Mesh};
+pub use scene::{LoadedScene, Scene};
+pub use simulation::Simulation;

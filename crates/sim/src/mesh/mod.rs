@@ -1,0 +1,136 @@
+//! Triangle meshes: loading (OBJ, glTF/GLB), validation and normalisation (SPEC §1).
+
+mod gltf_loader;
+mod obj_loader;
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use crate::error::{Result, SimError};
+
+/// An indexed triangle mesh in world space.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Triangles as indices into `positions`, counter-clockwise seen from the front.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// What loading a mesh found.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadReport {
+    /// Triangles kept (after triangulation and after dropping degenerate ones).
+    pub triangles: usize,
+    /// Zero-area triangles that were dropped.
+    pub degenerate_dropped: usize,
+    /// Objects (OBJ models, glTF primitives) that contributed triangles.
+    pub objects: usize,
+    /// Bounds of the kept positions before normalisation: (min, max).
+    pub bounds: (Vec3, Vec3),
+}
+
+impl Mesh {
+    /// Loads an `.obj`, `.gltf` or `.glb` file (by extension), validates it and drops
+    /// degenerate triangles.
+    pub fn load(path: &Path) -> Result<(Mesh, LoadReport)> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        let (mesh, objects) = match ext.as_str() {
+            "obj" => obj_loader::load(path)?,
+            "gltf" | "glb" => gltf_loader::load(path)?,
+            _ => {
+                return Err(SimError::mesh(
+                    path,
+                    format!("unsupported mesh format {ext:?}: expected .obj, .gltf or .glb"),
+                ));
+            }
+        };
+        mesh.validated(path, objects)
+    }
+
+    /// Checks indices and positions (SPEC §1) and drops zero-area triangles.
+    pub fn validated(mut self, path: &Path, objects: usize) -> Result<(Mesh, LoadReport)> {
+        let n = self.positions.len();
+        if let Some((i, p)) = self.positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+            return Err(SimError::mesh(
+                path,
+                format!("vertex {} has a non-finite position {p}", i + 1),
+            ));
+        }
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(SimError::mesh(
+                    path,
+                    format!(
+                        "triangle {} refers to vertex {} but the mesh has {n} vertices",
+                        t + 1,
+                        i as u64 + 1
+                    ),
+                ));
+            }
+        }
+        let before = self.triangles.len();
+        let positions = &self.positions;
+        self.triangles.retain(|t| {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
+            (b - a).cross(c - a).length_squared() > 0.0
+        });
+        if self.triangles.is_empty() {
+            return Err(SimError::mesh(path, "the mesh has no non-degenerate triangles"));
+        }
+        let report = LoadReport {
+            triangles: self.triangles.len(),
+            degenerate_dropped: before - self.triangles.len(),
+            objects,
+            bounds: self.bounds(),
+        };
+        Ok((self, report))
+    }
+
+    /// Axis-aligned bounds of the positions used by triangles: (min, max).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for t in &self.triangles {
+            for &i in t {
+                let p = self.positions[i as usize];
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Centres the bounds at the origin and scales so the bounding radius (the largest
+    /// distance of a used vertex from the centre) is 1.
+    pub fn normalize(&mut self) {
+        let (lo, hi) = self.bounds();
+        let centre = (lo + hi) * 0.5;
+        let mut radius = 0.0f32;
+        for t in &self.triangles {
+            for &i in t {
+                radius = radius.max((self.positions[i as usize] - centre).length());
+            }
+        }
+        let scale = if radius > 0.0 { 1.0 / radius } else { 1.0 };
+        for p in &mut self.positions {
+            *p = (*p - centre) * scale;
+        }
+    }
+
+    /// The largest distance of a used vertex from the centre of the bounds.
+    pub fn bounding_radius(&self) -> f32 {
+        let (lo, hi) = self.bounds();
+        let centre = (lo + hi) * 0.5;
+        self.triangles
+            .iter()
+            .flatten()
+            .map(|&i| (self.positions[i as usize] - centre).length())
+            .fold(0.0, f32::max)
+    }
+}

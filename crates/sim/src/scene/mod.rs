@@ -1,0 +1,371 @@
+//! Scene files (TOML): the public format read by `exploder simulate`, `render` and
+//! `view`, and written by the viewer.
+//!
+//! Paths are relative to the scene file. With `mesh.normalize = true` (the default)
+//! every position in the scene (bombs, ball, camera) is in the normalised space of the
+//! mesh: centred at the origin with bounding radius 1. Unknown keys are rejected with
+//! their line and column.
+
+mod build;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
+
+use crate::error::{Result, SimError};
+
+/// A whole scene, as in the TOML file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The mesh to explode.
+    pub mesh: MeshSpec,
+    /// Time stepping.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// Bombs, any number (`[[bomb]]`).
+    #[serde(default, rename = "bomb", skip_serializing_if = "Vec::is_empty")]
+    pub bombs: Vec<BombSpec>,
+    /// The optional ball (`[ball]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ball: Option<BallSpec>,
+    /// Camera for rendering and the viewer; framed on the mesh when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraSpec>,
+    /// Image settings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub render: Option<RenderSpec>,
+}
+
+/// `[mesh]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// `.obj`, `.gltf` or `.glb`, relative to the scene file.
+    pub path: PathBuf,
+    /// `n`: each triangle becomes `n²` fragments.
+    #[serde(default = "one")]
+    pub subdivision: u32,
+    /// Centre at the origin and scale to bounding radius 1.
+    #[serde(default = "yes")]
+    pub normalize: bool,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Frames per second.
+    #[serde(default = "default_fps")]
+    pub fps: f32,
+    /// RK4 steps per frame.
+    #[serde(default = "default_substeps")]
+    pub substeps: u32,
+    /// Length of the animation in seconds.
+    #[serde(default = "default_duration")]
+    pub duration: f32,
+    /// Largest memory the fragments may take (SPEC §6), in MiB.
+    #[serde(default = "default_memory_limit")]
+    pub memory_limit_mib: u64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            fps: default_fps(),
+            substeps: default_substeps(),
+            duration: default_duration(),
+            memory_limit_mib: default_memory_limit(),
+        }
+    }
+}
+
+/// `[[bomb]]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BombSpec {
+    /// Centre `o`.
+    pub position: [f32; 3],
+    /// Start time `t`.
+    #[serde(default)]
+    pub start: f32,
+    /// Active duration `ε`.
+    #[serde(default = "default_bomb_duration")]
+    pub duration: f32,
+    /// Quadratic attenuation `a`.
+    #[serde(default = "default_a")]
+    pub a: f32,
+    /// Linear attenuation `b`.
+    #[serde(default)]
+    pub b: f32,
+    /// Constant attenuation `c`.
+    #[serde(default = "default_c")]
+    pub c: f32,
+    /// Expansion rate `p` (TOML's `inf` allowed).
+    #[serde(default = "default_expansion")]
+    pub expansion: f32,
+    /// Marker colour; the default palette when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f32; 3]>,
+}
+
+impl Default for BombSpec {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            start: 0.0,
+            duration: default_bomb_duration(),
+            a: default_a(),
+            b: 0.0,
+            c: default_c(),
+            expansion: default_expansion(),
+            color: None,
+        }
+    }
+}
+
+/// `[ball]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallSpec {
+    /// Centre `C_0` at `start`.
+    pub position: [f32; 3],
+    /// Constant velocity `v`.
+    pub velocity: [f32; 3],
+    /// Radius `R`.
+    #[serde(default = "default_radius")]
+    pub radius: f32,
+    /// Time `t_0` the ball appears.
+    #[serde(default)]
+    pub start: f32,
+    /// Exponent `k` of `|v̂·n̂|^k`.
+    #[serde(default = "default_k")]
+    pub k: f32,
+    /// Duration `ε_c` of spawned bombs.
+    #[serde(default = "default_contact_duration")]
+    pub duration: f32,
+    /// `a₀`.
+    #[serde(default = "default_a")]
+    pub a: f32,
+    /// `b₀`.
+    #[serde(default)]
+    pub b: f32,
+    /// `c₀`.
+    #[serde(default = "default_c")]
+    pub c: f32,
+    /// `p₀`.
+    #[serde(default = "default_expansion")]
+    pub expansion: f32,
+}
+
+impl Default for BallSpec {
+    fn default() -> Self {
+        Self {
+            position: [-2.0, 0.0, 0.0],
+            velocity: [3.0, 0.0, 0.0],
+            radius: default_radius(),
+            start: 0.0,
+            k: default_k(),
+            duration: default_contact_duration(),
+            a: default_a(),
+            b: 0.0,
+            c: default_c(),
+            expansion: default_expansion(),
+        }
+    }
+}
+
+/// `[camera]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    /// Eye position.
+    pub eye: [f32; 3],
+    /// Point looked at.
+    #[serde(default)]
+    pub target: [f32; 3],
+    /// Vertical field of view in degrees.
+    #[serde(default = "default_fov")]
+    pub fov_y_degrees: f32,
+}
+
+/// `[render]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSpec {
+    /// Image width in pixels.
+    #[serde(default = "default_width")]
+    pub width: u32,
+    /// Image height in pixels.
+    #[serde(default = "default_height")]
+    pub height: u32,
+    /// Background colour (linear RGB, 0–1).
+    #[serde(default = "default_background")]
+    pub background: [f32; 3],
+    /// Fragment colour (linear RGB, 0–1).
+    #[serde(default = "default_color")]
+    pub color: [f32; 3],
+    /// Draw a ground grid under the mesh.
+    #[serde(default)]
+    pub grid: bool,
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        Self {
+            width: default_width(),
+            height: default_height(),
+            background: default_background(),
+            color: default_color(),
+            grid: false,
+        }
+    }
+}
+
+/// The marker colour of bomb `i` when the scene gives none: red, green, then others
+/// (as in the paper's figure 3).
+pub fn default_bomb_color(i: usize) -> [f32; 3] {
+    const PALETTE: [[f32; 3]; 6] = [
+        [0.9, 0.1, 0.1],
+        [0.1, 0.8, 0.2],
+        [0.15, 0.35, 0.95],
+        [0.95, 0.75, 0.1],
+        [0.7, 0.2, 0.9],
+        [0.1, 0.8, 0.85],
+    ];
+    PALETTE[i % PALETTE.len()]
+}
+
+fn one() -> u32 {
+    1
+}
+fn yes() -> bool {
+    true
+}
+fn default_fps() -> f32 {
+    60.0
+}
+fn default_substeps() -> u32 {
+    4
+}
+fn default_duration() -> f32 {
+    3.0
+}
+fn default_memory_limit() -> u64 {
+    DEFAULT_MEMORY_LIMIT_MIB
+}
+fn default_bomb_duration() -> f32 {
+    0.4
+}
+fn default_a() -> f32 {
+    1.0
+}
+fn default_c() -> f32 {
+    0.05
+}
+fn default_expansion() -> f32 {
+    4.0
+}
+fn default_radius() -> f32 {
+    0.25
+}
+fn default_k() -> f32 {
+    2.0
+}
+fn default_contact_duration() -> f32 {
+    0.3
+}
+fn default_fov() -> f32 {
+    40.0
+}
+fn default_width() -> u32 {
+    1280
+}
+fn default_height() -> u32 {
+    720
+}
+fn default_background() -> [f32; 3] {
+    [0.08, 0.08, 0.1]
+}
+fn default_color() -> [f32; 3] {
+    [0.85, 0.8, 0.7]
+}
+
+/// A scene with the file it came from (mesh paths are relative to it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// The scene file (or `<scene>` for scenes made in memory).
+    pub path: PathBuf,
+}
+
+impl Scene {
+    /// Parses and validates a scene from TOML text; `path` names it in errors.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Scene> {
+        let scene: Scene = toml::from_str(text).map_err(|e| SimError::SceneParse {
+            path: path.to_owned(),
+            reason: e.to_string().trim_end().replace('\n', "\n  "),
+        })?;
+        scene.validate(path)?;
+        Ok(scene)
+    }
+
+    /// Writes the scene as TOML in the format [`Scene::from_toml_str`] reads.
+    pub fn to_toml_string(&self) -> String {
+        // Serialising plain data with finite or infinite floats cannot fail.
+        toml::to_string_pretty(self).unwrap_or_else(|e| format!("# could not write scene: {e}\n"))
+    }
+
+    /// The step `h = 1 / (fps · substeps)`.
+    pub fn step_size(&self) -> f32 {
+        1.0 / (self.simulation.fps * self.simulation.substeps as f32)
+    }
+
+    /// Number of RK4 steps needed to reach `seconds` (rounded to the nearest step).
+    pub fn steps_until(&self, seconds: f32) -> u64 {
+        (seconds as f64 * self.simulation.fps as f64 * self.simulation.substeps as f64).round() as u64
+    }
+
+    /// Number of frames in the animation (frame 0 is time 0, the last is `duration`).
+    pub fn frame_count(&self) -> u64 {
+        (self.simulation.duration as f64 * self.simulation.fps as f64).round() as u64 + 1
+    }
+
+    /// The colour of bomb `i`: its own or the default palette's.
+    pub fn bomb_color(&self, i: usize) -> [f32; 3] {
+        self.bombs
+            .get(i)
+            .and_then(|b| b.color)
+            .unwrap_or_else(|| default_bomb_color(i))
+    }
+}
+
+impl LoadedScene {
+    /// Reads, parses and validates a scene file.
+    pub fn load(path: &Path) -> Result<LoadedScene> {
+        let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Ok(LoadedScene {
+            scene: Scene::from_toml_str(&text, path)?,
+            path: path.to_owned(),
+        })
+    }
+
+    /// The mesh file, resolved against the scene file's folder.
+    pub fn mesh_path(&self) -> PathBuf {
+        let dir = self.path.parent().unwrap_or_else(|| Path::new(""));
+        dir.join(&self.scene.mesh.path)
+    }
+
+    /// Loads the mesh, checks the memory limit, subdivides and returns the simulation
+    /// at time 0.
+    pub fn build(&self) -> Result<BuiltScene> {
+        build::build(self)
+    }
+}

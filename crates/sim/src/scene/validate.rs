@@ -1,0 +1,148 @@
+//! The numbers a scene must reject (SPEC §6), each named by its key.
+
+use std::path::Path;
+
+use super::Scene;
+use crate::error::{Result, SimError};
+
+struct Check<'a> {
+    path: &'a Path,
+}
+
+impl Check<'_> {
+    fn err(&self, key: &str, reason: impl Into<String>) -> SimError {
+        SimError::value(self.path, key, reason)
+    }
+
+    fn finite(&self, key: &str, v: f32) -> Result<()> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("must be a finite number, got {v}")))
+        }
+    }
+
+    fn finite3(&self, key: &str, v: [f32; 3]) -> Result<()> {
+        for (c, x) in ["x", "y", "z"].iter().zip(v) {
+            if !x.is_finite() {
+                return Err(self.err(key, format!("{c} must be a finite number, got {x}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn positive(&self, key: &str, v: f32) -> Result<()> {
+        self.finite(key, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("must be > 0, got {v}")))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f32) -> Result<()> {
+        self.finite(key, v)?;
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(key, format!("must be ≥ 0, got {v}")))
+        }
+    }
+
+    /// `p > 0`, `+inf` allowed.
+    fn expansion(&self, key: &str, v: f32) -> Result<()> {
+        if v == f32::INFINITY {
+            return Ok(());
+        }
+        if v.is_nan() || v == f32::NEG_INFINITY {
+            return Err(self.err(key, format!("must be > 0 or inf, got {v}")));
+        }
+        self.positive(key, v)
+    }
+
+    fn attenuation(&self, key: &str, a: f32, b: f32, c: f32) -> Result<()> {
+        self.non_negative(&format!("{key}.a"), a)?;
+        self.non_negative(&format!("{key}.b"), b)?;
+        self.non_negative(&format!("{key}.c"), c)?;
+        if c == 0.0 {
+            return Err(self.err(
+                &format!("{key}.c"),
+                "must be > 0 (the denominator a·d² + b·d + c would vanish at the centre)",
+            ));
+        }
+        Ok(())
+    }
+
+    fn color(&self, key: &str, v: [f32; 3]) -> Result<()> {
+        self.finite3(key, v)?;
+        if v.iter().any(|c| !(0.0..=1.0).contains(c)) {
+            return Err(self.err(key, format!("components must lie in 0..1, got {v:?}")));
+        }
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// Checks every value against SPEC §6; the error names the key, e.g.
+    /// `bomb[1].duration` (bombs counted from 0, in file order).
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        let ck = Check { path };
+        if self.mesh.subdivision == 0 {
+            return Err(ck.err("mesh.subdivision", "must be ≥ 1, got 0"));
+        }
+        let sim = &self.simulation;
+        ck.positive("simulation.fps", sim.fps)?;
+        if sim.substeps == 0 {
+            return Err(ck.err("simulation.substeps", "must be ≥ 1, got 0"));
+        }
+        ck.non_negative("simulation.duration", sim.duration)?;
+        if sim.memory_limit_mib == 0 {
+            return Err(ck.err("simulation.memory_limit_mib", "must be ≥ 1"));
+        }
+        for (i, b) in self.bombs.iter().enumerate() {
+            let key = format!("bomb[{i}]");
+            ck.finite3(&format!("{key}.position"), b.position)?;
+            ck.finite(&format!("{key}.start"), b.start)?;
+            ck.positive(&format!("{key}.duration"), b.duration)?;
+            ck.attenuation(&key, b.a, b.b, b.c)?;
+            ck.expansion(&format!("{key}.expansion"), b.expansion)?;
+            if let Some(c) = b.color {
+                ck.color(&format!("{key}.color"), c)?;
+            }
+        }
+        if let Some(ball) = &self.ball {
+            ck.finite3("ball.position", ball.position)?;
+            ck.finite3("ball.velocity", ball.velocity)?;
+            ck.positive("ball.radius", ball.radius)?;
+            ck.finite("ball.start", ball.start)?;
+            ck.non_negative("ball.k", ball.k)?;
+            ck.positive("ball.duration", ball.duration)?;
+            ck.attenuation("ball", ball.a, ball.b, ball.c)?;
+            ck.expansion("ball.expansion", ball.expansion)?;
+        }
+        if let Some(cam) = &self.camera {
+            ck.finite3("camera.eye", cam.eye)?;
+            ck.finite3("camera.target", cam.target)?;
+            ck.finite("camera.fov_y_degrees", cam.fov_y_degrees)?;
+            if !(cam.fov_y_degrees > 0.0 && cam.fov_y_degrees < 180.0) {
+                return Err(ck.err(
+                    "camera.fov_y_degrees",
+                    format!("must lie strictly between 0 and 180, got {}", cam.fov_y_degrees),
+                ));
+            }
+            if cam.eye == cam.target {
+                return Err(ck.err("camera.eye", "must differ from camera.target"));
+            }
+        }
+        if let Some(r) = &self.render {
+            for (key, v) in [("render.width", r.width), ("render.height", r.height)] {
+                if !(1..=16384).contains(&v) {
+                    return Err(ck.err(key, format!("must lie in 1..=16384, got {v}")));
+                }
+            }
+            ck.color("render.background", r.background)?;
+            ck.color("render.color", r.color)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,99 @@
+//! A running simulation: fragments, bombs (given and spawned), the optional ball and
+//! the step loop of SPEC §3–4.
+
+use crate::ball_contact::{Ball, ball_contact};
+use crate::bomb::Bomb;
+use crate::fragments::Fragments;
+use crate::rk4_step::{StageBombs, StageTimes, rk4_step};
+
+/// Fragments and everything that pushes them, advanced by fixed RK4 steps.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// All fragments with their state.
+    pub fragments: Fragments,
+    /// Given bombs first, then bombs spawned by the ball in the order they appeared.
+    bombs: Vec<Bomb>,
+    given_bombs: usize,
+    ball: Option<Ball>,
+    step_size: f32,
+    steps: u64,
+    stage: StageBombs,
+}
+
+impl Simulation {
+    /// A simulation at time 0 with step `h = step_size`.
+    pub fn new(fragments: Fragments, bombs: Vec<Bomb>, ball: Option<Ball>, step_size: f32) -> Self {
+        Self {
+            fragments,
+            given_bombs: bombs.len(),
+            bombs,
+            ball,
+            step_size,
+            steps: 0,
+            stage: StageBombs::default(),
+        }
+    }
+
+    /// The step `h`.
+    pub fn step_size(&self) -> f32 {
+        self.step_size
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time `s·h` (a product, SPEC §3).
+    pub fn time(&self) -> f32 {
+        self.steps as f32 * self.step_size
+    }
+
+    /// Every bomb: given ones, then spawned ones.
+    pub fn bombs(&self) -> &[Bomb] {
+        &self.bombs
+    }
+
+    /// The bombs of the scene.
+    pub fn given_bombs(&self) -> &[Bomb] {
+        &self.bombs[..self.given_bombs]
+    }
+
+    /// The bombs the ball has spawned so far, in order.
+    pub fn spawned_bombs(&self) -> &[Bomb] {
+        &self.bombs[self.given_bombs..]
+    }
+
+    /// The ball, if the scene has one.
+    pub fn ball(&self) -> Option<&Ball> {
+        self.ball.as_ref()
+    }
+
+    /// One step from `t` to `t + h`: RK4 for every fragment, then the ball contact pass.
+    /// Returns the number of bombs spawned in this step.
+    pub fn step(&mut self) -> usize {
+        let st = StageTimes::of_step(self.steps, self.step_size);
+        self.stage.prepare(&self.bombs, &st);
+        rk4_step(&mut self.fragments, &self.stage, &st);
+        let spawned = match &self.ball {
+            Some(ball) => ball_contact(&mut self.fragments, ball, st.t1, &mut self.bombs),
+            None => 0,
+        };
+        self.steps += 1;
+        spawned
+    }
+
+    /// Takes `n` steps.
+    pub fn run_steps(&mut self, n: u64) {
+        for _ in 0..n {
+            self.step();
+        }
+    }
+
+    /// Back to time 0: state zero, nothing hit, spawned bombs forgotten.
+    pub fn reset(&mut self) {
+        self.fragments.reset_state();
+        self.bombs.truncate(self.given_bombs);
+        self.steps = 0;
+    }
+}

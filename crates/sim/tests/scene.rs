@@ -1,0 +1,140 @@
+//! Scene parsing and SPEC §6 validation.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use std::path::Path;
+
+use exploder_sim::Scene;
+
+const BASE: &str = r#"
+[mesh]
+path = "bunny.obj"
+subdivision = 2
+
+[simulation]
+fps = 60.0
+substeps = 4
+duration = 1.0
+
+[[bomb]]
+position = [0.3, 0.0, 0.0]
+start = 0.0
+duration = 0.4
+a = 1.0
+b = 0.0
+c = 0.05
+expansion = 4.0
+
+[ball]
+position = [-2.0, 0.0, 0.0]
+velocity = [3.0, 0.0, 0.0]
+radius = 0.25
+
+[camera]
+eye = [0.0, 0.5, 3.0]
+
+[render]
+width = 320
+height = 240
+"#;
+
+fn parse(text: &str) -> Result<Scene, String> {
+    Scene::from_toml_str(text, Path::new("scenes/test.toml")).map_err(|e| e.to_string())
+}
+
+fn with(key_line: &str, replacement: &str) -> String {
+    assert!(BASE.contains(key_line), "{key_line}");
+    BASE.replacen(key_line, replacement, 1)
+}
+
+#[test]
+fn base_scene_parses_with_defaults() {
+    let s = parse(BASE).unwrap();
+    assert_eq!(s.mesh.subdivision, 2);
+    assert!(s.mesh.normalize);
+    assert_eq!(s.bombs.len(), 1);
+    assert_eq!(s.ball.as_ref().unwrap().k, 2.0);
+    assert_eq!(s.camera.as_ref().unwrap().fov_y_degrees, 40.0);
+    assert_eq!(s.steps_until(1.0), 240);
+    assert_eq!(s.frame_count(), 61);
+}
+
+#[test]
+fn infinite_expansion_is_allowed_and_round_trips() {
+    let s = parse(&with("expansion = 4.0", "expansion = inf")).unwrap();
+    assert_eq!(s.bombs[0].expansion, f32::INFINITY);
+    let again = parse(&s.to_toml_string()).unwrap();
+    assert_eq!(again, s);
+}
+
+#[test]
+fn unknown_key_is_rejected_with_line_and_column() {
+    let e = parse(&with("a = 1.0", "a = 1.0\nstrength = 2.0")).unwrap_err();
+    assert!(e.contains("scenes/test.toml"), "{e}");
+    assert!(e.contains("strength"), "{e}");
+    assert!(e.contains("line 16"), "{e}");
+    assert!(e.contains("column"), "{e}");
+}
+
+#[test]
+fn every_spec_section_6_value_is_rejected_by_name() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("subdivision = 2", "subdivision = 0", "mesh.subdivision"),
+        ("duration = 0.4", "duration = 0.0", "bomb[0].duration"),
+        ("duration = 0.4", "duration = -1.0", "bomb[0].duration"),
+        ("a = 1.0", "a = -1.0", "bomb[0].a"),
+        ("b = 0.0", "b = -0.5", "bomb[0].b"),
+        ("c = 0.05", "c = -0.05", "bomb[0].c"),
+        ("c = 0.05", "c = 0.0", "bomb[0].c"),
+        ("expansion = 4.0", "expansion = 0.0", "bomb[0].expansion"),
+        ("expansion = 4.0", "expansion = -3.0", "bomb[0].expansion"),
+        ("expansion = 4.0", "expansion = nan", "bomb[0].expansion"),
+        ("expansion = 4.0", "expansion = -inf", "bomb[0].expansion"),
+        ("radius = 0.25", "radius = 0.0", "ball.radius"),
+        ("radius = 0.25", "radius = -1.0", "ball.radius"),
+        ("fps = 60.0", "fps = 0.0", "simulation.fps"),
+        ("fps = 60.0", "fps = -30.0", "simulation.fps"),
+        ("substeps = 4", "substeps = 0", "simulation.substeps"),
+        ("position = [0.3, 0.0, 0.0]", "position = [nan, 0.0, 0.0]", "bomb[0].position"),
+        ("position = [0.3, 0.0, 0.0]", "position = [0.3, inf, 0.0]", "bomb[0].position"),
+        ("start = 0.0", "start = nan", "bomb[0].start"),
+        ("a = 1.0", "a = inf", "bomb[0].a"),
+        ("velocity = [3.0, 0.0, 0.0]", "velocity = [3.0, nan, 0.0]", "ball.velocity"),
+        ("fps = 60.0", "fps = inf", "simulation.fps"),
+        ("duration = 1.0", "duration = nan", "simulation.duration"),
+        ("eye = [0.0, 0.5, 3.0]", "eye = [0.0, inf, 3.0]", "camera.eye"),
+        ("width = 320", "width = 0", "render.width"),
+    ];
+    for (from, to, key) in cases {
+        let e = parse(&with(from, to)).unwrap_err();
+        assert!(e.starts_with("scenes/test.toml: "), "{to}: {e}");
+        assert!(e.contains(key), "{to}: error should name {key}: {e}");
+    }
+}
+
+#[test]
+fn ball_values_are_named() {
+    let text = BASE.replace("radius = 0.25", "radius = 0.25\nduration = 0.0");
+    assert!(parse(&text).unwrap_err().contains("ball.duration"));
+    let text = BASE.replace("radius = 0.25", "radius = 0.25\nc = 0.0");
+    assert!(parse(&text).unwrap_err().contains("ball.c"));
+    let text = BASE.replace("radius = 0.25", "radius = 0.25\nexpansion = 0.0");
+    assert!(parse(&text).unwrap_err().contains("ball.expansion"));
+}
+
+#[test]
+fn memory_limit_says_how_much_is_needed() {
+    let dir = tempfile::tempdir().unwrap();
+    let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/bunny.obj");
+    std::fs::copy(&bunny, dir.path().join("bunny.obj")).unwrap();
+    let text = BASE
+        .replace("subdivision = 2", "subdivision = 64")
+        .replace("duration = 1.0", "duration = 1.0\nmemory_limit_mib = 512");
+    let path = dir.path().join("big.toml");
+    std::fs::write(&path, text).unwrap();
+    let loaded = exploder_sim::LoadedScene::load(&path).unwrap();
+    let e = loaded.build().unwrap_err().to_string();
+    // 3674 triangles × 64² fragments × 60.125 bytes.
+    assert!(e.contains("15048704 fragments"), "{e}");
+    assert!(e.contains("862.9 MiB"), "{e}");
+    assert!(e.contains("512 MiB"), "{e}");
+}

@@ -1,0 +1,57 @@
+//! SPEC §1 subdivision properties.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use exploder_sim::Mesh;
+use exploder_sim::subdivide::subdivide;
+use glam::Vec3;
+
+fn area(t: &[Vec3; 3]) -> Vec3 {
+    (t[1] - t[0]).cross(t[2] - t[0]) * 0.5
+}
+
+#[test]
+fn n_squared_fragments_areas_sum_winding_kept() {
+    let mesh = Mesh {
+        positions: vec![
+            Vec3::new(0.1, -0.3, 0.2),
+            Vec3::new(1.2, 0.1, -0.4),
+            Vec3::new(-0.2, 0.9, 0.5),
+            Vec3::new(0.7, 0.8, 1.1),
+        ],
+        triangles: vec![[0, 1, 2], [1, 3, 2]],
+    };
+    for n in 1..=8u32 {
+        let frags = subdivide(&mesh, n);
+        let per = (n * n) as usize;
+        assert_eq!(frags.len(), mesh.triangles.len() * per, "n={n}");
+        for (ti, t) in mesh.triangles.iter().enumerate() {
+            let parent = t.map(|i| mesh.positions[i as usize]);
+            let pa = area(&parent);
+            let pn = pa.normalize();
+            let mut sum = 0.0f64;
+            for f in ti * per..(ti + 1) * per {
+                let fa = area(&frags.rest_vertices(f));
+                assert!(fa.normalize().dot(pn) > 0.9999, "n={n} fragment {f} keeps the winding");
+                assert!((fa.length() - pa.length() / per as f32).abs() < 1e-5, "equal areas");
+                sum += fa.length() as f64;
+                // Every fragment lies in the parent's plane.
+                for v in frags.rest_vertices(f) {
+                    assert!((v - parent[0]).dot(pn).abs() < 1e-5);
+                }
+            }
+            assert!((sum - pa.length() as f64).abs() < 1e-5 * pa.length() as f64, "n={n}: {sum} vs {}", pa.length());
+        }
+    }
+}
+
+#[test]
+fn first_level_is_the_triangle_itself() {
+    let mesh = Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        triangles: vec![[0, 1, 2]],
+    };
+    let f = subdivide(&mesh, 1);
+    // P(0,0) = C, P(1,0) = A, P(0,1) = B: the same triangle, rotated, same winding.
+    assert_eq!(f.rest_vertices(0), [Vec3::Y, Vec3::ZERO, Vec3::X]);
+    assert_eq!(f.normal(0), Vec3::Z);
+}
