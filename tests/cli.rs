@@ -1,1 +1,164 @@
-//! cli
+//! `exploder` end to end: summaries, JSON, OBJ dumps, `info`, and clear errors with
+//! exit code 2 for bad input.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn exploder(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn simulate_json_has_the_documented_keys_and_values() {
+    let o = exploder(&["simulate", "assets/scenes/two_bombs.toml", "--until", "0.5", "--engine", "cpu", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(v["fragments"], 3674 * 16);
+    assert_eq!(v["bombs"], 2);
+    assert_eq!(v["spawned_bombs"], 0);
+    assert_eq!(v["steps"], 120);
+    assert!((v["sim_time"].as_f64().unwrap() - 0.5).abs() < 1e-6);
+    assert!(v["wall_seconds"].as_f64().unwrap() > 0.0);
+    assert!(v["fragment_steps_per_second"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["engine"], "cpu");
+}
+
+#[test]
+fn simulate_prints_a_summary() {
+    let o = exploder(&["simulate", "assets/scenes/ball_collision.toml", "--until", "0.6", "--engine", "cpu"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("fragments   3674"), "{out}");
+    assert!(out.contains("steps       144"), "{out}");
+    let spawned: usize = out
+        .lines()
+        .find(|l| l.starts_with("bombs"))
+        .and_then(|l| l.split(", ").nth(1))
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap();
+    assert!(spawned > 50, "the ball has hit the bunny by t = 0.6: {out}");
+}
+
+#[test]
+fn dump_obj_writes_three_vertices_and_one_face_per_fragment() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("final.obj");
+    let o = exploder(&[
+        "simulate",
+        "assets/scenes/two_bombs.toml",
+        "--until",
+        "0.25",
+        "--engine",
+        "cpu",
+        "--dump-obj",
+        obj.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&obj).unwrap();
+    let verts: Vec<[f32; 3]> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|l| {
+            let p: Vec<f32> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [p[0], p[1], p[2]]
+        })
+        .collect();
+    let faces: Vec<&str> = text.lines().filter(|l| l.starts_with("f ")).collect();
+    let n = 3674 * 16;
+    assert_eq!(verts.len(), 3 * n);
+    assert_eq!(faces.len(), n);
+    assert_eq!(faces[0], "f 1 2 3");
+    assert_eq!(faces[n - 1], format!("f {} {} {}", 3 * n - 2, 3 * n - 1, 3 * n));
+    // The same positions as the library at the same time.
+    let loaded = exploder_sim::LoadedScene::load(&root().join("assets/scenes/two_bombs.toml")).unwrap();
+    let mut sim = loaded.build().unwrap().simulation;
+    sim.run_steps(loaded.scene.steps_until(0.25));
+    for i in [0, 1234, n - 1] {
+        for (j, v) in sim.fragments.vertices(i).iter().enumerate() {
+            let got = verts[3 * i + j];
+            assert_eq!(got, v.to_array(), "fragment {i} vertex {j}");
+        }
+    }
+}
+
+#[test]
+fn info_reports_the_mesh_and_the_scene() {
+    let o = exploder(&["info", "assets/bunny.obj"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("triangles    3674"));
+    assert!(stdout(&o).contains("degenerate   0 dropped"));
+    let o = exploder(&["info", "assets/scenes/two_bombs.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("fragments    58784 at n = 4"), "{out}");
+    assert!(out.contains("bombs        2"), "{out}");
+}
+
+fn assert_user_error(o: &Output, file: &str, what: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code 2 expected; stderr: {err}");
+    assert!(err.starts_with(&format!("error: {file}")), "names the file: {err}");
+    assert!(err.contains(what), "says what is wrong ({what}): {err}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "no panic: {err}");
+}
+
+#[test]
+fn bad_input_gives_a_clear_error_and_exit_code_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = exploder(&["simulate", "no/such/scene.toml"]);
+    assert_user_error(&o, "no/such/scene.toml", "No such file");
+
+    let bad_value = d.join("bad_value.toml");
+    std::fs::write(&bad_value, "[mesh]\npath = \"x.obj\"\n[[bomb]]\nposition = [0, 0, 0]\nduration = -1.0\n").unwrap();
+    let o = exploder(&["simulate", bad_value.to_str().unwrap()]);
+    assert_user_error(&o, bad_value.to_str().unwrap(), "bomb[0].duration");
+
+    let unknown = d.join("unknown.toml");
+    std::fs::write(&unknown, "[mesh]\npath = \"x.obj\"\nsubdivisions = 3\n").unwrap();
+    let o = exploder(&["simulate", unknown.to_str().unwrap()]);
+    assert_user_error(&o, unknown.to_str().unwrap(), "subdivisions");
+    assert!(stderr(&o).contains("line 3"), "{}", stderr(&o));
+
+    let broken_mesh = d.join("broken.obj");
+    std::fs::write(&broken_mesh, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let scene = d.join("broken_mesh.toml");
+    std::fs::write(&scene, "[mesh]\npath = \"broken.obj\"\n").unwrap();
+    let o = exploder(&["simulate", scene.to_str().unwrap(), "--engine", "cpu"]);
+    assert_user_error(&o, broken_mesh.to_str().unwrap(), "vertex 9");
+
+    let missing_mesh = d.join("missing_mesh.toml");
+    std::fs::write(&missing_mesh, "[mesh]\npath = \"nowhere.obj\"\n").unwrap();
+    let o = exploder(&["simulate", missing_mesh.to_str().unwrap(), "--engine", "cpu"]);
+    assert_user_error(&o, d.join("nowhere.obj").to_str().unwrap(), "No such file");
+
+    let o = exploder(&["info", broken_mesh.to_str().unwrap()]);
+    assert_user_error(&o, broken_mesh.to_str().unwrap(), "vertex 9");
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for sub in ["simulate", "render", "view", "bench", "info"] {
+        let o = exploder(&[sub, "--help"]);
+        assert!(o.status.success(), "{sub} --help: {}", stderr(&o));
+        assert!(stdout(&o).contains("Usage: "), "{sub}");
+    }
+}

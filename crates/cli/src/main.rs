@@ -1,1 +1,5 @@
-fn main() {}
+//! `exploder`: simulate, render, view and benchmark exploding meshes.
+
+fn main() -> std::process::ExitCode {
+    exploder::main()
+}

@@ -10,7 +10,8 @@
 use glam::Vec3;
 
 use crate::bomb::Bomb;
-use crate::fragments::{LANES, RestBlock};
+use crate::fragments::RestBlock;
+use crate::lanes::{F8, V8};
 
 /// `g_k(t, q)` of SPEC §2.
 pub fn bomb_acceleration(bomb: &Bomb, t: f32, q: Vec3) -> Vec3 {
@@ -83,49 +84,34 @@ pub fn active_bombs(bombs: &[Bomb], t: f32, out: &mut Vec<ActiveBomb>) {
     }
 }
 
-/// One row of `LANES` values.
-pub type Row = [f32; LANES];
-
 /// Acceleration of the `LANES` fragments of one block with displacement `x`, by the
 /// same operations as [`fragment_acceleration`] (vertices outer, bombs inner).
 #[inline(always)]
-pub fn accel_block(rest: &RestBlock, x: &[Row; 3], bombs: &[ActiveBomb]) -> [Row; 3] {
-    let mut acc = [[0.0f32; LANES]; 3];
+pub fn accel_block(rest: &RestBlock, x: &V8, bombs: &[ActiveBomb]) -> V8 {
+    let mut acc = [F8::default(); 3];
     for j in 0..3 {
-        let mut q = [[0.0f32; LANES]; 3];
-        for c in 0..3 {
-            for l in 0..LANES {
-                q[c][l] = rest.r[3 * j + c][l] + x[c][l];
-            }
-        }
-        let mut per_vertex = [[0.0f32; LANES]; 3];
+        let q = [
+            F8(rest.r[3 * j]) + x[0],
+            F8(rest.r[3 * j + 1]) + x[1],
+            F8(rest.r[3 * j + 2]) + x[2],
+        ];
+        let mut per_vertex = [F8::default(); 3];
         for bomb in bombs {
             let [ox, oy, oz] = bomb.origin;
             let [a, b, c] = bomb.abc;
-            for l in 0..LANES {
-                let dx = q[0][l] - ox;
-                let dy = q[1][l] - oy;
-                let dz = q[2][l] - oz;
-                let d = (dx * dx + dy * dy + dz * dz).sqrt();
-                let denom = a * (d * d) + b * d + c;
-                let w = bomb.fade / (d * denom);
-                // A select, not a branch: both sides are computed for every lane.
-                let w = if d > bomb.reach || d == 0.0 { 0.0 } else { w };
-                per_vertex[0][l] += dx * w;
-                per_vertex[1][l] += dy * w;
-                per_vertex[2][l] += dz * w;
-            }
+            let (dx, dy, dz) = (q[0] - ox, q[1] - oy, q[2] - oz);
+            let d = (dx * dx + dy * dy + dz * dz).sqrt();
+            let denom = (d * d) * a + d * b + c;
+            // d = 0 divides by zero here; keep_where_in drops that lane.
+            let w = (d * denom).recip_scaled(bomb.fade).keep_where_in(d, 0.0, bomb.reach);
+            per_vertex[0] += dx * w;
+            per_vertex[1] += dy * w;
+            per_vertex[2] += dz * w;
         }
         for c in 0..3 {
-            for l in 0..LANES {
-                acc[c][l] += per_vertex[c][l];
-            }
+            acc[c] += per_vertex[c];
         }
     }
-    for row in &mut acc {
-        for v in row.iter_mut() {
-            *v *= 1.0 / 3.0;
-        }
-    }
-    acc
+    let third = 1.0 / 3.0;
+    [acc[0] * third, acc[1] * third, acc[2] * third]
 }

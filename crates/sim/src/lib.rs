@@ -16,11 +16,13 @@ pub mod ball_contact;
 pub mod bomb;
 pub mod error;
 pub mod fragments;
+pub mod lanes;
 pub mod mesh;
 pub mod rk4_step;
 pub mod scene;
 pub mod simulation;
 pub mod subdivide;
+pub mod synthetic;
 
 pub use ball_contact::Ball;
 pub use bomb::Bomb;

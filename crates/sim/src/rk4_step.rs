@@ -7,9 +7,10 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::accel::{ActiveBomb, Row, accel_block, fragment_acceleration};
+use crate::accel::{ActiveBomb, accel_block, fragment_acceleration};
 use crate::bomb::Bomb;
-use crate::fragments::{Fragments, LANES, RestBlock, StateBlock};
+use crate::fragments::{Fragments, RestBlock, StateBlock};
+use crate::lanes::{F8, V8, axpy};
 
 /// The three times at which one step from `t` evaluates the acceleration.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,31 +81,12 @@ impl StageBombs {
     }
 }
 
-#[inline(always)]
-fn axpy(x: &[Row; 3], k: &[Row; 3], s: f32) -> [Row; 3] {
-    let mut out = *x;
-    for c in 0..3 {
-        for l in 0..LANES {
-            out[c][l] = x[c][l] + k[c][l] * s;
-        }
-    }
-    out
-}
-
-#[inline(always)]
-fn combine(y: &mut [Row; 3], k1: &[Row; 3], k2: &[Row; 3], k3: &[Row; 3], k4: &[Row; 3], h6: f32) {
-    for c in 0..3 {
-        for l in 0..LANES {
-            y[c][l] += (k1[c][l] + k2[c][l] * 2.0 + k3[c][l] * 2.0 + k4[c][l]) * h6;
-        }
-    }
-}
-
 /// One RK4 step of one block, by the same operations as [`rk4_fragment`].
 #[inline(always)]
 fn rk4_block_body(rest: &RestBlock, s: &mut StateBlock, b: &StageBombs, h: f32) {
     let hh = 0.5 * h;
-    let (x, u) = (s.x, s.u);
+    let x: V8 = s.x.map(F8);
+    let u: V8 = s.u.map(F8);
     let k1x = u;
     let k1u = accel_block(rest, &x, &b.t0);
     let k2x = axpy(&u, &k1u, hh);
@@ -114,8 +96,10 @@ fn rk4_block_body(rest: &RestBlock, s: &mut StateBlock, b: &StageBombs, h: f32) 
     let k4x = axpy(&u, &k3u, h);
     let k4u = accel_block(rest, &axpy(&x, &k3x, h), &b.t1);
     let h6 = h / 6.0;
-    combine(&mut s.x, &k1x, &k2x, &k3x, &k4x, h6);
-    combine(&mut s.u, &k1u, &k2u, &k3u, &k4u, h6);
+    for c in 0..3 {
+        s.x[c] = (x[c] + (k1x[c] + k2x[c] * 2.0 + k3x[c] * 2.0 + k4x[c]) * h6).0;
+        s.u[c] = (u[c] + (k1u[c] + k2u[c] * 2.0 + k3u[c] * 2.0 + k4u[c]) * h6).0;
+    }
 }
 
 /// Runs the step over a run of blocks. Compiled several times for different SIMD

@@ -90,6 +90,19 @@ impl Simulation {
         }
     }
 
+    /// Replaces the progress of the simulation with state computed elsewhere (the GPU
+    /// engine's readback): fragment state by block, the bombs spawned so far and the
+    /// number of steps taken. Hit flags are kept unless given.
+    pub fn overwrite(&mut self, state: &[crate::fragments::StateBlock], hit: Option<&[u8]>, spawned: &[Bomb], steps: u64) {
+        self.fragments.state.copy_from_slice(state);
+        if let Some(hit) = hit {
+            self.fragments.hit.copy_from_slice(hit);
+        }
+        self.bombs.truncate(self.given_bombs);
+        self.bombs.extend_from_slice(spawned);
+        self.steps = steps;
+    }
+
     /// Back to time 0: state zero, nothing hit, spawned bombs forgotten.
     pub fn reset(&mut self) {
         self.fragments.reset_state();

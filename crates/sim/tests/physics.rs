@@ -3,7 +3,7 @@
 
 use exploder_sim::accel::{accel_block, active_bombs, fragment_acceleration};
 use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
-use exploder_sim::fragments::{Fragments, LANES};
+use exploder_sim::fragments::Fragments;
 use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step};
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
@@ -108,12 +108,12 @@ fn sum_oracle_two_bombs_twice_one() {
         let (mut a1, mut a2) = (Vec::new(), Vec::new());
         active_bombs(&[b], t, &mut a1);
         active_bombs(&[b, b], t, &mut a2);
-        let x = [[0.0; LANES]; 3];
+        let x = [exploder_sim::lanes::F8::default(); 3];
         let g1 = accel_block(&frags.rest[0], &x, &a1);
         let g2 = accel_block(&frags.rest[0], &x, &a2);
         for c in 0..3 {
-            assert_eq!(g2[c][0], 2.0 * g1[c][0]);
-            assert_eq!(g1[c][0], one[c], "block path equals the scalar reference");
+            assert_eq!(g2[c].0[0], 2.0 * g1[c].0[0]);
+            assert_eq!(g1[c].0[0], one[c], "block path equals the scalar reference");
         }
     }
 }

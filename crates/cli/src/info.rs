@@ -1,0 +1,71 @@
+//! `exploder info FILE`: what loading a mesh or a scene finds.
+
+use std::path::PathBuf;
+
+use exploder_sim::subdivide::fragments_per_triangle;
+use exploder_sim::{LoadedScene, Mesh};
+
+/// Arguments of `exploder info`.
+#[derive(clap::Args, Debug)]
+pub struct InfoArgs {
+    /// A mesh (.obj, .gltf, .glb) or a scene (.toml).
+    pub file: PathBuf,
+    /// Subdivision level to count fragments for (meshes only; scenes use theirs).
+    #[arg(short = 'n', long, default_value_t = 1)]
+    pub subdivision: u32,
+}
+
+/// Prints the load report.
+pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
+    let is_scene = args.file.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if is_scene {
+        let loaded = LoadedScene::load(&args.file)?;
+        let s = &loaded.scene;
+        let mesh_path = loaded.mesh_path();
+        let (mesh, report) = Mesh::load(&mesh_path)?;
+        println!("scene        {}", args.file.display());
+        print_mesh(&mesh_path, &mesh, &report, s.mesh.subdivision);
+        println!("normalize    {}", s.mesh.normalize);
+        println!(
+            "simulation   {} fps × {} substeps, {} s ({} steps, {} frames)",
+            s.simulation.fps,
+            s.simulation.substeps,
+            s.simulation.duration,
+            s.steps_until(s.simulation.duration),
+            s.frame_count()
+        );
+        println!("bombs        {}", s.bombs.len());
+        for (i, b) in s.bombs.iter().enumerate() {
+            println!(
+                "  bomb[{i}]    at {:?}, t = {}, ε = {}, a = {}, b = {}, c = {}, p = {}",
+                b.position, b.start, b.duration, b.a, b.b, b.c, b.expansion
+            );
+        }
+        match &s.ball {
+            Some(b) => println!(
+                "ball         R = {} from {:?} at {:?}/s, t₀ = {}, k = {}, ε_c = {}",
+                b.radius, b.position, b.velocity, b.start, b.k, b.duration
+            ),
+            None => println!("ball         none"),
+        }
+    } else {
+        let (mesh, report) = Mesh::load(&args.file)?;
+        print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
+    }
+    Ok(())
+}
+
+fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadReport, n: u32) {
+    let (lo, hi) = report.bounds;
+    println!("mesh         {}", path.display());
+    println!("objects      {}", report.objects);
+    println!("vertices     {}", mesh.positions.len());
+    println!("triangles    {}", report.triangles);
+    println!("degenerate   {} dropped", report.degenerate_dropped);
+    println!("bounds       min {lo} max {hi}");
+    println!("radius       {}", mesh.bounding_radius());
+    println!(
+        "fragments    {} at n = {n}",
+        report.triangles as u64 * fragments_per_triangle(n)
+    );
+}

@@ -1,0 +1,103 @@
+//! The `exploder` command line as a library: [`main`] parses the arguments and runs a
+//! subcommand. The `exploder` binary is a one-line wrapper around it, and so is the
+//! end-to-end test binary in `tests/`, which Cargo cannot otherwise point at.
+//!
+//! Errors caused by user input (a missing file, a malformed mesh, a scene value SPEC §6
+//! rejects) print `error: <file>: <what is wrong>` and exit with code 2; other failures
+//! (no GPU, a device lost) exit with code 1.
+
+pub mod bench;
+pub mod engine;
+pub mod info;
+pub mod obj_dump;
+pub mod render_cmd;
+pub mod simulate;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Make 3D meshes explode: fragments, bombs, a ball, on the CPU or the GPU.
+#[derive(Parser, Debug)]
+#[command(name = "exploder", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scene and print a summary (fragments, bombs, steps, speed).
+    Simulate(simulate::SimulateArgs),
+    /// Render a scene headless to PNG frames (and a GIF).
+    Render(render_cmd::RenderArgs),
+    /// Open the interactive viewer.
+    View(ViewArgs),
+    /// Measure CPU and GPU fragment-steps per second on a synthetic scene.
+    Bench(bench::BenchArgs),
+    /// Show what loading a mesh or scene finds.
+    Info(info::InfoArgs),
+}
+
+/// Arguments of `exploder view`.
+#[derive(clap::Args, Debug)]
+struct ViewArgs {
+    /// Scene file to open (default: assets/scenes/two_bombs.toml).
+    scene: Option<PathBuf>,
+    /// Draw this many frames, then exit with code 0 (for smoke tests).
+    #[arg(long, value_name = "N")]
+    exit_after_frames: Option<u64>,
+    /// Graphics backend: vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).
+    #[arg(long)]
+    backend: Option<String>,
+}
+
+/// Runs the command line with the process arguments; returns the exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Render(a) => render_cmd::run(a),
+        Command::View(a) => exploder_viewer::run(exploder_viewer::ViewOptions {
+            scene: a.scene.clone(),
+            exit_after_frames: a.exit_after_frames,
+            backend: a.backend.clone(),
+        })
+        .map_err(anyhow::Error::from),
+        Command::Bench(a) => bench::run(a),
+        Command::Info(a) => info::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", error_chain(&e));
+            if is_user_error(&e) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+/// The error and its causes on one line, without repeating a cause that the message
+/// already contains.
+fn error_chain(e: &anyhow::Error) -> String {
+    let mut out = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !out.contains(&c) {
+            out.push_str(": ");
+            out.push_str(&c);
+        }
+    }
+    out
+}
+
+/// Errors caused by the user's files or arguments (exit code 2).
+fn is_user_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<exploder_sim::SimError>().is_some() || c.downcast_ref::<engine::UsageError>().is_some()
+    })
+}

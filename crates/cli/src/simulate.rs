@@ -1,0 +1,96 @@
+//! `exploder simulate SCENE`: run a scene and print a summary.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use exploder_sim::LoadedScene;
+
+use crate::engine::{Engine, EngineKind, UsageError};
+
+/// Arguments of `exploder simulate`.
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// Scene file (.toml).
+    pub scene: PathBuf,
+    /// Simulate up to this time in seconds (default: the scene's duration).
+    #[arg(long, value_name = "SECONDS")]
+    pub until: Option<f32>,
+    /// Which engine runs the simulation.
+    #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
+    pub engine: EngineKind,
+    /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
+    #[arg(long)]
+    pub backend: Option<String>,
+    /// Write the fragments at the final time as OBJ (3 `v` + 1 `f` per fragment).
+    #[arg(long, value_name = "FILE")]
+    pub dump_obj: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs the scene and prints the summary.
+pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    let loaded = LoadedScene::load(&args.scene)?;
+    let until = args.until.unwrap_or(loaded.scene.simulation.duration);
+    if !until.is_finite() || until < 0.0 {
+        return Err(UsageError(format!("--until: must be a time ≥ 0 in seconds, got {until}")).into());
+    }
+    let built = loaded.build()?;
+    let steps = loaded.scene.steps_until(until);
+    let mut engine = Engine::new(args.engine, args.backend.as_deref(), &built.simulation)?;
+    let fragments = built.simulation.fragments.len();
+    let start = Instant::now();
+    engine.run_steps(steps)?;
+    engine.finish()?;
+    let wall = start.elapsed().as_secs_f64();
+    let spawned = engine.spawned_bomb_count()?;
+    if let Some(path) = &args.dump_obj {
+        let name = engine.name();
+        let sim = engine.download()?;
+        crate::obj_dump::write_obj(
+            path,
+            &sim.fragments,
+            &format!("exploder simulate {} at t = {} s ({name} engine)", args.scene.display(), sim.time()),
+        )?;
+    }
+    let rate = if wall > 0.0 { (fragments as f64 * steps as f64) / wall } else { 0.0 };
+    let sim_time = steps as f32 * built.simulation.step_size();
+    if args.json {
+        let mut obj = serde_json::json!({
+            "scene": args.scene.display().to_string(),
+            "fragments": fragments,
+            "bombs": built.simulation.given_bombs().len(),
+            "spawned_bombs": spawned,
+            "steps": steps,
+            "sim_time": sim_time,
+            "wall_seconds": wall,
+            "fragment_steps_per_second": rate,
+            "engine": engine.name(),
+        });
+        if let Some(a) = engine.adapter() {
+            obj["adapter"] = a.name.clone().into();
+            obj["backend"] = a.backend.clone().into();
+        }
+        println!("{obj}");
+    } else {
+        println!("scene       {}", args.scene.display());
+        match engine.adapter() {
+            Some(a) => println!("engine      gpu ({} via {}, {})", a.name, a.backend, a.device_type),
+            None => println!("engine      cpu ({} threads)", rayon::current_num_threads()),
+        }
+        println!("fragments   {fragments}");
+        println!("bombs       {} given, {spawned} spawned", built.simulation.given_bombs().len());
+        println!(
+            "steps       {steps} (h = 1/{} s)",
+            loaded.scene.simulation.fps * loaded.scene.simulation.substeps as f32
+        );
+        println!("sim time    {sim_time:.3} s");
+        println!("wall time   {wall:.3} s");
+        println!("speed       {:.1} M fragment-steps/s", rate / 1e6);
+        if let Some(p) = &args.dump_obj {
+            println!("obj         {}", p.display());
+        }
+    }
+    Ok(())
+}
