@@ -27,7 +27,15 @@ fn stderr(o: &Output) -> String {
 
 #[test]
 fn simulate_json_has_the_documented_keys_and_values() {
-    let o = exploder(&["simulate", "assets/scenes/two_bombs.toml", "--until", "0.5", "--engine", "cpu", "--json"]);
+    let o = exploder(&[
+        "simulate",
+        "assets/scenes/two_bombs.toml",
+        "--until",
+        "0.5",
+        "--engine",
+        "cpu",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
     assert_eq!(v["fragments"], 3674 * 16);
@@ -42,7 +50,14 @@ fn simulate_json_has_the_documented_keys_and_values() {
 
 #[test]
 fn simulate_prints_a_summary() {
-    let o = exploder(&["simulate", "assets/scenes/ball_collision.toml", "--until", "0.6", "--engine", "cpu"]);
+    let o = exploder(&[
+        "simulate",
+        "assets/scenes/ball_collision.toml",
+        "--until",
+        "0.6",
+        "--engine",
+        "cpu",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("fragments   3674"), "{out}");
@@ -86,9 +101,13 @@ fn dump_obj_writes_three_vertices_and_one_face_per_fragment() {
     assert_eq!(verts.len(), 3 * n);
     assert_eq!(faces.len(), n);
     assert_eq!(faces[0], "f 1 2 3");
-    assert_eq!(faces[n - 1], format!("f {} {} {}", 3 * n - 2, 3 * n - 1, 3 * n));
+    assert_eq!(
+        faces[n - 1],
+        format!("f {} {} {}", 3 * n - 2, 3 * n - 1, 3 * n)
+    );
     // The same positions as the library at the same time.
-    let loaded = exploder_sim::LoadedScene::load(&root().join("assets/scenes/two_bombs.toml")).unwrap();
+    let loaded =
+        exploder_sim::LoadedScene::load(&root().join("assets/scenes/two_bombs.toml")).unwrap();
     let mut sim = loaded.build().unwrap().simulation;
     sim.run_steps(loaded.scene.steps_until(0.25));
     for i in [0, 1234, n - 1] {
@@ -114,10 +133,20 @@ fn info_reports_the_mesh_and_the_scene() {
 
 fn assert_user_error(o: &Output, file: &str, what: &str) {
     let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit code 2 expected; stderr: {err}");
-    assert!(err.starts_with(&format!("error: {file}")), "names the file: {err}");
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "exit code 2 expected; stderr: {err}"
+    );
+    assert!(
+        err.starts_with(&format!("error: {file}")),
+        "names the file: {err}"
+    );
     assert!(err.contains(what), "says what is wrong ({what}): {err}");
-    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "no panic: {err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "no panic: {err}"
+    );
 }
 
 #[test]
@@ -128,7 +157,11 @@ fn bad_input_gives_a_clear_error_and_exit_code_2() {
     assert_user_error(&o, "no/such/scene.toml", "No such file");
 
     let bad_value = d.join("bad_value.toml");
-    std::fs::write(&bad_value, "[mesh]\npath = \"x.obj\"\n[[bomb]]\nposition = [0, 0, 0]\nduration = -1.0\n").unwrap();
+    std::fs::write(
+        &bad_value,
+        "[mesh]\npath = \"x.obj\"\n[[bomb]]\nposition = [0, 0, 0]\nduration = -1.0\n",
+    )
+    .unwrap();
     let o = exploder(&["simulate", bad_value.to_str().unwrap()]);
     assert_user_error(&o, bad_value.to_str().unwrap(), "bomb[0].duration");
 
@@ -147,7 +180,12 @@ fn bad_input_gives_a_clear_error_and_exit_code_2() {
 
     let missing_mesh = d.join("missing_mesh.toml");
     std::fs::write(&missing_mesh, "[mesh]\npath = \"nowhere.obj\"\n").unwrap();
-    let o = exploder(&["simulate", missing_mesh.to_str().unwrap(), "--engine", "cpu"]);
+    let o = exploder(&[
+        "simulate",
+        missing_mesh.to_str().unwrap(),
+        "--engine",
+        "cpu",
+    ]);
     assert_user_error(&o, d.join("nowhere.obj").to_str().unwrap(), "No such file");
 
     let o = exploder(&["info", broken_mesh.to_str().unwrap()]);

@@ -1,1 +1,4 @@
 //! test support
+
+pub mod gpu;
+pub mod random_scene;

@@ -85,7 +85,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("fragments   {}", args.fragments);
         println!("bombs       {} (active throughout)", args.bombs);
         println!("steps       {}", args.steps);
-        println!("cpu         {} fragment-steps/s ({} threads)", m(cpu_rate), rayon::current_num_threads());
+        println!(
+            "cpu         {} fragment-steps/s ({} threads)",
+            m(cpu_rate),
+            rayon::current_num_threads()
+        );
         println!("gpu         {} fragment-steps/s", m(gpu_rate));
         if let Some(r) = ratio {
             println!("gpu / cpu   {r:.2}×");

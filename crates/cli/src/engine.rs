@@ -27,15 +27,21 @@ pub struct UsageError(pub String);
 pub fn backend_choice(backend: Option<&str>) -> anyhow::Result<BackendChoice> {
     match backend {
         None => Ok(BackendChoice::Auto),
-        Some(s) => s
-            .parse()
-            .map_err(|_| UsageError(format!("--backend: expected auto, vulkan, gl, metal or dx12, got {s:?}")).into()),
+        Some(s) => s.parse().map_err(|_| {
+            UsageError(format!(
+                "--backend: expected auto, vulkan, gl, metal or dx12, got {s:?}"
+            ))
+            .into()
+        }),
     }
 }
 
 /// Opens a GPU context for `kind`: `Some` for gpu, `None` for cpu, and for auto
 /// whichever works (printing a notice when it falls back to the CPU).
-pub fn open_gpu(kind: EngineKind, backend: Option<&str>) -> anyhow::Result<Option<Arc<GpuContext>>> {
+pub fn open_gpu(
+    kind: EngineKind,
+    backend: Option<&str>,
+) -> anyhow::Result<Option<Arc<GpuContext>>> {
     let choice = backend_choice(backend)?;
     match kind {
         EngineKind::Cpu => Ok(None),
@@ -60,7 +66,11 @@ pub struct Engine {
 
 impl Engine {
     /// Starts an engine of `kind` on a copy of `sim`.
-    pub fn new(kind: EngineKind, backend: Option<&str>, sim: &Simulation) -> anyhow::Result<Engine> {
+    pub fn new(
+        kind: EngineKind,
+        backend: Option<&str>,
+        sim: &Simulation,
+    ) -> anyhow::Result<Engine> {
         let ctx = open_gpu(kind, backend)?;
         Self::with_context(ctx, sim)
     }
@@ -74,7 +84,10 @@ impl Engine {
             }
             None => None,
         };
-        Ok(Engine { cpu: sim.clone(), gpu })
+        Ok(Engine {
+            cpu: sim.clone(),
+            gpu,
+        })
     }
 
     /// `"cpu"` or `"gpu"`.
@@ -142,7 +155,12 @@ impl Engine {
             let hit = g.download_hit()?;
             let bombs = g.download_bombs()?;
             let given = self.cpu.given_bombs().len();
-            self.cpu.overwrite(&state, Some(&hit), &bombs[given.min(bombs.len())..], g.steps());
+            self.cpu.overwrite(
+                &state,
+                Some(&hit),
+                &bombs[given.min(bombs.len())..],
+                g.steps(),
+            );
         }
         Ok(&self.cpu)
     }
@@ -155,6 +173,9 @@ impl Engine {
 
 /// A temporary name beside `path` for writing it atomically.
 pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }

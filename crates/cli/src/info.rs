@@ -17,7 +17,10 @@ pub struct InfoArgs {
 
 /// Prints the load report.
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
-    let is_scene = args.file.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let is_scene = args
+        .file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     if is_scene {
         let loaded = LoadedScene::load(&args.file)?;
         let s = &loaded.scene;

@@ -98,6 +98,7 @@ fn error_chain(e: &anyhow::Error) -> String {
 /// Errors caused by the user's files or arguments (exit code 2).
 fn is_user_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
-        c.downcast_ref::<exploder_sim::SimError>().is_some() || c.downcast_ref::<engine::UsageError>().is_some()
+        c.downcast_ref::<exploder_sim::SimError>().is_some()
+            || c.downcast_ref::<engine::UsageError>().is_some()
     })
 }

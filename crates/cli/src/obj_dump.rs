@@ -26,9 +26,10 @@ pub fn write_obj(path: &Path, frags: &Fragments, comment: &str) -> anyhow::Resul
         w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         std::fs::rename(&tmp, path)
     };
-    write().map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        e
-    })
-    .with_context(|| format!("{}: could not write OBJ", path.display()))
+    write()
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            e
+        })
+        .with_context(|| format!("{}: could not write OBJ", path.display()))
 }

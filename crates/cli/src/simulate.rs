@@ -34,7 +34,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let loaded = LoadedScene::load(&args.scene)?;
     let until = args.until.unwrap_or(loaded.scene.simulation.duration);
     if !until.is_finite() || until < 0.0 {
-        return Err(UsageError(format!("--until: must be a time ≥ 0 in seconds, got {until}")).into());
+        return Err(UsageError(format!(
+            "--until: must be a time ≥ 0 in seconds, got {until}"
+        ))
+        .into());
     }
     let built = loaded.build()?;
     let steps = loaded.scene.steps_until(until);
@@ -51,10 +54,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         crate::obj_dump::write_obj(
             path,
             &sim.fragments,
-            &format!("exploder simulate {} at t = {} s ({name} engine)", args.scene.display(), sim.time()),
+            &format!(
+                "exploder simulate {} at t = {} s ({name} engine)",
+                args.scene.display(),
+                sim.time()
+            ),
         )?;
     }
-    let rate = if wall > 0.0 { (fragments as f64 * steps as f64) / wall } else { 0.0 };
+    let rate = if wall > 0.0 {
+        (fragments as f64 * steps as f64) / wall
+    } else {
+        0.0
+    };
     let sim_time = steps as f32 * built.simulation.step_size();
     if args.json {
         let mut obj = serde_json::json!({
@@ -76,11 +87,17 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     } else {
         println!("scene       {}", args.scene.display());
         match engine.adapter() {
-            Some(a) => println!("engine      gpu ({} via {}, {})", a.name, a.backend, a.device_type),
+            Some(a) => println!(
+                "engine      gpu ({} via {}, {})",
+                a.name, a.backend, a.device_type
+            ),
             None => println!("engine      cpu ({} threads)", rayon::current_num_threads()),
         }
         println!("fragments   {fragments}");
-        println!("bombs       {} given, {spawned} spawned", built.simulation.given_bombs().len());
+        println!(
+            "bombs       {} given, {spawned} spawned",
+            built.simulation.given_bombs().len()
+        );
         println!(
             "steps       {steps} (h = 1/{} s)",
             loaded.scene.simulation.fps * loaded.scene.simulation.substeps as f32

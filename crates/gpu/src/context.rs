@@ -103,7 +103,11 @@ impl AdapterSummary {
 
 impl fmt::Display for AdapterSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} ({}, {}, {})", self.name, self.backend, self.device_type, self.driver)
+        write!(
+            f,
+            "{} ({}, {}, {})",
+            self.name, self.backend, self.device_type, self.driver
+        )
     }
 }
 
@@ -165,7 +169,10 @@ pub struct GpuContext {
 /// Adapter preference: real GPUs first, then virtual ones, then software.
 fn rank(info: &wgpu::AdapterInfo) -> u32 {
     use wgpu::{Backend, DeviceType};
-    let native = matches!(info.backend, Backend::Vulkan | Backend::Metal | Backend::Dx12);
+    let native = matches!(
+        info.backend,
+        Backend::Vulkan | Backend::Metal | Backend::Dx12
+    );
     let ty = match info.device_type {
         DeviceType::DiscreteGpu => 0,
         DeviceType::IntegratedGpu => 1,
@@ -218,8 +225,13 @@ impl GpuContext {
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);
         let adapters = pollster::block_on(instance.enumerate_adapters(backends));
-        let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
-        let seen: Vec<String> = adapters.iter().map(|a| AdapterSummary::of(&a.get_info()).to_string()).collect();
+        let name = std::env::var("WGPU_ADAPTER_NAME")
+            .ok()
+            .filter(|s| !s.is_empty());
+        let seen: Vec<String> = adapters
+            .iter()
+            .map(|a| AdapterSummary::of(&a.get_info()).to_string())
+            .collect();
         let adapter = adapters
             .into_iter()
             .filter(|a| {
@@ -235,7 +247,10 @@ impl GpuContext {
     }
 
     /// Creates the device on an adapter already chosen.
-    pub fn with_adapter(instance: wgpu::Instance, adapter: wgpu::Adapter) -> Result<GpuContext, GpuError> {
+    pub fn with_adapter(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+    ) -> Result<GpuContext, GpuError> {
         let desc = wgpu::DeviceDescriptor {
             label: Some("exploder"),
             required_features: wgpu::Features::empty(),
@@ -244,11 +259,12 @@ impl GpuContext {
             memory_hints: wgpu::MemoryHints::Performance,
             trace: wgpu::Trace::Off,
         };
-        let (device, queue) =
-            pollster::block_on(adapter.request_device(&desc)).map_err(|e| GpuError::RequestDevice(e.to_string()))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&desc))
+            .map_err(|e| GpuError::RequestDevice(e.to_string()))?;
         let ctx = Self::from_existing(instance, adapter, device, queue);
         let errors = ctx.errors.clone();
-        ctx.device.on_uncaptured_error(Arc::new(move |e| errors.record(convert_error(e))));
+        ctx.device
+            .on_uncaptured_error(Arc::new(move |e| errors.record(convert_error(e))));
         Ok(ctx)
     }
 
@@ -296,15 +312,68 @@ impl GpuContext {
     /// Runs `f` inside validation and out-of-memory error scopes and returns the first
     /// error either caught (scopes are per thread, so this works on a shared device).
     pub fn scoped<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
-        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let val = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let out = f();
-        let v = pollster::block_on(val.pop());
-        let o = pollster::block_on(oom.pop());
-        if let Some(e) = v.or(o) {
-            return Err(convert_error(e));
+        scoped(&self.device, &self.errors, f)
+    }
+}
+
+/// [`GpuContext::scoped`] for code that holds the device and error sink only.
+pub fn scoped<T>(
+    device: &wgpu::Device,
+    errors: &ErrorSink,
+    f: impl FnOnce() -> T,
+) -> Result<T, GpuError> {
+    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let val = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let out = f();
+    let v = pollster::block_on(val.pop());
+    let o = pollster::block_on(oom.pop());
+    if let Some(e) = v.or(o) {
+        return Err(convert_error(e));
+    }
+    errors.check()?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn backend_names_parse() {
+        for (s, b) in [
+            ("auto", BackendChoice::Auto),
+            ("Vulkan", BackendChoice::Vulkan),
+            ("gl", BackendChoice::Gl),
+            ("metal", BackendChoice::Metal),
+            ("dx12", BackendChoice::Dx12),
+        ] {
+            assert_eq!(s.parse::<BackendChoice>(), Ok(b));
+            assert_eq!(b.to_string().parse::<BackendChoice>(), Ok(b));
         }
-        self.errors.check()?;
-        Ok(out)
+        assert!(matches!(
+            "webgpu".parse::<BackendChoice>(),
+            Err(GpuError::UnknownBackend(_))
+        ));
+    }
+
+    #[test]
+    fn no_adapter_says_what_to_install() {
+        let e = no_adapter_hint(wgpu::Backends::VULKAN, Some("nvidia"), &[]).to_string();
+        assert!(e.contains("apt-get install mesa-vulkan-drivers"), "{e}");
+        assert!(e.contains("WGPU_ADAPTER_NAME=\"nvidia\""), "{e}");
+    }
+
+    #[test]
+    fn workload_limits_take_the_adapters_maxima() {
+        let mut adapter = wgpu::Limits::downlevel_defaults();
+        adapter.max_storage_buffer_binding_size = 1 << 30;
+        adapter.max_buffer_size = 1 << 31;
+        let l = workload_limits(&adapter);
+        assert_eq!(l.max_storage_buffer_binding_size, 1 << 30);
+        assert_eq!(l.max_buffer_size, 1 << 31);
+        assert!(
+            l.check_limits(&adapter),
+            "never more than the adapter offers"
+        );
     }
 }

@@ -11,7 +11,9 @@ fn rk4_step(c: &mut Criterion) {
     for n in [10_000usize, 100_000, 1_000_000] {
         let mut sim = bench_simulation(n, 2);
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| b.iter(|| sim.step()));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| sim.step())
+        });
     }
     group.finish();
 }

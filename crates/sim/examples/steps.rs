@@ -1,6 +1,9 @@
 #![allow(missing_docs)]
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
     let mut sim = exploder_sim::synthetic::bench_simulation(n, 2);
     sim.step();
     let t = std::time::Instant::now();

@@ -103,7 +103,9 @@ pub fn accel_block(rest: &RestBlock, x: &V8, bombs: &[ActiveBomb]) -> V8 {
             let d = (dx * dx + dy * dy + dz * dz).sqrt();
             let denom = (d * d) * a + d * b + c;
             // d = 0 divides by zero here; keep_where_in drops that lane.
-            let w = (d * denom).recip_scaled(bomb.fade).keep_where_in(d, 0.0, bomb.reach);
+            let w = (d * denom)
+                .recip_scaled(bomb.fade)
+                .keep_where_in(d, 0.0, bomb.reach);
             per_vertex[0] += dx * w;
             per_vertex[1] += dy * w;
             per_vertex[2] += dz * w;

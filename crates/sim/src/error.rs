@@ -70,7 +70,11 @@ impl SimError {
     }
 
     /// Shorthand for a [`SimError::SceneValue`].
-    pub fn value(path: impl Into<PathBuf>, key: impl Into<String>, reason: impl Into<String>) -> Self {
+    pub fn value(
+        path: impl Into<PathBuf>,
+        key: impl Into<String>,
+        reason: impl Into<String>,
+    ) -> Self {
         Self::SceneValue {
             path: path.into(),
             key: key.into(),

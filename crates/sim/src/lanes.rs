@@ -3,6 +3,10 @@
 //! one SIMD instruction (one AVX register, two SSE/NEON registers), so the physics
 //! code reads like scalar code while running 8 fragments at once. Each lane computes
 //! exactly the IEEE operation the scalar code would, so results are bit-identical.
+#![expect(
+    clippy::needless_range_loop,
+    reason = "indexed lane loops are what the vectoriser reads best, like GPU shader code"
+)]
 
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 

@@ -39,7 +39,13 @@ impl StageTimes {
 }
 
 /// Scalar reference: one RK4 step of one fragment, written like the shader.
-pub fn rk4_fragment(bombs: &[Bomb], st: &StageTimes, rest: &[Vec3; 3], x: Vec3, u: Vec3) -> (Vec3, Vec3) {
+pub fn rk4_fragment(
+    bombs: &[Bomb],
+    st: &StageTimes,
+    rest: &[Vec3; 3],
+    x: Vec3,
+    u: Vec3,
+) -> (Vec3, Vec3) {
     let h = st.h;
     let hh = 0.5 * h;
     let k1x = u;

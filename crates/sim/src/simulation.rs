@@ -93,7 +93,13 @@ impl Simulation {
     /// Replaces the progress of the simulation with state computed elsewhere (the GPU
     /// engine's readback): fragment state by block, the bombs spawned so far and the
     /// number of steps taken. Hit flags are kept unless given.
-    pub fn overwrite(&mut self, state: &[crate::fragments::StateBlock], hit: Option<&[u8]>, spawned: &[Bomb], steps: u64) {
+    pub fn overwrite(
+        &mut self,
+        state: &[crate::fragments::StateBlock],
+        hit: Option<&[u8]>,
+        spawned: &[Bomb],
+        steps: u64,
+    ) {
         self.fragments.state.copy_from_slice(state);
         if let Some(hit) = hit {
             self.fragments.hit.copy_from_slice(hit);

@@ -31,7 +31,12 @@ fn oracle_bomb(expansion: f32) -> Bomb {
 }
 
 fn one_fragment_sim(bombs: Vec<Bomb>, h: f32) -> Simulation {
-    Simulation::new(Fragments::from_triangles(&[oracle_fragment(1.0)]), bombs, None, h)
+    Simulation::new(
+        Fragments::from_triangles(&[oracle_fragment(1.0)]),
+        bombs,
+        None,
+        h,
+    )
 }
 
 #[test]
@@ -52,8 +57,14 @@ fn fade_oracle_is_integrated_exactly() {
             // RK4 is exact for this cubic: what is left is f32 rounding, at most about
             // one unit in the last place of the state per step.
             let tol = 1e-6 + s as f64 * f32::EPSILON as f64;
-            assert!((x.x as f64 - x_exact).abs() < tol, "h={h} t={t}: x={x} want {x_exact}");
-            assert!((u.x as f64 - u_exact).abs() < tol, "h={h} t={t}: u={u} want {u_exact}");
+            assert!(
+                (x.x as f64 - x_exact).abs() < tol,
+                "h={h} t={t}: x={x} want {x_exact}"
+            );
+            assert!(
+                (u.x as f64 - u_exact).abs() < tol,
+                "h={h} t={t}: u={u} want {u_exact}"
+            );
             assert!(x.y.abs() < 1e-6 && x.z.abs() < 1e-6, "symmetry: {x}");
         }
     }
@@ -65,11 +76,21 @@ fn fade_oracle_acceleration_magnitude() {
     let tri = oracle_fragment(1.0);
     for t in [0.0f32, 0.25, 0.5, 0.999] {
         let a = fragment_acceleration(&[bomb], t, &tri, Vec3::ZERO);
-        assert!((a.length() - (1.0 - t)).abs() < 1e-6, "t={t}: |A|={}", a.length());
+        assert!(
+            (a.length() - (1.0 - t)).abs() < 1e-6,
+            "t={t}: |A|={}",
+            a.length()
+        );
         assert!(a.y.abs() < 1e-7 && a.z.abs() < 1e-7);
     }
-    assert_eq!(fragment_acceleration(&[bomb], 1.0, &tri, Vec3::ZERO), Vec3::ZERO);
-    assert_eq!(fragment_acceleration(&[bomb], -0.1, &tri, Vec3::ZERO), Vec3::ZERO);
+    assert_eq!(
+        fragment_acceleration(&[bomb], 1.0, &tri, Vec3::ZERO),
+        Vec3::ZERO
+    );
+    assert_eq!(
+        fragment_acceleration(&[bomb], -0.1, &tri, Vec3::ZERO),
+        Vec3::ZERO
+    );
 }
 
 #[test]
@@ -79,11 +100,19 @@ fn front_oracle_nothing_moves_before_d_over_p() {
     let mut sim = one_fragment_sim(vec![oracle_bomb(p)], h);
     while sim.time() < 0.5 - h {
         sim.step();
-        assert_eq!(sim.fragments.displacement(0), Vec3::ZERO, "t={}", sim.time());
+        assert_eq!(
+            sim.fragments.displacement(0),
+            Vec3::ZERO,
+            "t={}",
+            sim.time()
+        );
         assert_eq!(sim.fragments.velocity(0), Vec3::ZERO);
     }
     sim.run_steps(3);
-    assert!(sim.fragments.velocity(0).x > 0.0, "moves once the front has passed");
+    assert!(
+        sim.fragments.velocity(0).x > 0.0,
+        "moves once the front has passed"
+    );
 }
 
 #[test]
@@ -97,7 +126,11 @@ fn sum_oracle_two_bombs_twice_one() {
         c: 0.05,
         expansion: 5.0,
     };
-    let tri = [Vec3::new(0.5, 0.1, 0.0), Vec3::new(0.6, 0.2, 0.1), Vec3::new(0.4, 0.3, -0.1)];
+    let tri = [
+        Vec3::new(0.5, 0.1, 0.0),
+        Vec3::new(0.6, 0.2, 0.1),
+        Vec3::new(0.4, 0.3, -0.1),
+    ];
     for t in [0.1f32, 0.2, 0.3] {
         let one = fragment_acceleration(&[b], t, &tri, Vec3::ZERO);
         let two = fragment_acceleration(&[b, b], t, &tri, Vec3::ZERO);
@@ -122,7 +155,10 @@ fn sum_oracle_two_bombs_twice_one() {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 40) as f32) / (1u64 << 24) as f32
     }
     fn v(&mut self, s: f32) -> Vec3 {
@@ -181,13 +217,48 @@ fn closest_point_all_seven_regions() {
     let tri = [Vec3::ZERO, Vec3::X, Vec3::Y];
     let n = Vec3::Z;
     let cases = [
-        (Vec3::new(0.2, 0.2, 0.5), Vec3::new(0.2, 0.2, 0.0), Region::Face, 0.0),
-        (Vec3::new(0.5, -0.3, 0.2), Vec3::new(0.5, 0.0, 0.0), Region::Edge(0), 0.3),
-        (Vec3::new(0.8, 0.8, 0.1), Vec3::new(0.5, 0.5, 0.0), Region::Edge(1), 0.3 * 2f32.sqrt()),
-        (Vec3::new(-0.3, 0.5, 0.0), Vec3::new(0.0, 0.5, 0.0), Region::Edge(2), 0.3),
-        (Vec3::new(-0.5, -0.5, 0.3), Vec3::ZERO, Region::Vertex(0), 0.5 * 2f32.sqrt()),
-        (Vec3::new(1.5, -0.2, 0.0), Vec3::X, Region::Vertex(1), (0.25f32 + 0.04).sqrt()),
-        (Vec3::new(-0.1, 1.5, -0.4), Vec3::Y, Region::Vertex(2), (0.01f32 + 0.25).sqrt()),
+        (
+            Vec3::new(0.2, 0.2, 0.5),
+            Vec3::new(0.2, 0.2, 0.0),
+            Region::Face,
+            0.0,
+        ),
+        (
+            Vec3::new(0.5, -0.3, 0.2),
+            Vec3::new(0.5, 0.0, 0.0),
+            Region::Edge(0),
+            0.3,
+        ),
+        (
+            Vec3::new(0.8, 0.8, 0.1),
+            Vec3::new(0.5, 0.5, 0.0),
+            Region::Edge(1),
+            0.3 * 2f32.sqrt(),
+        ),
+        (
+            Vec3::new(-0.3, 0.5, 0.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Region::Edge(2),
+            0.3,
+        ),
+        (
+            Vec3::new(-0.5, -0.5, 0.3),
+            Vec3::ZERO,
+            Region::Vertex(0),
+            0.5 * 2f32.sqrt(),
+        ),
+        (
+            Vec3::new(1.5, -0.2, 0.0),
+            Vec3::X,
+            Region::Vertex(1),
+            (0.25f32 + 0.04).sqrt(),
+        ),
+        (
+            Vec3::new(-0.1, 1.5, -0.4),
+            Vec3::Y,
+            Region::Vertex(2),
+            (0.01f32 + 0.25).sqrt(),
+        ),
     ];
     for (p, q_want, region_want, e_want) in cases {
         let (q, region, e) = closest_point_on_triangle(p, &tri, n);
@@ -212,7 +283,10 @@ fn push_out_leaves_fragment_exactly_outside() {
         let moved = tri.map(|v| v + n * push);
         let (q, _, _) = closest_point_on_triangle(c, &moved, n);
         let dist = (q - c).length();
-        assert!((dist - r).abs() < 1e-6, "C={c}: distance {dist} after push, want {r}");
+        assert!(
+            (dist - r).abs() < 1e-6,
+            "C={c}: distance {dist} after push, want {r}"
+        );
         // Moved away from the centre: the ball's side of the plane is kept.
         let h0 = (c - tri[0]).dot(n);
         let h1 = (c - moved[0]).dot(n);
@@ -242,9 +316,16 @@ fn collision_spawns_the_bomb_of_spec_section_4_once() {
     let b = sim.spawned_bombs()[0];
     let l = 0.64f32 * 5.0;
     let close = |got: f32, want: f32| (got - want).abs() <= 1e-5 * want.abs().max(1.0);
-    assert!((b.origin() - Vec3::new(0.2, 0.2, 0.0)).length() < 1e-5, "o = Q: {:?}", b.origin);
+    assert!(
+        (b.origin() - Vec3::new(0.2, 0.2, 0.0)).length() < 1e-5,
+        "o = Q: {:?}",
+        b.origin
+    );
     assert!(close(b.start, h) && close(b.duration, 0.3));
-    assert!(close(b.a, 1.0 / l) && close(b.b, 0.5 / l) && close(b.c, 0.05 / l), "{b:?}");
+    assert!(
+        close(b.a, 1.0 / l) && close(b.b, 0.5 / l) && close(b.c, 0.05 / l),
+        "{b:?}"
+    );
     assert!(close(b.expansion, 4.0 * l), "{b:?}");
     assert!(sim.fragments.is_hit(0));
     // The ball keeps moving into the fragment, which is never hit twice.
@@ -258,7 +339,11 @@ fn spawned_bombs_are_in_fragment_order() {
     let tris: Vec<[Vec3; 3]> = (0..20)
         .map(|i| {
             let x = i as f32 * 0.05;
-            [Vec3::new(x, 0.0, 0.0), Vec3::new(x + 0.04, 0.0, 0.0), Vec3::new(x, 0.04, 0.0)]
+            [
+                Vec3::new(x, 0.0, 0.0),
+                Vec3::new(x + 0.04, 0.0, 0.0),
+                Vec3::new(x, 0.04, 0.0),
+            ]
         })
         .collect();
     let ball = Ball {
@@ -275,7 +360,10 @@ fn spawned_bombs_are_in_fragment_order() {
     sim.run_steps(5);
     let xs: Vec<f32> = sim.spawned_bombs().iter().map(|b| b.origin[0]).collect();
     assert!(xs.len() > 10, "{xs:?}");
-    assert!(xs.windows(2).all(|w| w[0] < w[1]), "ordered by fragment index: {xs:?}");
+    assert!(
+        xs.windows(2).all(|w| w[0] < w[1]),
+        "ordered by fragment index: {xs:?}"
+    );
 }
 
 #[test]
@@ -288,8 +376,24 @@ fn one_and_two_threads_give_identical_bits() {
         })
         .collect();
     let bombs = vec![
-        Bomb { origin: [0.3, 0.0, 0.0], start: 0.0, duration: 0.4, a: 1.0, b: 0.0, c: 0.05, expansion: 4.0 },
-        Bomb { origin: [-0.3, 0.2, 0.0], start: 0.1, duration: 0.4, a: 1.0, b: 0.1, c: 0.05, expansion: f32::INFINITY },
+        Bomb {
+            origin: [0.3, 0.0, 0.0],
+            start: 0.0,
+            duration: 0.4,
+            a: 1.0,
+            b: 0.0,
+            c: 0.05,
+            expansion: 4.0,
+        },
+        Bomb {
+            origin: [-0.3, 0.2, 0.0],
+            start: 0.1,
+            duration: 0.4,
+            a: 1.0,
+            b: 0.1,
+            c: 0.05,
+            expansion: f32::INFINITY,
+        },
     ];
     let ball = Ball {
         position: Vec3::new(-2.0, 0.0, 0.0),
@@ -302,8 +406,16 @@ fn one_and_two_threads_give_identical_bits() {
         expansion: 4.0,
     };
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        let mut sim = Simulation::new(Fragments::from_triangles(&tris), bombs.clone(), Some(ball), 1.0 / 240.0);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut sim = Simulation::new(
+            Fragments::from_triangles(&tris),
+            bombs.clone(),
+            Some(ball),
+            1.0 / 240.0,
+        );
         pool.install(|| sim.run_steps(120));
         sim
     };
@@ -311,7 +423,13 @@ fn one_and_two_threads_give_identical_bits() {
     assert!(!a.spawned_bombs().is_empty());
     assert_eq!(a.spawned_bombs(), b.spawned_bombs());
     for i in 0..tris.len() {
-        assert_eq!(a.fragments.displacement(i).to_array().map(f32::to_bits), b.fragments.displacement(i).to_array().map(f32::to_bits));
-        assert_eq!(a.fragments.velocity(i).to_array().map(f32::to_bits), b.fragments.velocity(i).to_array().map(f32::to_bits));
+        assert_eq!(
+            a.fragments.displacement(i).to_array().map(f32::to_bits),
+            b.fragments.displacement(i).to_array().map(f32::to_bits)
+        );
+        assert_eq!(
+            a.fragments.velocity(i).to_array().map(f32::to_bits),
+            b.fragments.velocity(i).to_array().map(f32::to_bits)
+        );
     }
 }

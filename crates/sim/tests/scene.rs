@@ -94,14 +94,30 @@ fn every_spec_section_6_value_is_rejected_by_name() {
         ("fps = 60.0", "fps = 0.0", "simulation.fps"),
         ("fps = 60.0", "fps = -30.0", "simulation.fps"),
         ("substeps = 4", "substeps = 0", "simulation.substeps"),
-        ("position = [0.3, 0.0, 0.0]", "position = [nan, 0.0, 0.0]", "bomb[0].position"),
-        ("position = [0.3, 0.0, 0.0]", "position = [0.3, inf, 0.0]", "bomb[0].position"),
+        (
+            "position = [0.3, 0.0, 0.0]",
+            "position = [nan, 0.0, 0.0]",
+            "bomb[0].position",
+        ),
+        (
+            "position = [0.3, 0.0, 0.0]",
+            "position = [0.3, inf, 0.0]",
+            "bomb[0].position",
+        ),
         ("start = 0.0", "start = nan", "bomb[0].start"),
         ("a = 1.0", "a = inf", "bomb[0].a"),
-        ("velocity = [3.0, 0.0, 0.0]", "velocity = [3.0, nan, 0.0]", "ball.velocity"),
+        (
+            "velocity = [3.0, 0.0, 0.0]",
+            "velocity = [3.0, nan, 0.0]",
+            "ball.velocity",
+        ),
         ("fps = 60.0", "fps = inf", "simulation.fps"),
         ("duration = 1.0", "duration = nan", "simulation.duration"),
-        ("eye = [0.0, 0.5, 3.0]", "eye = [0.0, inf, 3.0]", "camera.eye"),
+        (
+            "eye = [0.0, 0.5, 3.0]",
+            "eye = [0.0, inf, 3.0]",
+            "camera.eye",
+        ),
         ("width = 320", "width = 0", "render.width"),
     ];
     for (from, to, key) in cases {

@@ -31,15 +31,25 @@ fn n_squared_fragments_areas_sum_winding_kept() {
             let mut sum = 0.0f64;
             for f in ti * per..(ti + 1) * per {
                 let fa = area(&frags.rest_vertices(f));
-                assert!(fa.normalize().dot(pn) > 0.9999, "n={n} fragment {f} keeps the winding");
-                assert!((fa.length() - pa.length() / per as f32).abs() < 1e-5, "equal areas");
+                assert!(
+                    fa.normalize().dot(pn) > 0.9999,
+                    "n={n} fragment {f} keeps the winding"
+                );
+                assert!(
+                    (fa.length() - pa.length() / per as f32).abs() < 1e-5,
+                    "equal areas"
+                );
                 sum += fa.length() as f64;
                 // Every fragment lies in the parent's plane.
                 for v in frags.rest_vertices(f) {
                     assert!((v - parent[0]).dot(pn).abs() < 1e-5);
                 }
             }
-            assert!((sum - pa.length() as f64).abs() < 1e-5 * pa.length() as f64, "n={n}: {sum} vs {}", pa.length());
+            assert!(
+                (sum - pa.length() as f64).abs() < 1e-5 * pa.length() as f64,
+                "n={n}: {sum} vs {}",
+                pa.length()
+            );
         }
     }
 }

@@ -291,7 +291,7 @@ impl Walk<'_> {
                 })
                 .collect::<std::result::Result<_, _>>()?,
         };
-        if indices.len() % 3 != 0 {
+        if !indices.len().is_multiple_of(3) {
             return Err(format!(
                 "{what} has {} vertex indices, not a multiple of 3",
                 indices.len()

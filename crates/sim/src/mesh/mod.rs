@@ -56,7 +56,12 @@ impl Mesh {
     /// Checks indices and positions (SPEC §1) and drops zero-area triangles.
     pub fn validated(mut self, path: &Path, objects: usize) -> Result<(Mesh, LoadReport)> {
         let n = self.positions.len();
-        if let Some((i, p)) = self.positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+        if let Some((i, p)) = self
+            .positions
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !p.is_finite())
+        {
             return Err(SimError::mesh(
                 path,
                 format!("vertex {} has a non-finite position {p}", i + 1),
@@ -81,7 +86,10 @@ impl Mesh {
             (b - a).cross(c - a).length_squared() > 0.0
         });
         if self.triangles.is_empty() {
-            return Err(SimError::mesh(path, "the mesh has no non-degenerate triangles"));
+            return Err(SimError::mesh(
+                path,
+                "the mesh has no non-degenerate triangles",
+            ));
         }
         let report = LoadReport {
             triangles: self.triangles.len(),

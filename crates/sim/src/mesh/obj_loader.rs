@@ -78,7 +78,6 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, usize)> {
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let (models, _materials) = tobj::load_obj_buf(&mut clean.as_bytes(), &options, |_| {
         Ok((Vec::new(), Default::default()))

@@ -327,7 +327,8 @@ impl Scene {
 
     /// Number of RK4 steps needed to reach `seconds` (rounded to the nearest step).
     pub fn steps_until(&self, seconds: f32) -> u64 {
-        (seconds as f64 * self.simulation.fps as f64 * self.simulation.substeps as f64).round() as u64
+        (seconds as f64 * self.simulation.fps as f64 * self.simulation.substeps as f64).round()
+            as u64
     }
 
     /// Number of frames in the animation (frame 0 is time 0, the last is `duration`).

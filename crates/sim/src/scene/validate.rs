@@ -127,7 +127,10 @@ impl Scene {
             if !(cam.fov_y_degrees > 0.0 && cam.fov_y_degrees < 180.0) {
                 return Err(ck.err(
                     "camera.fov_y_degrees",
-                    format!("must lie strictly between 0 and 180, got {}", cam.fov_y_degrees),
+                    format!(
+                        "must lie strictly between 0 and 180, got {}",
+                        cam.fov_y_degrees
+                    ),
                 ));
             }
             if cam.eye == cam.target {

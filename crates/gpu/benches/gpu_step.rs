@@ -1,0 +1,42 @@
+//! GPU steps at 10k, 100k and 1M fragments with 2 active bombs, waiting for completion
+//! (the same scenes as exploder-sim's `rk4_step` bench). Criterion reports elements
+//! (= fragment-steps) per second. Without an adapter the bench says so and does nothing.
+#![allow(missing_docs)]
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use exploder_gpu::{BackendChoice, GpuContext, GpuSimulation};
+use exploder_sim::synthetic::bench_simulation;
+
+/// Steps per measured iteration: one submission, one wait.
+const STEPS: u64 = 4;
+
+fn gpu_step(c: &mut Criterion) {
+    let ctx = match GpuContext::new(BackendChoice::Auto) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("gpu_step: skipped, {e}");
+            return;
+        }
+    };
+    eprintln!("gpu_step on {}", ctx.summary);
+    let mut group = c.benchmark_group("gpu_step_2_bombs");
+    group.sample_size(10);
+    for n in [10_000usize, 100_000, 1_000_000] {
+        let sim = bench_simulation(n, 2);
+        let Ok(mut g) = GpuSimulation::new(&ctx, &sim) else {
+            eprintln!("gpu_step: could not upload {n} fragments");
+            continue;
+        };
+        group.throughput(Throughput::Elements(n as u64 * STEPS));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                let ok = g.run_steps(STEPS).and_then(|()| g.wait_idle());
+                assert!(ok.is_ok(), "{ok:?}");
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, gpu_step);
+criterion_main!(benches);

@@ -1,0 +1,225 @@
+//! Fragment chunks: runs of whole blocks small enough for one storage binding.
+
+use wgpu::util::DeviceExt;
+
+use exploder_sim::fragments::{RestBlock, StateBlock};
+
+use crate::kernels::Kernels;
+use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, StepParams, WORKGROUP};
+
+/// One run of whole fragment blocks with its own buffers, in the CPU's AoSoA layout:
+/// fragment `first_fragment + i` is block `i / 8`, lane `i % 8` of `rest` and `state`.
+/// The renderer draws straight from these buffers.
+#[derive(Debug)]
+pub struct FragmentChunk {
+    /// `RestBlock`s (9 rows × 8 lanes of f32); never written after upload.
+    pub rest: wgpu::Buffer,
+    /// `StateBlock`s (x rows, then u rows; 3 × 8 f32 each).
+    pub state: wgpu::Buffer,
+    /// One u32 per block: bit `lane` is set once that fragment has been hit by the ball
+    /// (padding lanes are set).
+    pub hit: wgpu::Buffer,
+    /// Global index of the chunk's first fragment (a multiple of 8).
+    pub first_fragment: u32,
+    /// Real fragments in the chunk (padding lanes of the last block not counted).
+    pub fragments: u32,
+    /// Blocks in the chunk (padding included).
+    pub blocks: u32,
+    // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
+    pub(crate) rk4_bind: wgpu::BindGroup,
+    pub(crate) contact_bind: wgpu::BindGroup,
+    pub(crate) scan_bind: wgpu::BindGroup,
+}
+
+/// Splits `total_blocks` into runs of at most `max_blocks` blocks: `(first_block, blocks)`.
+pub fn plan_chunks(total_blocks: u64, max_blocks: u64) -> Vec<(u64, u64)> {
+    let max_blocks = max_blocks.max(1);
+    (0..total_blocks.div_ceil(max_blocks))
+        .map(|c| {
+            let first = c * max_blocks;
+            (first, max_blocks.min(total_blocks - first))
+        })
+        .collect()
+}
+
+/// The most blocks one chunk may hold on a device whose storage bindings and buffers
+/// are at most `max_binding` bytes (the rest buffer is the largest).
+pub fn max_blocks_per_chunk(max_binding: u64) -> u64 {
+    max_binding / REST_BLOCK_BYTES
+}
+
+/// Workgroup counts `(x, y)` covering `groups` workgroups with at most `max_dim` per
+/// dimension; the kernels linearise `wid.y * nwg.x + wid.x` and drop the surplus.
+pub fn dispatch_dims(groups: u32, max_dim: u32) -> (u32, u32) {
+    let max_dim = max_dim.max(1);
+    if groups <= max_dim {
+        (groups, 1)
+    } else {
+        (max_dim, groups.div_ceil(max_dim))
+    }
+}
+
+/// What a chunk's bind groups share with the other chunks.
+pub(crate) struct Shared<'a> {
+    pub kernels: &'a Kernels,
+    pub bombs: &'a wgpu::Buffer,
+    pub control: &'a wgpu::Buffer,
+    pub params: &'a wgpu::Buffer,
+    pub ball: &'a wgpu::Buffer,
+    /// `spawn_strengths` of all fragments; empty without a ball.
+    pub strengths: &'a [f32],
+}
+
+fn entire(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}
+
+impl FragmentChunk {
+    /// Uploads blocks `rest`, `state`, `hit` (global first fragment `first_fragment`,
+    /// `fragments` of them real).
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        shared: &Shared<'_>,
+        rest: &[RestBlock],
+        state: &[StateBlock],
+        hit: &[u8],
+        first_fragment: u32,
+        fragments: u32,
+    ) -> Self {
+        let blocks = rest.len() as u32;
+        let groups = blocks.div_ceil(WORKGROUP);
+        let storage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        // VERTEX too: the renderer may read fragments as vertex data.
+        let drawable = storage | wgpu::BufferUsages::VERTEX;
+        let label = format!("fragments {first_fragment}..");
+        let rest_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("rest {label}")),
+            contents: bytemuck::cast_slice(rest),
+            usage: drawable,
+        });
+        let state_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("state {label}")),
+            contents: bytemuck::cast_slice(state),
+            usage: drawable,
+        });
+        let hit_words: Vec<u32> = hit.iter().map(|&h| u32::from(h)).collect();
+        let hit_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("hit {label}")),
+            contents: bytemuck::cast_slice(&hit_words),
+            usage: drawable,
+        });
+        let masks = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(&format!("contact masks {label}")),
+            size: u64::from(blocks) * 4,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let groups_buf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(&format!("contact groups {label}")),
+            size: u64::from(groups) * 4,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let info = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("chunk info {label}")),
+            contents: bytemuck::bytes_of(&ChunkInfo {
+                blocks,
+                groups,
+                pad: [0; 2],
+            }),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let lanes = LANES as usize;
+        let first = first_fragment as usize;
+        let strengths: Vec<f32> = match shared.strengths.get(first..first + blocks as usize * lanes)
+        {
+            Some(s) => s.to_vec(),
+            // No ball: the contact kernels never run, but the binding must exist.
+            None => vec![0.0; 4],
+        };
+        let strength = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("spawn strength {label}")),
+            contents: bytemuck::cast_slice(&strengths),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let step = wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: shared.params,
+                offset: 0,
+                size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
+            }),
+        };
+        let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("rk4_step"),
+            layout: &shared.kernels.rk4_layout,
+            entries: &[
+                entire(0, &rest_buf),
+                entire(1, &state_buf),
+                entire(2, shared.bombs),
+                entire(3, shared.control),
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    ..step.clone()
+                },
+                entire(5, &info),
+            ],
+        });
+        let contact_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("ball_contact"),
+            layout: &shared.kernels.contact_layout,
+            entries: &[
+                entire(0, &rest_buf),
+                entire(1, &state_buf),
+                entire(2, &hit_buf),
+                entire(3, shared.bombs),
+                entire(4, &masks),
+                entire(5, &groups_buf),
+                wgpu::BindGroupEntry { binding: 6, ..step },
+                entire(7, &info),
+                entire(8, shared.ball),
+                entire(9, &strength),
+            ],
+        });
+        let scan_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("spawn_scan"),
+            layout: &shared.kernels.scan_layout,
+            entries: &[
+                entire(0, &groups_buf),
+                entire(1, shared.control),
+                entire(2, &info),
+            ],
+        });
+        Self {
+            rest: rest_buf,
+            state: state_buf,
+            hit: hit_buf,
+            first_fragment,
+            fragments,
+            blocks,
+            rk4_bind,
+            contact_bind,
+            scan_bind,
+        }
+    }
+
+    /// Bytes of the chunk's state buffer.
+    pub fn state_bytes(&self) -> u64 {
+        u64::from(self.blocks) * STATE_BLOCK_BYTES
+    }
+
+    /// Workgroups of `rk4_step` (one thread per fragment lane).
+    pub(crate) fn rk4_groups(&self) -> u32 {
+        (self.blocks * LANES).div_ceil(WORKGROUP)
+    }
+
+    /// Workgroups of the contact kernels (one thread per block).
+    pub(crate) fn contact_groups(&self) -> u32 {
+        self.blocks.div_ceil(WORKGROUP)
+    }
+}

@@ -1,0 +1,166 @@
+//! Host mirrors of the small GPU structs. Each is `#[repr(C)]` Pod and must match the
+//! WGSL struct of the same name: keep in sync with `shaders/rk4_step.wgsl`,
+//! `shaders/ball_contact.wgsl` and `shaders/spawn_scan.wgsl`.
+
+use bytemuck::{Pod, Zeroable};
+use exploder_sim::Ball;
+use exploder_sim::rk4_step::StageTimes;
+
+/// Per-step parameters (a uniform bound with a dynamic offset, one slot per step).
+/// Keep in sync with `struct StepParams` in the shaders.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct StepParams {
+    /// `t`.
+    pub t0: f32,
+    /// `t + h/2`.
+    pub t_half: f32,
+    /// `(s + 1)·h`.
+    pub t1: f32,
+    /// `h`.
+    pub h: f32,
+    /// `0.5·h`, as the CPU computes it.
+    pub hh: f32,
+    /// `h / 6`, as the CPU computes it.
+    pub h6: f32,
+    /// 1 when the ball exists at `t1` (contact pass runs).
+    pub ball_on: u32,
+    /// Padding.
+    pub pad: u32,
+    /// Ball centre `C(t1)` (xyz; w unused).
+    pub centre: [f32; 4],
+}
+
+impl StepParams {
+    /// The parameters of step number `s` with step `h`, computed with the CPU's operations.
+    pub fn of_step(s: u64, h: f32, ball: Option<&Ball>) -> Self {
+        let st = StageTimes::of_step(s, h);
+        let centre = ball.and_then(|b| b.centre(st.t1));
+        Self {
+            t0: st.t0,
+            t_half: st.t_half,
+            t1: st.t1,
+            h: st.h,
+            hh: 0.5 * h,
+            h6: h / 6.0,
+            ball_on: u32::from(centre.is_some()),
+            pad: 0,
+            centre: centre.map_or([0.0; 4], |c| [c.x, c.y, c.z, 0.0]),
+        }
+    }
+}
+
+/// The GPU-side bomb count, written by `scan_groups` and read by `rk4_step`, so the
+/// next step knows it without a CPU round trip. Keep in sync with `struct Control`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+#[repr(C)]
+pub struct Control {
+    /// Given plus spawned bombs (may exceed the buffer's capacity: then it is an error).
+    pub bomb_count: u32,
+    /// Padding to 16 bytes.
+    pub pad: [u32; 3],
+}
+
+/// Static size of one chunk. Keep in sync with `struct ChunkInfo`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+#[repr(C)]
+pub struct ChunkInfo {
+    /// Blocks of 8 fragments in the chunk (padding lanes included).
+    pub blocks: u32,
+    /// Contact workgroups (64 blocks each).
+    pub groups: u32,
+    /// Padding to 16 bytes.
+    pub pad: [u32; 2],
+}
+
+/// The ball's constants. Keep in sync with `struct BallParams` in ball_contact.wgsl.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct BallParams {
+    /// `v` (xyz).
+    pub velocity: [f32; 4],
+    /// `v / |v|` (xyz), 0 when `v = 0`.
+    pub vhat: [f32; 4],
+    /// `R`.
+    pub radius: f32,
+    /// `|v|`.
+    pub speed: f32,
+    /// `k`.
+    pub k: f32,
+    /// `ε_c`.
+    pub duration: f32,
+    /// `a_0`.
+    pub a0: f32,
+    /// `b_0`.
+    pub b0: f32,
+    /// `c_0`.
+    pub c0: f32,
+    /// `p_0`.
+    pub p0: f32,
+}
+
+impl BallParams {
+    /// The constants of `ball`, with `|v|` and `v̂` computed as `Ball::spawned_bomb` does.
+    pub fn of(ball: &Ball) -> Self {
+        let speed = ball.velocity.length();
+        let vhat = if speed == 0.0 {
+            glam::Vec3::ZERO
+        } else {
+            ball.velocity / speed
+        };
+        let v = ball.velocity;
+        Self {
+            velocity: [v.x, v.y, v.z, 0.0],
+            vhat: [vhat.x, vhat.y, vhat.z, 0.0],
+            radius: ball.radius,
+            speed,
+            k: ball.k,
+            duration: ball.duration,
+            a0: ball.abc[0],
+            b0: ball.abc[1],
+            c0: ball.abc[2],
+            p0: ball.expansion,
+        }
+    }
+}
+
+/// `l = |v̂·n̂_i|^k · |v|` of every fragment lane (padding included), 0 where the ball
+/// spawns no bomb (`l` is 0 or not finite, or `v = 0`). It only depends on the rest
+/// normal, so it is computed once here, with the host's correctly rounded-ish `powf`:
+/// GPU `pow` is not, and an ulp in a spawned bomb's `p` flips front-arrival ties.
+pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32> {
+    let speed = ball.velocity.length();
+    let mut out = vec![0.0f32; frags.rest.len() * LANES as usize];
+    if speed == 0.0 {
+        return out;
+    }
+    let vhat = ball.velocity / speed;
+    for (i, slot) in out.iter_mut().enumerate().take(frags.len()) {
+        let [a, b, c] = frags.rest_vertices(i);
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        let l = vhat.dot(n).abs().powf(ball.k) * speed;
+        if l != 0.0 && l.is_finite() {
+            *slot = l;
+        }
+    }
+    out
+}
+
+/// Bytes of one `RestBlock` (9 × 8 f32).
+pub const REST_BLOCK_BYTES: u64 = 9 * 8 * 4;
+/// Bytes of one `StateBlock` (6 × 8 f32).
+pub const STATE_BLOCK_BYTES: u64 = 6 * 8 * 4;
+/// Bytes of one `Bomb` (9 f32).
+pub const BOMB_BYTES: u64 = 9 * 4;
+/// Fragments per block (`exploder_sim::fragments::LANES`).
+pub const LANES: u32 = exploder_sim::fragments::LANES as u32;
+/// Threads per workgroup of `rk4_step`, `count_contacts` and `scatter_contacts`.
+pub const WORKGROUP: u32 = 64;
+
+const _: () = {
+    assert!(size_of::<StepParams>() == 48);
+    assert!(size_of::<BallParams>() == 64);
+    assert!(size_of::<exploder_sim::Bomb>() as u64 == BOMB_BYTES);
+    assert!(size_of::<exploder_sim::fragments::RestBlock>() as u64 == REST_BLOCK_BYTES);
+    assert!(size_of::<exploder_sim::fragments::StateBlock>() as u64 == STATE_BLOCK_BYTES);
+};

@@ -1,0 +1,142 @@
+//! Evaluating the acceleration kernel (`accel.wgsl`) directly, for the SPEC §3 oracles
+//! and for tools: `A_i(t, x_i)` of a list of fragments against a list of bombs.
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use exploder_sim::Bomb;
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::kernels::{ACCEL_WGSL, BOMB_WGSL};
+use crate::readback::read_pod;
+
+/// `shaders/accel_probe.wgsl` (without the prepended files).
+pub const ACCEL_PROBE_WGSL: &str = include_str!("../../../shaders/accel_probe.wgsl");
+
+/// Keep in sync with `struct ProbeParams` in accel_probe.wgsl.
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[repr(C)]
+struct ProbeParams {
+    t: f32,
+    count: u32,
+    bomb_count: u32,
+    pad: u32,
+}
+
+/// `A(t, x)` of SPEC §2 on the GPU for each fragment `(rest vertices, displacement)`.
+/// Blocks until the result is read back.
+pub fn probe_acceleration(
+    ctx: &GpuContext,
+    bombs: &[Bomb],
+    t: f32,
+    fragments: &[([Vec3; 3], Vec3)],
+) -> Result<Vec<Vec3>, GpuError> {
+    if fragments.is_empty() {
+        return Ok(Vec::new());
+    }
+    let groups = (fragments.len() as u64).div_ceil(64);
+    if groups > u64::from(ctx.limits().max_compute_workgroups_per_dimension) {
+        return Err(GpuError::Limits(format!(
+            "{} fragments are too many for one probe dispatch",
+            fragments.len()
+        )));
+    }
+    let device = &ctx.device;
+    let data: Vec<f32> = fragments
+        .iter()
+        .flat_map(|(r, x)| {
+            [r[0], r[1], r[2], *x]
+                .into_iter()
+                .flat_map(|v| v.to_array())
+        })
+        .collect();
+    // A zero-length storage binding is not allowed: pad the bomb list.
+    let bomb_data: Vec<Bomb> = if bombs.is_empty() {
+        vec![Bomb::default()]
+    } else {
+        bombs.to_vec()
+    };
+    let out = ctx.scoped(|| {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("accel_probe.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!("{BOMB_WGSL}\n{ACCEL_WGSL}\n{ACCEL_PROBE_WGSL}").into(),
+            ),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("accel_probe"),
+            layout: None,
+            module: &module,
+            entry_point: Some("accel_probe"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let storage = wgpu::BufferUsages::STORAGE;
+        let tris = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("probe fragments"),
+            contents: bytemuck::cast_slice(&data),
+            usage: storage,
+        });
+        let bomb_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("probe bombs"),
+            contents: bytemuck::cast_slice(&bomb_data),
+            usage: storage,
+        });
+        let out = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("probe out"),
+            size: fragments.len() as u64 * 16,
+            usage: storage | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("probe params"),
+            contents: bytemuck::bytes_of(&ProbeParams {
+                t,
+                count: fragments.len() as u32,
+                bomb_count: bombs.len() as u32,
+                pad: 0,
+            }),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("accel_probe"),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: tris.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: bomb_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: out.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: params.as_entire_binding(),
+                },
+            ],
+        });
+        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("accel_probe"),
+        });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("accel_probe"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(groups as u32, 1, 1);
+        }
+        ctx.queue.submit(std::iter::once(enc.finish()));
+        out
+    })?;
+    let v: Vec<[f32; 4]> = read_pod(device, &ctx.queue, &ctx.errors, &out, 0, fragments.len())?;
+    Ok(v.into_iter().map(|a| Vec3::new(a[0], a[1], a[2])).collect())
+}

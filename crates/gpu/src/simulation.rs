@@ -1,0 +1,412 @@
+//! The simulation on the GPU: fragments, bombs and the ball stay on the device; a
+//! batch of steps is recorded in one submission and nothing is read back unless asked.
+
+use std::sync::Arc;
+
+use wgpu::util::DeviceExt;
+
+use exploder_sim::fragments::Fragments;
+use exploder_sim::{Ball, Simulation};
+
+use crate::chunk::{FragmentChunk, Shared, dispatch_dims, max_blocks_per_chunk, plan_chunks};
+use crate::context::{ErrorSink, GpuContext, scoped};
+use crate::error::GpuError;
+use crate::kernels::Kernels;
+use crate::layout::{BOMB_BYTES, BallParams, Control, LANES, StepParams, spawn_strengths};
+
+mod download;
+
+/// Knobs of [`GpuSimulation::with_options`]; the defaults suit every scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GpuOptions {
+    /// Caps the bytes of one fragment binding below the device's limit, to force
+    /// chunking (tests). `None`: the device's `max_storage_buffer_binding_size`.
+    pub max_binding_bytes: Option<u64>,
+    /// Caps how many spawned bombs the bomb buffer holds (tests of
+    /// [`GpuError::SpawnCapacity`]). `None`: one per fragment that can still be hit,
+    /// which can never overflow, as long as it fits one binding.
+    pub max_spawned_bombs: Option<u64>,
+    /// Caps workgroups per dispatch dimension below the device's
+    /// `max_compute_workgroups_per_dimension`, to force 2D dispatches (tests).
+    pub max_workgroups_per_dimension: Option<u32>,
+    /// Steps recorded per submission at most (each needs one 256-byte uniform slot).
+    pub steps_per_submit: u32,
+    /// Fragment-steps per submission at most, so one submission stays short (well under
+    /// a second on software drivers): large scenes get fewer steps per submission.
+    pub fragment_steps_per_submit: u64,
+}
+
+impl Default for GpuOptions {
+    fn default() -> Self {
+        Self {
+            max_binding_bytes: None,
+            max_spawned_bombs: None,
+            max_workgroups_per_dimension: None,
+            steps_per_submit: 256,
+            fragment_steps_per_submit: 1 << 25,
+        }
+    }
+}
+
+/// A [`Simulation`] living on a wgpu device. Computes the same steps as the CPU
+/// (SPEC §2–4) with the same operations in the same order; results agree to float
+/// rounding (GPU `sqrt`, `/` and `pow` are not correctly rounded).
+#[derive(Debug)]
+pub struct GpuSimulation {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    errors: Arc<ErrorSink>,
+    kernels: Kernels,
+    chunks: Vec<FragmentChunk>,
+    bombs: wgpu::Buffer,
+    control: wgpu::Buffer,
+    params: wgpu::Buffer,
+    param_stride: u64,
+    steps_per_submit: u32,
+    max_dim: u32,
+    ball: Option<Ball>,
+    step_size: f32,
+    steps: u64,
+    fragments: usize,
+    given_bombs: usize,
+    bomb_capacity: u64,
+    /// True when the capacity is below "one bomb per hittable fragment": then every
+    /// batch ends with a 16-byte readback of the count to catch an overflow.
+    bounded: bool,
+    /// wgpu's GL backend holds its context lock while it waits for the GPU and panics
+    /// any other thread kept waiting over 6 s: there, each batch is waited for alone.
+    wait_each_batch: bool,
+}
+
+/// Fragments that the ball can still hit (padding lanes count as hit).
+fn hittable(frags: &Fragments) -> u64 {
+    frags.hit.iter().map(|h| u64::from(h.count_zeros())).sum()
+}
+
+impl GpuSimulation {
+    /// Uploads `sim` (at whatever time it is) to the device of `ctx`.
+    pub fn new(ctx: &GpuContext, sim: &Simulation) -> Result<Self, GpuError> {
+        Self::with_options(ctx, sim, GpuOptions::default())
+    }
+
+    /// [`GpuSimulation::new`] with explicit [`GpuOptions`].
+    pub fn with_options(
+        ctx: &GpuContext,
+        sim: &Simulation,
+        opts: GpuOptions,
+    ) -> Result<Self, GpuError> {
+        let device = ctx.device.clone();
+        let limits = device.limits();
+        if limits.max_storage_buffers_per_shader_stage < 7 {
+            return Err(GpuError::Limits(format!(
+                "the kernels bind 7 storage buffers, the device allows {}",
+                limits.max_storage_buffers_per_shader_stage
+            )));
+        }
+        let device_binding = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let binding = opts
+            .max_binding_bytes
+            .map_or(device_binding, |m| m.min(device_binding));
+        let max_blocks = max_blocks_per_chunk(binding);
+        let frags = &sim.fragments;
+        if max_blocks == 0 && !frags.rest.is_empty() {
+            return Err(GpuError::Limits(format!(
+                "a storage binding of {binding} bytes holds no fragment block"
+            )));
+        }
+
+        let bombs_now = sim.bombs();
+        let needed = bombs_now.len() as u64
+            + if sim.ball().is_some() {
+                hittable(frags)
+            } else {
+                0
+            };
+        let spawn_cap = opts
+            .max_spawned_bombs
+            .map_or(u64::MAX, |m| bombs_now.len() as u64 + m);
+        let bomb_capacity = needed
+            .min(device_binding / BOMB_BYTES)
+            .min(spawn_cap)
+            .max(1);
+        if (bombs_now.len() as u64) > bomb_capacity {
+            return Err(GpuError::SpawnCapacity {
+                needed: bombs_now.len() as u64,
+                max: bomb_capacity,
+            });
+        }
+        let param_stride = (size_of::<StepParams>() as u64)
+            .next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
+        let by_work =
+            opts.fragment_steps_per_submit / (frags.rest.len() as u64 * u64::from(LANES)).max(1);
+        let steps_per_submit = (by_work.min(u64::from(opts.steps_per_submit)) as u32).max(1);
+
+        let built = scoped(&device, &ctx.errors, || {
+            let kernels = Kernels::new(&device);
+            let storage = wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST;
+            let bombs = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("bombs"),
+                size: bomb_capacity * BOMB_BYTES,
+                usage: storage,
+                mapped_at_creation: false,
+            });
+            ctx.queue
+                .write_buffer(&bombs, 0, bytemuck::cast_slice(bombs_now));
+            let control = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("control"),
+                contents: bytemuck::bytes_of(&Control {
+                    bomb_count: bombs_now.len() as u32,
+                    pad: [0; 3],
+                }),
+                usage: storage,
+            });
+            let params = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("step params"),
+                size: param_stride * u64::from(steps_per_submit),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let ball_params = sim.ball().map(BallParams::of).unwrap_or_default();
+            let ball = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("ball"),
+                contents: bytemuck::bytes_of(&ball_params),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let strengths = sim
+                .ball()
+                .map(|b| spawn_strengths(frags, b))
+                .unwrap_or_default();
+            let shared = Shared {
+                kernels: &kernels,
+                bombs: &bombs,
+                control: &control,
+                params: &params,
+                ball: &ball,
+                strengths: &strengths,
+            };
+            let lanes = LANES as usize;
+            let chunks: Vec<FragmentChunk> = plan_chunks(frags.rest.len() as u64, max_blocks)
+                .into_iter()
+                .map(|(first, blocks)| {
+                    let (first, blocks) = (first as usize, blocks as usize);
+                    let range = first..first + blocks;
+                    let first_fragment = first * lanes;
+                    let real = frags
+                        .len()
+                        .saturating_sub(first_fragment)
+                        .min(blocks * lanes);
+                    FragmentChunk::new(
+                        &device,
+                        &shared,
+                        &frags.rest[range.clone()],
+                        &frags.state[range.clone()],
+                        &frags.hit[range],
+                        first_fragment as u32,
+                        real as u32,
+                    )
+                })
+                .collect();
+            (kernels, chunks, bombs, control, params)
+        })?;
+        let (kernels, chunks, bombs, control, params) = built;
+        Ok(Self {
+            device,
+            queue: ctx.queue.clone(),
+            errors: ctx.errors.clone(),
+            kernels,
+            chunks,
+            bombs,
+            control,
+            params,
+            param_stride,
+            steps_per_submit,
+            max_dim: opts
+                .max_workgroups_per_dimension
+                .map_or(limits.max_compute_workgroups_per_dimension, |m| {
+                    m.min(limits.max_compute_workgroups_per_dimension)
+                }),
+            ball: sim.ball().copied(),
+            step_size: sim.step_size(),
+            steps: sim.steps(),
+            fragments: frags.len(),
+            given_bombs: sim.given_bombs().len(),
+            bomb_capacity,
+            bounded: bomb_capacity < needed,
+            wait_each_batch: ctx.adapter.get_info().backend == wgpu::Backend::Gl,
+        })
+    }
+
+    /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).
+    pub fn chunks(&self) -> &[FragmentChunk] {
+        &self.chunks
+    }
+
+    /// The bomb buffer: given bombs, then spawned ones (`struct Bomb` of accel.wgsl).
+    pub fn bomb_buffer(&self) -> &wgpu::Buffer {
+        &self.bombs
+    }
+
+    /// How many bombs the bomb buffer holds at most.
+    pub fn bomb_capacity(&self) -> u64 {
+        self.bomb_capacity
+    }
+
+    /// Number of fragments (without padding).
+    pub fn fragment_count(&self) -> usize {
+        self.fragments
+    }
+
+    /// The step `h`.
+    pub fn step_size(&self) -> f32 {
+        self.step_size
+    }
+
+    /// Steps taken (including those the uploaded simulation had taken).
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time `s·h` (a product, SPEC §3).
+    pub fn time(&self) -> f32 {
+        self.steps as f32 * self.step_size
+    }
+
+    /// Advances `n` steps: every step is RK4 for all chunks, then (when the ball exists
+    /// at `t + h`) the contact pass chunk by chunk. Steps are batched into submissions
+    /// ([`GpuOptions`]); nothing is read back unless the spawn capacity is bounded.
+    /// Returns once the work is submitted, except on GL, where it waits batch by batch.
+    pub fn run_steps(&mut self, n: u64) -> Result<(), GpuError> {
+        self.errors.check()?;
+        let mut done = 0;
+        while done < n {
+            let batch = (n - done).min(u64::from(self.steps_per_submit));
+            let first = self.steps + done;
+            let index = scoped(&self.device, &self.errors, || {
+                self.submit_batch(first, batch)
+            })?;
+            if self.wait_each_batch {
+                self.device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: Some(index),
+                        timeout: None,
+                    })
+                    .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
+            }
+            done += batch;
+        }
+        self.steps += n;
+        if self.bounded && self.ball.is_some() && n > 0 {
+            self.check_capacity()?;
+        }
+        Ok(())
+    }
+
+    fn submit_batch(&self, first: u64, batch: u64) -> wgpu::SubmissionIndex {
+        let stride = self.param_stride as usize;
+        let mut bytes = vec![0u8; stride * batch as usize];
+        let params: Vec<StepParams> = (0..batch)
+            .map(|i| StepParams::of_step(first + i, self.step_size, self.ball.as_ref()))
+            .collect();
+        for (slot, p) in bytes.chunks_exact_mut(stride).zip(&params) {
+            slot[..size_of::<StepParams>()].copy_from_slice(bytemuck::bytes_of(p));
+        }
+        self.queue.write_buffer(&self.params, 0, &bytes);
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("steps"),
+            });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("steps"),
+                timestamp_writes: None,
+            });
+            for (i, p) in params.iter().enumerate() {
+                let offset = (i * stride) as u32;
+                pass.set_pipeline(&self.kernels.rk4);
+                for c in &self.chunks {
+                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+                if p.ball_on == 0 {
+                    continue;
+                }
+                // Chunk by chunk, so the scan of chunk k starts from the count that
+                // chunks 0..k left: bombs come out in global fragment order.
+                for c in &self.chunks {
+                    let (x, y) = dispatch_dims(c.contact_groups(), self.max_dim);
+                    pass.set_pipeline(&self.kernels.count);
+                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
+                    pass.dispatch_workgroups(x, y, 1);
+                    pass.set_pipeline(&self.kernels.scan);
+                    pass.set_bind_group(0, &c.scan_bind, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&self.kernels.scatter);
+                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+            }
+        }
+        self.queue.submit(std::iter::once(enc.finish()))
+    }
+
+    /// Blocks until the submitted steps are done; reports device errors.
+    pub fn wait_idle(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::DeviceLost(e.to_string()))?;
+        self.errors.check()
+    }
+
+    /// Puts `sim`'s state, hit flags, bombs and step count back on the device (to
+    /// restart a run without re-creating buffers). `sim` must have the same fragments.
+    pub fn upload(&mut self, sim: &Simulation) -> Result<(), GpuError> {
+        let frags = &sim.fragments;
+        if frags.len() != self.fragments {
+            return Err(GpuError::Limits(format!(
+                "upload of {} fragments into a simulation of {}",
+                frags.len(),
+                self.fragments
+            )));
+        }
+        let bombs = sim.bombs();
+        if bombs.len() as u64 > self.bomb_capacity {
+            return Err(GpuError::SpawnCapacity {
+                needed: bombs.len() as u64,
+                max: self.bomb_capacity,
+            });
+        }
+        scoped(&self.device, &self.errors, || {
+            let lanes = LANES as usize;
+            for c in &self.chunks {
+                let first = c.first_fragment as usize / lanes;
+                let range = first..first + c.blocks as usize;
+                self.queue.write_buffer(
+                    &c.state,
+                    0,
+                    bytemuck::cast_slice(&frags.state[range.clone()]),
+                );
+                let hit: Vec<u32> = frags.hit[range].iter().map(|&h| u32::from(h)).collect();
+                self.queue
+                    .write_buffer(&c.hit, 0, bytemuck::cast_slice(&hit));
+            }
+            self.queue
+                .write_buffer(&self.bombs, 0, bytemuck::cast_slice(bombs));
+            let control = Control {
+                bomb_count: bombs.len() as u32,
+                pad: [0; 3],
+            };
+            self.queue
+                .write_buffer(&self.control, 0, bytemuck::bytes_of(&control));
+            self.queue.submit(std::iter::empty());
+        })?;
+        self.steps = sim.steps();
+        self.given_bombs = sim.given_bombs().len();
+        Ok(())
+    }
+}

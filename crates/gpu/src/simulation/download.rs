@@ -1,0 +1,121 @@
+//! Reading a [`GpuSimulation`] back: bombs, state, hit flags (each call waits for the GPU).
+
+use exploder_sim::fragments::{Fragments, StateBlock};
+use exploder_sim::{Bomb, Simulation};
+
+use super::GpuSimulation;
+use crate::error::GpuError;
+use crate::layout::Control;
+use crate::readback::read_pod;
+
+impl GpuSimulation {
+    pub(super) fn check_capacity(&self) -> Result<u64, GpuError> {
+        let count = self.bomb_count()?;
+        if count > self.bomb_capacity {
+            return Err(GpuError::SpawnCapacity {
+                needed: count,
+                max: self.bomb_capacity,
+            });
+        }
+        Ok(count)
+    }
+
+    /// Given plus spawned bombs as the GPU counts them (a 16-byte readback).
+    fn bomb_count(&self) -> Result<u64, GpuError> {
+        let c: Vec<Control> =
+            read_pod(&self.device, &self.queue, &self.errors, &self.control, 0, 1)?;
+        Ok(c.first().map_or(0, |c| u64::from(c.bomb_count)))
+    }
+
+    /// Bombs spawned so far (waits for the GPU). An error if more were spawned than
+    /// the buffer holds.
+    pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
+        Ok((self.check_capacity()? as usize).saturating_sub(self.given_bombs))
+    }
+
+    /// Every bomb, given then spawned, in order (waits for the GPU).
+    pub fn download_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
+        let count = self.check_capacity()? as usize;
+        read_pod(
+            &self.device,
+            &self.queue,
+            &self.errors,
+            &self.bombs,
+            0,
+            count,
+        )
+    }
+
+    /// The state of every fragment block, in fragment order (waits for the GPU).
+    pub fn download_state(&self) -> Result<Vec<StateBlock>, GpuError> {
+        let mut out = Vec::new();
+        for c in &self.chunks {
+            out.extend(read_pod::<StateBlock>(
+                &self.device,
+                &self.queue,
+                &self.errors,
+                &c.state,
+                0,
+                c.blocks as usize,
+            )?);
+        }
+        Ok(out)
+    }
+
+    /// The hit flags by block, as the CPU stores them (bit `lane` per fragment).
+    pub fn download_hit(&self) -> Result<Vec<u8>, GpuError> {
+        let mut out = Vec::new();
+        for c in &self.chunks {
+            let words: Vec<u32> = read_pod(
+                &self.device,
+                &self.queue,
+                &self.errors,
+                &c.hit,
+                0,
+                c.blocks as usize,
+            )?;
+            out.extend(words.into_iter().map(|w| (w & 0xff) as u8));
+        }
+        Ok(out)
+    }
+
+    /// State blocks and the spawned bombs, in order (waits for the GPU).
+    pub fn download(&self) -> Result<(Vec<StateBlock>, Vec<Bomb>), GpuError> {
+        let state = self.download_state()?;
+        let mut bombs = self.download_bombs()?;
+        bombs.drain(..self.given_bombs.min(bombs.len()));
+        Ok((state, bombs))
+    }
+
+    /// Makes `into` (the simulation this one was created from, or a copy) equal to the
+    /// GPU's: fragment state, hit flags, spawned bombs and step count. Waits for the GPU.
+    pub fn read_state(&self, into: &mut Simulation) -> Result<(), GpuError> {
+        if into.fragments.len() != self.fragments || into.given_bombs().len() != self.given_bombs {
+            return Err(GpuError::Readback(format!(
+                "read_state into a different simulation: {} fragments and {} given bombs here, {} and {} there",
+                self.fragments,
+                self.given_bombs,
+                into.fragments.len(),
+                into.given_bombs().len()
+            )));
+        }
+        let (state, spawned) = self.download()?;
+        let hit = self.download_hit()?;
+        into.overwrite(&state, Some(&hit), &spawned, self.steps);
+        Ok(())
+    }
+
+    /// Copies the GPU's fragment state and hit flags into `into` (same fragment count).
+    pub fn read_fragments(&self, into: &mut Fragments) -> Result<(), GpuError> {
+        if into.len() != self.fragments {
+            return Err(GpuError::Readback(format!(
+                "fragment count differs: GPU {}, destination {}",
+                self.fragments,
+                into.len()
+            )));
+        }
+        into.state = self.download_state()?;
+        into.hit = self.download_hit()?;
+        Ok(())
+    }
+}
