@@ -151,16 +151,7 @@ impl Engine {
     /// engine).
     pub fn download(&mut self) -> anyhow::Result<&Simulation> {
         if let Some((_, g)) = &self.gpu {
-            let state = g.download_state()?;
-            let hit = g.download_hit()?;
-            let bombs = g.download_bombs()?;
-            let given = self.cpu.given_bombs().len();
-            self.cpu.overwrite(
-                &state,
-                Some(&hit),
-                &bombs[given.min(bombs.len())..],
-                g.steps(),
-            );
+            g.read_state(&mut self.cpu)?;
         }
         Ok(&self.cpu)
     }

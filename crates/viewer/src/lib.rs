@@ -1,1 +1,43 @@
-//! placeholder
+//! # exploder-viewer — the interactive viewer of Exploder
+//!
+//! An egui / eframe window that shows a scene drawn by `exploder-render` on the same
+//! wgpu device that runs the simulation (CPU reference or `exploder-gpu`). Bombs are
+//! placed by clicking the mesh, tuned in the side panel and dragged in the view; the
+//! timeline plays, steps and scrubs, and every change re-simulates so the picture at
+//! the current time always follows the current parameters (keyframes make this quick).
+//! Scenes are opened by path or by dropping a file, saved as the TOML the command line
+//! reads, and animations are exported as PNG frames in the background.
+//!
+//! Entry points: [`run`] opens the window; [`ExploderApp`] is the whole application
+//! state with an [`ExploderApp::ui`] method, usable without a window (tests drive it
+//! through `egui_kittest`).
+//!
+//! | module | what |
+//! | --- | --- |
+//! | [`app`] | [`ExploderApp`]: state, layout, keyboard shortcuts |
+//! | [`document`] | the edited scene: open, save, relative mesh paths |
+//! | [`keyframes`] | memory-bounded saved states, what an edit invalidates |
+//! | [`timeline`] | the CPU engine: reference simulation over the frames |
+//! | [`engine`] | CPU or GPU engine behind one interface |
+//! | [`camera`] | orbit camera and picking rays |
+//! | [`pick`] | ray casts against fragments and markers |
+//! | [`viewport`] | the 3D view: offscreen render shown as an egui texture, mouse |
+//! | [`panels`] | side panel sections and the timeline bar |
+//! | [`export`] | PNG frame export on a background thread |
+
+pub mod app;
+pub mod camera;
+pub mod document;
+pub mod engine;
+pub mod error;
+pub mod export;
+pub mod keyframes;
+pub mod panels;
+pub mod pick;
+mod run;
+pub mod timeline;
+pub mod viewport;
+
+pub use app::{AppConfig, ExploderApp};
+pub use error::ViewerError;
+pub use run::{ViewOptions, default_scene_path, device_descriptor, run, run_with};

@@ -1,0 +1,231 @@
+//! Keyframes: the simulation's progress saved every [`Keyframes::interval`] frames,
+//! within a memory budget, so that seeking any frame costs at most `interval − 1`
+//! frames of simulation, and a change of bombs re-simulates only from the first time it
+//! can matter.
+//!
+//! A keyframe holds what changes during a run — fragment state (24 bytes per
+//! fragment), hit flags (one bit), the bombs spawned so far and the step count — but
+//! not the rest geometry nor the given bombs. It is put back with
+//! [`Simulation::overwrite`], into a simulation that may have *other* given bombs:
+//! that is what makes partial re-simulation possible. Keyframes before
+//! [`change_time`] of an edit are bitwise what a fresh run would compute.
+
+use std::collections::BTreeMap;
+
+use exploder_sim::fragments::StateBlock;
+use exploder_sim::{Ball, Bomb, Simulation};
+
+/// Keyframe memory when none is configured: 256 MiB.
+pub const DEFAULT_KEYFRAME_BUDGET: usize = 256 << 20;
+
+/// The progress of a simulation at one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Keyframe {
+    /// Fragment state by block.
+    pub state: Vec<StateBlock>,
+    /// Hit flags by block.
+    pub hit: Vec<u8>,
+    /// Bombs the ball had spawned.
+    pub spawned: Vec<Bomb>,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+impl Keyframe {
+    /// The progress of `sim`.
+    pub fn of(sim: &Simulation) -> Keyframe {
+        Keyframe {
+            state: sim.fragments.state.clone(),
+            hit: sim.fragments.hit.clone(),
+            spawned: sim.spawned_bombs().to_vec(),
+            steps: sim.steps(),
+        }
+    }
+
+    /// Bytes it takes.
+    pub fn bytes(&self) -> usize {
+        self.state.len() * size_of::<StateBlock>()
+            + self.hit.len()
+            + self.spawned.len() * size_of::<Bomb>()
+    }
+
+    /// Puts this progress into `sim` (same fragments; its own given bombs and ball).
+    pub fn restore_into(&self, sim: &mut Simulation) {
+        sim.overwrite(&self.state, Some(&self.hit), &self.spawned, self.steps);
+    }
+}
+
+/// The earliest time at which going from `old` to `new` bombs and ball can change
+/// anything: the earliest start of a bomb that was removed, added or changed, or of
+/// the ball if it changed. `+inf` when nothing changed; `−inf` when the bombs that
+/// start before that time are not the same sequence (then nothing can be kept).
+pub fn change_time(old: (&[Bomb], Option<&Ball>), new: (&[Bomb], Option<&Ball>)) -> f32 {
+    let mut t = f32::INFINITY;
+    // Bombs present in one list and not the other (as multisets).
+    let mut unmatched: Vec<&Bomb> = new.0.iter().collect();
+    for b in old.0 {
+        match unmatched.iter().position(|n| *n == b) {
+            Some(i) => {
+                unmatched.swap_remove(i);
+            }
+            None => t = t.min(b.start),
+        }
+    }
+    for b in unmatched {
+        t = t.min(b.start);
+    }
+    if old.1 != new.1 {
+        for ball in [old.1, new.1].into_iter().flatten() {
+            t = t.min(ball.start);
+        }
+    }
+    // The bombs that may act before `t` must act in the same order (float sums).
+    let before = |list: &[Bomb]| {
+        list.iter()
+            .filter(|b| b.start < t)
+            .copied()
+            .collect::<Vec<_>>()
+    };
+    if before(old.0) != before(new.0) {
+        return f32::NEG_INFINITY;
+    }
+    t
+}
+
+/// Keyframes by frame number.
+#[derive(Clone, Debug)]
+pub struct Keyframes {
+    map: BTreeMap<u64, Keyframe>,
+    interval: u64,
+    budget: usize,
+}
+
+impl Keyframes {
+    /// Room for keyframes of `bytes` each over `frames` frames within `budget` bytes,
+    /// starting with the progress at frame 0.
+    pub fn new(first: Keyframe, frames: u64, budget: usize) -> Keyframes {
+        let mut k = Keyframes {
+            interval: 1,
+            budget,
+            map: BTreeMap::new(),
+        };
+        k.interval = k.interval_for(first.bytes(), frames);
+        k.map.insert(0, first);
+        k
+    }
+
+    fn interval_for(&self, bytes: usize, frames: u64) -> u64 {
+        let total = u128::from(frames.max(1)) * bytes.max(1) as u128;
+        total.div_ceil(self.budget.max(1) as u128).max(1) as u64
+    }
+
+    /// Frames between keyframes.
+    pub fn interval(&self) -> u64 {
+        self.interval
+    }
+
+    /// How many are held.
+    pub fn len(&self) -> usize {
+        self.map.len()
+    }
+
+    /// True when none is held (never: frame 0 is always kept).
+    pub fn is_empty(&self) -> bool {
+        self.map.is_empty()
+    }
+
+    /// Memory they take, in bytes.
+    pub fn memory(&self) -> usize {
+        self.map.values().map(Keyframe::bytes).sum()
+    }
+
+    /// The latest keyframe at or before `frame`.
+    pub fn at_or_before(&self, frame: u64) -> Option<(u64, &Keyframe)> {
+        self.map.range(..=frame).next_back().map(|(&f, k)| (f, k))
+    }
+
+    /// Whether a keyframe belongs at `frame` and is missing.
+    pub fn wants(&self, frame: u64) -> bool {
+        frame.is_multiple_of(self.interval) && !self.map.contains_key(&frame)
+    }
+
+    /// The next frame after `frame` that takes a keyframe.
+    pub fn next_slot(&self, frame: u64) -> u64 {
+        (frame / self.interval + 1) * self.interval
+    }
+
+    /// Stores the keyframe of `frame`.
+    pub fn insert(&mut self, frame: u64, kf: Keyframe) {
+        self.map.insert(frame, kf);
+    }
+
+    /// Drops every keyframe whose run may have seen something that changed at time
+    /// `t` (frame 0 always stays); `seconds_per_frame` and the step `h` convert.
+    pub fn invalidate_from(&mut self, t: f32, seconds_per_frame: f64, h: f32) {
+        self.map
+            .retain(|&f, _| f == 0 || ((f as f64 * seconds_per_frame) as f32 + 2.0 * h) < t);
+    }
+
+    /// The animation now has `frames` frames: keyframes past the end go, and the
+    /// spacing follows the budget.
+    pub fn set_frame_count(&mut self, frames: u64) {
+        let bytes = self.map.get(&0).map_or(1, Keyframe::bytes);
+        let interval = self.interval_for(bytes, frames);
+        if interval != self.interval {
+            self.interval = interval;
+            self.map.retain(|&f, _| f.is_multiple_of(interval));
+        }
+        self.map.retain(|&f, _| f < frames.max(1));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bomb(start: f32) -> Bomb {
+        Bomb {
+            origin: [0.0; 3],
+            start,
+            duration: 0.5,
+            a: 1.0,
+            b: 0.0,
+            c: 0.05,
+            expansion: 4.0,
+        }
+    }
+
+    #[test]
+    fn change_times() {
+        let (a, b) = (bomb(0.2), bomb(0.9));
+        let mut b2 = b;
+        b2.a = 3.0;
+        assert_eq!(change_time((&[a, b], None), (&[a, b], None)), f32::INFINITY);
+        assert_eq!(change_time((&[a, b], None), (&[a, b2], None)), 0.9);
+        assert_eq!(change_time((&[a, b], None), (&[b], None)), 0.2, "removed");
+        assert_eq!(
+            change_time((&[a], None), (&[a, bomb(0.5)], None)),
+            0.5,
+            "added"
+        );
+        let mut moved = a;
+        moved.start = 0.1;
+        assert_eq!(change_time((&[a, b], None), (&[moved, b], None)), 0.1);
+        assert_eq!(
+            change_time((&[a, b], None), (&[b, a], None)),
+            f32::NEG_INFINITY,
+            "other order"
+        );
+        let ball = Ball {
+            position: glam::Vec3::ZERO,
+            velocity: glam::Vec3::X,
+            radius: 0.2,
+            start: 0.4,
+            k: 2.0,
+            duration: 0.3,
+            abc: [1.0, 0.0, 0.05],
+            expansion: 4.0,
+        };
+        assert_eq!(change_time((&[a, b], None), (&[a, b], Some(&ball))), 0.4);
+    }
+}
