@@ -1,1 +1,60 @@
-//! placeholder
+//! # exploder-render — Exploder's renderer
+//!
+//! Draws an exploding mesh with wgpu into an offscreen RGBA8 target: fragments pulled
+//! straight from storage buffers in the simulation's AoSoA layout (the GPU
+//! simulation's own buffers, or uploads of the CPU state), flat shaded with each
+//! fragment's normal and lit from both sides, depth tested, 4× MSAA; bomb markers and
+//! the ball as spheres; an optional ground grid. Shared by `exploder render` (headless,
+//! to PNG / GIF) and the viewer (which shows [`RenderTarget::view`]).
+//!
+//! Per frame: [`Renderer::prepare`] (uniforms and spheres), then [`Renderer::encode`]
+//! into a command encoder with the [`ChunkBinding`]s to draw. [`Offscreen`] adds
+//! readback for headless use.
+//!
+//! | module | what |
+//! | --- | --- |
+//! | [`camera`] | scene camera or automatic framing |
+//! | [`style`] | colours, lights, marker sizes |
+//! | [`frame`] | markers and ball as spheres at a time |
+//! | [`grid`] | the ground grid's lines |
+//! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
+//! | [`renderer`] | pipelines' per-frame use, the render pass |
+//! | [`target`] | the offscreen target |
+//! | [`readback`] | padded texture readback, pipelined |
+//! | [`output`] | PNG / GIF files written atomically |
+//! | [`sink`] | PNG encoder threads and the GIF thread for headless runs |
+//! | [`compare`] | image differences with a tolerance |
+//!
+//! Shaders: `shaders/render_*.wgsl`.
+
+pub mod camera;
+pub mod compare;
+pub mod error;
+pub mod frame;
+pub mod grid;
+pub mod headless;
+pub mod output;
+mod pipelines;
+pub mod readback;
+pub mod renderer;
+pub mod sink;
+pub mod source;
+mod sphere_mesh;
+pub mod style;
+pub mod target;
+pub mod uniforms;
+
+pub use camera::Camera;
+pub use error::RenderError;
+pub use frame::{Sphere, frame_spheres};
+pub use headless::Offscreen;
+pub use readback::{Image, Readback};
+pub use renderer::{Renderer, View};
+pub use source::{ChunkBinding, CpuFragments};
+pub use style::Style;
+pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
+
+/// The WGSL source of every render pipeline, as compiled (for shader validation tests).
+pub fn shader_source() -> String {
+    pipelines::shader_source()
+}

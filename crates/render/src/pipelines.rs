@@ -1,0 +1,228 @@
+//! Shader module, bind group layouts and the three render pipelines.
+
+use crate::target::{DEPTH_FORMAT, TARGET_FORMAT};
+
+/// The render shaders, concatenated into one module (see `shaders/render_common.wgsl`).
+pub fn shader_source() -> String {
+    [
+        include_str!("../../../shaders/render_common.wgsl"),
+        include_str!("../../../shaders/render_fragments.wgsl"),
+        include_str!("../../../shaders/render_spheres.wgsl"),
+        include_str!("../../../shaders/render_grid.wgsl"),
+    ]
+    .join("\n")
+}
+
+/// Bytes per sphere instance: centre + radius, colour + alpha, params.
+pub const SPHERE_INSTANCE_BYTES: u64 = 48;
+
+/// Everything compiled once per device.
+#[derive(Debug)]
+pub struct Pipelines {
+    /// Group 0: the frame uniforms.
+    pub frame_layout: wgpu::BindGroupLayout,
+    /// Group 1: rest and state storage buffers of one chunk.
+    pub chunk_layout: wgpu::BindGroupLayout,
+    /// Fragments pulled from storage buffers.
+    pub fragments: wgpu::RenderPipeline,
+    /// Instanced spheres (markers, ball).
+    pub spheres: wgpu::RenderPipeline,
+    /// The parts of spheres hidden behind fragments, drawn faintly.
+    pub hidden_spheres: wgpu::RenderPipeline,
+    /// The ground grid.
+    pub grid: wgpu::RenderPipeline,
+}
+
+fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// Topology, depth test, depth write and culling of a pipeline.
+#[derive(Clone, Copy)]
+struct Raster {
+    topology: wgpu::PrimitiveTopology,
+    write: bool,
+    compare: wgpu::CompareFunction,
+    cull: Option<wgpu::Face>,
+}
+
+impl Raster {
+    /// Triangles, nearest wins, depth written, nothing culled.
+    const OPAQUE: Raster = Raster {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        write: true,
+        compare: wgpu::CompareFunction::LessEqual,
+        cull: None,
+    };
+}
+
+/// Premultiplied-alpha "over".
+const PREMULTIPLIED: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
+
+impl Pipelines {
+    /// Compiles the shaders and builds the pipelines for `samples` samples per pixel.
+    pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("exploder render shaders"),
+            source: wgpu::ShaderSource::Wgsl(shader_source().into()),
+        });
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder frame uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder fragment chunk"),
+            entries: &[storage_entry(0), storage_entry(1)],
+        });
+        let frame_only = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("exploder frame-only layout"),
+            bind_group_layouts: &[Some(&frame_layout)],
+            immediate_size: 0,
+        });
+        let with_chunk = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("exploder fragments layout"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&chunk_layout)],
+            immediate_size: 0,
+        });
+        let sphere_buffers = [
+            wgpu::VertexBufferLayout {
+                array_stride: 12,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+            },
+            wgpu::VertexBufferLayout {
+                array_stride: SPHERE_INSTANCE_BYTES,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4],
+            },
+        ];
+        let make = |label,
+                    layout,
+                    vs,
+                    fs,
+                    buffers: &[wgpu::VertexBufferLayout<'_>],
+                    blend,
+                    depth: Raster| {
+            let buffers: Vec<Option<wgpu::VertexBufferLayout<'_>>> =
+                buffers.iter().cloned().map(Some).collect();
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: depth.topology,
+                    cull_mode: depth.cull,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth.write),
+                    depth_compare: Some(depth.compare),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: TARGET_FORMAT,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        // Fragments are two-sided: no culling.
+        let fragments = make(
+            "exploder fragments",
+            &with_chunk,
+            "vs_fragments",
+            "fs_fragments",
+            &[],
+            None,
+            Raster::OPAQUE,
+        );
+        let spheres = make(
+            "exploder spheres",
+            &frame_only,
+            "vs_spheres",
+            "fs_spheres",
+            &sphere_buffers,
+            Some(PREMULTIPLIED),
+            Raster {
+                cull: Some(wgpu::Face::Back),
+                ..Raster::OPAQUE
+            },
+        );
+        let hidden_spheres = make(
+            "exploder hidden spheres",
+            &frame_only,
+            "vs_spheres",
+            "fs_spheres_hidden",
+            &sphere_buffers,
+            Some(PREMULTIPLIED),
+            Raster {
+                write: false,
+                compare: wgpu::CompareFunction::Greater,
+                cull: Some(wgpu::Face::Back),
+                ..Raster::OPAQUE
+            },
+        );
+        let grid_buffers = [wgpu::VertexBufferLayout {
+            array_stride: 16,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x4],
+        }];
+        let grid = make(
+            "exploder grid",
+            &frame_only,
+            "vs_grid",
+            "fs_grid",
+            &grid_buffers,
+            Some(PREMULTIPLIED),
+            Raster {
+                topology: wgpu::PrimitiveTopology::LineList,
+                write: false,
+                ..Raster::OPAQUE
+            },
+        );
+        Pipelines {
+            frame_layout,
+            chunk_layout,
+            fragments,
+            spheres,
+            hidden_spheres,
+            grid,
+        }
+    }
+}

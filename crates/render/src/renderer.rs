@@ -1,0 +1,282 @@
+//! The renderer: per-frame preparation (uniforms, sphere instances) and the one render
+//! pass that draws fragments, grid and spheres into a [`RenderTarget`].
+
+use std::ops::Range;
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::camera::{Camera, bounds_radius};
+use crate::frame::Sphere;
+use crate::grid::grid_lines;
+use crate::pipelines::{Pipelines, SPHERE_INSTANCE_BYTES};
+use crate::source::ChunkBinding;
+use crate::sphere_mesh::SphereMesh;
+use crate::style::Style;
+use crate::target::RenderTarget;
+use crate::uniforms::FrameUniforms;
+
+/// Spheres smaller than this fraction of the mesh's bounding radius use the coarse mesh.
+const SMALL_SPHERE: f32 = 0.02;
+
+/// What stays the same for a whole animation: camera, style and the rest mesh's bounds
+/// (they place the grid and size the markers).
+#[derive(Clone, Debug, PartialEq)]
+pub struct View {
+    /// The camera.
+    pub camera: Camera,
+    /// Colours and sizes.
+    pub style: Style,
+    /// Bounds (min, max) of the rest mesh.
+    pub bounds: (Vec3, Vec3),
+}
+
+impl View {
+    /// The view of a scene: its `[camera]` (or a framing of `bounds` for `aspect`) and
+    /// its `[render]` style.
+    pub fn for_scene(scene: &exploder_sim::Scene, bounds: (Vec3, Vec3), aspect: f32) -> View {
+        View {
+            camera: Camera::for_scene(scene.camera.as_ref(), bounds, aspect),
+            style: Style::for_scene(scene.render.as_ref()),
+            bounds,
+        }
+    }
+
+    /// The mesh's bounding radius (markers are sized relative to it).
+    pub fn scale(&self) -> f32 {
+        bounds_radius(self.bounds)
+    }
+}
+
+/// Pipelines and per-frame buffers on one device. Draws into any [`RenderTarget`] made
+/// with the same sample count.
+#[derive(Debug)]
+pub struct Renderer {
+    samples: u32,
+    pipelines: Pipelines,
+    uniforms: wgpu::Buffer,
+    frame_bind: wgpu::BindGroup,
+    /// For the ball and the scene's bombs.
+    sphere_fine: SphereMesh,
+    /// For the many small markers of spawned bombs.
+    sphere_coarse: SphereMesh,
+    instances: wgpu::Buffer,
+    instance_capacity: u64,
+    /// Instances are ordered: markers with a hidden part, other large spheres, small
+    /// spheres; these are the ends of the first two groups and the total.
+    instance_groups: [u32; 3],
+    clear: wgpu::Color,
+    /// Grid line vertices, for the bounds they were built for; `None` without a grid.
+    grid: Option<((Vec3, Vec3), wgpu::Buffer, u32)>,
+}
+
+impl Renderer {
+    /// Builds the pipelines for `samples` samples per pixel (see
+    /// [`crate::supported_sample_count`]).
+    pub fn new(device: &wgpu::Device, samples: u32) -> Renderer {
+        let pipelines = Pipelines::new(device, samples);
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("exploder frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("exploder frame uniforms"),
+            layout: &pipelines.frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        let instance_capacity = 64;
+        Renderer {
+            samples,
+            instances: Self::instance_buffer(device, instance_capacity),
+            instance_capacity,
+            instance_groups: [0; 3],
+            pipelines,
+            uniforms,
+            frame_bind,
+            sphere_fine: SphereMesh::new(device, 24, 14),
+            sphere_coarse: SphereMesh::new(device, 8, 5),
+            clear: wgpu::Color::BLACK,
+            grid: None,
+        }
+    }
+
+    fn instance_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("exploder sphere instances"),
+            size: capacity * SPHERE_INSTANCE_BYTES,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Samples per pixel the pipelines were built for.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// A target of this renderer's sample count.
+    pub fn create_target(
+        &self,
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+    ) -> Result<RenderTarget, crate::RenderError> {
+        RenderTarget::new(device, width, height, self.samples)
+    }
+
+    pub(crate) fn chunk_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.pipelines.chunk_layout
+    }
+
+    /// Writes the frame's uniforms and sphere instances (queue writes, so they apply to
+    /// the next submission). `aspect` is the target's width / height.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        view: &View,
+        spheres: &[Sphere],
+        aspect: f32,
+    ) {
+        let u = FrameUniforms::new(&view.camera, &view.style, view.bounds, aspect);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        let [r, g, b] = view.style.background;
+        self.clear = wgpu::Color {
+            r: r as f64,
+            g: g as f64,
+            b: b as f64,
+            a: 1.0,
+        };
+        self.grid = match self.grid.take() {
+            _ if !view.style.grid => None,
+            Some(g) if g.0 == view.bounds => Some(g),
+            _ => {
+                let lines = grid_lines(view.bounds);
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("exploder grid lines"),
+                    contents: bytemuck::cast_slice(&lines),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                Some((view.bounds, buffer, lines.len() as u32))
+            }
+        };
+        // Spheres under this radius are drawn with the coarse mesh (a few pixels wide).
+        let small = SMALL_SPHERE * view.scale();
+        let group = |s: &Sphere| {
+            if s.hidden_alpha > 0.0 && s.radius >= small {
+                0
+            } else if s.radius >= small {
+                1
+            } else {
+                2
+            }
+        };
+        let mut ordered: Vec<&Sphere> = spheres.iter().collect();
+        ordered.sort_by_key(|s| group(s));
+        let count = |g: usize| ordered.iter().filter(|s| group(s) <= g).count() as u32;
+        self.instance_groups = [count(0), count(1), ordered.len() as u32];
+        let data: Vec<[f32; 12]> = ordered
+            .iter()
+            .map(|s| {
+                let [r, g, b] = s.color;
+                [
+                    s.centre.x,
+                    s.centre.y,
+                    s.centre.z,
+                    s.radius,
+                    r,
+                    g,
+                    b,
+                    s.alpha,
+                    s.emissive,
+                    s.specular,
+                    s.hidden_alpha,
+                    0.0,
+                ]
+            })
+            .collect();
+        if data.len() as u64 > self.instance_capacity {
+            self.instance_capacity = (data.len() as u64).next_power_of_two();
+            self.instances = Self::instance_buffer(device, self.instance_capacity);
+        }
+        if !data.is_empty() {
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&data));
+        }
+    }
+
+    /// Records the render pass: clear, fragments of every chunk (3 vertices each,
+    /// non-indexed), the grid, the hidden parts of spheres (faint), then the spheres;
+    /// resolves into `target`'s texture.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget,
+        chunks: &[ChunkBinding],
+    ) {
+        let (color, resolve) = target.color_attachment();
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("exploder frame"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: color,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(self.clear),
+                    store: if resolve.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: target.depth_view(),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        pass.set_bind_group(0, &self.frame_bind, &[]);
+        pass.set_pipeline(&self.pipelines.fragments);
+        for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
+            pass.set_bind_group(1, chunk.bind_group(), &[]);
+            pass.draw(0..chunk.fragments() * 3, 0..1);
+        }
+        if let Some((_, lines, count)) = &self.grid
+            && *count > 0
+        {
+            pass.set_pipeline(&self.pipelines.grid);
+            pass.set_vertex_buffer(0, lines.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        let [hidden, fine, all] = self.instance_groups;
+        if all > 0 {
+            pass.set_vertex_buffer(1, self.instances.slice(..));
+            // Hidden parts first (against the fragments' depth only), then the spheres.
+            if hidden > 0 {
+                pass.set_pipeline(&self.pipelines.hidden_spheres);
+                draw_spheres(&mut pass, &self.sphere_fine, 0..hidden);
+            }
+            pass.set_pipeline(&self.pipelines.spheres);
+            draw_spheres(&mut pass, &self.sphere_fine, 0..fine);
+            draw_spheres(&mut pass, &self.sphere_coarse, fine..all);
+        }
+    }
+}
+
+/// Draws `instances` of `mesh` with the pipeline already set.
+fn draw_spheres(pass: &mut wgpu::RenderPass<'_>, mesh: &SphereMesh, instances: Range<u32>) {
+    if !instances.is_empty() {
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed(0..mesh.index_count, 0, instances);
+    }
+}

@@ -1,0 +1,127 @@
+//! Where fragments are drawn from: storage buffers in the simulation's AoSoA layout,
+//! either the GPU simulation's own (no copy) or uploads of the CPU state.
+
+use exploder_sim::Fragments;
+use exploder_sim::fragments::{LANES, RestBlock, StateBlock};
+use wgpu::util::DeviceExt;
+
+use crate::renderer::Renderer;
+
+/// One chunk of fragments bound for drawing: its rest and state buffers hold blocks of
+/// [`LANES`] fragments, starting with the chunk's first fragment.
+#[derive(Debug)]
+pub struct ChunkBinding {
+    bind_group: wgpu::BindGroup,
+    fragments: u32,
+}
+
+impl ChunkBinding {
+    /// Binds `rest` (whole [`RestBlock`]s) and `state` (whole [`StateBlock`]s) holding
+    /// `fragments` fragments. Both buffers need `STORAGE` usage; they are read only.
+    pub fn new(
+        device: &wgpu::Device,
+        renderer: &Renderer,
+        rest: &wgpu::Buffer,
+        state: &wgpu::Buffer,
+        fragments: u32,
+    ) -> ChunkBinding {
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("exploder fragment chunk"),
+            layout: renderer.chunk_layout(),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: rest.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: state.as_entire_binding(),
+                },
+            ],
+        });
+        ChunkBinding {
+            bind_group,
+            fragments,
+        }
+    }
+
+    /// Fragments in the chunk.
+    pub fn fragments(&self) -> u32 {
+        self.fragments
+    }
+
+    pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
+    }
+}
+
+/// The largest number of blocks one chunk may hold on `device` (storage binding and
+/// buffer size limits; the rest buffer is the larger of the two).
+pub fn max_blocks_per_chunk(device: &wgpu::Device) -> usize {
+    let l = device.limits();
+    let bytes = l.max_storage_buffer_binding_size.min(l.max_buffer_size);
+    (bytes / std::mem::size_of::<RestBlock>() as u64).max(1) as usize
+}
+
+/// CPU fragments uploaded into buffers of the simulation's layout: rest once, state
+/// on every [`CpuFragments::upload_state`].
+#[derive(Debug)]
+pub struct CpuFragments {
+    chunks: Vec<CpuChunk>,
+    bindings: Vec<ChunkBinding>,
+}
+
+#[derive(Debug)]
+struct CpuChunk {
+    first_block: usize,
+    blocks: usize,
+    state: wgpu::Buffer,
+}
+
+impl CpuFragments {
+    /// Uploads the rest geometry and the current state of `fragments`, split into
+    /// chunks that fit the device's binding limits.
+    pub fn new(device: &wgpu::Device, renderer: &Renderer, fragments: &Fragments) -> CpuFragments {
+        let per_chunk = max_blocks_per_chunk(device);
+        let total_blocks = fragments.rest.len();
+        let mut chunks = Vec::new();
+        let mut bindings = Vec::new();
+        let mut first_block = 0;
+        while first_block < total_blocks {
+            let blocks = per_chunk.min(total_blocks - first_block);
+            let range = first_block..first_block + blocks;
+            let rest = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("exploder rest (cpu upload)"),
+                contents: bytemuck::cast_slice(&fragments.rest[range.clone()]),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+            let state = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("exploder state (cpu upload)"),
+                contents: bytemuck::cast_slice(&fragments.state[range]),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            });
+            let count = (fragments.len() - first_block * LANES).min(blocks * LANES) as u32;
+            bindings.push(ChunkBinding::new(device, renderer, &rest, &state, count));
+            chunks.push(CpuChunk {
+                first_block,
+                blocks,
+                state,
+            });
+            first_block += blocks;
+        }
+        CpuFragments { chunks, bindings }
+    }
+
+    /// Copies the current state of `fragments` (the same fragments as at creation).
+    pub fn upload_state(&self, queue: &wgpu::Queue, fragments: &Fragments) {
+        for c in &self.chunks {
+            let blocks: &[StateBlock] = &fragments.state[c.first_block..c.first_block + c.blocks];
+            queue.write_buffer(&c.state, 0, bytemuck::cast_slice(blocks));
+        }
+    }
+
+    /// The chunks to pass to [`Renderer::encode`].
+    pub fn bindings(&self) -> &[ChunkBinding] {
+        &self.bindings
+    }
+}

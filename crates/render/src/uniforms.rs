@@ -1,0 +1,73 @@
+//! The per-frame uniform block shared by every render pipeline.
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::grid::grid_placement;
+use crate::style::Style;
+
+/// Keep in sync with `struct Frame` in `shaders/render_common.wgsl`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct FrameUniforms {
+    /// World to clip space, column major.
+    pub view_proj: [[f32; 4]; 4],
+    /// xyz: camera position.
+    pub eye: [f32; 4],
+    /// xyz: unit direction toward the key light; w: strength.
+    pub key_light: [f32; 4],
+    /// xyz: unit direction toward the fill light; w: strength.
+    pub fill_light: [f32; 4],
+    /// rgb: ambient term.
+    pub ambient: [f32; 4],
+    /// rgb: fragment colour; a: fragment specular strength.
+    pub fragment_color: [f32; 4],
+    /// rgb: grid line colour; a: line opacity.
+    pub grid_color: [f32; 4],
+    /// xyz: grid centre (y = ground height); w: half side of the grid square.
+    pub grid_centre: [f32; 4],
+    /// x: line spacing (informative; the lines are geometry).
+    pub grid_params: [f32; 4],
+}
+
+impl FrameUniforms {
+    /// The uniforms for `camera` and `style` on an image of `aspect` = width / height,
+    /// with the grid under `bounds` (the rest mesh's min and max).
+    pub fn new(camera: &Camera, style: &Style, bounds: (Vec3, Vec3), aspect: f32) -> FrameUniforms {
+        // Lights are placed relative to the camera, so every camera sees a lit front:
+        // the key from the upper left, the fill from the lower right and behind.
+        let forward = (camera.target - camera.eye).normalize_or_zero();
+        let up = camera.up();
+        let right = forward.cross(up).normalize_or_zero();
+        let up = right.cross(forward);
+        let key = (-forward * 0.55 + up * 0.65 - right * 0.55).normalize_or_zero();
+        let fill = (-forward * 0.2 - up * 0.3 + right * 0.8).normalize_or_zero();
+        let (centre, half, spacing) = grid_placement(bounds);
+        let [r, g, b] = style.fragment_color;
+        let [gr, gg, gb] = style.grid_color;
+        let amb = style.ambient;
+        FrameUniforms {
+            view_proj: camera.view_projection(aspect).to_cols_array_2d(),
+            eye: camera.eye.extend(1.0).to_array(),
+            key_light: key.extend(style.key_light).to_array(),
+            fill_light: fill.extend(style.fill_light).to_array(),
+            ambient: [amb, amb, amb * 1.08, 0.0],
+            fragment_color: [r, g, b, style.fragment_specular],
+            grid_color: [gr, gg, gb, 0.45],
+            grid_centre: [centre.x, centre.y, centre.z, half],
+            grid_params: [spacing, 0.0, 0.0, 0.0],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_block_is_sixteen_byte_aligned() {
+        assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 8 * 16);
+    }
+}
