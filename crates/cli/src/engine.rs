@@ -1,7 +1,6 @@
 //! Engine selection shared by `simulate`, `render` and `bench`: the CPU reference or the
 //! GPU compute engine, behind one small interface.
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuSimulation};
@@ -160,13 +159,4 @@ impl Engine {
     pub fn cpu(&self) -> &Simulation {
         &self.cpu
     }
-}
-
-/// A temporary name beside `path` for writing it atomically.
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }

@@ -10,7 +10,7 @@ use exploder_sim::Fragments;
 /// Writes the current fragment triangles to `path` (through a temporary file, renamed
 /// at the end, so a failed run leaves no partial file).
 pub fn write_obj(path: &Path, frags: &Fragments, comment: &str) -> anyhow::Result<()> {
-    let tmp = crate::engine::temp_path(path);
+    let tmp = exploder_render::output::temp_path_for(path);
     let write = || -> std::io::Result<()> {
         let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
         writeln!(w, "# {comment}")?;
@@ -27,9 +27,9 @@ pub fn write_obj(path: &Path, frags: &Fragments, comment: &str) -> anyhow::Resul
         std::fs::rename(&tmp, path)
     };
     write()
-        .map_err(|e| {
+        .inspect_err(|_| {
+            // Best effort: the write error is what the user needs to see.
             let _ = std::fs::remove_file(&tmp);
-            e
         })
         .with_context(|| format!("{}: could not write OBJ", path.display()))
 }
