@@ -1,4 +1,6 @@
-#![allow(missing_docs)]
+//! Fragment-steps per second of the CPU reference on the synthetic benchmark scene:
+//! `cargo run --release -p exploder-sim --example steps -- [FRAGMENTS]` (default 1M,
+//! 2 active bombs, 10 timed steps; `RAYON_NUM_THREADS=1` for one core).
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
