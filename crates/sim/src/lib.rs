@@ -18,6 +18,8 @@ pub mod error;
 pub mod fragments;
 pub mod lanes;
 pub mod mesh;
+#[cfg(target_arch = "x86_64")]
+mod rk4_avx2;
 pub mod rk4_step;
 pub mod scene;
 pub mod simulation;

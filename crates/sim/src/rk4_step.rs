@@ -119,6 +119,34 @@ fn rk4_blocks(rest: &[RestBlock], state: &mut [StateBlock], b: &StageBombs, h: f
     }
 }
 
+/// [`rk4_step`] through the portable `F8` path even where AVX2 exists, so tests can
+/// check that both paths give the same bits.
+#[doc(hidden)]
+pub fn rk4_step_portable(frags: &mut Fragments, bombs: &StageBombs, st: &StageTimes) {
+    let Fragments { rest, state, .. } = frags;
+    rk4_blocks(rest, state, bombs, st.h);
+}
+
+/// Runs [`crate::rk4_avx2::rk4_blocks`] where the CPU has AVX2, else the portable path.
+#[cfg(target_arch = "x86_64")]
+fn rk4_blocks_dispatch(rest: &[RestBlock], state: &mut [StateBlock], b: &StageBombs, h: f32) {
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU supports AVX2, checked on the line above.
+        unsafe {
+            crate::rk4_avx2::rk4_blocks(rest, state, b, h)
+        }
+    } else {
+        rk4_blocks(rest, state, b, h)
+    }
+}
+
+/// The portable path on every other architecture.
+#[cfg(not(target_arch = "x86_64"))]
+fn rk4_blocks_dispatch(rest: &[RestBlock], state: &mut [StateBlock], b: &StageBombs, h: f32) {
+    rk4_blocks(rest, state, b, h)
+}
+
 /// Blocks handed to one rayon task: large enough to amortise scheduling.
 const BLOCKS_PER_TASK: usize = 256;
 
@@ -129,5 +157,5 @@ pub fn rk4_step(frags: &mut Fragments, bombs: &StageBombs, st: &StageTimes) {
     let Fragments { rest, state, .. } = frags;
     rest.par_chunks(BLOCKS_PER_TASK)
         .zip(state.par_chunks_mut(BLOCKS_PER_TASK))
-        .for_each(|(r, s)| rk4_blocks(r, s, bombs, h));
+        .for_each(|(r, s)| rk4_blocks_dispatch(r, s, bombs, h));
 }

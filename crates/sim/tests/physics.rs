@@ -4,7 +4,7 @@
 use exploder_sim::accel::{accel_block, active_bombs, fragment_acceleration};
 use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step};
+use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step, rk4_step_portable};
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
 
@@ -187,6 +187,7 @@ fn block_step_equals_scalar_reference_bitwise() {
         })
         .collect();
     let mut frags = Fragments::from_triangles(&tris);
+    let mut portable = frags.clone();
     let h = 1.0 / 240.0;
     let mut stage = StageBombs::default();
     for s in 0..40 {
@@ -204,6 +205,11 @@ fn block_step_equals_scalar_reference_bitwise() {
             .collect();
         stage.prepare(&bombs, &st);
         rk4_step(&mut frags, &stage, &st);
+        rk4_step_portable(&mut portable, &stage, &st);
+        assert_eq!(
+            frags.state, portable.state,
+            "SIMD dispatch and portable path, step {s}"
+        );
         for (i, (x, u)) in expected.iter().enumerate() {
             assert_eq!(frags.displacement(i), *x, "step {s} fragment {i}");
             assert_eq!(frags.velocity(i), *u, "step {s} fragment {i}");
