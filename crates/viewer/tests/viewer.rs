@@ -191,13 +191,26 @@ fn a_broken_mesh_shows_an_error_and_keeps_the_scene() {
     h.get_by_label_contains("could not open");
     assert_eq!(*h.state().scene(), before, "the previous scene stays");
     assert_eq!(h.state().engine().fragment_count(), fragments);
-    // A file that does not exist, and a scene whose mesh is missing, likewise.
+    // A file that does not exist, and a scene whose mesh is missing, likewise. Each in
+    // a fresh harness, so the path field starts empty (no select-all needed).
+    let mut h = harness(two_bombs());
     enter_path(&mut h, "open", &dir.path().join("missing.obj"), "Open");
-    assert!(h.state().error().is_some_and(|e| e.contains("missing.obj")));
+    let error = h.state().error().map(str::to_owned);
+    assert!(
+        error.as_deref().is_some_and(|e| e.contains("missing.obj")),
+        "{error:?}"
+    );
+    assert_eq!(*h.state().scene(), before, "the previous scene stays");
     let scene = dir.path().join("bad.toml");
     std::fs::write(&scene, "[mesh]\npath = \"nowhere.obj\"\n").unwrap();
+    let mut h = harness(two_bombs());
     enter_path(&mut h, "open", &scene, "Open");
-    assert!(h.state().error().is_some_and(|e| e.contains("nowhere.obj")));
+    let error = h.state().error().map(str::to_owned);
+    assert!(
+        error.as_deref().is_some_and(|e| e.contains("nowhere.obj")),
+        "{error:?}"
+    );
+    assert_eq!(*h.state().scene(), before, "the previous scene stays");
     assert_eq!(*h.state().scene(), before);
 }
 
