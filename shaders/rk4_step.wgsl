@@ -1,5 +1,11 @@
-// One classical RK4 step per fragment (SPEC §3). GPU twin of `crates/sim/src/rk4_step.rs`
-// (`rk4_fragment`); `bomb.wgsl` and `accel.wgsl` are prepended.
+// Classical RK4 steps per fragment (SPEC §3). GPU twin of `crates/sim/src/rk4_step.rs`;
+// `bomb.wgsl` and `accel.wgsl` are prepended. Two entry points:
+// - `rk4_step`: one step, bombs read from the bomb buffer and tested for activity in
+//   the kernel (twin of `rk4_fragment`). Used when the GPU may have spawned bombs that
+//   the host does not know (ball scenes), or too many bombs are active at once.
+// - `rk4_steps`: up to 64 steps per dispatch over a window of bombs that the host
+//   knows, in a uniform `StepPlan` (twin of `rk4_blocks` with its `StageBombs`). The
+//   fragment stays in registers across the steps.
 //
 // Buffers are the CPU's AoSoA blocks unchanged: keep in sync with
 // `exploder_sim::fragments::{RestBlock, StateBlock}`. Fragment i of a chunk is block
@@ -42,6 +48,37 @@ struct ChunkInfo {
 @group(0) @binding(4) var<uniform> step: StepParams;
 @group(0) @binding(5) var<uniform> chunk: ChunkInfo;
 
+// Keep in sync with `WindowBomb` in crates/gpu/src/plan.rs: a `Bomb` in vec4s, since
+// uniform arrays need a 16-byte stride.
+struct WindowBomb {
+    origin_start: vec4<f32>,
+    duration_abc: vec4<f32>,
+    expansion: vec4<f32>,
+}
+
+// Keep in sync with `PlanHeader`, `PLAN_MAX_BOMBS` and `StepPlan::to_bytes` in
+// crates/gpu/src/plan.rs.
+struct StepPlan {
+    first_step: u32,
+    steps: u32,
+    h: f32,
+    hh: f32,
+    h6: f32,
+    count: u32,
+    _pad0: u32,
+    _pad1: u32,
+    bombs: array<WindowBomb, 256>,
+}
+
+// Bombs of the window when the pipeline is specialised to a count (the loop over them
+// is then unrolled and every bomb field is one load shared by all lanes: software
+// drivers fetch a uniform at a dynamic index lane by lane); `DYNAMIC_COUNT` reads
+// `plan.count` instead.
+override BOMBS: u32 = 0u;
+override DYNAMIC_COUNT: bool = true;
+
+@group(0) @binding(6) var<uniform> plan: StepPlan;
+
 fn bomb_count() -> u32 {
     return min(control.bomb_count, arrayLength(&bombs));
 }
@@ -51,15 +88,36 @@ fn rest_vertex(b: u32, l: u32, j: u32) -> vec3<f32> {
     return vec3<f32>(rest[base], rest[base + 8u], rest[base + 16u]);
 }
 
-// 64 threads per workgroup; large dispatches are 2D (x × y workgroups) to respect
-// max_compute_workgroups_per_dimension.
+// Row `row` (0: x, 3: u) of lane `l` of state block `b`, as a vector.
+fn state_rows(b: u32, l: u32, row: u32) -> vec3<f32> {
+    let base = b * 48u + row * 8u + l;
+    return vec3<f32>(state[base], state[base + 8u], state[base + 16u]);
+}
+
+fn store_state(b: u32, l: u32, x: vec3<f32>, u: vec3<f32>) {
+    let sb = b * 48u + l;
+    state[sb] = x.x;
+    state[sb + 8u] = x.y;
+    state[sb + 16u] = x.z;
+    state[sb + 24u] = u.x;
+    state[sb + 32u] = u.y;
+    state[sb + 40u] = u.z;
+}
+
+// The fragment lane of this thread; large dispatches are 2D (x × y workgroups of 64)
+// to respect max_compute_workgroups_per_dimension.
+fn lane_index(wid: vec3<u32>, nwg: vec3<u32>, lid: u32) -> u32 {
+    return (wid.y * nwg.x + wid.x) * 64u + lid;
+}
+
+// One step per thread (one fragment lane), 64 threads per workgroup.
 @compute @workgroup_size(64)
 fn rk4_step(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
-    let i = (wid.y * nwg.x + wid.x) * 64u + lid;
+    let i = lane_index(wid, nwg, lid);
     if (i >= chunk.blocks * 8u) {
         return;
     }
@@ -68,9 +126,8 @@ fn rk4_step(
     let r0 = rest_vertex(b, l, 0u);
     let r1 = rest_vertex(b, l, 1u);
     let r2 = rest_vertex(b, l, 2u);
-    let sb = b * 48u + l;
-    let x = vec3<f32>(state[sb], state[sb + 8u], state[sb + 16u]);
-    let u = vec3<f32>(state[sb + 24u], state[sb + 32u], state[sb + 40u]);
+    let x = state_rows(b, l, 0u);
+    let u = state_rows(b, l, 3u);
 
     let h = step.h;
     let hh = step.hh;
@@ -84,11 +141,122 @@ fn rk4_step(
     let k4u = fragment_acceleration(step.t1, r0, r1, r2, x + k3x * h);
     let x1 = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * step.h6;
     let u1 = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * step.h6;
+    store_state(b, l, x1, u1);
+}
 
-    state[sb] = x1.x;
-    state[sb + 8u] = x1.y;
-    state[sb + 16u] = x1.z;
-    state[sb + 24u] = u1.x;
-    state[sb + 32u] = u1.y;
-    state[sb + 40u] = u1.z;
+// The largest f32: the reach limit of a bomb with `p = +inf` (every finite distance).
+const EVERYWHERE: f32 = 3.40282347e38;
+
+// Fade `1 − δ/ε` (0 while the bomb is not active at `t`) and reach limit (`δ·p`, or
+// `EVERYWHERE` for `p = +inf`) of a bomb.
+fn bomb_fade(bomb: WindowBomb, t: f32) -> vec2<f32> {
+    let duration = bomb.duration_abc.x;
+    let delta = t - bomb.origin_start.w;
+    let on = delta >= 0.0 && delta < duration;
+    let p = bomb.expansion.x;
+    return vec2<f32>(select(0.0, 1.0 - delta / duration, on), select(delta * p, EVERYWHERE, is_inf(p)));
+}
+
+// `g_k(t, q)` of one vertex as the CPU's block loop computes it: `diff · fade/(d·denom)`
+// where `0 < d ≤ limit`, else 0 (`keep_where_in`, crates/sim/src/lanes.rs).
+fn window_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limit: f32) -> vec3<f32> {
+    let diff = q - o;
+    let d = sqrt(diff.x * diff.x + diff.y * diff.y + diff.z * diff.z);
+    let denom = a * (d * d) + b * d + c;
+    let w = fade / (d * denom);
+    return diff * select(0.0, w, d > 0.0 && d <= limit);
+}
+
+// Fades and reaches of an unrolled window's bombs at one stage time: computed once per
+// time and reused by the stages that share it (a division per bomb saved each time).
+// Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
+struct StageFade {
+    fade: array<f32, 8>,
+    limit: array<f32, 8>,
+}
+
+fn stage_fade(t: f32) -> StageFade {
+    var f: StageFade;
+    if (!DYNAMIC_COUNT) {
+        for (var k = 0u; k < BOMBS; k++) {
+            let fr = bomb_fade(plan.bombs[k], t);
+            f.fade[k] = fr.x;
+            f.limit[k] = fr.y;
+        }
+    }
+    return f;
+}
+
+// `A_i(t)` from the window's bombs: twin of `accel_block` (crates/sim/src/accel.rs)
+// with `active_bombs` done per lane. A bomb that is not active at `t` (or whose reach
+// is still 0) gets fade 0 or weight 0: it adds ±0, which leaves every sum's bits as if
+// it had been skipped, so the sums are the CPU's. `st` holds the fades of `t` for
+// unrolled windows; the dynamic loop computes them in place.
+fn window_acceleration(t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
+    var p0 = vec3<f32>(0.0);
+    var p1 = vec3<f32>(0.0);
+    var p2 = vec3<f32>(0.0);
+    let q0 = r0 + x;
+    let q1 = r1 + x;
+    let q2 = r2 + x;
+    let n = select(BOMBS, plan.count, DYNAMIC_COUNT);
+    for (var k = 0u; k < n; k++) {
+        let bomb = plan.bombs[k];
+        let o = bomb.origin_start.xyz;
+        let fr = select(vec2<f32>(st.fade[min(k, 7u)], st.limit[min(k, 7u)]), bomb_fade(bomb, t), DYNAMIC_COUNT);
+        let a = bomb.duration_abc.y;
+        let b = bomb.duration_abc.z;
+        let c = bomb.duration_abc.w;
+        p0 += window_term(q0, o, a, b, c, fr.x, fr.y);
+        p1 += window_term(q1, o, a, b, c, fr.x, fr.y);
+        p2 += window_term(q2, o, a, b, c, fr.x, fr.y);
+    }
+    return ((p0 + p1) + p2) * ONE_THIRD;
+}
+
+// `plan.steps` steps of one fragment per thread, dispatched like `rk4_step`. State is
+// read once and written once: the steps in between stay in registers. Stage times are
+// the CPU's products `s·h` (exact: the host keeps step numbers below 2^24 here).
+@compute @workgroup_size(64)
+fn rk4_steps(
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    let i = lane_index(wid, nwg, lid);
+    if (i >= chunk.blocks * 8u) {
+        return;
+    }
+    let b = i / 8u;
+    let l = i % 8u;
+    let r0 = rest_vertex(b, l, 0u);
+    let r1 = rest_vertex(b, l, 1u);
+    let r2 = rest_vertex(b, l, 2u);
+    var x = state_rows(b, l, 0u);
+    var u = state_rows(b, l, 3u);
+
+    let h = plan.h;
+    let hh = plan.hh;
+    // Step s + 1's first stage time is step s's last: (s + 1)·h, the same product.
+    var t0 = f32(plan.first_step) * h;
+    var f0 = stage_fade(t0);
+    for (var s = 0u; s < plan.steps; s++) {
+        let t_half = t0 + hh;
+        let t1 = f32(plan.first_step + s + 1u) * h;
+        let fh = stage_fade(t_half);
+        let f1 = stage_fade(t1);
+        let k1x = u;
+        let k1u = window_acceleration(t0, f0, r0, r1, r2, x);
+        let k2x = u + k1u * hh;
+        let k2u = window_acceleration(t_half, fh, r0, r1, r2, x + k1x * hh);
+        let k3x = u + k2u * hh;
+        let k3u = window_acceleration(t_half, fh, r0, r1, r2, x + k2x * hh);
+        let k4x = u + k3u * h;
+        let k4u = window_acceleration(t1, f1, r0, r1, r2, x + k3x * h);
+        x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * plan.h6;
+        u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * plan.h6;
+        t0 = t1;
+        f0 = f1;
+    }
+    store_state(b, l, x, u);
 }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
-use exploder_gpu::{BackendChoice, GpuContext, GpuSimulation};
+use exploder_gpu::{BackendChoice, GpuContext, GpuOptions, GpuSimulation};
 use exploder_sim::fragments::{Fragments, StateBlock};
 use exploder_sim::{Bomb, Simulation};
 use glam::Vec3;
@@ -215,9 +215,22 @@ pub fn check_parity(
     steps: u64,
     rel_tol: f32,
 ) -> Result<Parity, String> {
+    check_parity_with(ctx, case, sim, steps, rel_tol, GpuOptions::default())
+}
+
+/// [`check_parity`] with the GPU simulation built with `opts`.
+pub fn check_parity_with(
+    ctx: &GpuContext,
+    case: &str,
+    sim: &Simulation,
+    steps: u64,
+    rel_tol: f32,
+    opts: GpuOptions,
+) -> Result<Parity, String> {
     let radius = bounding_radius(&sim.fragments).max(f32::MIN_POSITIVE);
     let tol = rel_tol * radius;
-    let mut gpu = GpuSimulation::new(ctx, sim).map_err(|e| format!("{case}: upload: {e}"))?;
+    let mut gpu =
+        GpuSimulation::with_options(ctx, sim, opts).map_err(|e| format!("{case}: upload: {e}"))?;
     let mut cpu = sim.clone();
     gpu.run_steps(steps)
         .map_err(|e| format!("{case}: GPU run: {e}"))?;

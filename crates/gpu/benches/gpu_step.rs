@@ -1,14 +1,16 @@
 //! GPU steps at 10k, 100k and 1M fragments with 2 active bombs, waiting for completion
-//! (the same scenes as exploder-sim's `rk4_step` bench). Criterion reports elements
-//! (= fragment-steps) per second. Without an adapter the bench says so and does nothing.
+//! (the same scenes as exploder-sim's `rk4_step` bench), with the default engine
+//! (`rk4_steps`, many steps per dispatch) and with the one-step kernel `rk4_step`
+//! alone. Criterion reports elements (= fragment-steps) per second. Without an adapter
+//! the bench says so and does nothing.
 #![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use exploder_gpu::{BackendChoice, GpuContext, GpuSimulation};
+use exploder_gpu::{BackendChoice, GpuContext, GpuOptions, GpuSimulation};
 use exploder_sim::synthetic::bench_simulation;
 
-/// Steps per measured iteration: one submission, one wait.
-const STEPS: u64 = 4;
+/// Steps per measured iteration (as `exploder bench`): one submission, one wait.
+const STEPS: u64 = 20;
 
 fn gpu_step(c: &mut Criterion) {
     let ctx = match GpuContext::new(BackendChoice::Auto) {
@@ -19,11 +21,24 @@ fn gpu_step(c: &mut Criterion) {
         }
     };
     eprintln!("gpu_step on {}", ctx.summary);
-    let mut group = c.benchmark_group("gpu_step_2_bombs");
+    let one_step = GpuOptions {
+        max_fused_steps: 0,
+        ..GpuOptions::default()
+    };
+    for (name, opts) in [
+        ("gpu_steps_2_bombs", GpuOptions::default()),
+        ("gpu_one_step_2_bombs", one_step),
+    ] {
+        bench_group(c, &ctx, name, opts);
+    }
+}
+
+fn bench_group(c: &mut Criterion, ctx: &GpuContext, name: &str, opts: GpuOptions) {
+    let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for n in [10_000usize, 100_000, 1_000_000] {
         let sim = bench_simulation(n, 2);
-        let Ok(mut g) = GpuSimulation::new(&ctx, &sim) else {
+        let Ok(mut g) = GpuSimulation::with_options(ctx, &sim, opts) else {
             eprintln!("gpu_step: could not upload {n} fragments");
             continue;
         };

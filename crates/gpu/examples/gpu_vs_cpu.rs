@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use exploder_gpu::chunk::{max_blocks_per_chunk, plan_chunks};
-use exploder_gpu::{BackendChoice, GpuContext, bench_gpu};
+use exploder_gpu::{BackendChoice, GpuContext, GpuOptions, bench_gpu, bench_gpu_with};
 use exploder_sim::synthetic::bench_simulation;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -38,10 +38,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let r = bench_gpu(&ctx, &sim, steps)?;
     println!(
-        "GPU: {:.3} s = {:.3e} fragment-steps/s ({:.0} MB/s of fragment traffic at 84 B/fragment-step)",
-        r.seconds,
-        r.fragment_steps_per_second,
-        r.fragment_steps_per_second * 84.0 / 1e6
+        "GPU, fused steps (rk4_steps): {:.3} s = {:.3e} fragment-steps/s",
+        r.seconds, r.fragment_steps_per_second
+    );
+    let one = GpuOptions {
+        max_fused_steps: 0,
+        ..GpuOptions::default()
+    };
+    let r = bench_gpu_with(&ctx, &sim, steps, one)?;
+    println!(
+        "GPU, one step per dispatch (rk4_step): {:.3} s = {:.3e} fragment-steps/s",
+        r.seconds, r.fragment_steps_per_second
     );
     sim.step(); // the same warm-up as bench_gpu
     let t = Instant::now();

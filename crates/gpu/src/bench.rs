@@ -6,7 +6,7 @@ use exploder_sim::Simulation;
 
 use crate::context::{AdapterSummary, GpuContext};
 use crate::error::GpuError;
-use crate::simulation::GpuSimulation;
+use crate::simulation::{GpuOptions, GpuSimulation};
 
 /// How fast the GPU stepped a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,7 +27,18 @@ pub struct BenchResult {
 /// One untimed step first takes pipeline warm-up (driver JIT, first-use allocation)
 /// out of the figure; the timed steps start one step later than `sim`.
 pub fn bench_gpu(ctx: &GpuContext, sim: &Simulation, steps: u64) -> Result<BenchResult, GpuError> {
-    let mut gpu = GpuSimulation::new(ctx, sim)?;
+    bench_gpu_with(ctx, sim, steps, GpuOptions::default())
+}
+
+/// [`bench_gpu`] with explicit [`GpuOptions`] (for example `max_fused_steps: 0`, to
+/// time the one-step kernel alone).
+pub fn bench_gpu_with(
+    ctx: &GpuContext,
+    sim: &Simulation,
+    steps: u64,
+    opts: GpuOptions,
+) -> Result<BenchResult, GpuError> {
+    let mut gpu = GpuSimulation::with_options(ctx, sim, opts)?;
     gpu.run_steps(1)?;
     gpu.wait_idle()?;
     let start = Instant::now();

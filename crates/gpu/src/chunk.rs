@@ -6,6 +6,7 @@ use exploder_sim::fragments::{RestBlock, StateBlock};
 
 use crate::kernels::Kernels;
 use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, StepParams, WORKGROUP};
+use crate::plan::PLAN_BYTES;
 
 /// One run of whole fragment blocks with its own buffers, in the CPU's AoSoA layout:
 /// fragment `first_fragment + i` is block `i / 8`, lane `i % 8` of `rest` and `state`.
@@ -27,6 +28,7 @@ pub struct FragmentChunk {
     pub blocks: u32,
     // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,
+    pub(crate) steps_bind: wgpu::BindGroup,
     pub(crate) contact_bind: wgpu::BindGroup,
     pub(crate) scan_bind: wgpu::BindGroup,
 }
@@ -65,6 +67,8 @@ pub(crate) struct Shared<'a> {
     pub bombs: &'a wgpu::Buffer,
     pub control: &'a wgpu::Buffer,
     pub params: &'a wgpu::Buffer,
+    /// `StepPlan` slots of `rk4_steps` (bound at dynamic offsets).
+    pub plans: &'a wgpu::Buffer,
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
     pub strengths: &'a [f32],
@@ -170,6 +174,23 @@ impl FragmentChunk {
                 entire(5, &info),
             ],
         });
+        let steps_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("rk4_steps"),
+            layout: &shared.kernels.steps_layout,
+            entries: &[
+                entire(0, &rest_buf),
+                entire(1, &state_buf),
+                entire(5, &info),
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: shared.plans,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(PLAN_BYTES),
+                    }),
+                },
+            ],
+        });
         let contact_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ball_contact"),
             layout: &shared.kernels.contact_layout,
@@ -203,6 +224,7 @@ impl FragmentChunk {
             fragments,
             blocks,
             rk4_bind,
+            steps_bind,
             contact_bind,
             scan_bind,
         }

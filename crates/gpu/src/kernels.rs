@@ -3,6 +3,8 @@
 use wgpu::{BindGroupLayoutEntry, BindingType, BufferBindingType, ShaderStages};
 
 use crate::layout::StepParams;
+use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
+use std::sync::OnceLock;
 
 /// `shaders/bomb.wgsl`: `struct Bomb`, prepended to every kernel that reads bombs.
 pub const BOMB_WGSL: &str = include_str!("../../../shaders/bomb.wgsl");
@@ -38,20 +40,22 @@ fn storage(binding: u32, read_only: bool) -> BindGroupLayoutEntry {
     }
 }
 
-fn uniform(binding: u32, dynamic: bool) -> BindGroupLayoutEntry {
+/// A uniform binding; `slot` is the size of one slot of a buffer bound at a dynamic
+/// offset (`None`: bound whole, no dynamic offset).
+fn uniform(binding: u32, slot: Option<u64>) -> BindGroupLayoutEntry {
     BindGroupLayoutEntry {
         binding,
         visibility: ShaderStages::COMPUTE,
         ty: BindingType::Buffer {
             ty: BufferBindingType::Uniform,
-            has_dynamic_offset: dynamic,
-            min_binding_size: dynamic
-                .then(|| wgpu::BufferSize::new(size_of::<StepParams>() as u64))
-                .flatten(),
+            has_dynamic_offset: slot.is_some(),
+            min_binding_size: slot.and_then(wgpu::BufferSize::new),
         },
         count: None,
     }
 }
+
+const STEP_SLOT: Option<u64> = Some(size_of::<StepParams>() as u64);
 
 /// All pipelines of the simulation.
 #[derive(Debug)]
@@ -60,6 +64,13 @@ pub struct Kernels {
     pub rk4_layout: wgpu::BindGroupLayout,
     /// `rk4_step`.
     pub rk4: wgpu::ComputePipeline,
+    /// Layout of `rk4_steps`'s bind group: rest, state, chunk, plan.
+    pub steps_layout: wgpu::BindGroupLayout,
+    /// `rk4_steps` (several steps per dispatch over a window of bombs), compiled on
+    /// first use: index `n ≤ UNROLLED_MAX` is specialised to `n` bombs, the last one
+    /// reads the count from the plan.
+    steps: [OnceLock<wgpu::ComputePipeline>; UNROLLED_MAX + 2],
+    rk4_module: wgpu::ShaderModule,
     /// Layout of the contact kernels: rest, state, hit, bombs, masks, groups, step, chunk, ball, strength.
     pub contact_layout: wgpu::BindGroupLayout,
     /// `count_contacts`.
@@ -78,6 +89,16 @@ fn pipeline(
     module: &wgpu::ShaderModule,
     entry: &str,
 ) -> wgpu::ComputePipeline {
+    pipeline_with(device, layout, module, entry, &[])
+}
+
+fn pipeline_with(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+    constants: &[(&str, f64)],
+) -> wgpu::ComputePipeline {
     let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(entry),
         bind_group_layouts: &[Some(layout)],
@@ -88,7 +109,10 @@ fn pipeline(
         layout: Some(&pl),
         module,
         entry_point: Some(entry),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants,
+            ..Default::default()
+        },
         cache: None,
     })
 }
@@ -115,8 +139,17 @@ impl Kernels {
                 storage(1, false),
                 storage(2, true),
                 storage(3, true),
-                uniform(4, true),
-                uniform(5, false),
+                uniform(4, STEP_SLOT),
+                uniform(5, None),
+            ],
+        });
+        let steps_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("rk4_steps"),
+            entries: &[
+                storage(0, true),
+                storage(1, false),
+                uniform(5, None),
+                uniform(6, Some(PLAN_BYTES)),
             ],
         });
         let contact_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -128,24 +161,47 @@ impl Kernels {
                 storage(3, false),
                 storage(4, false),
                 storage(5, false),
-                uniform(6, true),
-                uniform(7, false),
-                uniform(8, false),
+                uniform(6, STEP_SLOT),
+                uniform(7, None),
+                uniform(8, None),
                 storage(9, true),
             ],
         });
         let scan_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("spawn_scan"),
-            entries: &[storage(0, false), storage(1, false), uniform(2, false)],
+            entries: &[storage(0, false), storage(1, false), uniform(2, None)],
         });
         Self {
             rk4: pipeline(device, &rk4_layout, &rk4_module, "rk4_step"),
+            steps: Default::default(),
+            steps_layout,
             count: pipeline(device, &contact_layout, &contact_module, "count_contacts"),
             scatter: pipeline(device, &contact_layout, &contact_module, "scatter_contacts"),
             scan: pipeline(device, &scan_layout, &scan_module, "scan_groups"),
+            rk4_module,
             rk4_layout,
             contact_layout,
             scan_layout,
         }
+    }
+
+    /// The `rk4_steps` pipeline for a window of `unrolled` bombs (`None`: any count),
+    /// compiled the first time it is asked for. Errors surface through the caller's
+    /// error scope.
+    pub fn steps(&self, device: &wgpu::Device, unrolled: Option<usize>) -> &wgpu::ComputePipeline {
+        let slot = unrolled.map_or(UNROLLED_MAX + 1, |n| n.min(UNROLLED_MAX));
+        self.steps[slot].get_or_init(|| {
+            let (count, dynamic) = match unrolled {
+                Some(n) => (n.min(UNROLLED_MAX) as f64, 0.0),
+                None => (0.0, 1.0),
+            };
+            pipeline_with(
+                device,
+                &self.steps_layout,
+                &self.rk4_module,
+                "rk4_steps",
+                &[("BOMBS", count), ("DYNAMIC_COUNT", dynamic)],
+            )
+        })
     }
 }

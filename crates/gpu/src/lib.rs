@@ -7,7 +7,7 @@
 //! renderer can draw straight from [`FragmentChunk`]s.
 //!
 //! Kernels (in `shaders/`): `rk4_step.wgsl` (with `accel.wgsl` prepended) advances every
-//! fragment; `ball_contact.wgsl` + `spawn_scan.wgsl` test contacts, push fragments out
+//! fragment, several steps per dispatch when the host knows every bomb ([`plan`]); `ball_contact.wgsl` + `spawn_scan.wgsl` test contacts, push fragments out
 //! and append spawned bombs in fragment order. The bomb count lives on the GPU, so
 //! steps follow each other without a CPU round trip.
 
@@ -17,11 +17,12 @@ pub mod context;
 pub mod error;
 pub mod kernels;
 pub mod layout;
+pub mod plan;
 pub mod probe;
 pub mod readback;
 pub mod simulation;
 
-pub use bench::{BenchResult, bench_gpu};
+pub use bench::{BenchResult, bench_gpu, bench_gpu_with};
 pub use chunk::FragmentChunk;
 pub use context::{AdapterSummary, BackendChoice, GpuContext};
 pub use error::GpuError;

@@ -6,15 +6,19 @@ use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
 use exploder_sim::fragments::Fragments;
-use exploder_sim::{Ball, Simulation};
+use exploder_sim::{Ball, Bomb, Simulation};
 
-use crate::chunk::{FragmentChunk, Shared, dispatch_dims, max_blocks_per_chunk, plan_chunks};
+use crate::chunk::{FragmentChunk, Shared, max_blocks_per_chunk, plan_chunks};
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
 use crate::kernels::Kernels;
 use crate::layout::{BOMB_BYTES, BallParams, Control, LANES, StepParams, spawn_strengths};
+use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
 mod download;
+mod submit;
+
+use submit::{Dispatch, PLAN_SLOTS};
 
 /// Knobs of [`GpuSimulation::with_options`]; the defaults suit every scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,6 +38,9 @@ pub struct GpuOptions {
     /// Fragment-steps per submission at most, so one submission stays short (well under
     /// a second on software drivers): large scenes get fewer steps per submission.
     pub fragment_steps_per_submit: u64,
+    /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
+    /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
+    pub max_fused_steps: u32,
 }
 
 impl Default for GpuOptions {
@@ -44,6 +51,7 @@ impl Default for GpuOptions {
             max_workgroups_per_dimension: None,
             steps_per_submit: 256,
             fragment_steps_per_submit: 1 << 25,
+            max_fused_steps: PLAN_MAX_STEPS,
         }
     }
 }
@@ -62,6 +70,12 @@ pub struct GpuSimulation {
     control: wgpu::Buffer,
     params: wgpu::Buffer,
     param_stride: u64,
+    plans: wgpu::Buffer,
+    plan_stride: u64,
+    max_fused_steps: u32,
+    /// Every bomb on the device, while the host knows them: from the upload until the
+    /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_steps`.
+    host_bombs: Option<Vec<Bomb>>,
     steps_per_submit: u32,
     max_dim: u32,
     ball: Option<Ball>,
@@ -137,8 +151,9 @@ impl GpuSimulation {
                 max: bomb_capacity,
             });
         }
-        let param_stride = (size_of::<StepParams>() as u64)
-            .next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
+        let align = u64::from(limits.min_uniform_buffer_offset_alignment);
+        let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
+        let plan_stride = PLAN_BYTES.next_multiple_of(align);
         let by_work =
             opts.fragment_steps_per_submit / (frags.rest.len() as u64 * u64::from(LANES)).max(1);
         let steps_per_submit = (by_work.min(u64::from(opts.steps_per_submit)) as u32).max(1);
@@ -170,6 +185,12 @@ impl GpuSimulation {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
+            let plans = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("step plans"),
+                size: plan_stride * PLAN_SLOTS as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
             let ball_params = sim.ball().map(BallParams::of).unwrap_or_default();
             let ball = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("ball"),
@@ -185,6 +206,7 @@ impl GpuSimulation {
                 bombs: &bombs,
                 control: &control,
                 params: &params,
+                plans: &plans,
                 ball: &ball,
                 strengths: &strengths,
             };
@@ -210,9 +232,9 @@ impl GpuSimulation {
                     )
                 })
                 .collect();
-            (kernels, chunks, bombs, control, params)
+            (kernels, chunks, bombs, control, params, plans)
         })?;
-        let (kernels, chunks, bombs, control, params) = built;
+        let (kernels, chunks, bombs, control, params, plans) = built;
         Ok(Self {
             device,
             queue: ctx.queue.clone(),
@@ -223,6 +245,10 @@ impl GpuSimulation {
             control,
             params,
             param_stride,
+            plans,
+            plan_stride,
+            max_fused_steps: opts.max_fused_steps.min(PLAN_MAX_STEPS),
+            host_bombs: Some(bombs_now.to_vec()),
             steps_per_submit,
             max_dim: opts
                 .max_workgroups_per_dimension
@@ -276,8 +302,10 @@ impl GpuSimulation {
     }
 
     /// Advances `n` steps: every step is RK4 for all chunks, then (when the ball exists
-    /// at `t + h`) the contact pass chunk by chunk. Steps are batched into submissions
-    /// ([`GpuOptions`]); nothing is read back unless the spawn capacity is bounded.
+    /// at `t + h`) the contact pass chunk by chunk. While the host knows every bomb and
+    /// the ball is off, runs of up to 64 steps take one `rk4_steps` dispatch per chunk
+    /// ([`crate::plan`]). Steps are batched into submissions ([`GpuOptions`]); nothing
+    /// is read back unless the spawn capacity is bounded.
     /// Returns once the work is submitted, except on GL, where it waits batch by batch.
     pub fn run_steps(&mut self, n: u64) -> Result<(), GpuError> {
         self.errors.check()?;
@@ -285,9 +313,9 @@ impl GpuSimulation {
         while done < n {
             let batch = (n - done).min(u64::from(self.steps_per_submit));
             let first = self.steps + done;
-            let index = scoped(&self.device, &self.errors, || {
-                self.submit_batch(first, batch)
-            })?;
+            let work = self.plan_batch(first, batch);
+            let index = scoped(&self.device, &self.errors, || self.submit_batch(&work))?;
+            let batch = work.iter().map(Dispatch::steps).sum::<u64>();
             if self.wait_each_batch {
                 self.device
                     .poll(wgpu::PollType::Wait {
@@ -303,56 +331,6 @@ impl GpuSimulation {
             self.check_capacity()?;
         }
         Ok(())
-    }
-
-    fn submit_batch(&self, first: u64, batch: u64) -> wgpu::SubmissionIndex {
-        let stride = self.param_stride as usize;
-        let mut bytes = vec![0u8; stride * batch as usize];
-        let params: Vec<StepParams> = (0..batch)
-            .map(|i| StepParams::of_step(first + i, self.step_size, self.ball.as_ref()))
-            .collect();
-        for (slot, p) in bytes.chunks_exact_mut(stride).zip(&params) {
-            slot[..size_of::<StepParams>()].copy_from_slice(bytemuck::bytes_of(p));
-        }
-        self.queue.write_buffer(&self.params, 0, &bytes);
-        let mut enc = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("steps"),
-            });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("steps"),
-                timestamp_writes: None,
-            });
-            for (i, p) in params.iter().enumerate() {
-                let offset = (i * stride) as u32;
-                pass.set_pipeline(&self.kernels.rk4);
-                for c in &self.chunks {
-                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
-                    let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-                if p.ball_on == 0 {
-                    continue;
-                }
-                // Chunk by chunk, so the scan of chunk k starts from the count that
-                // chunks 0..k left: bombs come out in global fragment order.
-                for c in &self.chunks {
-                    let (x, y) = dispatch_dims(c.contact_groups(), self.max_dim);
-                    pass.set_pipeline(&self.kernels.count);
-                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
-                    pass.dispatch_workgroups(x, y, 1);
-                    pass.set_pipeline(&self.kernels.scan);
-                    pass.set_bind_group(0, &c.scan_bind, &[]);
-                    pass.dispatch_workgroups(1, 1, 1);
-                    pass.set_pipeline(&self.kernels.scatter);
-                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-            }
-        }
-        self.queue.submit(std::iter::once(enc.finish()))
     }
 
     /// Blocks until the submitted steps are done; reports device errors.
@@ -407,6 +385,7 @@ impl GpuSimulation {
         })?;
         self.steps = sim.steps();
         self.given_bombs = sim.given_bombs().len();
+        self.host_bombs = Some(bombs.to_vec());
         Ok(())
     }
 }

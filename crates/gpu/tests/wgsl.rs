@@ -55,6 +55,16 @@ fn kernels_validate_and_structs_match_the_host() {
         struct_size(&contact, "BallParams") as usize,
         size_of::<BallParams>()
     );
+    use exploder_gpu::plan::{PLAN_BYTES, UNROLLED_MAX, WindowBomb};
+    assert_eq!(struct_size(&rk4, "StepPlan") as u64, PLAN_BYTES);
+    assert_eq!(
+        struct_size(&rk4, "WindowBomb") as usize,
+        size_of::<WindowBomb>()
+    );
+    assert_eq!(
+        struct_size(&rk4, "StageFade") as usize,
+        2 * 4 * UNROLLED_MAX
+    );
 }
 
 #[test]

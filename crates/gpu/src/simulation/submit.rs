@@ -1,0 +1,157 @@
+//! Recording steps: which kernel runs which steps, and one submission per batch.
+
+use super::GpuSimulation;
+use crate::chunk::dispatch_dims;
+use crate::layout::StepParams;
+use crate::plan::{PLAN_BYTES, StepPlan};
+
+/// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
+pub(super) const PLAN_SLOTS: usize = 8;
+
+/// One dispatch of a batch.
+pub(super) enum Dispatch {
+    /// `rk4_steps` over `plan.steps` steps.
+    Plan(StepPlan),
+    /// `rk4_step` (and the contact pass when the ball is on).
+    Step(StepParams),
+}
+
+impl Dispatch {
+    pub(super) fn steps(&self) -> u64 {
+        match self {
+            Dispatch::Plan(p) => u64::from(p.steps),
+            Dispatch::Step(_) => 1,
+        }
+    }
+}
+
+impl GpuSimulation {
+    /// Splits steps `first..first + batch` into dispatches: runs of `rk4_steps` while
+    /// the host knows every bomb and the ball is off, single steps otherwise. May cover
+    /// fewer steps than asked (when the plan slots run out); never none.
+    pub(super) fn plan_batch(&mut self, first: u64, batch: u64) -> Vec<Dispatch> {
+        let h = self.step_size;
+        let end = first + batch;
+        let mut work = Vec::new();
+        let mut plans = 0;
+        let mut s = first;
+        while s < end {
+            let params = StepParams::of_step(s, h, self.ball.as_ref());
+            if params.ball_on == 0
+                && self.max_fused_steps > 0
+                && let Some(bombs) = &self.host_bombs
+            {
+                if plans == PLAN_SLOTS {
+                    break;
+                }
+                let ball_off = |t: u64| StepParams::of_step(t, h, self.ball.as_ref()).ball_on == 0;
+                let mut n = 1;
+                while n < self.max_fused_steps
+                    && s + u64::from(n) < end
+                    && ball_off(s + u64::from(n))
+                {
+                    n += 1;
+                }
+                if let Some(plan) = StepPlan::new(bombs, s, h, n) {
+                    s += u64::from(plan.steps);
+                    plans += 1;
+                    work.push(Dispatch::Plan(plan));
+                    continue;
+                }
+            }
+            if params.ball_on != 0 {
+                // The contact pass may spawn bombs that only the GPU knows.
+                self.host_bombs = None;
+            }
+            work.push(Dispatch::Step(params));
+            s += 1;
+        }
+        work
+    }
+
+    pub(super) fn submit_batch(&self, work: &[Dispatch]) -> wgpu::SubmissionIndex {
+        let stride = self.param_stride as usize;
+        let plan_stride = self.plan_stride as usize;
+        let steps = work
+            .iter()
+            .filter(|d| matches!(d, Dispatch::Step(_)))
+            .count();
+        let plans = work.len() - steps;
+        let mut param_bytes = vec![0u8; stride * steps];
+        let mut plan_bytes = vec![0u8; plan_stride * plans];
+        let (mut step_slots, mut plan_slots) = (0, 0);
+        let mut offsets = Vec::with_capacity(work.len());
+        for d in work {
+            match d {
+                Dispatch::Step(p) => {
+                    let at = step_slots * stride;
+                    param_bytes[at..at + size_of::<StepParams>()]
+                        .copy_from_slice(bytemuck::bytes_of(p));
+                    offsets.push(at as u32);
+                    step_slots += 1;
+                }
+                Dispatch::Plan(plan) => {
+                    let at = plan_slots * plan_stride;
+                    plan_bytes[at..at + PLAN_BYTES as usize].copy_from_slice(&plan.to_bytes());
+                    offsets.push(at as u32);
+                    plan_slots += 1;
+                }
+            }
+        }
+        if !param_bytes.is_empty() {
+            self.queue.write_buffer(&self.params, 0, &param_bytes);
+        }
+        if !plan_bytes.is_empty() {
+            self.queue.write_buffer(&self.plans, 0, &plan_bytes);
+        }
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("steps"),
+            });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("steps"),
+                timestamp_writes: None,
+            });
+            for (d, &offset) in work.iter().zip(&offsets) {
+                let p = match d {
+                    Dispatch::Plan(plan) => {
+                        pass.set_pipeline(self.kernels.steps(&self.device, plan.unrolled()));
+                        for c in &self.chunks {
+                            pass.set_bind_group(0, &c.steps_bind, &[offset]);
+                            let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
+                            pass.dispatch_workgroups(x, y, 1);
+                        }
+                        continue;
+                    }
+                    Dispatch::Step(p) => p,
+                };
+                pass.set_pipeline(&self.kernels.rk4);
+                for c in &self.chunks {
+                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+                if p.ball_on == 0 {
+                    continue;
+                }
+                // Chunk by chunk, so the scan of chunk k starts from the count that
+                // chunks 0..k left: bombs come out in global fragment order.
+                for c in &self.chunks {
+                    let (x, y) = dispatch_dims(c.contact_groups(), self.max_dim);
+                    pass.set_pipeline(&self.kernels.count);
+                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
+                    pass.dispatch_workgroups(x, y, 1);
+                    pass.set_pipeline(&self.kernels.scan);
+                    pass.set_bind_group(0, &c.scan_bind, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&self.kernels.scatter);
+                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+            }
+        }
+        self.queue.submit(std::iter::once(enc.finish()))
+    }
+}

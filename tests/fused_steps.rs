@@ -1,0 +1,145 @@
+//! `rk4_steps`, the kernel that takes many steps per dispatch over a window of bombs
+//! the host knows (crates/gpu/src/plan.rs), against the CPU and against `rk4_step`, the
+//! one-step kernel: windows specialised to their bomb count, windows too large for
+//! that (the dynamic loop), more active bombs than a window holds (the one-step kernel
+//! takes over), and a ball that arrives after the first steps.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use exploder_gpu::plan::StepPlan;
+use exploder_gpu::{GpuOptions, GpuSimulation};
+use exploder_sim::fragments::Fragments;
+use exploder_sim::{Bomb, Simulation};
+use exploder_tests::gpu::{bounding_radius, check_parity_with, compare, gpu};
+use exploder_tests::random_scene::{Rng, random_bomb, random_mesh, random_scene};
+
+const REL_TOL: f32 = 1e-4;
+
+const ONE_STEP: GpuOptions = GpuOptions {
+    max_binding_bytes: None,
+    max_spawned_bombs: None,
+    max_workgroups_per_dimension: None,
+    steps_per_submit: 256,
+    fragment_steps_per_submit: 1 << 25,
+    max_fused_steps: 0,
+};
+
+/// A random mesh with `bombs` random bombs, no ball, h = 1/240.
+fn scene_with_bombs(seed: u64, bombs: usize) -> Simulation {
+    let mut rng = Rng::new(seed);
+    let tris = random_mesh(&mut rng);
+    let bombs = (0..bombs).map(|_| random_bomb(&mut rng)).collect();
+    Simulation::new(Fragments::from_triangles(&tris), bombs, None, 1.0 / 240.0)
+}
+
+/// How many of the plans covering steps `0..steps` run specialised to their bomb
+/// count, and how many run the dynamic loop (as `GpuSimulation` plans them).
+fn plan_kinds(sim: &Simulation, steps: u64) -> (usize, usize) {
+    let (mut unrolled, mut dynamic, mut s) = (0, 0, 0);
+    while s < steps {
+        let left = (steps - s).min(64) as u32;
+        let plan = StepPlan::new(sim.bombs(), s, sim.step_size(), left).expect("fits");
+        match plan.unrolled() {
+            Some(_) => unrolled += 1,
+            None => dynamic += 1,
+        }
+        s += u64::from(plan.steps);
+    }
+    (unrolled, dynamic)
+}
+
+/// Both kernels after `steps`: each within tolerance of the CPU, and of each other.
+fn both_kernels_match(case: &str, sim: &Simulation, steps: u64) {
+    let Some(ctx) = gpu() else { return };
+    for (name, opts) in [("fused", GpuOptions::default()), ("one-step", ONE_STEP)] {
+        let p = check_parity_with(&ctx, &format!("{case}-{name}"), sim, steps, REL_TOL, opts)
+            .unwrap_or_else(|e| panic!("{e}"));
+        eprintln!(
+            "{case}, {name}: worst relative error {:e}",
+            p.worst_relative_error
+        );
+    }
+    let run = |opts| {
+        let mut g = GpuSimulation::with_options(&ctx, sim, opts).unwrap();
+        g.run_steps(steps).unwrap();
+        g.download().unwrap()
+    };
+    let (fused, _) = run(GpuOptions::default());
+    let (one, _) = run(ONE_STEP);
+    let mut reference = sim.clone();
+    reference.fragments.state = one;
+    let tol = REL_TOL * bounding_radius(&sim.fragments);
+    let hit = sim.fragments.hit.clone();
+    if let Some(m) = compare(&reference, &fused, &hit, &[], tol) {
+        panic!("{case}: rk4_steps differs from rk4_step:\n{}", m.report);
+    }
+    let same = reference.fragments.state == fused;
+    eprintln!("{case}: rk4_steps and rk4_step bit for bit equal: {same}");
+}
+
+#[test]
+fn unrolled_windows_match_cpu_and_the_one_step_kernel() {
+    // Seed 0 of the parity scenes has no ball; give it a full second.
+    let (sim, steps) = random_scene(0);
+    assert!(sim.ball().is_none());
+    assert!(sim.bombs().len() <= exploder_gpu::plan::UNROLLED_MAX);
+    assert_eq!(plan_kinds(&sim, steps).1, 0);
+    both_kernels_match("unrolled", &sim, steps);
+}
+
+#[test]
+fn dynamic_windows_match_cpu_and_the_one_step_kernel() {
+    // 20 bombs with random timing: many windows exceed the unrolled size.
+    let sim = scene_with_bombs(7, 20);
+    let (unrolled, dynamic) = plan_kinds(&sim, 240);
+    assert!(
+        dynamic > 0 && unrolled > 0,
+        "{unrolled} unrolled, {dynamic} dynamic plans"
+    );
+    both_kernels_match("dynamic", &sim, 240);
+}
+
+#[test]
+fn more_active_bombs_than_a_window_holds_fall_back_to_one_step() {
+    // 300 bombs, all active from t = 0: no window fits, every step is `rk4_step`.
+    let mut sim = scene_with_bombs(3, 300);
+    let bombs: Vec<Bomb> = sim
+        .bombs()
+        .iter()
+        .map(|b| Bomb {
+            start: 0.0,
+            duration: 1.0,
+            ..*b
+        })
+        .collect();
+    sim = Simulation::new(sim.fragments.clone(), bombs, None, sim.step_size());
+    assert!(
+        StepPlan::new(sim.bombs(), 0, sim.step_size(), 64).is_none(),
+        "the test needs a step that no window holds"
+    );
+    both_kernels_match("overfull", &sim, 24);
+}
+
+#[test]
+fn a_late_ball_switches_to_the_one_step_kernel_and_keeps_parity() {
+    // Odd seeds have a ball; pick one that starts after several fused steps.
+    let (sim, steps) = (1..40)
+        .step_by(2)
+        .map(random_scene)
+        .find(|(s, _)| s.ball().is_some_and(|b| b.start > 0.1))
+        .expect("a seeded scene with a late ball");
+    let Some(ctx) = gpu() else { return };
+    let p = check_parity_with(
+        &ctx,
+        "late-ball",
+        &sim,
+        steps,
+        REL_TOL,
+        GpuOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "late ball: worst relative error {:e}, {} bombs spawned",
+        p.worst_relative_error, p.spawned
+    );
+    assert!(p.spawned > 0, "the ball should hit something");
+}
