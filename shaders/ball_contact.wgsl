@@ -15,27 +15,6 @@
 // Buffers are the CPU's AoSoA blocks (see rk4_step.wgsl); hit flags are one u32 word
 // per block (the CPU's u8, widened).
 
-// Keep in sync with `StepParams` in crates/gpu/src/layout.rs.
-struct StepParams {
-    t0: f32,
-    t_half: f32,
-    t1: f32,
-    h: f32,
-    hh: f32,
-    h6: f32,
-    ball_on: u32,
-    _pad: u32,
-    centre: vec4<f32>,
-}
-
-// Keep in sync with `ChunkInfo` in crates/gpu/src/layout.rs.
-struct ChunkInfo {
-    blocks: u32,
-    groups: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 // Keep in sync with `BallParams` in crates/gpu/src/layout.rs. `vhat`, `speed` and `k`
 // are informational: the kernels read `l` from `strength`.
 struct BallParams {

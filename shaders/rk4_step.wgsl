@@ -1,5 +1,5 @@
 // Classical RK4 steps per fragment (SPEC §3). GPU twin of `crates/sim/src/rk4_step.rs`;
-// `bomb.wgsl` and `accel.wgsl` are prepended. Two entry points:
+// `bomb.wgsl`, `accel.wgsl` and `plan.wgsl` are prepended. Two entry points:
 // - `rk4_step`: one step, bombs read from the bomb buffer and tested for activity in
 //   the kernel (twin of `rk4_fragment`). Used when the GPU may have spawned bombs that
 //   the host does not know (ball scenes), or too many bombs are active at once.
@@ -12,63 +12,12 @@
 // i / 8, lane i % 8; RestBlock = 9 rows (r0.xyz, r1.xyz, r2.xyz) × 8 lanes (72 f32),
 // StateBlock = x rows then u rows, 3 × 8 each (48 f32).
 
-// Keep in sync with `StepParams` in crates/gpu/src/layout.rs.
-struct StepParams {
-    t0: f32,
-    t_half: f32,
-    t1: f32,
-    h: f32,
-    hh: f32,
-    h6: f32,
-    ball_on: u32,
-    _pad: u32,
-    centre: vec4<f32>,
-}
-
-// Keep in sync with `Control` in crates/gpu/src/layout.rs.
-struct Control {
-    bomb_count: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
-// Keep in sync with `ChunkInfo` in crates/gpu/src/layout.rs.
-struct ChunkInfo {
-    blocks: u32,
-    groups: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 @group(0) @binding(0) var<storage, read> rest: array<f32>;
 @group(0) @binding(1) var<storage, read_write> state: array<f32>;
 @group(0) @binding(2) var<storage, read> bombs: array<Bomb>;
 @group(0) @binding(3) var<storage, read> control: Control;
 @group(0) @binding(4) var<uniform> step: StepParams;
 @group(0) @binding(5) var<uniform> chunk: ChunkInfo;
-
-// Keep in sync with `WindowBomb` in crates/gpu/src/plan.rs: a `Bomb` in vec4s, since
-// uniform arrays need a 16-byte stride.
-struct WindowBomb {
-    origin_start: vec4<f32>,
-    duration_abc: vec4<f32>,
-    expansion: vec4<f32>,
-}
-
-// Keep in sync with `PlanHeader`, `PLAN_MAX_BOMBS` and `StepPlan::to_bytes` in
-// crates/gpu/src/plan.rs.
-struct StepPlan {
-    first_step: u32,
-    steps: u32,
-    h: f32,
-    hh: f32,
-    h6: f32,
-    count: u32,
-    _pad0: u32,
-    _pad1: u32,
-    bombs: array<WindowBomb, 256>,
-}
 
 // Bombs of the window when the pipeline is specialised to a count (the loop over them
 // is then unrolled and every bomb field is one load shared by all lanes: software

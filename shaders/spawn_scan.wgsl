@@ -3,22 +3,6 @@
 // workgroup walks the group counts in tiles of 256, so chunks are scanned in order
 // and bombs land in fragment order across chunks too.
 
-// Keep in sync with `Control` in crates/gpu/src/layout.rs.
-struct Control {
-    bomb_count: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
-// Keep in sync with `ChunkInfo` in crates/gpu/src/layout.rs.
-struct ChunkInfo {
-    blocks: u32,
-    groups: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 @group(0) @binding(0) var<storage, read_write> groups: array<u32>;
 @group(0) @binding(1) var<storage, read_write> control: Control;
 @group(0) @binding(2) var<uniform> chunk: ChunkInfo;

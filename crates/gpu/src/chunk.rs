@@ -29,6 +29,8 @@ pub struct FragmentChunk {
     // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,
     pub(crate) steps_bind: wgpu::BindGroup,
+    /// `rk4_steps` over the plan that `plan_window` writes on the GPU.
+    pub(crate) gpu_steps_bind: wgpu::BindGroup,
     pub(crate) contact_bind: wgpu::BindGroup,
     pub(crate) scan_bind: wgpu::BindGroup,
 }
@@ -69,6 +71,8 @@ pub(crate) struct Shared<'a> {
     pub params: &'a wgpu::Buffer,
     /// `StepPlan` slots of `rk4_steps` (bound at dynamic offsets).
     pub plans: &'a wgpu::Buffer,
+    /// The one `StepPlan` that `plan_window` writes (storage there, uniform here).
+    pub gpu_plan: &'a wgpu::Buffer,
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
     pub strengths: &'a [f32],
@@ -174,23 +178,27 @@ impl FragmentChunk {
                 entire(5, &info),
             ],
         });
-        let steps_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("rk4_steps"),
-            layout: &shared.kernels.steps_layout,
-            entries: &[
-                entire(0, &rest_buf),
-                entire(1, &state_buf),
-                entire(5, &info),
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: shared.plans,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(PLAN_BYTES),
-                    }),
-                },
-            ],
-        });
+        let steps_bind_on = |plans: &wgpu::Buffer| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("rk4_steps"),
+                layout: &shared.kernels.steps_layout,
+                entries: &[
+                    entire(0, &rest_buf),
+                    entire(1, &state_buf),
+                    entire(5, &info),
+                    wgpu::BindGroupEntry {
+                        binding: 6,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: plans,
+                            offset: 0,
+                            size: wgpu::BufferSize::new(PLAN_BYTES),
+                        }),
+                    },
+                ],
+            })
+        };
+        let steps_bind = steps_bind_on(shared.plans);
+        let gpu_steps_bind = steps_bind_on(shared.gpu_plan);
         let contact_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ball_contact"),
             layout: &shared.kernels.contact_layout,
@@ -225,6 +233,7 @@ impl FragmentChunk {
             blocks,
             rk4_bind,
             steps_bind,
+            gpu_steps_bind,
             contact_bind,
             scan_bind,
         }

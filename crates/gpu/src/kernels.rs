@@ -6,6 +6,9 @@ use crate::layout::StepParams;
 use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use std::sync::OnceLock;
 
+/// `shaders/step_params.wgsl`: `StepParams`, `Control`, `ChunkInfo`, prepended to every
+/// simulation kernel.
+pub const STEP_PARAMS_WGSL: &str = include_str!("../../../shaders/step_params.wgsl");
 /// `shaders/bomb.wgsl`: `struct Bomb`, prepended to every kernel that reads bombs.
 pub const BOMB_WGSL: &str = include_str!("../../../shaders/bomb.wgsl");
 /// `shaders/accel.wgsl`: shared by the kernels that evaluate bombs.
@@ -14,17 +17,34 @@ pub const ACCEL_WGSL: &str = include_str!("../../../shaders/accel.wgsl");
 pub const RK4_STEP_WGSL: &str = include_str!("../../../shaders/rk4_step.wgsl");
 /// `shaders/ball_contact.wgsl` (without the prepended files).
 pub const BALL_CONTACT_WGSL: &str = include_str!("../../../shaders/ball_contact.wgsl");
-/// `shaders/spawn_scan.wgsl`.
+/// `shaders/spawn_scan.wgsl` (without the prepended file).
 pub const SPAWN_SCAN_WGSL: &str = include_str!("../../../shaders/spawn_scan.wgsl");
+/// `shaders/plan.wgsl`: `struct StepPlan`, prepended to the kernels that use plans.
+pub const PLAN_WGSL: &str = include_str!("../../../shaders/plan.wgsl");
+/// `shaders/window_plan.wgsl` (without the prepended files).
+pub const WINDOW_PLAN_WGSL: &str = include_str!("../../../shaders/window_plan.wgsl");
 
-/// The full source of the RK4 kernel module (bomb.wgsl and accel.wgsl prepended).
+/// The full source of the RK4 kernel module (step_params.wgsl, bomb.wgsl, accel.wgsl
+/// and plan.wgsl prepended).
 pub fn rk4_source() -> String {
-    format!("{BOMB_WGSL}\n{ACCEL_WGSL}\n{RK4_STEP_WGSL}")
+    format!("{STEP_PARAMS_WGSL}\n{BOMB_WGSL}\n{ACCEL_WGSL}\n{PLAN_WGSL}\n{RK4_STEP_WGSL}")
 }
 
-/// The full source of the contact kernel module (bomb.wgsl prepended).
+/// The full source of the GPU planner (step_params.wgsl, bomb.wgsl and plan.wgsl
+/// prepended).
+pub fn window_plan_source() -> String {
+    format!("{STEP_PARAMS_WGSL}\n{BOMB_WGSL}\n{PLAN_WGSL}\n{WINDOW_PLAN_WGSL}")
+}
+
+/// The full source of the contact kernel module (step_params.wgsl and bomb.wgsl
+/// prepended).
 pub fn contact_source() -> String {
-    format!("{BOMB_WGSL}\n{BALL_CONTACT_WGSL}")
+    format!("{STEP_PARAMS_WGSL}\n{BOMB_WGSL}\n{BALL_CONTACT_WGSL}")
+}
+
+/// The full source of the spawn scan (step_params.wgsl prepended).
+pub fn spawn_scan_source() -> String {
+    format!("{STEP_PARAMS_WGSL}\n{SPAWN_SCAN_WGSL}")
 }
 
 fn storage(binding: u32, read_only: bool) -> BindGroupLayoutEntry {
@@ -81,6 +101,10 @@ pub struct Kernels {
     pub scan_layout: wgpu::BindGroupLayout,
     /// `scan_groups`.
     pub scan: wgpu::ComputePipeline,
+    /// Layout of `plan_window`: bombs, control, step, plan, args, dims.
+    pub window_layout: wgpu::BindGroupLayout,
+    /// `plan_window`.
+    pub window: wgpu::ComputePipeline,
 }
 
 fn pipeline(
@@ -130,7 +154,22 @@ impl Kernels {
         });
         let scan_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("spawn_scan.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SPAWN_SCAN_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(spawn_scan_source().into()),
+        });
+        let window_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("window_plan.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(window_plan_source().into()),
+        });
+        let window_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("window_plan"),
+            entries: &[
+                storage(0, true),
+                storage(1, true),
+                uniform(2, STEP_SLOT),
+                storage(3, false),
+                storage(4, false),
+                storage(5, true),
+            ],
         });
         let rk4_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("rk4_step"),
@@ -178,6 +217,8 @@ impl Kernels {
             count: pipeline(device, &contact_layout, &contact_module, "count_contacts"),
             scatter: pipeline(device, &contact_layout, &contact_module, "scatter_contacts"),
             scan: pipeline(device, &scan_layout, &scan_module, "scan_groups"),
+            window: pipeline(device, &window_layout, &window_module, "plan_window"),
+            window_layout,
             rk4_module,
             rk4_layout,
             contact_layout,

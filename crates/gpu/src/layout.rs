@@ -1,6 +1,6 @@
 //! Host mirrors of the small GPU structs. Each is `#[repr(C)]` Pod and must match the
-//! WGSL struct of the same name: keep in sync with `shaders/rk4_step.wgsl`,
-//! `shaders/ball_contact.wgsl` and `shaders/spawn_scan.wgsl`.
+//! WGSL struct of the same name: keep in sync with `shaders/step_params.wgsl` (shared
+//! by every simulation kernel) and `shaders/ball_contact.wgsl` (`BallParams`).
 
 use bytemuck::{Pod, Zeroable};
 use exploder_sim::Ball;
@@ -25,8 +25,9 @@ pub struct StepParams {
     pub h6: f32,
     /// 1 when the ball exists at `t1` (contact pass runs).
     pub ball_on: u32,
-    /// Padding.
-    pub pad: u32,
+    /// The step number `s` while it is exact in f32 (below 2^24), else `u32::MAX`:
+    /// `window_plan` hands it to `rk4_steps`, which computes `f32(s)·h`.
+    pub step_index: u32,
     /// Ball centre `C(t1)` (xyz; w unused).
     pub centre: [f32; 4],
 }
@@ -44,7 +45,11 @@ impl StepParams {
             hh: 0.5 * h,
             h6: h / 6.0,
             ball_on: u32::from(centre.is_some()),
-            pad: 0,
+            step_index: if s + 1 < EXACT_STEPS {
+                s as u32
+            } else {
+                u32::MAX
+            },
             centre: centre.map_or([0.0; 4], |c| [c.x, c.y, c.z, 0.0]),
         }
     }
@@ -145,6 +150,10 @@ pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32>
     }
     out
 }
+
+/// Step numbers up to here are exact in f32, so `f32(s)·h` on the GPU is the host's
+/// `s as f32 * h`.
+pub const EXACT_STEPS: u64 = 1 << 24;
 
 /// Bytes of one `RestBlock` (9 × 8 f32).
 pub const REST_BLOCK_BYTES: u64 = 9 * 8 * 4;

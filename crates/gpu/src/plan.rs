@@ -19,6 +19,9 @@ use bytemuck::{Pod, Zeroable};
 use exploder_sim::Bomb;
 use exploder_sim::rk4_step::StageTimes;
 
+// Later steps take the one-step kernel, which gets its times from the host.
+use crate::layout::EXACT_STEPS;
+
 /// Steps one plan covers at most.
 pub const PLAN_MAX_STEPS: u32 = 64;
 /// Bombs one window holds at most.
@@ -33,10 +36,6 @@ const _: () = assert!(
     PLAN_BYTES <= 16 << 10,
     "a plan must fit every device's uniform binding"
 );
-
-/// Step numbers from here on are not exact in f32: the kernel computes `f32(s)·h`,
-/// so such steps take the one-step kernel, which gets its times from the host.
-const EXACT_STEPS: u64 = 1 << 24;
 
 /// One bomb of a window. Keep in sync with `struct WindowBomb` in shaders/rk4_step.wgsl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]

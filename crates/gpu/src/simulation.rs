@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Ball, Bomb, Simulation};
 
-use crate::chunk::{FragmentChunk, Shared, max_blocks_per_chunk, plan_chunks};
+use crate::chunk::{FragmentChunk, Shared, dispatch_dims, max_blocks_per_chunk, plan_chunks};
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
 use crate::kernels::Kernels;
@@ -37,6 +37,7 @@ pub struct GpuOptions {
     pub steps_per_submit: u32,
     /// Fragment-steps per submission at most, so one submission stays short (well under
     /// a second on software drivers): large scenes get fewer steps per submission.
+    /// Steps of `rk4_steps` count [`FUSED_STEP_COST`] each.
     pub fragment_steps_per_submit: u64,
     /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
     /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
@@ -72,11 +73,19 @@ pub struct GpuSimulation {
     param_stride: u64,
     plans: wgpu::Buffer,
     plan_stride: u64,
+    /// `plan_window`'s bind group (its plan and indirect arguments), when the device
+    /// can dispatch indirectly: then the steps whose bombs only the GPU knows get a
+    /// GPU-made plan too.
+    window_bind: Option<wgpu::BindGroup>,
+    /// Indirect arguments that `plan_window` writes: per chunk, `rk4_steps` then `rk4_step`.
+    window_args: wgpu::Buffer,
     max_fused_steps: u32,
     /// Every bomb on the device, while the host knows them: from the upload until the
     /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_steps`.
     host_bombs: Option<Vec<Bomb>>,
     steps_per_submit: u32,
+    /// Steps per submission while `rk4_steps` can run (it is cheaper per step).
+    fused_steps_per_submit: u32,
     max_dim: u32,
     ball: Option<Ball>,
     step_size: f32,
@@ -91,6 +100,11 @@ pub struct GpuSimulation {
     /// any other thread kept waiting over 6 s: there, each batch is waited for alone.
     wait_each_batch: bool,
 }
+
+/// What one step of `rk4_steps` costs against one of `rk4_step`, as a fraction
+/// (numerator, denominator): about a tenth on lavapipe, where state traffic dominates
+/// the one-step kernel, so a submission may hold 8 times as many fused steps.
+pub const FUSED_STEP_COST: (u64, u64) = (1, 8);
 
 /// Fragments that the ball can still hit (padding lanes count as hit).
 fn hittable(frags: &Fragments) -> u64 {
@@ -157,6 +171,9 @@ impl GpuSimulation {
         let by_work =
             opts.fragment_steps_per_submit / (frags.rest.len() as u64 * u64::from(LANES)).max(1);
         let steps_per_submit = (by_work.min(u64::from(opts.steps_per_submit)) as u32).max(1);
+        let fused_steps_per_submit = ((by_work * FUSED_STEP_COST.1 / FUSED_STEP_COST.0)
+            .min(u64::from(opts.steps_per_submit)) as u32)
+            .max(1);
 
         let built = scoped(&device, &ctx.errors, || {
             let kernels = Kernels::new(&device);
@@ -191,6 +208,12 @@ impl GpuSimulation {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
+            let gpu_plan = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu step plan"),
+                size: PLAN_BYTES,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM,
+                mapped_at_creation: false,
+            });
             let ball_params = sim.ball().map(BallParams::of).unwrap_or_default();
             let ball = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("ball"),
@@ -207,6 +230,7 @@ impl GpuSimulation {
                 control: &control,
                 params: &params,
                 plans: &plans,
+                gpu_plan: &gpu_plan,
                 ball: &ball,
                 strengths: &strengths,
             };
@@ -232,9 +256,82 @@ impl GpuSimulation {
                     )
                 })
                 .collect();
-            (kernels, chunks, bombs, control, params, plans)
+            let max_dim = opts
+                .max_workgroups_per_dimension
+                .map_or(limits.max_compute_workgroups_per_dimension, |m| {
+                    m.min(limits.max_compute_workgroups_per_dimension)
+                });
+            let dims: Vec<[u32; 2]> = chunks
+                .iter()
+                .map(|c| {
+                    let (x, y) = dispatch_dims(c.rk4_groups(), max_dim);
+                    [x, y]
+                })
+                .collect();
+            let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("chunk dispatch sizes"),
+                contents: bytemuck::cast_slice(&dims),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+            let window_args = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("rk4 indirect arguments"),
+                size: 24 * chunks.len().max(1) as u64,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+                mapped_at_creation: false,
+            });
+            let indirect = ctx
+                .adapter
+                .get_downlevel_capabilities()
+                .flags
+                .contains(wgpu::DownlevelFlags::INDIRECT_EXECUTION);
+            let window_bind = (indirect && opts.max_fused_steps > 0).then(|| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("window_plan"),
+                    layout: &kernels.window_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: bombs.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: control.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                                buffer: &params,
+                                offset: 0,
+                                size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
+                            }),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 3,
+                            resource: gpu_plan.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 4,
+                            resource: window_args.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 5,
+                            resource: dims.as_entire_binding(),
+                        },
+                    ],
+                })
+            });
+            (
+                kernels,
+                chunks,
+                bombs,
+                control,
+                params,
+                plans,
+                window_bind,
+                window_args,
+            )
         })?;
-        let (kernels, chunks, bombs, control, params, plans) = built;
+        let (kernels, chunks, bombs, control, params, plans, window_bind, window_args) = built;
         Ok(Self {
             device,
             queue: ctx.queue.clone(),
@@ -247,9 +344,12 @@ impl GpuSimulation {
             param_stride,
             plans,
             plan_stride,
+            window_bind,
+            window_args,
             max_fused_steps: opts.max_fused_steps.min(PLAN_MAX_STEPS),
             host_bombs: Some(bombs_now.to_vec()),
             steps_per_submit,
+            fused_steps_per_submit,
             max_dim: opts
                 .max_workgroups_per_dimension
                 .map_or(limits.max_compute_workgroups_per_dimension, |m| {
@@ -311,7 +411,12 @@ impl GpuSimulation {
         self.errors.check()?;
         let mut done = 0;
         while done < n {
-            let batch = (n - done).min(u64::from(self.steps_per_submit));
+            let cap = if self.host_bombs.is_some() {
+                self.fused_steps_per_submit
+            } else {
+                self.steps_per_submit
+            };
+            let batch = (n - done).min(u64::from(cap));
             let first = self.steps + done;
             let work = self.plan_batch(first, batch);
             let index = scoped(&self.device, &self.errors, || self.submit_batch(&work))?;

@@ -2,7 +2,9 @@
 //! the WGSL structs have the sizes the shaders expect.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::kernels::{ACCEL_WGSL, BOMB_WGSL, SPAWN_SCAN_WGSL, contact_source, rk4_source};
+use exploder_gpu::kernels::{
+    ACCEL_WGSL, BOMB_WGSL, contact_source, rk4_source, spawn_scan_source, window_plan_source,
+};
 use exploder_gpu::probe::ACCEL_PROBE_WGSL;
 
 fn validate(name: &str, src: &str) -> naga::Module {
@@ -32,7 +34,8 @@ fn struct_size(module: &naga::Module, name: &str) -> u32 {
 fn kernels_validate_and_structs_match_the_host() {
     let rk4 = validate("rk4_step", &rk4_source());
     let contact = validate("ball_contact", &contact_source());
-    let scan = validate("spawn_scan", SPAWN_SCAN_WGSL);
+    let scan = validate("spawn_scan", &spawn_scan_source());
+    let window = validate("window_plan", &window_plan_source());
     validate(
         "accel_probe",
         &format!("{BOMB_WGSL}\n{ACCEL_WGSL}\n{ACCEL_PROBE_WGSL}"),
@@ -56,7 +59,17 @@ fn kernels_validate_and_structs_match_the_host() {
         size_of::<BallParams>()
     );
     use exploder_gpu::plan::{PLAN_BYTES, UNROLLED_MAX, WindowBomb};
-    assert_eq!(struct_size(&rk4, "StepPlan") as u64, PLAN_BYTES);
+    for m in [&rk4, &window] {
+        assert_eq!(struct_size(m, "StepPlan") as u64, PLAN_BYTES);
+    }
+    assert_eq!(
+        struct_size(&window, "StepParams") as usize,
+        size_of::<StepParams>()
+    );
+    assert_eq!(
+        struct_size(&window, "Control") as usize,
+        size_of::<Control>()
+    );
     assert_eq!(
         struct_size(&rk4, "WindowBomb") as usize,
         size_of::<WindowBomb>()

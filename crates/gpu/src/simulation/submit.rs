@@ -28,14 +28,19 @@ impl Dispatch {
 impl GpuSimulation {
     /// Splits steps `first..first + batch` into dispatches: runs of `rk4_steps` while
     /// the host knows every bomb and the ball is off, single steps otherwise. May cover
-    /// fewer steps than asked (when the plan slots run out); never none.
+    /// fewer steps than asked (when the plan slots run out, or the single steps reach
+    /// `steps_per_submit`); never none.
     pub(super) fn plan_batch(&mut self, first: u64, batch: u64) -> Vec<Dispatch> {
         let h = self.step_size;
         let end = first + batch;
         let mut work = Vec::new();
         let mut plans = 0;
+        let mut singles = 0;
         let mut s = first;
         while s < end {
+            if singles == self.steps_per_submit {
+                break;
+            }
             let params = StepParams::of_step(s, h, self.ball.as_ref());
             if params.ball_on == 0
                 && self.max_fused_steps > 0
@@ -64,6 +69,7 @@ impl GpuSimulation {
                 self.host_bombs = None;
             }
             work.push(Dispatch::Step(params));
+            singles += 1;
             s += 1;
         }
         work
@@ -127,11 +133,32 @@ impl GpuSimulation {
                     }
                     Dispatch::Step(p) => p,
                 };
-                pass.set_pipeline(&self.kernels.rk4);
-                for c in &self.chunks {
-                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
-                    let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
-                    pass.dispatch_workgroups(x, y, 1);
+                match &self.window_bind {
+                    Some(window) if p.step_index != u32::MAX => {
+                        // The GPU plans the step over every bomb it holds, then each
+                        // chunk runs whichever kernel the plan picked.
+                        pass.set_pipeline(&self.kernels.window);
+                        pass.set_bind_group(0, window, &[offset]);
+                        pass.dispatch_workgroups(1, 1, 1);
+                        let fused = self.kernels.steps(&self.device, None);
+                        for (i, c) in self.chunks.iter().enumerate() {
+                            let args = 24 * i as u64;
+                            pass.set_pipeline(fused);
+                            pass.set_bind_group(0, &c.gpu_steps_bind, &[0]);
+                            pass.dispatch_workgroups_indirect(&self.window_args, args);
+                            pass.set_pipeline(&self.kernels.rk4);
+                            pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                            pass.dispatch_workgroups_indirect(&self.window_args, args + 12);
+                        }
+                    }
+                    _ => {
+                        pass.set_pipeline(&self.kernels.rk4);
+                        for c in &self.chunks {
+                            pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                            let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
+                            pass.dispatch_workgroups(x, y, 1);
+                        }
+                    }
                 }
                 if p.ball_on == 0 {
                     continue;

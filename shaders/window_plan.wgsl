@@ -1,0 +1,65 @@
+// The plan of one step made on the GPU: GPU twin of `StepPlan::new` (crates/gpu/src/
+// plan.rs) for a single step, over every bomb including those the ball spawned, which
+// only the GPU knows. `bomb.wgsl` and `plan.wgsl` are prepended.
+//
+// One thread scans the bombs in order and lists those that push at some stage time of
+// the step (active, reach not 0: `active_bombs` of crates/sim/src/accel.rs). Then it
+// writes the indirect dispatch arguments of every chunk: `rk4_steps` over this plan
+// when the list fits a window, else `rk4_step` (which reads the bomb buffer itself);
+// the other kernel gets zero workgroups. So a ball scene's step costs its active bombs,
+// not all the bombs spawned so far, without a round trip to the CPU.
+
+@group(0) @binding(0) var<storage, read> bombs: array<Bomb>;
+@group(0) @binding(1) var<storage, read> control: Control;
+@group(0) @binding(2) var<uniform> step: StepParams;
+@group(0) @binding(3) var<storage, read_write> plan: StepPlan;
+// Per chunk c: words 6c..6c+3 dispatch `rk4_steps`, 6c+3..6c+6 `rk4_step`.
+@group(0) @binding(4) var<storage, read_write> args: array<u32>;
+// Per chunk: the 2D workgroup counts of one fragment lane per thread.
+@group(0) @binding(5) var<storage, read> dims: array<vec2<u32>>;
+
+// Whether `bomb` pushes at time `t` (`pushes_during` in plan.rs).
+fn pushes(bomb: Bomb, t: f32) -> bool {
+    let delta = t - bomb.start;
+    if (!(delta >= 0.0 && delta < bomb.duration)) {
+        return false;
+    }
+    return is_inf(bomb.expansion) || delta * bomb.expansion != 0.0;
+}
+
+@compute @workgroup_size(1)
+fn plan_window() {
+    let n = min(control.bomb_count, arrayLength(&bombs));
+    var count = 0u;
+    for (var k = 0u; k < n; k++) {
+        let b = bombs[k];
+        if (!(pushes(b, step.t0) || pushes(b, step.t_half) || pushes(b, step.t1))) {
+            continue;
+        }
+        if (count < 256u) {
+            plan.bombs[count] = WindowBomb(
+                vec4<f32>(b.ox, b.oy, b.oz, b.start),
+                vec4<f32>(b.duration, b.a, b.b, b.c),
+                vec4<f32>(b.expansion, 0.0, 0.0, 0.0),
+            );
+        }
+        count += 1u;
+    }
+    let fits = count <= 256u;
+    plan.first_step = step.step_index;
+    plan.steps = 1u;
+    plan.h = step.h;
+    plan.hh = step.hh;
+    plan.h6 = step.h6;
+    plan.count = min(count, 256u);
+    for (var c = 0u; c < arrayLength(&dims); c++) {
+        let d = dims[c];
+        let fused = select(0u, 1u, fits);
+        args[6u * c] = d.x * fused;
+        args[6u * c + 1u] = d.y;
+        args[6u * c + 2u] = 1u;
+        args[6u * c + 3u] = d.x * (1u - fused);
+        args[6u * c + 4u] = d.y;
+        args[6u * c + 5u] = 1u;
+    }
+}
