@@ -53,8 +53,31 @@ struct ViewArgs {
     backend: Option<String>,
 }
 
+/// Where `XDG_RUNTIME_DIR` points when it was unset: a path that does not exist.
+const NO_RUNTIME_DIR: &str = "/nonexistent/exploder-no-wayland";
+
+/// libwayland, which the drivers probe while wgpu enumerates adapters, prints
+/// `error: XDG_RUNTIME_DIR is invalid or not set in the environment.` when that
+/// variable is unset (servers, containers, CI), which reads like one of our errors.
+/// Without `WAYLAND_DISPLAY` there is no compositor to reach anyway; pointing the
+/// variable at a path that does not exist makes the probe fail quietly instead.
+fn quiet_wayland_probe() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some()
+        || std::env::var_os("WAYLAND_DISPLAY").is_some()
+    {
+        return;
+    }
+    #[allow(unsafe_code)]
+    // SAFETY: called first thing in `main`, before this process starts any thread, so
+    // nothing can read the environment concurrently.
+    unsafe {
+        std::env::set_var("XDG_RUNTIME_DIR", NO_RUNTIME_DIR);
+    }
+}
+
 /// Runs the command line with the process arguments; returns the exit code.
 pub fn main() -> ExitCode {
+    quiet_wayland_probe();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
