@@ -4,42 +4,11 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuSimulation, probe_acceleration};
+use exploder_sim::Bomb;
 use exploder_sim::accel::fragment_acceleration;
-use exploder_sim::fragments::Fragments;
-use exploder_sim::{Bomb, Simulation};
+use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
 use exploder_tests::gpu::gpu;
 use glam::Vec3;
-
-/// The small equilateral fragment of the oracles: centred at (D, 0, 0), perpendicular
-/// to the x axis, circumradius 1e-4.
-fn oracle_fragment(d: f32) -> [Vec3; 3] {
-    let r = 1e-4f32;
-    [90f32, 210.0, 330.0].map(|deg| {
-        let a = deg.to_radians();
-        Vec3::new(d, r * a.cos(), r * a.sin())
-    })
-}
-
-fn oracle_bomb(expansion: f32) -> Bomb {
-    Bomb {
-        origin: [0.0; 3],
-        start: 0.0,
-        duration: 1.0,
-        a: 0.0,
-        b: 0.0,
-        c: 1.0,
-        expansion,
-    }
-}
-
-fn one_fragment_sim(bombs: Vec<Bomb>, h: f32) -> Simulation {
-    Simulation::new(
-        Fragments::from_triangles(&[oracle_fragment(1.0)]),
-        bombs,
-        None,
-        h,
-    )
-}
 
 fn gpu_xu(g: &GpuSimulation) -> (Vec3, Vec3) {
     let s = g.download_state().unwrap();
@@ -53,7 +22,7 @@ fn fade_oracle_is_integrated_exactly_on_gpu() {
     let Some(ctx) = gpu() else { return };
     for steps_per_second in [240u64, 100, 64] {
         let h = 1.0 / steps_per_second as f32;
-        let sim = one_fragment_sim(vec![oracle_bomb(f32::INFINITY)], h);
+        let sim = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h);
         let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
         // Checked every 4 steps (and at ε) to keep readbacks few.
         let mut s = 0;
@@ -111,7 +80,7 @@ fn front_oracle_nothing_moves_before_d_over_p_on_gpu() {
     let Some(ctx) = gpu() else { return };
     let p = 2.0f32; // the front reaches D = 1 at t = 0.5
     let h = 1.0 / 240.0;
-    let sim = one_fragment_sim(vec![oracle_bomb(p)], h);
+    let sim = oracle_simulation(vec![oracle_bomb(p)], h);
     let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
     // 119 steps end at t = 119/240 < 0.5 - h/2: the front is still short of every vertex.
     g.run_steps(119).unwrap();

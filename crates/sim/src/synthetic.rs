@@ -1,6 +1,7 @@
-//! Synthetic scenes for benchmarks: `n` small fragments scattered in the unit ball and
+//! Synthetic scenes: for benchmarks, `n` small fragments scattered in the unit ball and
 //! `b` bombs that are active (and reach everywhere) for the whole run, so every
-//! fragment-step does the full work.
+//! fragment-step does the full work; and the one-fragment scenes of SPEC §3's oracles,
+//! shared by the CPU and GPU oracle tests.
 
 use glam::Vec3;
 
@@ -48,4 +49,38 @@ pub fn bench_simulation(fragments: usize, bombs: usize) -> Simulation {
         })
         .collect();
     Simulation::new(Fragments::from_triangles(&tris), bombs, None, 1.0 / 240.0)
+}
+
+/// The small equilateral fragment of the SPEC §3 oracles: centred at `(d, 0, 0)`,
+/// perpendicular to the x axis, circumradius 1e-4.
+pub fn oracle_fragment(d: f32) -> [Vec3; 3] {
+    let r = 1e-4f32;
+    [90f32, 210.0, 330.0].map(|deg| {
+        let a = deg.to_radians();
+        Vec3::new(d, r * a.cos(), r * a.sin())
+    })
+}
+
+/// The oracles' bomb: at the origin, from `t = 0` for 1 s, `a = b = 0`, `c = 1`, with
+/// expansion rate `expansion`.
+pub fn oracle_bomb(expansion: f32) -> Bomb {
+    Bomb {
+        origin: [0.0; 3],
+        start: 0.0,
+        duration: 1.0,
+        a: 0.0,
+        b: 0.0,
+        c: 1.0,
+        expansion,
+    }
+}
+
+/// The oracle fragment at `D = 1` with `bombs`, no ball, step `h`.
+pub fn oracle_simulation(bombs: Vec<Bomb>, h: f32) -> Simulation {
+    Simulation::new(
+        Fragments::from_triangles(&[oracle_fragment(1.0)]),
+        bombs,
+        None,
+        h,
+    )
 }

@@ -5,45 +5,15 @@ use exploder_sim::accel::{accel_block, active_bombs, fragment_acceleration};
 use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step, rk4_step_portable};
+use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
-
-/// The small equilateral fragment of the SPEC §3 oracles: centred at (D, 0, 0),
-/// perpendicular to the x axis, circumradius 1e-4.
-fn oracle_fragment(d: f32) -> [Vec3; 3] {
-    let r = 1e-4f32;
-    [90f32, 210.0, 330.0].map(|deg| {
-        let a = deg.to_radians();
-        Vec3::new(d, r * a.cos(), r * a.sin())
-    })
-}
-
-fn oracle_bomb(expansion: f32) -> Bomb {
-    Bomb {
-        origin: [0.0; 3],
-        start: 0.0,
-        duration: 1.0,
-        a: 0.0,
-        b: 0.0,
-        c: 1.0,
-        expansion,
-    }
-}
-
-fn one_fragment_sim(bombs: Vec<Bomb>, h: f32) -> Simulation {
-    Simulation::new(
-        Fragments::from_triangles(&[oracle_fragment(1.0)]),
-        bombs,
-        None,
-        h,
-    )
-}
 
 #[test]
 fn fade_oracle_is_integrated_exactly() {
     for substeps_per_second in [240u64, 100, 64] {
         let h = 1.0 / substeps_per_second as f32;
-        let mut sim = one_fragment_sim(vec![oracle_bomb(f32::INFINITY)], h);
+        let mut sim = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h);
         for s in 1..=2 * substeps_per_second {
             sim.step();
             let t = s as f64 / substeps_per_second as f64;
@@ -97,7 +67,7 @@ fn fade_oracle_acceleration_magnitude() {
 fn front_oracle_nothing_moves_before_d_over_p() {
     let p = 2.0f32; // front reaches D = 1 at t = 0.5
     let h = 1.0 / 240.0;
-    let mut sim = one_fragment_sim(vec![oracle_bomb(p)], h);
+    let mut sim = oracle_simulation(vec![oracle_bomb(p)], h);
     while sim.time() < 0.5 - h {
         sim.step();
         assert_eq!(

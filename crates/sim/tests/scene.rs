@@ -59,6 +59,26 @@ fn base_scene_parses_with_defaults() {
 }
 
 #[test]
+fn dynamics_carry_every_bomb_and_ball_value() {
+    let s = parse(BASE).unwrap();
+    let (bombs, ball) = s.dynamics();
+    let b = bombs[0];
+    assert_eq!(b.origin, [0.3, 0.0, 0.0]);
+    assert_eq!((b.start, b.duration), (0.0, 0.4));
+    assert_eq!((b.a, b.b, b.c, b.expansion), (1.0, 0.0, 0.05, 4.0));
+    let ball = ball.unwrap();
+    let spec = s.ball.as_ref().unwrap();
+    assert_eq!(ball.position.to_array(), [-2.0, 0.0, 0.0]);
+    assert_eq!(ball.velocity.to_array(), [3.0, 0.0, 0.0]);
+    assert_eq!((ball.radius, ball.k), (0.25, spec.k));
+    assert_eq!(ball.abc, [spec.a, spec.b, spec.c]);
+    assert_eq!(
+        (ball.start, ball.duration, ball.expansion),
+        (spec.start, spec.duration, spec.expansion)
+    );
+}
+
+#[test]
 fn infinite_expansion_is_allowed_and_round_trips() {
     let s = parse(&with("expansion = 4.0", "expansion = inf")).unwrap();
     assert_eq!(s.bombs[0].expansion, f32::INFINITY);

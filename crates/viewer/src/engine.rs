@@ -9,9 +9,7 @@
 use std::time::{Duration, Instant};
 
 use exploder_gpu::{GpuContext, GpuSimulation};
-use exploder_sim::scene::{BallSpec, BombSpec};
 use exploder_sim::{Ball, Bomb, Fragments, Scene, Simulation};
-use glam::Vec3;
 
 use crate::keyframes::{Keyframe, Keyframes, change_time};
 use crate::timeline::Timeline;
@@ -36,39 +34,9 @@ impl EngineKind {
     }
 }
 
-/// The simulation's bomb for a scene bomb.
-pub fn bomb_of(spec: &BombSpec) -> Bomb {
-    Bomb {
-        origin: spec.position,
-        start: spec.start,
-        duration: spec.duration,
-        a: spec.a,
-        b: spec.b,
-        c: spec.c,
-        expansion: spec.expansion,
-    }
-}
-
-/// The simulation's ball for a scene ball.
-pub fn ball_of(spec: &BallSpec) -> Ball {
-    Ball {
-        position: Vec3::from_array(spec.position),
-        velocity: Vec3::from_array(spec.velocity),
-        radius: spec.radius,
-        start: spec.start,
-        k: spec.k,
-        duration: spec.duration,
-        abc: [spec.a, spec.b, spec.c],
-        expansion: spec.expansion,
-    }
-}
-
 /// The bombs and ball of `scene` as the simulation takes them.
 pub fn dynamics_of(scene: &Scene) -> (Vec<Bomb>, Option<Ball>) {
-    (
-        scene.bombs.iter().map(bomb_of).collect(),
-        scene.ball.as_ref().map(ball_of),
-    )
+    scene.dynamics()
 }
 
 /// The GPU engine's state.

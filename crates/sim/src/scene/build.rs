@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use glam::Vec3;
 
-use super::LoadedScene;
+use super::{BallSpec, BombSpec, LoadedScene, Scene};
 use crate::ball_contact::Ball;
 use crate::bomb::Bomb;
 use crate::error::{Result, SimError};
@@ -49,33 +49,53 @@ pub(super) fn build(loaded: &LoadedScene) -> Result<BuiltScene> {
         mesh.normalize();
     }
     let frags = subdivide(&mesh, scene.mesh.subdivision);
-    let bombs = scene
-        .bombs
-        .iter()
-        .map(|b| Bomb {
-            origin: b.position,
-            start: b.start,
-            duration: b.duration,
-            a: b.a,
-            b: b.b,
-            c: b.c,
-            expansion: b.expansion,
-        })
-        .collect();
-    let ball = scene.ball.as_ref().map(|b| Ball {
-        position: Vec3::from_array(b.position),
-        velocity: Vec3::from_array(b.velocity),
-        radius: b.radius,
-        start: b.start,
-        k: b.k,
-        duration: b.duration,
-        abc: [b.a, b.b, b.c],
-        expansion: b.expansion,
-    });
+    let (bombs, ball) = scene.dynamics();
     Ok(BuiltScene {
         mesh,
         report,
         mesh_path,
         simulation: Simulation::new(frags, bombs, ball, scene.step_size()),
     })
+}
+
+impl BombSpec {
+    /// The simulation's bomb for this scene bomb.
+    pub fn to_bomb(&self) -> Bomb {
+        Bomb {
+            origin: self.position,
+            start: self.start,
+            duration: self.duration,
+            a: self.a,
+            b: self.b,
+            c: self.c,
+            expansion: self.expansion,
+        }
+    }
+}
+
+impl BallSpec {
+    /// The simulation's ball for this scene ball.
+    pub fn to_ball(&self) -> Ball {
+        Ball {
+            position: Vec3::from_array(self.position),
+            velocity: Vec3::from_array(self.velocity),
+            radius: self.radius,
+            start: self.start,
+            k: self.k,
+            duration: self.duration,
+            abc: [self.a, self.b, self.c],
+            expansion: self.expansion,
+        }
+    }
+}
+
+impl Scene {
+    /// The bombs and ball as the simulation takes them (what [`LoadedScene::build`]
+    /// gives the simulation, without loading the mesh).
+    pub fn dynamics(&self) -> (Vec<Bomb>, Option<Ball>) {
+        (
+            self.bombs.iter().map(BombSpec::to_bomb).collect(),
+            self.ball.as_ref().map(BallSpec::to_ball),
+        )
+    }
 }
