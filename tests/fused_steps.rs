@@ -2,7 +2,7 @@
 //! the host knows (crates/gpu/src/plan.rs), against the CPU and against `rk4_step`, the
 //! one-step kernel: windows specialised to their bomb count, windows too large for
 //! that (the dynamic loop), more active bombs than a window holds (the one-step kernel
-//! takes over), and a ball that arrives after the first steps.
+//! takes over), a ball that arrives after the first steps, and an upload mid-run.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::plan::StepPlan;
@@ -142,4 +142,36 @@ fn a_late_ball_switches_to_the_one_step_kernel_and_keeps_parity() {
         p.worst_relative_error, p.spawned
     );
     assert!(p.spawned > 0, "the ball should hit something");
+}
+
+#[test]
+fn an_upload_mid_run_restarts_from_host_known_bombs_with_parity() {
+    let Some(ctx) = gpu() else { return };
+    // A ball scene from step 0: every step is planned on the GPU, bombs get spawned.
+    let (sim, steps) = (1..40)
+        .step_by(2)
+        .map(random_scene)
+        .find(|(s, _)| s.ball().is_some_and(|b| b.start < 0.05))
+        .expect("a seeded scene with an early ball");
+    let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
+    g.run_steps(steps / 2).unwrap();
+    // Restart from the CPU's state half-way through: its spawned bombs are known to the
+    // host again, so steps with the ball off can take the fused kernel.
+    let mut cpu = sim.clone();
+    cpu.run_steps(steps / 2);
+    g.upload(&cpu).unwrap();
+    assert_eq!(g.steps(), cpu.steps());
+    g.run_steps(steps / 2).unwrap();
+    cpu.run_steps(steps / 2);
+    let (state, spawned) = g.download().unwrap();
+    let hit = g.download_hit().unwrap();
+    let tol = REL_TOL * bounding_radius(&sim.fragments);
+    if let Some(m) = compare(&cpu, &state, &hit, &spawned, tol) {
+        panic!("after upload the GPU differs from the CPU:\n{}", m.report);
+    }
+    eprintln!(
+        "upload mid-run: {} given bombs, {} spawned",
+        sim.bombs().len(),
+        spawned.len()
+    );
 }
