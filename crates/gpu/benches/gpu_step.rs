@@ -45,6 +45,12 @@ fn bench_group(c: &mut Criterion, ctx: &GpuContext, name: &str, opts: GpuOptions
         group.throughput(Throughput::Elements(n as u64 * STEPS));
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {
+                // The bombs last 100 s (24 000 steps): start over well before they end,
+                // so every measured step does the full work.
+                if g.steps() > 20_000 {
+                    let ok = g.upload(&sim);
+                    assert!(ok.is_ok(), "{ok:?}");
+                }
                 let ok = g.run_steps(STEPS).and_then(|()| g.wait_idle());
                 assert!(ok.is_ok(), "{ok:?}");
             });

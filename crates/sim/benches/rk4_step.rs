@@ -9,10 +9,18 @@ fn rk4_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("rk4_step_2_bombs");
     group.sample_size(20);
     for n in [10_000usize, 100_000, 1_000_000] {
-        let mut sim = bench_simulation(n, 2);
+        let start = bench_simulation(n, 2);
+        let mut sim = start.clone();
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| sim.step())
+            b.iter(|| {
+                // The bombs last 100 s (24 000 steps): start over well before they end,
+                // so every measured step does the full work.
+                if sim.steps() > 20_000 {
+                    sim.clone_from(&start);
+                }
+                sim.step()
+            })
         });
     }
     group.finish();
