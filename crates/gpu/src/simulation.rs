@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Ball, Bomb, Simulation};
 
-use crate::chunk::{FragmentChunk, Shared, dispatch_dims, max_blocks_per_chunk, plan_chunks};
+use crate::chunk::{FragmentChunk, Shared, max_blocks_per_chunk, plan_chunks};
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
 use crate::kernels::Kernels;
@@ -17,8 +17,10 @@ use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
 mod download;
 mod submit;
+mod window;
 
 use submit::{Dispatch, PLAN_SLOTS};
+use window::WindowPlanner;
 
 /// Knobs of [`GpuSimulation::with_options`]; the defaults suit every scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -175,6 +177,11 @@ impl GpuSimulation {
             .min(u64::from(opts.steps_per_submit)) as u32)
             .max(1);
 
+        let max_dim = opts
+            .max_workgroups_per_dimension
+            .map_or(limits.max_compute_workgroups_per_dimension, |m| {
+                m.min(limits.max_compute_workgroups_per_dimension)
+            });
         let built = scoped(&device, &ctx.errors, || {
             let kernels = Kernels::new(&device);
             let storage = wgpu::BufferUsages::STORAGE
@@ -256,70 +263,21 @@ impl GpuSimulation {
                     )
                 })
                 .collect();
-            let max_dim = opts
-                .max_workgroups_per_dimension
-                .map_or(limits.max_compute_workgroups_per_dimension, |m| {
-                    m.min(limits.max_compute_workgroups_per_dimension)
-                });
-            let dims: Vec<[u32; 2]> = chunks
-                .iter()
-                .map(|c| {
-                    let (x, y) = dispatch_dims(c.rk4_groups(), max_dim);
-                    [x, y]
-                })
-                .collect();
-            let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("chunk dispatch sizes"),
-                contents: bytemuck::cast_slice(&dims),
-                usage: wgpu::BufferUsages::STORAGE,
-            });
-            let window_args = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("rk4 indirect arguments"),
-                size: 24 * chunks.len().max(1) as u64,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
-                mapped_at_creation: false,
-            });
             let indirect = ctx
                 .adapter
                 .get_downlevel_capabilities()
                 .flags
                 .contains(wgpu::DownlevelFlags::INDIRECT_EXECUTION);
-            let window_bind = (indirect && opts.max_fused_steps > 0).then(|| {
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("window_plan"),
-                    layout: &kernels.window_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: bombs.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: control.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                                buffer: &params,
-                                offset: 0,
-                                size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
-                            }),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 3,
-                            resource: gpu_plan.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 4,
-                            resource: window_args.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 5,
-                            resource: dims.as_entire_binding(),
-                        },
-                    ],
-                })
-            });
+            let planner = WindowPlanner {
+                device: &device,
+                kernels: &kernels,
+                bombs: &bombs,
+                control: &control,
+                params: &params,
+                gpu_plan: &gpu_plan,
+            };
+            let (window_bind, window_args) =
+                planner.build(&chunks, max_dim, indirect && opts.max_fused_steps > 0);
             (
                 kernels,
                 chunks,
@@ -350,11 +308,7 @@ impl GpuSimulation {
             host_bombs: Some(bombs_now.to_vec()),
             steps_per_submit,
             fused_steps_per_submit,
-            max_dim: opts
-                .max_workgroups_per_dimension
-                .map_or(limits.max_compute_workgroups_per_dimension, |m| {
-                    m.min(limits.max_compute_workgroups_per_dimension)
-                }),
+            max_dim,
             ball: sim.ball().copied(),
             step_size: sim.step_size(),
             steps: sim.steps(),

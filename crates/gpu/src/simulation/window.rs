@@ -1,0 +1,86 @@
+//! The buffers and bind group of `plan_window` (shaders/window_plan.wgsl), which plans
+//! on the GPU the steps whose bombs only the GPU knows.
+
+use wgpu::util::DeviceExt;
+
+use crate::chunk::{FragmentChunk, dispatch_dims};
+use crate::kernels::Kernels;
+use crate::layout::StepParams;
+
+/// What `plan_window` binds that the simulation already has.
+pub(super) struct WindowPlanner<'a> {
+    pub device: &'a wgpu::Device,
+    pub kernels: &'a Kernels,
+    pub bombs: &'a wgpu::Buffer,
+    pub control: &'a wgpu::Buffer,
+    pub params: &'a wgpu::Buffer,
+    pub gpu_plan: &'a wgpu::Buffer,
+}
+
+impl WindowPlanner<'_> {
+    /// The indirect-argument buffer (24 bytes per chunk: `rk4_steps`, then `rk4_step`)
+    /// and, when `enabled`, the bind group of `plan_window` that fills it.
+    pub fn build(
+        &self,
+        chunks: &[FragmentChunk],
+        max_dim: u32,
+        enabled: bool,
+    ) -> (Option<wgpu::BindGroup>, wgpu::Buffer) {
+        let device = self.device;
+        let dims: Vec<[u32; 2]> = chunks
+            .iter()
+            .map(|c| {
+                let (x, y) = dispatch_dims(c.rk4_groups(), max_dim);
+                [x, y]
+            })
+            .collect();
+        let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("chunk dispatch sizes"),
+            contents: bytemuck::cast_slice(&dims),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let window_args = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("rk4 indirect arguments"),
+            size: 24 * chunks.len().max(1) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+            mapped_at_creation: false,
+        });
+        let window_bind = enabled.then(|| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("window_plan"),
+                layout: &self.kernels.window_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.bombs.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: self.control.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: self.params,
+                            offset: 0,
+                            size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
+                        }),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: self.gpu_plan.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: window_args.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: dims.as_entire_binding(),
+                    },
+                ],
+            })
+        });
+        (window_bind, window_args)
+    }
+}
