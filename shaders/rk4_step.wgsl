@@ -43,8 +43,30 @@ fn state_rows(b: u32, l: u32, row: u32) -> vec3<f32> {
     return vec3<f32>(state[base], state[base + 8u], state[base + 16u]);
 }
 
-fn store_state(b: u32, l: u32, x: vec3<f32>, u: vec3<f32>) {
-    let sb = b * 48u + l;
+// One fragment lane of the chunk: its rest vertices and state.
+struct Lane {
+    r0: vec3<f32>,
+    r1: vec3<f32>,
+    r2: vec3<f32>,
+    x: vec3<f32>,
+    u: vec3<f32>,
+}
+
+fn load_lane(i: u32) -> Lane {
+    let b = i / 8u;
+    let l = i % 8u;
+    return Lane(
+        rest_vertex(b, l, 0u),
+        rest_vertex(b, l, 1u),
+        rest_vertex(b, l, 2u),
+        state_rows(b, l, 0u),
+        state_rows(b, l, 3u),
+    );
+}
+
+// Writes the state of fragment lane `i`.
+fn store_state(i: u32, x: vec3<f32>, u: vec3<f32>) {
+    let sb = (i / 8u) * 48u + i % 8u;
     state[sb] = x.x;
     state[sb + 8u] = x.y;
     state[sb + 16u] = x.z;
@@ -70,13 +92,12 @@ fn rk4_step(
     if (i >= chunk.blocks * 8u) {
         return;
     }
-    let b = i / 8u;
-    let l = i % 8u;
-    let r0 = rest_vertex(b, l, 0u);
-    let r1 = rest_vertex(b, l, 1u);
-    let r2 = rest_vertex(b, l, 2u);
-    let x = state_rows(b, l, 0u);
-    let u = state_rows(b, l, 3u);
+    let f = load_lane(i);
+    let r0 = f.r0;
+    let r1 = f.r1;
+    let r2 = f.r2;
+    let x = f.x;
+    let u = f.u;
 
     let h = step.h;
     let hh = step.hh;
@@ -90,7 +111,7 @@ fn rk4_step(
     let k4u = fragment_acceleration(step.t1, r0, r1, r2, x + k3x * h);
     let x1 = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * step.h6;
     let u1 = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * step.h6;
-    store_state(b, l, x1, u1);
+    store_state(i, x1, u1);
 }
 
 // The largest f32: the reach limit of a bomb with `p = +inf` (every finite distance).
@@ -176,13 +197,12 @@ fn rk4_steps(
     if (i >= chunk.blocks * 8u) {
         return;
     }
-    let b = i / 8u;
-    let l = i % 8u;
-    let r0 = rest_vertex(b, l, 0u);
-    let r1 = rest_vertex(b, l, 1u);
-    let r2 = rest_vertex(b, l, 2u);
-    var x = state_rows(b, l, 0u);
-    var u = state_rows(b, l, 3u);
+    let f = load_lane(i);
+    let r0 = f.r0;
+    let r1 = f.r1;
+    let r2 = f.r2;
+    var x = f.x;
+    var u = f.u;
 
     let h = plan.h;
     let hh = plan.hh;
@@ -207,5 +227,5 @@ fn rk4_steps(
         t0 = t1;
         f0 = f1;
     }
-    store_state(b, l, x, u);
+    store_state(i, x, u);
 }

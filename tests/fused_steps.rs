@@ -14,14 +14,13 @@ use exploder_tests::random_scene::{Rng, random_bomb, random_mesh, random_scene};
 
 const REL_TOL: f32 = 1e-4;
 
-const ONE_STEP: GpuOptions = GpuOptions {
-    max_binding_bytes: None,
-    max_spawned_bombs: None,
-    max_workgroups_per_dimension: None,
-    steps_per_submit: 256,
-    fragment_steps_per_submit: 1 << 25,
-    max_fused_steps: 0,
-};
+/// Every step on `rk4_step`, the one-step kernel.
+fn one_step() -> GpuOptions {
+    GpuOptions {
+        max_fused_steps: 0,
+        ..GpuOptions::default()
+    }
+}
 
 /// A random mesh with `bombs` random bombs, no ball, h = 1/240.
 fn scene_with_bombs(seed: u64, bombs: usize) -> Simulation {
@@ -50,7 +49,7 @@ fn plan_kinds(sim: &Simulation, steps: u64) -> (usize, usize) {
 /// Both kernels after `steps`: each within tolerance of the CPU, and of each other.
 fn both_kernels_match(case: &str, sim: &Simulation, steps: u64) {
     let Some(ctx) = gpu() else { return };
-    for (name, opts) in [("fused", GpuOptions::default()), ("one-step", ONE_STEP)] {
+    for (name, opts) in [("fused", GpuOptions::default()), ("one-step", one_step())] {
         let p = check_parity_with(&ctx, &format!("{case}-{name}"), sim, steps, REL_TOL, opts)
             .unwrap_or_else(|e| panic!("{e}"));
         eprintln!(
@@ -64,7 +63,7 @@ fn both_kernels_match(case: &str, sim: &Simulation, steps: u64) {
         g.download().unwrap()
     };
     let (fused, _) = run(GpuOptions::default());
-    let (one, _) = run(ONE_STEP);
+    let (one, _) = run(one_step());
     let mut reference = sim.clone();
     reference.fragments.state = one;
     let tol = REL_TOL * bounding_radius(&sim.fragments);

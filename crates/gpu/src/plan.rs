@@ -97,12 +97,11 @@ pub struct StepPlan {
     pub bombs: Vec<WindowBomb>,
 }
 
-/// Whether `bomb` pushes anything at some stage time of step `s`, as `active_bombs`
-/// decides it (active, and a reach that is not 0).
+/// Whether `bomb` pushes anything at some stage time of a step.
 fn pushes_during(bomb: &Bomb, st: &StageTimes) -> bool {
     [st.t0, st.t_half, st.t1]
         .into_iter()
-        .any(|t| bomb.reach(t).is_some_and(|r| r != 0.0))
+        .any(|t| bomb.pushes_at(t))
 }
 
 impl StepPlan {
@@ -154,9 +153,9 @@ impl StepPlan {
         })
     }
 
-    /// The plan as the bytes of `struct StepPlan` (exactly [`PLAN_BYTES`]).
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = vec![0u8; PLAN_BYTES as usize];
+    /// Writes the plan as `struct StepPlan` into `out`, the first [`PLAN_BYTES`] of a
+    /// zeroed uniform slot (unlisted bombs stay zero).
+    pub fn write_to(&self, out: &mut [u8]) {
         let header = PlanHeader {
             first_step: self.first_step,
             steps: self.steps,
@@ -170,7 +169,6 @@ impl StepPlan {
         out[..at].copy_from_slice(bytemuck::bytes_of(&header));
         let bombs: &[u8] = bytemuck::cast_slice(&self.bombs);
         out[at..at + bombs.len()].copy_from_slice(bombs);
-        out
     }
 
     /// The specialised bomb count of the pipeline to run this plan on (`None`: the
@@ -253,8 +251,17 @@ mod tests {
         let bombs = [bomb(0.0, 100.0)];
         let plan = StepPlan::new(&bombs, 3, 0.01, 1000).expect("fits");
         assert_eq!(plan.steps, PLAN_MAX_STEPS);
-        let bytes = plan.to_bytes();
-        assert_eq!(bytes.len() as u64, PLAN_BYTES);
+        let mut bytes = vec![0u8; PLAN_BYTES as usize];
+        plan.write_to(&mut bytes);
+        // A full window fills the slot to its last byte.
+        let mut full_bombs = vec![bomb(0.0, 100.0); PLAN_MAX_BOMBS];
+        full_bombs[PLAN_MAX_BOMBS - 1].c = 7.0;
+        let full = StepPlan::new(&full_bombs, 0, 0.01, 1).expect("fits");
+        assert_eq!(full.bombs.len(), PLAN_MAX_BOMBS);
+        let mut slot = vec![0u8; PLAN_BYTES as usize];
+        full.write_to(&mut slot);
+        let last: WindowBomb = bytemuck::pod_read_unaligned(&slot[slot.len() - 48..]);
+        assert_eq!(last.duration_abc[3], 7.0);
         let header: PlanHeader = bytemuck::pod_read_unaligned(&bytes[..32]);
         assert_eq!((header.first_step, header.steps, header.count), (3, 64, 1));
         assert_eq!(header.h6, 0.01f32 / 6.0);

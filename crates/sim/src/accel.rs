@@ -65,16 +65,15 @@ pub struct ActiveBomb {
     pub reach: f32,
 }
 
-/// The bombs of `bombs` that can push anything at time `t`, in order. A bomb whose
-/// reach is still 0 is left out too: it pushes nothing (`d > 0 = reach` or `d = 0`).
+/// The bombs of `bombs` that can push anything at time `t` ([`Bomb::pushing_reach`]), in
+/// order.
 pub fn active_bombs(bombs: &[Bomb], t: f32, out: &mut Vec<ActiveBomb>) {
     out.clear();
     for bomb in bombs {
-        let delta = t - bomb.start;
-        let Some(reach) = bomb.reach(t) else { continue };
-        if reach == 0.0 {
+        let Some(reach) = bomb.pushing_reach(t) else {
             continue;
-        }
+        };
+        let delta = t - bomb.start;
         out.push(ActiveBomb {
             origin: bomb.origin,
             abc: [bomb.a, bomb.b, bomb.c],

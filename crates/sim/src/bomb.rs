@@ -56,4 +56,15 @@ impl Bomb {
             delta * self.expansion
         })
     }
+
+    /// The reach at `t` when the bomb can push anything then: active, and a reach that
+    /// is not 0 (at reach 0 every vertex has `d > 0 = reach` or `d = 0`).
+    pub fn pushing_reach(&self, t: f32) -> Option<f32> {
+        self.reach(t).filter(|&r| r != 0.0)
+    }
+
+    /// Whether the bomb can push anything at time `t` ([`Bomb::pushing_reach`]).
+    pub fn pushes_at(&self, t: f32) -> bool {
+        self.pushing_reach(t).is_some()
+    }
 }

@@ -98,7 +98,7 @@ impl GpuSimulation {
                 }
                 Dispatch::Plan(plan) => {
                     let at = plan_slots * plan_stride;
-                    plan_bytes[at..at + PLAN_BYTES as usize].copy_from_slice(&plan.to_bytes());
+                    plan.write_to(&mut plan_bytes[at..at + PLAN_BYTES as usize]);
                     offsets.push(at as u32);
                     plan_slots += 1;
                 }
