@@ -10,8 +10,10 @@ struct WindowBomb {
     expansion: vec4<f32>,
 }
 
-// Keep in sync with `PlanHeader`, `PLAN_MAX_BOMBS` and `StepPlan::to_bytes` in
-// crates/gpu/src/plan.rs.
+// Bombs one plan holds. Keep in sync with `PLAN_MAX_BOMBS` in crates/gpu/src/plan.rs.
+const PLAN_MAX_BOMBS: u32 = 1024u;
+
+// Keep in sync with `PlanHeader` and `StepPlan::write_to` in crates/gpu/src/plan.rs.
 struct StepPlan {
     first_step: u32,
     steps: u32,
@@ -21,5 +23,5 @@ struct StepPlan {
     count: u32,
     _pad0: u32,
     _pad1: u32,
-    bombs: array<WindowBomb, 256>,
+    bombs: array<WindowBomb, PLAN_MAX_BOMBS>,
 }

@@ -88,30 +88,35 @@ fn rk4_step(
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
+    // Uniforms first, outside control flow (see `rk4_steps`).
+    let h = step.h;
+    let hh = step.hh;
+    let h6 = step.h6;
+    let t0 = step.t0;
+    let t_half = step.t_half;
+    let t1 = step.t1;
+    let lanes = chunk.blocks * 8u;
     let i = lane_index(wid, nwg, lid);
-    if (i >= chunk.blocks * 8u) {
-        return;
-    }
-    let f = load_lane(i);
+    let f = load_lane(min(i, max(lanes, 1u) - 1u));
     let r0 = f.r0;
     let r1 = f.r1;
     let r2 = f.r2;
     let x = f.x;
     let u = f.u;
 
-    let h = step.h;
-    let hh = step.hh;
     let k1x = u;
-    let k1u = fragment_acceleration(step.t0, r0, r1, r2, x);
+    let k1u = fragment_acceleration(t0, r0, r1, r2, x);
     let k2x = u + k1u * hh;
-    let k2u = fragment_acceleration(step.t_half, r0, r1, r2, x + k1x * hh);
+    let k2u = fragment_acceleration(t_half, r0, r1, r2, x + k1x * hh);
     let k3x = u + k2u * hh;
-    let k3u = fragment_acceleration(step.t_half, r0, r1, r2, x + k2x * hh);
+    let k3u = fragment_acceleration(t_half, r0, r1, r2, x + k2x * hh);
     let k4x = u + k3u * h;
-    let k4u = fragment_acceleration(step.t1, r0, r1, r2, x + k3x * h);
-    let x1 = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * step.h6;
-    let u1 = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * step.h6;
-    store_state(i, x1, u1);
+    let k4u = fragment_acceleration(t1, r0, r1, r2, x + k3x * h);
+    let x1 = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * h6;
+    let u1 = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * h6;
+    if (i < lanes) {
+        store_state(i, x1, u1);
+    }
 }
 
 // The largest f32: the reach limit of a bomb with `p = +inf` (every finite distance).
@@ -137,6 +142,32 @@ fn window_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, li
     return diff * select(0.0, w, d > 0.0 && d <= limit);
 }
 
+// The window's bombs read once per thread before the steps. Software drivers fetch a
+// uniform field lane by lane when they cannot prove the offset uniform, so fields read
+// inside the step loop cost a gather each time; local copies live in registers.
+// Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
+struct Window {
+    bombs: array<WindowBomb, 8>,
+}
+
+fn load_window() -> Window {
+    var w: Window;
+    if (!DYNAMIC_COUNT) {
+        for (var k = 0u; k < BOMBS; k++) {
+            w.bombs[k] = plan.bombs[k];
+        }
+    }
+    return w;
+}
+
+// Bomb `k` of the window: the local copy when unrolled, else read from the plan.
+fn window_bomb(w: Window, k: u32) -> WindowBomb {
+    if (DYNAMIC_COUNT) {
+        return plan.bombs[k];
+    }
+    return w.bombs[min(k, 7u)];
+}
+
 // Fades and reaches of an unrolled window's bombs at one stage time: computed once per
 // time and reused by the stages that share it (a division per bomb saved each time).
 // Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
@@ -145,11 +176,11 @@ struct StageFade {
     limit: array<f32, 8>,
 }
 
-fn stage_fade(t: f32) -> StageFade {
+fn stage_fade(w: Window, t: f32) -> StageFade {
     var f: StageFade;
     if (!DYNAMIC_COUNT) {
         for (var k = 0u; k < BOMBS; k++) {
-            let fr = bomb_fade(plan.bombs[k], t);
+            let fr = bomb_fade(w.bombs[k], t);
             f.fade[k] = fr.x;
             f.limit[k] = fr.y;
         }
@@ -162,16 +193,15 @@ fn stage_fade(t: f32) -> StageFade {
 // is still 0) gets fade 0 or weight 0: it adds ±0, which leaves every sum's bits as if
 // it had been skipped, so the sums are the CPU's. `st` holds the fades of `t` for
 // unrolled windows; the dynamic loop computes them in place.
-fn window_acceleration(t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
+fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
     var p0 = vec3<f32>(0.0);
     var p1 = vec3<f32>(0.0);
     var p2 = vec3<f32>(0.0);
     let q0 = r0 + x;
     let q1 = r1 + x;
     let q2 = r2 + x;
-    let n = select(BOMBS, plan.count, DYNAMIC_COUNT);
     for (var k = 0u; k < n; k++) {
-        let bomb = plan.bombs[k];
+        let bomb = window_bomb(w, k);
         let o = bomb.origin_start.xyz;
         let fr = select(vec2<f32>(st.fade[min(k, 7u)], st.limit[min(k, 7u)]), bomb_fade(bomb, t), DYNAMIC_COUNT);
         let a = bomb.duration_abc.y;
@@ -185,47 +215,55 @@ fn window_acceleration(t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: 
 }
 
 // `plan.steps` steps of one fragment per thread, dispatched like `rk4_step`. State is
-// read once and written once: the steps in between stay in registers. Stage times are
-// the CPU's products `s·h` (exact: the host keeps step numbers below 2^24 here).
+// read once and written once: the steps in between stay in registers, and so does
+// every plan field (read once, before the loop). Stage times are the CPU's products
+// `s·h` (exact: the host keeps step numbers below 2^24 here).
 @compute @workgroup_size(64)
 fn rk4_steps(
     @builtin(workgroup_id) wid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>,
     @builtin(local_invocation_index) lid: u32,
 ) {
+    // Every uniform is read first, outside any control flow: after a branch (even the
+    // bounds test) lavapipe fetches uniforms lane by lane, a gather each.
+    let h = plan.h;
+    let hh = plan.hh;
+    let h6 = plan.h6;
+    let first = plan.first_step;
+    let steps = plan.steps;
+    let n = select(BOMBS, plan.count, DYNAMIC_COUNT);
+    let w = load_window();
+    let lanes = chunk.blocks * 8u;
+    // Threads past the chunk's end compute a copy of its last lane and store nothing.
     let i = lane_index(wid, nwg, lid);
-    if (i >= chunk.blocks * 8u) {
-        return;
-    }
-    let f = load_lane(i);
+    let f = load_lane(min(i, max(lanes, 1u) - 1u));
     let r0 = f.r0;
     let r1 = f.r1;
     let r2 = f.r2;
     var x = f.x;
     var u = f.u;
-
-    let h = plan.h;
-    let hh = plan.hh;
     // Step s + 1's first stage time is step s's last: (s + 1)·h, the same product.
-    var t0 = f32(plan.first_step) * h;
-    var f0 = stage_fade(t0);
-    for (var s = 0u; s < plan.steps; s++) {
+    var t0 = f32(first) * h;
+    var f0 = stage_fade(w, t0);
+    for (var s = 0u; s < steps; s++) {
         let t_half = t0 + hh;
-        let t1 = f32(plan.first_step + s + 1u) * h;
-        let fh = stage_fade(t_half);
-        let f1 = stage_fade(t1);
+        let t1 = f32(first + s + 1u) * h;
+        let fh = stage_fade(w, t_half);
+        let f1 = stage_fade(w, t1);
         let k1x = u;
-        let k1u = window_acceleration(t0, f0, r0, r1, r2, x);
+        let k1u = window_acceleration(w, n, t0, f0, r0, r1, r2, x);
         let k2x = u + k1u * hh;
-        let k2u = window_acceleration(t_half, fh, r0, r1, r2, x + k1x * hh);
+        let k2u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k1x * hh);
         let k3x = u + k2u * hh;
-        let k3u = window_acceleration(t_half, fh, r0, r1, r2, x + k2x * hh);
+        let k3u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k2x * hh);
         let k4x = u + k3u * h;
-        let k4u = window_acceleration(t1, f1, r0, r1, r2, x + k3x * h);
-        x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * plan.h6;
-        u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * plan.h6;
+        let k4u = window_acceleration(w, n, t1, f1, r0, r1, r2, x + k3x * h);
+        x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * h6;
+        u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * h6;
         t0 = t1;
         f0 = f1;
     }
-    store_state(i, x, u);
+    if (i < lanes) {
+        store_state(i, x, u);
+    }
 }

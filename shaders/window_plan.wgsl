@@ -36,7 +36,7 @@ fn plan_window() {
         if (!(pushes(b, step.t0) || pushes(b, step.t_half) || pushes(b, step.t1))) {
             continue;
         }
-        if (count < 256u) {
+        if (count < PLAN_MAX_BOMBS) {
             plan.bombs[count] = WindowBomb(
                 vec4<f32>(b.ox, b.oy, b.oz, b.start),
                 vec4<f32>(b.duration, b.a, b.b, b.c),
@@ -45,13 +45,13 @@ fn plan_window() {
         }
         count += 1u;
     }
-    let fits = count <= 256u;
+    let fits = count <= PLAN_MAX_BOMBS;
     plan.first_step = step.step_index;
     plan.steps = 1u;
     plan.h = step.h;
     plan.hh = step.hh;
     plan.h6 = step.h6;
-    plan.count = min(count, 256u);
+    plan.count = min(count, PLAN_MAX_BOMBS);
     for (var c = 0u; c < arrayLength(&dims); c++) {
         let d = dims[c];
         let fused = select(0u, 1u, fits);

@@ -5,7 +5,7 @@
 //! takes over), a ball that arrives after the first steps, and an upload mid-run.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::plan::StepPlan;
+use exploder_gpu::plan::{PLAN_MAX_BOMBS, StepPlan};
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Bomb, Simulation};
@@ -99,8 +99,9 @@ fn dynamic_windows_match_cpu_and_the_one_step_kernel() {
 
 #[test]
 fn more_active_bombs_than_a_window_holds_fall_back_to_one_step() {
-    // 300 bombs, all active from t = 0: no window fits, every step is `rk4_step`.
-    let mut sim = scene_with_bombs(3, 300);
+    // More bombs than a plan holds, all active from t = 0: no window fits, every step
+    // is `rk4_step`.
+    let mut sim = scene_with_bombs(3, PLAN_MAX_BOMBS + 20);
     let bombs: Vec<Bomb> = sim
         .bombs()
         .iter()

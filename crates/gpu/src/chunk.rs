@@ -28,9 +28,9 @@ pub struct FragmentChunk {
     pub blocks: u32,
     // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,
-    pub(crate) steps_bind: wgpu::BindGroup,
-    /// `rk4_steps` over the plan that `plan_window` writes on the GPU.
-    pub(crate) gpu_steps_bind: wgpu::BindGroup,
+    /// `rk4_steps` over the host's plans, and over the plan that `plan_window` writes
+    /// on the GPU; `None` when the device's uniform bindings cannot hold a plan.
+    pub(crate) steps_bind: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
     pub(crate) contact_bind: wgpu::BindGroup,
     pub(crate) scan_bind: wgpu::BindGroup,
 }
@@ -73,6 +73,8 @@ pub(crate) struct Shared<'a> {
     pub plans: &'a wgpu::Buffer,
     /// The one `StepPlan` that `plan_window` writes (storage there, uniform here).
     pub gpu_plan: &'a wgpu::Buffer,
+    /// Whether `rk4_steps` may run (bind groups for the plans are made).
+    pub fused: bool,
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
     pub strengths: &'a [f32],
@@ -197,8 +199,9 @@ impl FragmentChunk {
                 ],
             })
         };
-        let steps_bind = steps_bind_on(shared.plans);
-        let gpu_steps_bind = steps_bind_on(shared.gpu_plan);
+        let steps_bind = shared
+            .fused
+            .then(|| (steps_bind_on(shared.plans), steps_bind_on(shared.gpu_plan)));
         let contact_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("ball_contact"),
             layout: &shared.kernels.contact_layout,
@@ -233,7 +236,6 @@ impl FragmentChunk {
             blocks,
             rk4_bind,
             steps_bind,
-            gpu_steps_bind,
             contact_bind,
             scan_bind,
         }

@@ -24,17 +24,22 @@ use crate::layout::EXACT_STEPS;
 
 /// Steps one plan covers at most.
 pub const PLAN_MAX_STEPS: u32 = 64;
-/// Bombs one window holds at most.
-pub const PLAN_MAX_BOMBS: usize = 256;
+/// Bombs one window holds at most. Keep in sync with `PLAN_MAX_BOMBS` in
+/// shaders/plan.wgsl. Large enough for the bombs that a ball spawns and that are
+/// active at once (the shipped ball scene peaks near 400): beyond it a step runs on
+/// `rk4_step`, which reads the bomb buffer and is several times slower on software
+/// drivers.
+pub const PLAN_MAX_BOMBS: usize = 1024;
 /// Windows of at most this many bombs get a pipeline specialised to their count.
 pub const UNROLLED_MAX: usize = 8;
-/// Bytes of one plan: the header, then [`PLAN_MAX_BOMBS`] [`WindowBomb`]s. Below the
-/// 16 KiB that every wgpu device allows for a uniform binding.
+/// Bytes of one plan: the header, then [`PLAN_MAX_BOMBS`] [`WindowBomb`]s. Within the
+/// 64 KiB uniform binding of wgpu's default limits; a device that allows less runs
+/// every step on `rk4_step` (see `GpuSimulation::with_options`).
 pub const PLAN_BYTES: u64 =
     (size_of::<PlanHeader>() + PLAN_MAX_BOMBS * size_of::<WindowBomb>()) as u64;
 const _: () = assert!(
-    PLAN_BYTES <= 16 << 10,
-    "a plan must fit every device's uniform binding"
+    PLAN_BYTES <= 64 << 10,
+    "a plan must fit the default uniform binding"
 );
 
 /// One bomb of a window. Keep in sync with `struct WindowBomb` in shaders/rk4_step.wgsl.

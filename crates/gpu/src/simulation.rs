@@ -167,6 +167,13 @@ impl GpuSimulation {
                 max: bomb_capacity,
             });
         }
+        // A device whose uniform bindings cannot hold a plan runs every step on
+        // `rk4_step` (wgpu's defaults allow 64 KiB; some GLES devices only 16 KiB).
+        let max_fused_steps = if limits.max_uniform_buffer_binding_size >= PLAN_BYTES {
+            opts.max_fused_steps.min(PLAN_MAX_STEPS)
+        } else {
+            0
+        };
         let align = u64::from(limits.min_uniform_buffer_offset_alignment);
         let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
         let plan_stride = PLAN_BYTES.next_multiple_of(align);
@@ -238,6 +245,7 @@ impl GpuSimulation {
                 params: &params,
                 plans: &plans,
                 gpu_plan: &gpu_plan,
+                fused: max_fused_steps > 0,
                 ball: &ball,
                 strengths: &strengths,
             };
@@ -277,7 +285,7 @@ impl GpuSimulation {
                 gpu_plan: &gpu_plan,
             };
             let (window_bind, window_args) =
-                planner.build(&chunks, max_dim, indirect && opts.max_fused_steps > 0);
+                planner.build(&chunks, max_dim, indirect && max_fused_steps > 0);
             (
                 kernels,
                 chunks,
@@ -304,7 +312,7 @@ impl GpuSimulation {
             plan_stride,
             window_bind,
             window_args,
-            max_fused_steps: opts.max_fused_steps.min(PLAN_MAX_STEPS),
+            max_fused_steps,
             host_bombs: Some(bombs_now.to_vec()),
             steps_per_submit,
             fused_steps_per_submit,

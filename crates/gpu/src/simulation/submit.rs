@@ -124,10 +124,14 @@ impl GpuSimulation {
                 let p = match d {
                     Dispatch::Plan(plan) => {
                         pass.set_pipeline(self.kernels.steps(&self.device, plan.unrolled()));
+                        // Plans exist only when `max_fused_steps > 0`, and then so do
+                        // the bind groups.
                         for c in &self.chunks {
-                            pass.set_bind_group(0, &c.steps_bind, &[offset]);
-                            let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
-                            pass.dispatch_workgroups(x, y, 1);
+                            if let Some((host_plans, _)) = &c.steps_bind {
+                                pass.set_bind_group(0, host_plans, &[offset]);
+                                let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
+                                pass.dispatch_workgroups(x, y, 1);
+                            }
                         }
                         continue;
                     }
@@ -143,9 +147,11 @@ impl GpuSimulation {
                         let fused = self.kernels.steps(&self.device, None);
                         for (i, c) in self.chunks.iter().enumerate() {
                             let args = 24 * i as u64;
-                            pass.set_pipeline(fused);
-                            pass.set_bind_group(0, &c.gpu_steps_bind, &[0]);
-                            pass.dispatch_workgroups_indirect(&self.window_args, args);
+                            if let Some((_, gpu_plan)) = &c.steps_bind {
+                                pass.set_pipeline(fused);
+                                pass.set_bind_group(0, gpu_plan, &[0]);
+                                pass.dispatch_workgroups_indirect(&self.window_args, args);
+                            }
                             pass.set_pipeline(&self.kernels.rk4);
                             pass.set_bind_group(0, &c.rk4_bind, &[offset]);
                             pass.dispatch_workgroups_indirect(&self.window_args, args + 12);
