@@ -160,14 +160,6 @@ fn load_window() -> Window {
     return w;
 }
 
-// Bomb `k` of the window: the local copy when unrolled, else read from the plan.
-fn window_bomb(w: Window, k: u32) -> WindowBomb {
-    if (DYNAMIC_COUNT) {
-        return plan.bombs[k];
-    }
-    return w.bombs[min(k, 7u)];
-}
-
 // Fades and reaches of an unrolled window's bombs at one stage time: computed once per
 // time and reused by the stages that share it (a division per bomb saved each time).
 // Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
@@ -188,30 +180,44 @@ fn stage_fade(w: Window, t: f32) -> StageFade {
     return f;
 }
 
+// The three per-vertex sums of a window (`accel_block`'s `p0`, `p1`, `p2`).
+struct WindowSums {
+    p0: vec3<f32>,
+    p1: vec3<f32>,
+    p2: vec3<f32>,
+}
+
+// `s` plus one bomb's terms at the three vertices.
+fn add_bomb(s: WindowSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limit: f32) -> WindowSums {
+    return WindowSums(
+        s.p0 + window_term(q0, o, a, b, c, fade, limit),
+        s.p1 + window_term(q1, o, a, b, c, fade, limit),
+        s.p2 + window_term(q2, o, a, b, c, fade, limit),
+    );
+}
+
 // `A_i(t)` from the window's bombs: twin of `accel_block` (crates/sim/src/accel.rs)
 // with `active_bombs` done per lane. A bomb that is not active at `t` (or whose reach
 // is still 0) gets fade 0 or weight 0: it adds ±0, which leaves every sum's bits as if
-// it had been skipped, so the sums are the CPU's. `st` holds the fades of `t` for
-// unrolled windows; the dynamic loop computes them in place.
-fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
-    var p0 = vec3<f32>(0.0);
-    var p1 = vec3<f32>(0.0);
-    var p2 = vec3<f32>(0.0);
+// it had been skipped (a sum that starts at +0 is never −0), so the sums are the
+// CPU's. Unrolled windows use `w` and `st`, the fades of `t`; dynamic ones sum the
+// plan's first `n` bombs in `dynamic_window_sums` (window_sum.wgsl, or its subgroup
+// variant window_sum_subgroup.wgsl), which gets this lane's `lane`.
+fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>, lane: u32) -> vec3<f32> {
     let q0 = r0 + x;
     let q1 = r1 + x;
     let q2 = r2 + x;
-    for (var k = 0u; k < n; k++) {
-        let bomb = window_bomb(w, k);
-        let o = bomb.origin_start.xyz;
-        let fr = select(vec2<f32>(st.fade[min(k, 7u)], st.limit[min(k, 7u)]), bomb_fade(bomb, t), DYNAMIC_COUNT);
-        let a = bomb.duration_abc.y;
-        let b = bomb.duration_abc.z;
-        let c = bomb.duration_abc.w;
-        p0 += window_term(q0, o, a, b, c, fr.x, fr.y);
-        p1 += window_term(q1, o, a, b, c, fr.x, fr.y);
-        p2 += window_term(q2, o, a, b, c, fr.x, fr.y);
+    var s = WindowSums(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    if (DYNAMIC_COUNT) {
+        s = dynamic_window_sums(n, t, q0, q1, q2, lane);
+    } else {
+        for (var k = 0u; k < BOMBS; k++) {
+            let bomb = w.bombs[min(k, 7u)];
+            let d = bomb.duration_abc;
+            s = add_bomb(s, q0, q1, q2, bomb.origin_start.xyz, d.y, d.z, d.w, st.fade[min(k, 7u)], st.limit[min(k, 7u)]);
+        }
     }
-    return ((p0 + p1) + p2) * ONE_THIRD;
+    return ((s.p0 + s.p1) + s.p2) * ONE_THIRD;
 }
 
 // `plan.steps` steps of one fragment per thread, dispatched like `rk4_step`. State is
@@ -225,7 +231,9 @@ fn rk4_steps(
     @builtin(local_invocation_index) lid: u32,
 ) {
     // Every uniform is read first, outside any control flow: after a branch (even the
-    // bounds test) lavapipe fetches uniforms lane by lane, a gather each.
+    // bounds test) lavapipe fetches uniforms lane by lane, a gather each. Subgroup
+    // operations too need every invocation.
+    let lane = window_lane();
     let h = plan.h;
     let hh = plan.hh;
     let h6 = plan.h6;
@@ -251,13 +259,13 @@ fn rk4_steps(
         let fh = stage_fade(w, t_half);
         let f1 = stage_fade(w, t1);
         let k1x = u;
-        let k1u = window_acceleration(w, n, t0, f0, r0, r1, r2, x);
+        let k1u = window_acceleration(w, n, t0, f0, r0, r1, r2, x, lane);
         let k2x = u + k1u * hh;
-        let k2u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k1x * hh);
+        let k2u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k1x * hh, lane);
         let k3x = u + k2u * hh;
-        let k3u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k2x * hh);
+        let k3u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k2x * hh, lane);
         let k4x = u + k3u * h;
-        let k4u = window_acceleration(w, n, t1, f1, r0, r1, r2, x + k3x * h);
+        let k4u = window_acceleration(w, n, t1, f1, r0, r1, r2, x + k3x * h, lane);
         x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * h6;
         u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * h6;
         t0 = t1;

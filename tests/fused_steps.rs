@@ -5,11 +5,12 @@
 //! takes over), a ball that arrives after the first steps, and an upload mid-run.
 #![allow(clippy::unwrap_used, missing_docs)]
 
+use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::plan::{PLAN_MAX_BOMBS, StepPlan};
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::{Bomb, Simulation};
-use exploder_tests::gpu::{bounding_radius, check_parity_with, compare, gpu};
+use exploder_sim::{Bomb, LoadedScene, Simulation};
+use exploder_tests::gpu::{bounding_radius, check_parity_with, compare, gpu, in_ci, repo_root};
 use exploder_tests::random_scene::{Rng, random_bomb, random_mesh, random_scene};
 
 const REL_TOL: f32 = 1e-4;
@@ -174,4 +175,49 @@ fn an_upload_mid_run_restarts_from_host_known_bombs_with_parity() {
         sim.bombs().len(),
         spawned.len()
     );
+}
+
+#[test]
+fn subgroup_and_plain_window_sums_agree_bit_for_bit() {
+    let Some(ctx) = gpu() else { return };
+    if !ctx.subgroup_window() {
+        // GL has no subgroups, and GPUs use the plain sums: nothing to compare.
+        assert!(
+            !(in_ci() && ctx.summary.is_software() && ctx.summary.backend == "Vulkan"),
+            "lavapipe on Vulkan should sum dynamic windows with subgroups"
+        );
+        eprintln!("no subgroup window on {}", ctx.summary);
+        return;
+    }
+    let path = repo_root().join("assets/scenes/ball_collision.toml");
+    let ball = LoadedScene::load(&path)
+        .unwrap()
+        .build()
+        .unwrap()
+        .simulation;
+    // Host-planned dynamic windows (20 bombs), and GPU-planned ones with the hundreds
+    // of bombs that the ball spawns.
+    for (case, sim, steps) in [
+        ("20 bombs", scene_with_bombs(7, 20), 240),
+        ("ball", ball, 240),
+    ] {
+        let run = |subgroup_window| {
+            let opts = GpuOptions {
+                subgroup_window,
+                ..GpuOptions::default()
+            };
+            let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+            g.run_steps(steps).unwrap();
+            (g.rk4_variant(), g.download().unwrap())
+        };
+        let (sub_variant, sub) = run(true);
+        let (plain_variant, plain) = run(false);
+        assert_eq!(sub_variant, RK4Variant::Subgroup);
+        assert_eq!(plain_variant, RK4Variant::Plain);
+        assert!(
+            sub == plain,
+            "{case}: the subgroup window sums differ from the plain ones"
+        );
+        eprintln!("{case}: {} spawned bombs, same bits", sub.1.len());
+    }
 }

@@ -251,9 +251,16 @@ impl GpuContext {
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
     ) -> Result<GpuContext, GpuError> {
+        // Subgroups only where `RK4Variant::Subgroup` runs: software adapters.
+        let info = adapter.get_info();
+        let subgroups = if info.device_type == wgpu::DeviceType::Cpu {
+            adapter.features() & wgpu::Features::SUBGROUP
+        } else {
+            wgpu::Features::empty()
+        };
         let desc = wgpu::DeviceDescriptor {
             label: Some("exploder"),
-            required_features: wgpu::Features::empty(),
+            required_features: subgroups,
             required_limits: workload_limits(&adapter.limits()),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
@@ -294,6 +301,16 @@ impl GpuContext {
             summary,
             errors,
         }
+    }
+
+    /// Whether dynamic windows should be summed with subgroup broadcasts
+    /// ([`RK4Variant::Subgroup`]): on a software adapter whose device has subgroups of
+    /// at least 8 lanes. Real GPUs read a uniform at a loop index once for all lanes.
+    pub fn subgroup_window(&self) -> bool {
+        let info = self.adapter.get_info();
+        info.device_type == wgpu::DeviceType::Cpu
+            && info.subgroup_min_size >= 8
+            && self.device.features().contains(wgpu::Features::SUBGROUP)
     }
 
     /// The device's limits.

@@ -21,13 +21,39 @@ pub const BALL_CONTACT_WGSL: &str = include_str!("../../../shaders/ball_contact.
 pub const SPAWN_SCAN_WGSL: &str = include_str!("../../../shaders/spawn_scan.wgsl");
 /// `shaders/plan.wgsl`: `struct StepPlan`, prepended to the kernels that use plans.
 pub const PLAN_WGSL: &str = include_str!("../../../shaders/plan.wgsl");
+/// `shaders/window_sum.wgsl`: a dynamic window's sums, appended to the RK4 module.
+pub const WINDOW_SUM_WGSL: &str = include_str!("../../../shaders/window_sum.wgsl");
+/// `shaders/window_sum_subgroup.wgsl`: the same sums with subgroup broadcasts, for
+/// software adapters (see [`RK4Variant`]).
+pub const WINDOW_SUM_SUBGROUP_WGSL: &str =
+    include_str!("../../../shaders/window_sum_subgroup.wgsl");
 /// `shaders/window_plan.wgsl` (without the prepended files).
 pub const WINDOW_PLAN_WGSL: &str = include_str!("../../../shaders/window_plan.wgsl");
 
+/// How the RK4 module sums a dynamic window (`rk4_steps` over a plan whose bomb count
+/// is read at run time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RK4Variant {
+    /// One uniform read per bomb field (window_sum.wgsl): one load for all lanes on a
+    /// GPU.
+    Plain,
+    /// Each lane of 8 reads one bomb and the others take it by `subgroupBroadcast`
+    /// (window_sum_subgroup.wgsl): lavapipe reads a uniform inside a loop lane by lane,
+    /// so this cuts those reads 8-fold. Needs `Features::SUBGROUP` and subgroups of at
+    /// least 8 lanes.
+    Subgroup,
+}
+
 /// The full source of the RK4 kernel module (step_params.wgsl, bomb.wgsl, accel.wgsl
-/// and plan.wgsl prepended).
-pub fn rk4_source() -> String {
-    format!("{STEP_PARAMS_WGSL}\n{BOMB_WGSL}\n{ACCEL_WGSL}\n{PLAN_WGSL}\n{RK4_STEP_WGSL}")
+/// and plan.wgsl prepended, the window sums of `variant` appended).
+pub fn rk4_source(variant: RK4Variant) -> String {
+    // naga 30 takes subgroup builtins without `enable subgroups;` (it rejects the
+    // directive) and checks the device feature instead.
+    let sums = match variant {
+        RK4Variant::Plain => WINDOW_SUM_WGSL,
+        RK4Variant::Subgroup => WINDOW_SUM_SUBGROUP_WGSL,
+    };
+    format!("{STEP_PARAMS_WGSL}\n{BOMB_WGSL}\n{ACCEL_WGSL}\n{PLAN_WGSL}\n{RK4_STEP_WGSL}\n{sums}")
 }
 
 /// The full source of the GPU planner (step_params.wgsl, bomb.wgsl and plan.wgsl
@@ -142,11 +168,12 @@ fn pipeline_with(
 }
 
 impl Kernels {
-    /// Compiles every kernel. Errors surface through the caller's error scope.
-    pub fn new(device: &wgpu::Device) -> Self {
+    /// Compiles every kernel, the RK4 module as `variant`. Errors surface through the
+    /// caller's error scope.
+    pub fn new(device: &wgpu::Device, variant: RK4Variant) -> Self {
         let rk4_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("rk4_step.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(rk4_source().into()),
+            source: wgpu::ShaderSource::Wgsl(rk4_source(variant).into()),
         });
         let contact_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("ball_contact.wgsl"),

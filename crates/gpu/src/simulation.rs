@@ -11,7 +11,7 @@ use exploder_sim::{Ball, Bomb, Simulation};
 use crate::chunk::{FragmentChunk, Shared, max_blocks_per_chunk, plan_chunks};
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
-use crate::kernels::Kernels;
+use crate::kernels::{Kernels, RK4Variant};
 use crate::layout::{BOMB_BYTES, BallParams, Control, LANES, StepParams, spawn_strengths};
 use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
@@ -44,6 +44,10 @@ pub struct GpuOptions {
     /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
     /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
     pub max_fused_steps: u32,
+    /// Sums dynamic windows with subgroup broadcasts where
+    /// [`GpuContext::subgroup_window`] says so ([`RK4Variant::Subgroup`]); `false`
+    /// always uses [`RK4Variant::Plain`] (tests compare the two).
+    pub subgroup_window: bool,
 }
 
 impl Default for GpuOptions {
@@ -55,6 +59,7 @@ impl Default for GpuOptions {
             steps_per_submit: 256,
             fragment_steps_per_submit: 1 << 25,
             max_fused_steps: PLAN_MAX_STEPS,
+            subgroup_window: true,
         }
     }
 }
@@ -68,6 +73,7 @@ pub struct GpuSimulation {
     queue: wgpu::Queue,
     errors: Arc<ErrorSink>,
     kernels: Kernels,
+    variant: RK4Variant,
     chunks: Vec<FragmentChunk>,
     bombs: wgpu::Buffer,
     control: wgpu::Buffer,
@@ -174,6 +180,11 @@ impl GpuSimulation {
         } else {
             0
         };
+        let variant = if opts.subgroup_window && ctx.subgroup_window() {
+            RK4Variant::Subgroup
+        } else {
+            RK4Variant::Plain
+        };
         let align = u64::from(limits.min_uniform_buffer_offset_alignment);
         let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
         let plan_stride = PLAN_BYTES.next_multiple_of(align);
@@ -190,7 +201,7 @@ impl GpuSimulation {
                 m.min(limits.max_compute_workgroups_per_dimension)
             });
         let built = scoped(&device, &ctx.errors, || {
-            let kernels = Kernels::new(&device);
+            let kernels = Kernels::new(&device, variant);
             let storage = wgpu::BufferUsages::STORAGE
                 | wgpu::BufferUsages::COPY_SRC
                 | wgpu::BufferUsages::COPY_DST;
@@ -303,6 +314,7 @@ impl GpuSimulation {
             queue: ctx.queue.clone(),
             errors: ctx.errors.clone(),
             kernels,
+            variant,
             chunks,
             bombs,
             control,
@@ -326,6 +338,11 @@ impl GpuSimulation {
             bounded: bomb_capacity < needed,
             wait_each_batch: ctx.adapter.get_info().backend == wgpu::Backend::Gl,
         })
+    }
+
+    /// How the RK4 module sums dynamic windows on this device.
+    pub fn rk4_variant(&self) -> RK4Variant {
+        self.variant
     }
 
     /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).

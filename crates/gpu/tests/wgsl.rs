@@ -3,19 +3,21 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::kernels::{
-    ACCEL_WGSL, BOMB_WGSL, contact_source, rk4_source, spawn_scan_source, window_plan_source,
+    ACCEL_WGSL, BOMB_WGSL, RK4Variant, contact_source, rk4_source, spawn_scan_source,
+    window_plan_source,
 };
 use exploder_gpu::probe::ACCEL_PROBE_WGSL;
 
 fn validate(name: &str, src: &str) -> naga::Module {
+    validate_with(name, src, naga::valid::Capabilities::empty())
+}
+
+fn validate_with(name: &str, src: &str, caps: naga::valid::Capabilities) -> naga::Module {
     let module = naga::front::wgsl::parse_str(src)
         .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), caps)
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{name}: {e:?}"));
     module
 }
 
@@ -32,7 +34,12 @@ fn struct_size(module: &naga::Module, name: &str) -> u32 {
 
 #[test]
 fn kernels_validate_and_structs_match_the_host() {
-    let rk4 = validate("rk4_step", &rk4_source());
+    let rk4 = validate("rk4_step", &rk4_source(RK4Variant::Plain));
+    validate_with(
+        "rk4_step (subgroup)",
+        &rk4_source(RK4Variant::Subgroup),
+        naga::valid::Capabilities::SUBGROUP,
+    );
     let contact = validate("ball_contact", &contact_source());
     let scan = validate("spawn_scan", &spawn_scan_source());
     let window = validate("window_plan", &window_plan_source());
