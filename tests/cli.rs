@@ -200,3 +200,93 @@ fn every_subcommand_has_help() {
         assert!(stdout(&o).contains("Usage: "), "{sub}");
     }
 }
+
+/// Whether GPU tests may run here (in CI a missing adapter fails, as everywhere).
+fn have_gpu() -> bool {
+    exploder_tests::gpu::gpu().is_some()
+}
+
+#[test]
+fn simulate_on_the_gpu_reports_its_adapter_and_the_same_counts() {
+    if !have_gpu() {
+        return;
+    }
+    let run = |engine: &str| -> serde_json::Value {
+        let o = exploder(&[
+            "simulate",
+            "assets/scenes/ball_collision.toml",
+            "--until",
+            "0.6",
+            "--engine",
+            engine,
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(stdout(&o).trim()).unwrap()
+    };
+    let (v, cpu) = (run("gpu"), run("cpu"));
+    assert_eq!(v["engine"], "gpu");
+    for key in ["fragments", "bombs", "spawned_bombs", "steps"] {
+        assert_eq!(v[key], cpu[key], "{key}");
+    }
+    assert_eq!(v["steps"], 144);
+    assert!(
+        v["spawned_bombs"].as_u64().unwrap() > 0,
+        "the ball hits by 0.6 s"
+    );
+    assert!(cpu.get("adapter").is_none());
+    assert!(!v["adapter"].as_str().unwrap().is_empty());
+    if let Ok(b) = std::env::var("WGPU_BACKEND") {
+        assert!(
+            v["backend"]
+                .as_str()
+                .unwrap()
+                .eq_ignore_ascii_case(b.trim()),
+            "{v}"
+        );
+    }
+}
+
+#[test]
+fn bench_json_has_the_documented_keys_and_consistent_figures() {
+    if !have_gpu() {
+        return;
+    }
+    let o = exploder(&[
+        "bench",
+        "--fragments",
+        "20000",
+        "--bombs",
+        "3",
+        "--steps",
+        "4",
+        "--repeat",
+        "3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(v["fragments"], 20000);
+    assert_eq!(v["bombs"], 3);
+    assert_eq!(v["steps"], 4);
+    let cpu = v["cpu_fragment_steps_per_second"].as_f64().unwrap();
+    let gpu = v["gpu_fragment_steps_per_second"].as_f64().unwrap();
+    assert!(cpu > 0.0 && gpu > 0.0, "{v}");
+    assert!((v["ratio"].as_f64().unwrap() - gpu / cpu).abs() < 1e-9 * (gpu / cpu));
+    // The figures are the medians of the runs.
+    let runs = |k: &str| -> Vec<f64> {
+        let mut r: Vec<f64> = v[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        r.sort_by(f64::total_cmp);
+        r
+    };
+    assert_eq!(runs("cpu_runs").len(), 3);
+    assert_eq!(runs("cpu_runs")[1], cpu);
+    assert_eq!(runs("gpu_runs")[1], gpu);
+    assert!(!v["adapter"].as_str().unwrap().is_empty());
+    assert!(!v["backend"].as_str().unwrap().is_empty());
+}

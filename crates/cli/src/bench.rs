@@ -19,6 +19,10 @@ pub struct BenchArgs {
     /// RK4 steps to time on each engine.
     #[arg(long, default_value_t = 20)]
     pub steps: u64,
+    /// Timed runs of `--steps` steps per engine, CPU and GPU taking turns; the figures
+    /// are the medians (a shared machine's noise hits both engines alike).
+    #[arg(long, default_value_t = 5)]
+    pub repeat: usize,
     /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
     #[arg(long)]
     pub backend: Option<String>,
@@ -32,37 +36,46 @@ pub struct BenchArgs {
 
 /// Runs the benchmark and prints the figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if args.fragments == 0 || args.steps == 0 {
-        return Err(UsageError("--fragments and --steps must be ≥ 1".into()).into());
+    if args.fragments == 0 || args.steps == 0 || args.repeat == 0 {
+        return Err(UsageError("--fragments, --steps and --repeat must be ≥ 1".into()).into());
     }
     let sim = bench_simulation(args.fragments, args.bombs);
     let work = args.fragments as f64 * args.steps as f64;
 
-    let cpu_rate = if args.gpu_only {
-        None
-    } else {
+    let mut cpu = (!args.gpu_only).then(|| {
         let mut cpu = sim.clone();
         cpu.step(); // warm the caches and the thread pool
-        let t = Instant::now();
-        cpu.run_steps(args.steps);
-        Some(work / t.elapsed().as_secs_f64())
-    };
-
+        cpu
+    });
     let ctx = open_gpu(EngineKind::Auto, args.backend.as_deref())?;
-    let (gpu_rate, adapter) = match ctx {
+    let mut gpu = match ctx {
         Some(ctx) => {
             let mut gpu = Engine::with_context(Some(ctx), &sim)?;
             // The first step compiles pipelines and finishes the upload: not timed.
             gpu.run_steps(1)?;
             gpu.finish()?;
+            Some(gpu)
+        }
+        None => None,
+    };
+    // Every bomb of the synthetic scene stays active, so each run does the same work.
+    let (mut cpu_runs, mut gpu_runs) = (Vec::new(), Vec::new());
+    for _ in 0..args.repeat {
+        if let Some(cpu) = &mut cpu {
+            let t = Instant::now();
+            cpu.run_steps(args.steps);
+            cpu_runs.push(work / t.elapsed().as_secs_f64());
+        }
+        if let Some(gpu) = &mut gpu {
             let t = Instant::now();
             gpu.run_steps(args.steps)?;
             gpu.finish()?;
-            let rate = work / t.elapsed().as_secs_f64();
-            (Some(rate), gpu.adapter().cloned())
+            gpu_runs.push(work / t.elapsed().as_secs_f64());
         }
-        None => (None, None),
-    };
+    }
+    let cpu_rate = median(&cpu_runs);
+    let gpu_rate = median(&gpu_runs);
+    let adapter = gpu.as_ref().and_then(|g| g.adapter().cloned());
     let ratio = match (cpu_rate, gpu_rate) {
         (Some(c), Some(g)) => Some(g / c),
         _ => None,
@@ -78,13 +91,19 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "adapter": adapter.as_ref().map(|a| a.name.clone()),
             "backend": adapter.as_ref().map(|a| a.backend.clone()),
             "cpu_threads": rayon::current_num_threads(),
+            "repeat": args.repeat,
+            "cpu_runs": cpu_runs,
+            "gpu_runs": gpu_runs,
         });
         println!("{obj}");
     } else {
         let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
         println!("fragments   {}", args.fragments);
         println!("bombs       {} (active throughout)", args.bombs);
-        println!("steps       {}", args.steps);
+        println!(
+            "steps       {} per run, median of {} runs",
+            args.steps, args.repeat
+        );
         println!(
             "cpu         {} fragment-steps/s ({} threads)",
             m(cpu_rate),
@@ -100,4 +119,28 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The median of `runs` (the mean of the middle two for an even count); `None` if empty.
+fn median(runs: &[f64]) -> Option<f64> {
+    let mut v = runs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+
+    #[test]
+    fn median_of_odd_even_and_empty_runs() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&[]), None);
+    }
 }
