@@ -220,42 +220,87 @@ fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, 
     return ((s.p0 + s.p1) + s.p2) * ONE_THIRD;
 }
 
-// `plan.steps` steps of one fragment per thread, dispatched like `rk4_step`. State is
-// read once and written once: the steps in between stay in registers, and so does
-// every plan field (read once, before the loop). Stage times are the CPU's products
-// `s·h` (exact: the host keeps step numbers below 2^24 here).
-@compute @workgroup_size(64)
-fn rk4_steps(
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-    @builtin(local_invocation_index) lid: u32,
-) {
-    // Every uniform is read first, outside any control flow: after a branch (even the
-    // bounds test) lavapipe fetches uniforms lane by lane, a gather each. Subgroup
-    // operations too need every invocation.
-    let lane = window_lane();
-    let h = plan.h;
-    let hh = plan.hh;
-    let h6 = plan.h6;
-    let first = plan.first_step;
-    let steps = plan.steps;
-    let n = select(BOMBS, plan.count, DYNAMIC_COUNT);
-    let w = load_window();
-    let lanes = chunk.blocks * 8u;
-    // Threads past the chunk's end compute a copy of its last lane and store nothing.
-    let i = lane_index(wid, nwg, lid);
-    let f = load_lane(min(i, max(lanes, 1u) - 1u));
+// `rk4_steps` reads whole block rows: four lanes of a block (a "quad") per thread, one
+// vec4 per row, so a fragment costs a quarter of the loads and stores (lavapipe loops
+// over the lanes for every load, whatever its width). The same buffers as `rest` and
+// `state`, seen as vec4s: a block is 18 and 12 of them.
+@group(0) @binding(0) var<storage, read> rest_quads: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> state_quads: array<vec4<f32>>;
+
+// Rows 0–8 rest (r0.xyz, r1.xyz, r2.xyz), 9–14 state (x.xyz, u.xyz) of quad `q`:
+// lanes 4·(q % 2) … +3 of block q / 2.
+struct Quad {
+    rows: array<vec4<f32>, 15>,
+}
+
+fn load_quad(q: u32) -> Quad {
+    let b = q / 2u;
+    let half = q % 2u;
+    var out: Quad;
+    for (var r = 0u; r < 9u; r++) {
+        out.rows[r] = rest_quads[b * 18u + r * 2u + half];
+    }
+    for (var r = 0u; r < 6u; r++) {
+        out.rows[9u + r] = state_quads[b * 12u + r * 2u + half];
+    }
+    return out;
+}
+
+// Lane `j` (0–3) of a quad.
+fn quad_lane(qd: Quad, j: u32) -> Lane {
+    return Lane(
+        vec3<f32>(qd.rows[0][j], qd.rows[1][j], qd.rows[2][j]),
+        vec3<f32>(qd.rows[3][j], qd.rows[4][j], qd.rows[5][j]),
+        vec3<f32>(qd.rows[6][j], qd.rows[7][j], qd.rows[8][j]),
+        vec3<f32>(qd.rows[9][j], qd.rows[10][j], qd.rows[11][j]),
+        vec3<f32>(qd.rows[12][j], qd.rows[13][j], qd.rows[14][j]),
+    );
+}
+
+// A fragment's state after the steps.
+struct Stepped {
+    x: vec3<f32>,
+    u: vec3<f32>,
+}
+
+// Writes the state of quad `q`: `rows` as `Quad`'s rows 9–14.
+fn store_quad(q: u32, rows: array<vec4<f32>, 6>) {
+    let at = (q / 2u) * 12u + q % 2u;
+    for (var r = 0u; r < 6u; r++) {
+        state_quads[at + r * 2u] = rows[r];
+    }
+}
+
+// What the steps read from uniforms: read once, before any branch.
+struct Run {
+    h: f32,
+    hh: f32,
+    h6: f32,
+    first: u32,
+    steps: u32,
+    n: u32,
+    lane: u32,
+}
+
+// `run.steps` steps of one fragment (twin of `rk4_blocks`), in registers throughout.
+// Stage times are the CPU's products `s·h` (exact: the host keeps step numbers below
+// 2^24 here).
+fn fused_steps(run: Run, w: Window, f: Lane) -> Stepped {
     let r0 = f.r0;
     let r1 = f.r1;
     let r2 = f.r2;
     var x = f.x;
     var u = f.u;
+    let h = run.h;
+    let hh = run.hh;
+    let n = run.n;
+    let lane = run.lane;
     // Step s + 1's first stage time is step s's last: (s + 1)·h, the same product.
-    var t0 = f32(first) * h;
+    var t0 = f32(run.first) * h;
     var f0 = stage_fade(w, t0);
-    for (var s = 0u; s < steps; s++) {
+    for (var s = 0u; s < run.steps; s++) {
         let t_half = t0 + hh;
-        let t1 = f32(first + s + 1u) * h;
+        let t1 = f32(run.first + s + 1u) * h;
         let fh = stage_fade(w, t_half);
         let f1 = stage_fade(w, t1);
         let k1x = u;
@@ -266,12 +311,52 @@ fn rk4_steps(
         let k3u = window_acceleration(w, n, t_half, fh, r0, r1, r2, x + k2x * hh, lane);
         let k4x = u + k3u * h;
         let k4u = window_acceleration(w, n, t1, f1, r0, r1, r2, x + k3x * h, lane);
-        x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * h6;
-        u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * h6;
+        x = x + (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * run.h6;
+        u = u + (k1u + k2u * 2.0 + k3u * 2.0 + k4u) * run.h6;
         t0 = t1;
         f0 = f1;
     }
-    if (i < lanes) {
-        store_state(i, x, u);
+    return Stepped(x, u);
+}
+
+// `plan.steps` steps of four fragments (one quad) per thread, 64 threads per
+// workgroup (2D for large chunks, like `rk4_step`). State is read once and written
+// once.
+@compute @workgroup_size(64)
+fn rk4_steps(
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    // Every uniform is read first, outside any control flow: after a branch (even the
+    // bounds test) lavapipe fetches uniforms lane by lane, a gather each. Subgroup
+    // operations too need every invocation.
+    let run = Run(
+        plan.h,
+        plan.hh,
+        plan.h6,
+        plan.first_step,
+        plan.steps,
+        select(BOMBS, plan.count, DYNAMIC_COUNT),
+        window_lane(),
+    );
+    let w = load_window();
+    let quads = chunk.blocks * 2u;
+    // Threads past the chunk's end compute a copy of its last quad and store nothing.
+    let q = lane_index(wid, nwg, lid);
+    let qd = load_quad(min(q, max(quads, 1u) - 1u));
+    // A loop, not four inlined copies: the driver compiles the steps once.
+    var rows: array<vec4<f32>, 6>;
+    for (var j = 0u; j < 4u; j++) {
+        let st = fused_steps(run, w, quad_lane(qd, j));
+        rows[0][j] = st.x.x;
+        rows[1][j] = st.x.y;
+        rows[2][j] = st.x.z;
+        rows[3][j] = st.u.x;
+        rows[4][j] = st.u.y;
+        rows[5][j] = st.u.z;
+    }
+    if (q < quads) {
+        store_quad(q, rows);
     }
 }

@@ -15,8 +15,8 @@
 @group(0) @binding(3) var<storage, read_write> plan: StepPlan;
 // Per chunk c: words 6c..6c+3 dispatch `rk4_steps`, 6c+3..6c+6 `rk4_step`.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
-// Per chunk: the 2D workgroup counts of one fragment lane per thread.
-@group(0) @binding(5) var<storage, read> dims: array<vec2<u32>>;
+// Per chunk: the 2D workgroup counts of `rk4_steps` (xy) and of `rk4_step` (zw).
+@group(0) @binding(5) var<storage, read> dims: array<vec4<u32>>;
 
 // Whether `bomb` pushes at time `t` (`pushes_during` in plan.rs).
 fn pushes(bomb: Bomb, t: f32) -> bool {
@@ -58,8 +58,8 @@ fn plan_window() {
         args[6u * c] = d.x * fused;
         args[6u * c + 1u] = d.y;
         args[6u * c + 2u] = 1u;
-        args[6u * c + 3u] = d.x * (1u - fused);
-        args[6u * c + 4u] = d.y;
+        args[6u * c + 3u] = d.z * (1u - fused);
+        args[6u * c + 4u] = d.w;
         args[6u * c + 5u] = 1u;
     }
 }

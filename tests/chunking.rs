@@ -119,6 +119,29 @@ fn chunked_run_equals_unchunked_run() {
     assert_eq!(back.fragments.state, cs);
     assert_eq!(back.spawned_bombs(), &cb[..]);
 
+    // 100-block chunks: `rk4_steps` (one thread per four lanes) needs 4 workgroups per
+    // chunk, so it too runs 2D with surplus workgroups: planned on the GPU (the ball
+    // is on from t = 0) and, without the ball, planned on the host.
+    let no_ball = Simulation::new(
+        sim.fragments.clone(),
+        sim.bombs().to_vec(),
+        None,
+        sim.step_size(),
+    );
+    for scene in [&sim, &no_ball] {
+        let opts = GpuOptions {
+            max_binding_bytes: Some(100 * 288),
+            max_workgroups_per_dimension: Some(3),
+            ..GpuOptions::default()
+        };
+        let mut wide = GpuSimulation::with_options(&ctx, scene, opts).unwrap();
+        assert!(wide.chunks().iter().any(|c| c.blocks == 100));
+        let mut one = GpuSimulation::new(&ctx, scene).unwrap();
+        wide.run_steps(steps).unwrap();
+        one.run_steps(steps).unwrap();
+        assert!(wide.download().unwrap() == one.download().unwrap());
+    }
+
     // And both follow the CPU.
     let mut cpu = sim.clone();
     cpu.run_steps(steps);

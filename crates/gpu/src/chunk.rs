@@ -251,6 +251,11 @@ impl FragmentChunk {
         (self.blocks * LANES).div_ceil(WORKGROUP)
     }
 
+    /// Workgroups of `rk4_steps` (one thread per four fragment lanes).
+    pub(crate) fn steps_groups(&self) -> u32 {
+        (self.blocks * 2).div_ceil(WORKGROUP)
+    }
+
     /// Workgroups of the contact kernels (one thread per block).
     pub(crate) fn contact_groups(&self) -> u32 {
         self.blocks.div_ceil(WORKGROUP)

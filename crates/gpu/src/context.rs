@@ -9,6 +9,7 @@ use std::str::FromStr;
 use std::sync::{Arc, Mutex};
 
 use crate::error::GpuError;
+use crate::kernels::{Kernels, RK4Variant};
 
 /// Which graphics API to run on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -164,6 +165,10 @@ pub struct GpuContext {
     pub summary: AdapterSummary,
     /// Errors reported by the device outside error scopes, and device loss.
     pub errors: Arc<ErrorSink>,
+    /// Compiled kernels, one set per [`RK4Variant`], shared by the simulations on this
+    /// device: a driver compiles each pipeline once (on lavapipe 20–100 ms apiece), not
+    /// once per simulation.
+    kernels: Mutex<Vec<Arc<Kernels>>>,
 }
 
 /// Adapter preference: real GPUs first, then virtual ones, then software.
@@ -300,7 +305,19 @@ impl GpuContext {
             queue,
             summary,
             errors,
+            kernels: Mutex::new(Vec::new()),
         }
+    }
+
+    /// The kernels of `variant` on this device, compiled on first use.
+    pub(crate) fn kernels(&self, variant: RK4Variant) -> Result<Arc<Kernels>, GpuError> {
+        let mut cache = self.kernels.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = cache.iter().find(|k| k.variant == variant) {
+            return Ok(k.clone());
+        }
+        let k = Arc::new(self.scoped(|| Kernels::new(&self.device, variant))?);
+        cache.push(k.clone());
+        Ok(k)
     }
 
     /// Whether dynamic windows should be summed with subgroup broadcasts

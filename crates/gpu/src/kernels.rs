@@ -106,6 +106,8 @@ const STEP_SLOT: Option<u64> = Some(size_of::<StepParams>() as u64);
 /// All pipelines of the simulation.
 #[derive(Debug)]
 pub struct Kernels {
+    /// How the RK4 module sums dynamic windows.
+    pub variant: RK4Variant,
     /// Layout of `rk4_step`'s bind group: rest, state, bombs, control, step, chunk.
     pub rk4_layout: wgpu::BindGroupLayout,
     /// `rk4_step`.
@@ -238,6 +240,7 @@ impl Kernels {
             entries: &[storage(0, false), storage(1, false), uniform(2, None)],
         });
         Self {
+            variant,
             rk4: pipeline(device, &rk4_layout, &rk4_module, "rk4_step"),
             steps: Default::default(),
             steps_layout,

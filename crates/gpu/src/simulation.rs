@@ -72,8 +72,7 @@ pub struct GpuSimulation {
     device: wgpu::Device,
     queue: wgpu::Queue,
     errors: Arc<ErrorSink>,
-    kernels: Kernels,
-    variant: RK4Variant,
+    kernels: Arc<Kernels>,
     chunks: Vec<FragmentChunk>,
     bombs: wgpu::Buffer,
     control: wgpu::Buffer,
@@ -185,6 +184,7 @@ impl GpuSimulation {
         } else {
             RK4Variant::Plain
         };
+        let kernels = ctx.kernels(variant)?;
         let align = u64::from(limits.min_uniform_buffer_offset_alignment);
         let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
         let plan_stride = PLAN_BYTES.next_multiple_of(align);
@@ -201,7 +201,6 @@ impl GpuSimulation {
                 m.min(limits.max_compute_workgroups_per_dimension)
             });
         let built = scoped(&device, &ctx.errors, || {
-            let kernels = Kernels::new(&device, variant);
             let storage = wgpu::BufferUsages::STORAGE
                 | wgpu::BufferUsages::COPY_SRC
                 | wgpu::BufferUsages::COPY_DST;
@@ -314,7 +313,6 @@ impl GpuSimulation {
             queue: ctx.queue.clone(),
             errors: ctx.errors.clone(),
             kernels,
-            variant,
             chunks,
             bombs,
             control,
@@ -342,7 +340,7 @@ impl GpuSimulation {
 
     /// How the RK4 module sums dynamic windows on this device.
     pub fn rk4_variant(&self) -> RK4Variant {
-        self.variant
+        self.kernels.variant
     }
 
     /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).

@@ -27,11 +27,13 @@ impl WindowPlanner<'_> {
         enabled: bool,
     ) -> (Option<wgpu::BindGroup>, wgpu::Buffer) {
         let device = self.device;
-        let dims: Vec<[u32; 2]> = chunks
+        // Per chunk: the 2D workgroup counts of `rk4_steps`, then of `rk4_step`.
+        let dims: Vec<[u32; 4]> = chunks
             .iter()
             .map(|c| {
-                let (x, y) = dispatch_dims(c.rk4_groups(), max_dim);
-                [x, y]
+                let (x, y) = dispatch_dims(c.steps_groups(), max_dim);
+                let (z, w) = dispatch_dims(c.rk4_groups(), max_dim);
+                [x, y, z, w]
             })
             .collect();
         let dims = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
