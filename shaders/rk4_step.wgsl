@@ -3,9 +3,11 @@
 // - `rk4_step`: one step, bombs read from the bomb buffer and tested for activity in
 //   the kernel (twin of `rk4_fragment`). Used when the GPU may have spawned bombs that
 //   the host does not know (ball scenes), or too many bombs are active at once.
-// - `rk4_steps`: up to 64 steps per dispatch over a window of bombs that the host
-//   knows, in a uniform `StepPlan` (twin of `rk4_blocks` with its `StageBombs`). The
-//   fragment stays in registers across the steps.
+// - `rk4_steps`: up to 64 steps per dispatch over a window of bombs in a uniform
+//   `StepPlan` (twin of `rk4_blocks` with its `StageBombs`), planned by the host or by
+//   `window_plan.wgsl`. Four lanes of a block per thread; each fragment stays in
+//   registers across the steps. `window_sum.wgsl` or `window_sum_subgroup.wgsl` is
+//   appended (the sums of windows whose count is read at run time).
 //
 // Buffers are the CPU's AoSoA blocks unchanged: keep in sync with
 // `exploder_sim::fragments::{RestBlock, StateBlock}`. Fragment i of a chunk is block
@@ -20,8 +22,8 @@
 @group(0) @binding(5) var<uniform> chunk: ChunkInfo;
 
 // Bombs of the window when the pipeline is specialised to a count (the loop over them
-// is then unrolled and every bomb field is one load shared by all lanes: software
-// drivers fetch a uniform at a dynamic index lane by lane); `DYNAMIC_COUNT` reads
+// is then unrolled and the bombs are copied to registers before the steps: software
+// drivers fetch a uniform inside a loop lane by lane); `DYNAMIC_COUNT` reads
 // `plan.count` instead.
 override BOMBS: u32 = 0u;
 override DYNAMIC_COUNT: bool = true;

@@ -181,9 +181,13 @@ fn an_upload_mid_run_restarts_from_host_known_bombs_with_parity() {
 fn subgroup_and_plain_window_sums_agree_bit_for_bit() {
     let Some(ctx) = gpu() else { return };
     if !ctx.subgroup_window() {
-        // GL has no subgroups, and GPUs use the plain sums: nothing to compare.
+        // GL has no subgroups, GPUs use the plain sums, and lavapipe on a CPU without
+        // 256-bit vectors has subgroups of 4: nothing to compare.
+        let wide_lavapipe = ctx.summary.is_software()
+            && ctx.summary.backend == "Vulkan"
+            && ctx.adapter.get_info().subgroup_min_size >= 8;
         assert!(
-            !(in_ci() && ctx.summary.is_software() && ctx.summary.backend == "Vulkan"),
+            !(in_ci() && wide_lavapipe),
             "lavapipe on Vulkan should sum dynamic windows with subgroups"
         );
         eprintln!("no subgroup window on {}", ctx.summary);
