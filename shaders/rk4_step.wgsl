@@ -321,9 +321,48 @@ fn fused_steps(run: Run, w: Window, f: Lane) -> Stepped {
     return Stepped(x, u);
 }
 
-// `plan.steps` steps of four fragments (one quad) per thread, 64 threads per
-// workgroup (2D for large chunks, like `rk4_step`). State is read once and written
-// once.
+// Fragment lane `i` of the chunk, read through the row view.
+fn load_lane_rows(i: u32) -> Lane {
+    let b = i / 8u;
+    let half = (i % 8u) / 4u;
+    let c = i % 4u;
+    var v: array<f32, 15>;
+    for (var r = 0u; r < 9u; r++) {
+        v[r] = rest_quads[b * 18u + r * 2u + half][c];
+    }
+    for (var r = 0u; r < 6u; r++) {
+        v[9u + r] = state_quads[b * 12u + r * 2u + half][c];
+    }
+    return Lane(
+        vec3<f32>(v[0], v[1], v[2]),
+        vec3<f32>(v[3], v[4], v[5]),
+        vec3<f32>(v[6], v[7], v[8]),
+        vec3<f32>(v[9], v[10], v[11]),
+        vec3<f32>(v[12], v[13], v[14]),
+    );
+}
+
+// Writes the state of fragment lane `i` through the row view.
+fn store_lane_rows(i: u32, st: Stepped) {
+    let at = (i / 8u) * 12u + ((i % 8u) / 4u);
+    let c = i % 4u;
+    state_quads[at][c] = st.x.x;
+    state_quads[at + 2u][c] = st.x.y;
+    state_quads[at + 4u][c] = st.x.z;
+    state_quads[at + 6u][c] = st.u.x;
+    state_quads[at + 8u][c] = st.u.y;
+    state_quads[at + 10u][c] = st.u.z;
+}
+
+// Four lanes per thread (`true`, software adapters: a load costs a loop over the SIMD
+// lanes whatever its width, so a row is read once for four fragments) or one (GPUs:
+// fewer live registers, the loads coalesce anyway). Keep in sync with
+// `Kernels::four_lanes` (crates/gpu/src/kernels.rs), which sizes the dispatch.
+override FOUR_LANES: bool = true;
+
+// `plan.steps` steps of four fragments (one quad) or one fragment per thread, 64
+// threads per workgroup (2D for large chunks, like `rk4_step`). State is read once and
+// written once.
 @compute @workgroup_size(64)
 fn rk4_steps(
     @builtin(workgroup_id) wid: vec3<u32>,
@@ -343,22 +382,32 @@ fn rk4_steps(
         window_lane(),
     );
     let w = load_window();
-    let quads = chunk.blocks * 2u;
-    // Threads past the chunk's end compute a copy of its last quad and store nothing.
-    let q = lane_index(wid, nwg, lid);
-    let qd = load_quad(min(q, max(quads, 1u) - 1u));
-    // A loop, not four inlined copies: the driver compiles the steps once.
-    var rows: array<vec4<f32>, 6>;
-    for (var j = 0u; j < 4u; j++) {
-        let st = fused_steps(run, w, quad_lane(qd, j));
-        rows[0][j] = st.x.x;
-        rows[1][j] = st.x.y;
-        rows[2][j] = st.x.z;
-        rows[3][j] = st.u.x;
-        rows[4][j] = st.u.y;
-        rows[5][j] = st.u.z;
-    }
-    if (q < quads) {
-        store_quad(q, rows);
+    let blocks = chunk.blocks;
+    // Threads past the chunk's end compute a copy of its last quad (lane) and store
+    // nothing.
+    let t = lane_index(wid, nwg, lid);
+    if (FOUR_LANES) {
+        let quads = blocks * 2u;
+        let qd = load_quad(min(t, max(quads, 1u) - 1u));
+        // A loop, not four inlined copies: the driver compiles the steps once.
+        var rows: array<vec4<f32>, 6>;
+        for (var j = 0u; j < 4u; j++) {
+            let st = fused_steps(run, w, quad_lane(qd, j));
+            rows[0][j] = st.x.x;
+            rows[1][j] = st.x.y;
+            rows[2][j] = st.x.z;
+            rows[3][j] = st.u.x;
+            rows[4][j] = st.u.y;
+            rows[5][j] = st.u.z;
+        }
+        if (t < quads) {
+            store_quad(t, rows);
+        }
+    } else {
+        let lanes = blocks * 8u;
+        let st = fused_steps(run, w, load_lane_rows(min(t, max(lanes, 1u) - 1u)));
+        if (t < lanes) {
+            store_lane_rows(t, st);
+        }
     }
 }

@@ -178,11 +178,14 @@ fn an_upload_mid_run_restarts_from_host_known_bombs_with_parity() {
 }
 
 #[test]
-fn subgroup_and_plain_window_sums_agree_bit_for_bit() {
+fn kernel_variants_agree_bit_for_bit() {
+    // Subgroup or plain window sums, four fragment lanes per `rk4_steps` thread or one:
+    // the same operations in the same order, so the same bits.
     let Some(ctx) = gpu() else { return };
-    if !ctx.subgroup_window() {
+    let subgroups = ctx.subgroup_window();
+    if !subgroups {
         // GL has no subgroups, GPUs use the plain sums, and lavapipe on a CPU without
-        // 256-bit vectors has subgroups of 4: nothing to compare.
+        // 256-bit vectors has subgroups of 4: only the lane counts to compare.
         let wide_lavapipe = ctx.summary.is_software()
             && ctx.summary.backend == "Vulkan"
             && ctx.adapter.get_info().subgroup_min_size >= 8;
@@ -191,7 +194,6 @@ fn subgroup_and_plain_window_sums_agree_bit_for_bit() {
             "lavapipe on Vulkan should sum dynamic windows with subgroups"
         );
         eprintln!("no subgroup window on {}", ctx.summary);
-        return;
     }
     let path = repo_root().join("assets/scenes/ball_collision.toml");
     let ball = LoadedScene::load(&path)
@@ -199,29 +201,45 @@ fn subgroup_and_plain_window_sums_agree_bit_for_bit() {
         .build()
         .unwrap()
         .simulation;
-    // Host-planned dynamic windows (20 bombs), and GPU-planned ones with the hundreds
-    // of bombs that the ball spawns.
+    let mut configs = vec![(false, true), (false, false)];
+    if subgroups {
+        configs.extend([(true, true), (true, false)]);
+    }
+    // Unrolled windows (2 bombs), host-planned dynamic ones (20 bombs), and GPU-planned
+    // ones with the hundreds of bombs that the ball spawns.
     for (case, sim, steps) in [
+        ("2 bombs", scene_with_bombs(5, 2), 120),
         ("20 bombs", scene_with_bombs(7, 20), 240),
         ("ball", ball, 240),
     ] {
-        let run = |subgroup_window| {
+        let run = |(subgroup_window, four_lanes): (bool, bool)| {
             let opts = GpuOptions {
                 subgroup_window,
+                four_lanes: Some(four_lanes),
                 ..GpuOptions::default()
             };
             let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+            let want = if subgroup_window {
+                RK4Variant::Subgroup
+            } else {
+                RK4Variant::Plain
+            };
+            assert_eq!((g.rk4_variant(), g.four_lanes()), (want, four_lanes));
             g.run_steps(steps).unwrap();
-            (g.rk4_variant(), g.download().unwrap())
+            g.download().unwrap()
         };
-        let (sub_variant, sub) = run(true);
-        let (plain_variant, plain) = run(false);
-        assert_eq!(sub_variant, RK4Variant::Subgroup);
-        assert_eq!(plain_variant, RK4Variant::Plain);
-        assert!(
-            sub == plain,
-            "{case}: the subgroup window sums differ from the plain ones"
+        let first = run(configs[0]);
+        for &c in &configs[1..] {
+            assert!(
+                run(c) == first,
+                "{case}: (subgroup sums, four lanes) = {c:?} differs from {:?}",
+                configs[0]
+            );
+        }
+        eprintln!(
+            "{case}: {} spawned bombs, same bits in {} configurations",
+            first.1.len(),
+            configs.len()
         );
-        eprintln!("{case}: {} spawned bombs, same bits", sub.1.len());
     }
 }

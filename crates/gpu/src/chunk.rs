@@ -251,9 +251,14 @@ impl FragmentChunk {
         (self.blocks * LANES).div_ceil(WORKGROUP)
     }
 
-    /// Workgroups of `rk4_steps` (one thread per four fragment lanes).
-    pub(crate) fn steps_groups(&self) -> u32 {
-        (self.blocks * 2).div_ceil(WORKGROUP)
+    /// Workgroups of `rk4_steps`: one thread per four fragment lanes, or per lane.
+    pub(crate) fn steps_groups(&self, four_lanes: bool) -> u32 {
+        let threads = if four_lanes {
+            self.blocks * 2
+        } else {
+            self.blocks * LANES
+        };
+        threads.div_ceil(WORKGROUP)
     }
 
     /// Workgroups of the contact kernels (one thread per block).

@@ -165,7 +165,7 @@ pub struct GpuContext {
     pub summary: AdapterSummary,
     /// Errors reported by the device outside error scopes, and device loss.
     pub errors: Arc<ErrorSink>,
-    /// Compiled kernels, one set per [`RK4Variant`], shared by the simulations on this
+    /// Compiled kernels, one set per [`RK4Variant`] and lanes per thread, shared by the simulations on this
     /// device: a driver compiles each pipeline once (on lavapipe 20–100 ms apiece), not
     /// once per simulation.
     kernels: Mutex<Vec<Arc<Kernels>>>,
@@ -309,13 +309,21 @@ impl GpuContext {
         }
     }
 
-    /// The kernels of `variant` on this device, compiled on first use.
-    pub(crate) fn kernels(&self, variant: RK4Variant) -> Result<Arc<Kernels>, GpuError> {
+    /// The kernels of `variant` (and `rk4_steps` lanes per thread) on this device,
+    /// compiled on first use.
+    pub(crate) fn kernels(
+        &self,
+        variant: RK4Variant,
+        four_lanes: bool,
+    ) -> Result<Arc<Kernels>, GpuError> {
         let mut cache = self.kernels.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(k) = cache.iter().find(|k| k.variant == variant) {
+        if let Some(k) = cache
+            .iter()
+            .find(|k| k.variant == variant && k.four_lanes == four_lanes)
+        {
             return Ok(k.clone());
         }
-        let k = Arc::new(self.scoped(|| Kernels::new(&self.device, variant))?);
+        let k = Arc::new(self.scoped(|| Kernels::new(&self.device, variant, four_lanes))?);
         cache.push(k.clone());
         Ok(k)
     }

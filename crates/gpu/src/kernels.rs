@@ -108,6 +108,9 @@ const STEP_SLOT: Option<u64> = Some(size_of::<StepParams>() as u64);
 pub struct Kernels {
     /// How the RK4 module sums dynamic windows.
     pub variant: RK4Variant,
+    /// Whether `rk4_steps` takes four fragment lanes per thread (WGSL `FOUR_LANES`; see
+    /// `FragmentChunk::steps_groups`) rather than one.
+    pub four_lanes: bool,
     /// Layout of `rk4_step`'s bind group: rest, state, bombs, control, step, chunk.
     pub rk4_layout: wgpu::BindGroupLayout,
     /// `rk4_step`.
@@ -170,9 +173,9 @@ fn pipeline_with(
 }
 
 impl Kernels {
-    /// Compiles every kernel, the RK4 module as `variant`. Errors surface through the
-    /// caller's error scope.
-    pub fn new(device: &wgpu::Device, variant: RK4Variant) -> Self {
+    /// Compiles every kernel, the RK4 module as `variant`, `rk4_steps` with four lanes
+    /// per thread or one. Errors surface through the caller's error scope.
+    pub fn new(device: &wgpu::Device, variant: RK4Variant, four_lanes: bool) -> Self {
         let rk4_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("rk4_step.wgsl"),
             source: wgpu::ShaderSource::Wgsl(rk4_source(variant).into()),
@@ -241,6 +244,7 @@ impl Kernels {
         });
         Self {
             variant,
+            four_lanes,
             rk4: pipeline(device, &rk4_layout, &rk4_module, "rk4_step"),
             steps: Default::default(),
             steps_layout,
@@ -271,7 +275,11 @@ impl Kernels {
                 &self.steps_layout,
                 &self.rk4_module,
                 "rk4_steps",
-                &[("BOMBS", count), ("DYNAMIC_COUNT", dynamic)],
+                &[
+                    ("BOMBS", count),
+                    ("DYNAMIC_COUNT", dynamic),
+                    ("FOUR_LANES", f64::from(u8::from(self.four_lanes))),
+                ],
             )
         })
     }

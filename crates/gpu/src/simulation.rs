@@ -48,6 +48,11 @@ pub struct GpuOptions {
     /// [`GpuContext::subgroup_window`] says so ([`RK4Variant::Subgroup`]); `false`
     /// always uses [`RK4Variant::Plain`] (tests compare the two).
     pub subgroup_window: bool,
+    /// Whether `rk4_steps` takes four fragment lanes per thread (one vec4 load per
+    /// block row for four fragments) or one. `None`: four on software adapters, where
+    /// every load is a loop over the SIMD lanes, one on GPUs, where it keeps fewer
+    /// registers live.
+    pub four_lanes: Option<bool>,
 }
 
 impl Default for GpuOptions {
@@ -60,6 +65,7 @@ impl Default for GpuOptions {
             fragment_steps_per_submit: 1 << 25,
             max_fused_steps: PLAN_MAX_STEPS,
             subgroup_window: true,
+            four_lanes: None,
         }
     }
 }
@@ -184,7 +190,8 @@ impl GpuSimulation {
         } else {
             RK4Variant::Plain
         };
-        let kernels = ctx.kernels(variant)?;
+        let four_lanes = opts.four_lanes.unwrap_or(ctx.summary.is_software());
+        let kernels = ctx.kernels(variant, four_lanes)?;
         let align = u64::from(limits.min_uniform_buffer_offset_alignment);
         let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
         let plan_stride = PLAN_BYTES.next_multiple_of(align);
@@ -341,6 +348,11 @@ impl GpuSimulation {
     /// How the RK4 module sums dynamic windows on this device.
     pub fn rk4_variant(&self) -> RK4Variant {
         self.kernels.variant
+    }
+
+    /// Whether `rk4_steps` takes four fragment lanes per thread.
+    pub fn four_lanes(&self) -> bool {
+        self.kernels.four_lanes
     }
 
     /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).

@@ -129,7 +129,10 @@ impl GpuSimulation {
                         for c in &self.chunks {
                             if let Some((host_plans, _)) = &c.steps_bind {
                                 pass.set_bind_group(0, host_plans, &[offset]);
-                                let (x, y) = dispatch_dims(c.steps_groups(), self.max_dim);
+                                let (x, y) = dispatch_dims(
+                                    c.steps_groups(self.kernels.four_lanes),
+                                    self.max_dim,
+                                );
                                 pass.dispatch_workgroups(x, y, 1);
                             }
                         }

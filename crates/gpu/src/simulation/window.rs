@@ -31,7 +31,7 @@ impl WindowPlanner<'_> {
         let dims: Vec<[u32; 4]> = chunks
             .iter()
             .map(|c| {
-                let (x, y) = dispatch_dims(c.steps_groups(), max_dim);
+                let (x, y) = dispatch_dims(c.steps_groups(self.kernels.four_lanes), max_dim);
                 let (z, w) = dispatch_dims(c.rk4_groups(), max_dim);
                 [x, y, z, w]
             })
