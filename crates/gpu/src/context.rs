@@ -221,6 +221,16 @@ pub fn workload_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
     l
 }
 
+/// The features to request: subgroups where [`RK4Variant::Subgroup`] runs (software
+/// adapters that have them), nothing else.
+pub fn workload_features(adapter: &wgpu::Adapter) -> wgpu::Features {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        adapter.features() & wgpu::Features::SUBGROUP
+    } else {
+        wgpu::Features::empty()
+    }
+}
+
 impl GpuContext {
     /// Picks an adapter for `choice` and creates a device with the limits the
     /// simulation needs. Blocks until the device is ready.
@@ -256,16 +266,9 @@ impl GpuContext {
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
     ) -> Result<GpuContext, GpuError> {
-        // Subgroups only where `RK4Variant::Subgroup` runs: software adapters.
-        let info = adapter.get_info();
-        let subgroups = if info.device_type == wgpu::DeviceType::Cpu {
-            adapter.features() & wgpu::Features::SUBGROUP
-        } else {
-            wgpu::Features::empty()
-        };
         let desc = wgpu::DeviceDescriptor {
             label: Some("exploder"),
-            required_features: subgroups,
+            required_features: workload_features(&adapter),
             required_limits: workload_limits(&adapter.limits()),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,

@@ -93,6 +93,7 @@ pub fn device_descriptor(adapter: &wgpu::Adapter) -> wgpu::DeviceDescriptor<'sta
     limits.max_texture_dimension_2d = adapter.limits().max_texture_dimension_2d.min(8192);
     wgpu::DeviceDescriptor {
         label: Some("exploder viewer"),
+        required_features: exploder_gpu::context::workload_features(adapter),
         required_limits: limits,
         ..Default::default()
     }
