@@ -25,9 +25,16 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Runs `exploder args` (which must succeed) and parses its one-line JSON output.
+fn json(args: &[&str]) -> serde_json::Value {
+    let o = exploder(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(stdout(&o).trim()).unwrap()
+}
+
 #[test]
 fn simulate_json_has_the_documented_keys_and_values() {
-    let o = exploder(&[
+    let v = json(&[
         "simulate",
         "assets/scenes/two_bombs.toml",
         "--until",
@@ -36,8 +43,6 @@ fn simulate_json_has_the_documented_keys_and_values() {
         "cpu",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
     assert_eq!(v["fragments"], 3674 * 16);
     assert_eq!(v["bombs"], 2);
     assert_eq!(v["spawned_bombs"], 0);
@@ -211,8 +216,8 @@ fn simulate_on_the_gpu_reports_its_adapter_and_the_same_counts() {
     if !have_gpu() {
         return;
     }
-    let run = |engine: &str| -> serde_json::Value {
-        let o = exploder(&[
+    let run = |engine: &str| {
+        json(&[
             "simulate",
             "assets/scenes/ball_collision.toml",
             "--until",
@@ -220,9 +225,7 @@ fn simulate_on_the_gpu_reports_its_adapter_and_the_same_counts() {
             "--engine",
             engine,
             "--json",
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        serde_json::from_str(stdout(&o).trim()).unwrap()
+        ])
     };
     let (v, cpu) = (run("gpu"), run("cpu"));
     assert_eq!(v["engine"], "gpu");
@@ -252,7 +255,7 @@ fn bench_json_has_the_documented_keys_and_consistent_figures() {
     if !have_gpu() {
         return;
     }
-    let o = exploder(&[
+    let v = json(&[
         "bench",
         "--fragments",
         "20000",
@@ -264,8 +267,6 @@ fn bench_json_has_the_documented_keys_and_consistent_figures() {
         "3",
         "--json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
     assert_eq!(v["fragments"], 20000);
     assert_eq!(v["bombs"], 3);
     assert_eq!(v["steps"], 4);

@@ -80,10 +80,28 @@ pub(crate) struct Shared<'a> {
     pub strengths: &'a [f32],
 }
 
-fn entire(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+/// All of `buffer`.
+pub(crate) fn entire(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
     wgpu::BindGroupEntry {
         binding,
         resource: buffer.as_entire_binding(),
+    }
+}
+
+/// The first `size` bytes of `buffer` (one slot of a buffer of slots: the step
+/// parameters at a dynamic offset, a plan).
+pub(crate) fn first_bytes(
+    binding: u32,
+    buffer: &wgpu::Buffer,
+    size: u64,
+) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(size),
+        }),
     }
 }
 
@@ -157,14 +175,7 @@ impl FragmentChunk {
             contents: bytemuck::cast_slice(&strengths),
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let step = wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                buffer: shared.params,
-                offset: 0,
-                size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
-            }),
-        };
+        let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
         let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rk4_step"),
             layout: &shared.kernels.rk4_layout,
@@ -173,10 +184,7 @@ impl FragmentChunk {
                 entire(1, &state_buf),
                 entire(2, shared.bombs),
                 entire(3, shared.control),
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    ..step.clone()
-                },
+                step(4),
                 entire(5, &info),
             ],
         });
@@ -188,14 +196,7 @@ impl FragmentChunk {
                     entire(0, &rest_buf),
                     entire(1, &state_buf),
                     entire(5, &info),
-                    wgpu::BindGroupEntry {
-                        binding: 6,
-                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                            buffer: plans,
-                            offset: 0,
-                            size: wgpu::BufferSize::new(PLAN_BYTES),
-                        }),
-                    },
+                    first_bytes(6, plans, PLAN_BYTES),
                 ],
             })
         };
@@ -212,7 +213,7 @@ impl FragmentChunk {
                 entire(3, shared.bombs),
                 entire(4, &masks),
                 entire(5, &groups_buf),
-                wgpu::BindGroupEntry { binding: 6, ..step },
+                step(6),
                 entire(7, &info),
                 entire(8, shared.ball),
                 entire(9, &strength),

@@ -165,9 +165,9 @@ pub struct GpuContext {
     pub summary: AdapterSummary,
     /// Errors reported by the device outside error scopes, and device loss.
     pub errors: Arc<ErrorSink>,
-    /// Compiled kernels, one set per [`RK4Variant`] and lanes per thread, shared by the simulations on this
-    /// device: a driver compiles each pipeline once (on lavapipe 20–100 ms apiece), not
-    /// once per simulation.
+    /// Compiled kernels, one set per [`RK4Variant`] and lanes per thread, shared by the
+    /// simulations on this device: the driver compiles each pipeline once, not once per
+    /// simulation (on lavapipe a new simulation's first step took 30–120 ms of it).
     kernels: Mutex<Vec<Arc<Kernels>>>,
 }
 

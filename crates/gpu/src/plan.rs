@@ -158,8 +158,13 @@ impl StepPlan {
         })
     }
 
-    /// Writes the plan as `struct StepPlan` into `out`, the first [`PLAN_BYTES`] of a
-    /// zeroed uniform slot (unlisted bombs stay zero).
+    /// Bytes of the plan's header and listed bombs: what [`StepPlan::write_to`] writes.
+    pub fn byte_len(&self) -> usize {
+        size_of::<PlanHeader>() + self.bombs.len() * size_of::<WindowBomb>()
+    }
+
+    /// Writes the plan as the first [`StepPlan::byte_len`] bytes of `struct StepPlan`
+    /// into `out` (at least that long); the rest of a slot is left as it is.
     pub fn write_to(&self, out: &mut [u8]) {
         let header = PlanHeader {
             first_step: self.first_step,
@@ -263,6 +268,7 @@ mod tests {
         full_bombs[PLAN_MAX_BOMBS - 1].c = 7.0;
         let full = StepPlan::new(&full_bombs, 0, 0.01, 1).expect("fits");
         assert_eq!(full.bombs.len(), PLAN_MAX_BOMBS);
+        assert_eq!((plan.byte_len(), full.byte_len() as u64), (80, PLAN_BYTES));
         let mut slot = vec![0u8; PLAN_BYTES as usize];
         full.write_to(&mut slot);
         let last: WindowBomb = bytemuck::pod_read_unaligned(&slot[slot.len() - 48..]);

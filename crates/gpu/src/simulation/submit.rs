@@ -3,7 +3,7 @@
 use super::GpuSimulation;
 use crate::chunk::dispatch_dims;
 use crate::layout::StepParams;
-use crate::plan::{PLAN_BYTES, StepPlan};
+use crate::plan::StepPlan;
 
 /// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
 pub(super) const PLAN_SLOTS: usize = 8;
@@ -82,9 +82,7 @@ impl GpuSimulation {
             .iter()
             .filter(|d| matches!(d, Dispatch::Step(_)))
             .count();
-        let plans = work.len() - steps;
         let mut param_bytes = vec![0u8; stride * steps];
-        let mut plan_bytes = vec![0u8; plan_stride * plans];
         let (mut step_slots, mut plan_slots) = (0, 0);
         let mut offsets = Vec::with_capacity(work.len());
         for d in work {
@@ -97,8 +95,12 @@ impl GpuSimulation {
                     step_slots += 1;
                 }
                 Dispatch::Plan(plan) => {
+                    // Only the header and the listed bombs: the kernels read no further
+                    // (the subgroup sums give bombs past the count weight 0).
                     let at = plan_slots * plan_stride;
-                    plan.write_to(&mut plan_bytes[at..at + PLAN_BYTES as usize]);
+                    let mut bytes = vec![0u8; plan.byte_len()];
+                    plan.write_to(&mut bytes);
+                    self.queue.write_buffer(&self.plans, at as u64, &bytes);
                     offsets.push(at as u32);
                     plan_slots += 1;
                 }
@@ -106,9 +108,6 @@ impl GpuSimulation {
         }
         if !param_bytes.is_empty() {
             self.queue.write_buffer(&self.params, 0, &param_bytes);
-        }
-        if !plan_bytes.is_empty() {
-            self.queue.write_buffer(&self.plans, 0, &plan_bytes);
         }
         let mut enc = self
             .device

@@ -3,7 +3,7 @@
 
 use wgpu::util::DeviceExt;
 
-use crate::chunk::{FragmentChunk, dispatch_dims};
+use crate::chunk::{FragmentChunk, dispatch_dims, entire, first_bytes};
 use crate::kernels::Kernels;
 use crate::layout::StepParams;
 
@@ -52,34 +52,12 @@ impl WindowPlanner<'_> {
                 label: Some("window_plan"),
                 layout: &self.kernels.window_layout,
                 entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: self.bombs.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: self.control.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                            buffer: self.params,
-                            offset: 0,
-                            size: wgpu::BufferSize::new(size_of::<StepParams>() as u64),
-                        }),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: self.gpu_plan.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: window_args.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 5,
-                        resource: dims.as_entire_binding(),
-                    },
+                    entire(0, self.bombs),
+                    entire(1, self.control),
+                    first_bytes(2, self.params, size_of::<StepParams>() as u64),
+                    entire(3, self.gpu_plan),
+                    entire(4, &window_args),
+                    entire(5, &dims),
                 ],
             })
         });
