@@ -362,4 +362,7 @@ fn dropping_a_scene_on_the_window_opens_it() {
         h.state().engine().start().ball().is_some(),
         "the ball scene is simulated"
     );
+    // No bombs of its own, but the panel says the ball brings them instead of "No bombs yet".
+    h.get_by_label_contains("The ball sets off its own bombs where it hits (0 so far)");
+    assert!(h.query_by_label_contains("No bombs yet").is_none());
 }

@@ -300,7 +300,7 @@ impl ExploderApp {
         ui.heading("Exploder");
         ui.label(
             RichText::new(
-                "Click the bunny to place a bomb, then press Space (or ▶ Play) to blow it up.",
+                "Click the mesh to place a bomb, then press Space (or ▶ Play) to blow it up.",
             )
             .color(ui.visuals().strong_text_color()),
         );
@@ -309,7 +309,8 @@ impl ExploderApp {
             .default_open(true)
             .show(ui, |ui| {
                 let now = self.engine.frame() as f32 / self.doc.scene.simulation.fps;
-                crate::panels::bombs::ui(ui, &mut self.doc.scene, &mut self.selected, now);
+                let spawned = self.spawned.len();
+                crate::panels::bombs::ui(ui, &mut self.doc.scene, &mut self.selected, now, spawned);
             });
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)

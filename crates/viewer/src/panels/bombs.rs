@@ -47,8 +47,14 @@ pub fn color32(c: [f32; 3]) -> Color32 {
 }
 
 /// Shows the section; true when the scene's bombs changed. `now` is the current time
-/// (a new bomb starts then).
-pub fn ui(ui: &mut egui::Ui, scene: &mut Scene, selected: &mut Option<usize>, now: f32) -> bool {
+/// (a new bomb starts then); `spawned` is how many bombs the ball has set off by then.
+pub fn ui(
+    ui: &mut egui::Ui,
+    scene: &mut Scene,
+    selected: &mut Option<usize>,
+    now: f32,
+    spawned: usize,
+) -> bool {
     let mut changed = false;
     if selected.is_some_and(|s| s >= scene.bombs.len()) {
         *selected = None;
@@ -83,7 +89,16 @@ pub fn ui(ui: &mut egui::Ui, scene: &mut Scene, selected: &mut Option<usize>, no
         });
     });
     if scene.bombs.is_empty() {
-        ui.label(RichText::new("No bombs yet: click the mesh in the view to place one.").italics());
+        // A ball scene has no bombs of its own but is not bomb-less: say where they come from.
+        let hint = if scene.ball.is_some() {
+            format!(
+                "The ball sets off its own bombs where it hits ({spawned} so far); \
+                 click the mesh to add yours."
+            )
+        } else {
+            "No bombs yet: click the mesh in the view to place one.".to_owned()
+        };
+        ui.label(RichText::new(hint).italics());
     }
     for i in 0..scene.bombs.len() {
         let b = &scene.bombs[i];
