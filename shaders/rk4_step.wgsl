@@ -149,36 +149,61 @@ fn window_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, li
 // inside the step loop cost a gather each time; local copies live in registers.
 // Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
 struct Window {
-    bombs: array<WindowBomb, 8>,
+    bombs: array<WindowBomb, 16>,
 }
 
+// The window's slots are written out one by one, each indexed by a literal and kept
+// by `BOMBS > k` (folded away per pipeline; the dynamic pipeline has BOMBS = 0), never
+// by a loop counter: lavapipe unrolled `for k < BOMBS` up to 6 bombs but not at 7 or
+// 8, and a rolled loop indexes these arrays at run time, which keeps them in scratch
+// memory lane by lane — 60 times slower. (Helpers taking the window by value and a
+// slot index compiled 5 times slower: every call copied the whole window.)
 fn load_window() -> Window {
     var w: Window;
-    if (!DYNAMIC_COUNT) {
-        for (var k = 0u; k < BOMBS; k++) {
-            w.bombs[k] = plan.bombs[k];
-        }
-    }
+    if (BOMBS > 0u) { w.bombs[0] = plan.bombs[0]; }
+    if (BOMBS > 1u) { w.bombs[1] = plan.bombs[1]; }
+    if (BOMBS > 2u) { w.bombs[2] = plan.bombs[2]; }
+    if (BOMBS > 3u) { w.bombs[3] = plan.bombs[3]; }
+    if (BOMBS > 4u) { w.bombs[4] = plan.bombs[4]; }
+    if (BOMBS > 5u) { w.bombs[5] = plan.bombs[5]; }
+    if (BOMBS > 6u) { w.bombs[6] = plan.bombs[6]; }
+    if (BOMBS > 7u) { w.bombs[7] = plan.bombs[7]; }
+    if (BOMBS > 8u) { w.bombs[8] = plan.bombs[8]; }
+    if (BOMBS > 9u) { w.bombs[9] = plan.bombs[9]; }
+    if (BOMBS > 10u) { w.bombs[10] = plan.bombs[10]; }
+    if (BOMBS > 11u) { w.bombs[11] = plan.bombs[11]; }
+    if (BOMBS > 12u) { w.bombs[12] = plan.bombs[12]; }
+    if (BOMBS > 13u) { w.bombs[13] = plan.bombs[13]; }
+    if (BOMBS > 14u) { w.bombs[14] = plan.bombs[14]; }
+    if (BOMBS > 15u) { w.bombs[15] = plan.bombs[15]; }
     return w;
 }
 
-// Fades and reaches of an unrolled window's bombs at one stage time: computed once per
-// time and reused by the stages that share it (a division per bomb saved each time).
-// Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
+// Fades and reaches (`bomb_fade`) of an unrolled window's bombs at one stage time:
+// computed once per time and reused by the stages that share it (a division per bomb
+// saved each time). Keep the length in sync with `UNROLLED_MAX` in crates/gpu/src/plan.rs.
 struct StageFade {
-    fade: array<f32, 8>,
-    limit: array<f32, 8>,
+    slots: array<vec2<f32>, 16>,
 }
 
 fn stage_fade(w: Window, t: f32) -> StageFade {
     var f: StageFade;
-    if (!DYNAMIC_COUNT) {
-        for (var k = 0u; k < BOMBS; k++) {
-            let fr = bomb_fade(w.bombs[k], t);
-            f.fade[k] = fr.x;
-            f.limit[k] = fr.y;
-        }
-    }
+    if (BOMBS > 0u) { f.slots[0] = bomb_fade(w.bombs[0], t); }
+    if (BOMBS > 1u) { f.slots[1] = bomb_fade(w.bombs[1], t); }
+    if (BOMBS > 2u) { f.slots[2] = bomb_fade(w.bombs[2], t); }
+    if (BOMBS > 3u) { f.slots[3] = bomb_fade(w.bombs[3], t); }
+    if (BOMBS > 4u) { f.slots[4] = bomb_fade(w.bombs[4], t); }
+    if (BOMBS > 5u) { f.slots[5] = bomb_fade(w.bombs[5], t); }
+    if (BOMBS > 6u) { f.slots[6] = bomb_fade(w.bombs[6], t); }
+    if (BOMBS > 7u) { f.slots[7] = bomb_fade(w.bombs[7], t); }
+    if (BOMBS > 8u) { f.slots[8] = bomb_fade(w.bombs[8], t); }
+    if (BOMBS > 9u) { f.slots[9] = bomb_fade(w.bombs[9], t); }
+    if (BOMBS > 10u) { f.slots[10] = bomb_fade(w.bombs[10], t); }
+    if (BOMBS > 11u) { f.slots[11] = bomb_fade(w.bombs[11], t); }
+    if (BOMBS > 12u) { f.slots[12] = bomb_fade(w.bombs[12], t); }
+    if (BOMBS > 13u) { f.slots[13] = bomb_fade(w.bombs[13], t); }
+    if (BOMBS > 14u) { f.slots[14] = bomb_fade(w.bombs[14], t); }
+    if (BOMBS > 15u) { f.slots[15] = bomb_fade(w.bombs[15], t); }
     return f;
 }
 
@@ -198,13 +223,19 @@ fn add_bomb(s: WindowSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, o: vec3<
     );
 }
 
+// `s` plus the terms of an unrolled window's bomb with fade and reach `fl`.
+fn add_slot(s: WindowSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, bomb: WindowBomb, fl: vec2<f32>) -> WindowSums {
+    let d = bomb.duration_abc;
+    return add_bomb(s, q0, q1, q2, bomb.origin_start.xyz, d.y, d.z, d.w, fl.x, fl.y);
+}
+
 // `A_i(t)` from the window's bombs: twin of `accel_block` (crates/sim/src/accel.rs)
 // with `active_bombs` done per lane. A bomb that is not active at `t` (or whose reach
 // is still 0) gets fade 0 or weight 0: it adds ±0, which leaves every sum's bits as if
 // it had been skipped (a sum that starts at +0 is never −0), so the sums are the
-// CPU's. Unrolled windows use `w` and `st`, the fades of `t`; dynamic ones sum the
-// plan's first `n` bombs in `dynamic_window_sums` (window_sum.wgsl, or its subgroup
-// variant window_sum_subgroup.wgsl), which gets this lane's `lane`.
+// CPU's. Unrolled windows use `w` and `st`, the fades of `t`, in window order; dynamic
+// ones sum the plan's first `n` bombs in `dynamic_window_sums` (window_sum.wgsl, or
+// its subgroup variant window_sum_subgroup.wgsl), which gets this lane's `lane`.
 fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>, lane: u32) -> vec3<f32> {
     let q0 = r0 + x;
     let q1 = r1 + x;
@@ -213,11 +244,22 @@ fn window_acceleration(w: Window, n: u32, t: f32, st: StageFade, r0: vec3<f32>, 
     if (DYNAMIC_COUNT) {
         s = dynamic_window_sums(n, t, q0, q1, q2, lane);
     } else {
-        for (var k = 0u; k < BOMBS; k++) {
-            let bomb = w.bombs[min(k, 7u)];
-            let d = bomb.duration_abc;
-            s = add_bomb(s, q0, q1, q2, bomb.origin_start.xyz, d.y, d.z, d.w, st.fade[min(k, 7u)], st.limit[min(k, 7u)]);
-        }
+        if (BOMBS > 0u) { s = add_slot(s, q0, q1, q2, w.bombs[0], st.slots[0]); }
+        if (BOMBS > 1u) { s = add_slot(s, q0, q1, q2, w.bombs[1], st.slots[1]); }
+        if (BOMBS > 2u) { s = add_slot(s, q0, q1, q2, w.bombs[2], st.slots[2]); }
+        if (BOMBS > 3u) { s = add_slot(s, q0, q1, q2, w.bombs[3], st.slots[3]); }
+        if (BOMBS > 4u) { s = add_slot(s, q0, q1, q2, w.bombs[4], st.slots[4]); }
+        if (BOMBS > 5u) { s = add_slot(s, q0, q1, q2, w.bombs[5], st.slots[5]); }
+        if (BOMBS > 6u) { s = add_slot(s, q0, q1, q2, w.bombs[6], st.slots[6]); }
+        if (BOMBS > 7u) { s = add_slot(s, q0, q1, q2, w.bombs[7], st.slots[7]); }
+        if (BOMBS > 8u) { s = add_slot(s, q0, q1, q2, w.bombs[8], st.slots[8]); }
+        if (BOMBS > 9u) { s = add_slot(s, q0, q1, q2, w.bombs[9], st.slots[9]); }
+        if (BOMBS > 10u) { s = add_slot(s, q0, q1, q2, w.bombs[10], st.slots[10]); }
+        if (BOMBS > 11u) { s = add_slot(s, q0, q1, q2, w.bombs[11], st.slots[11]); }
+        if (BOMBS > 12u) { s = add_slot(s, q0, q1, q2, w.bombs[12], st.slots[12]); }
+        if (BOMBS > 13u) { s = add_slot(s, q0, q1, q2, w.bombs[13], st.slots[13]); }
+        if (BOMBS > 14u) { s = add_slot(s, q0, q1, q2, w.bombs[14], st.slots[14]); }
+        if (BOMBS > 15u) { s = add_slot(s, q0, q1, q2, w.bombs[15], st.slots[15]); }
     }
     return ((s.p0 + s.p1) + s.p2) * ONE_THIRD;
 }

@@ -6,7 +6,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::kernels::RK4Variant;
-use exploder_gpu::plan::{PLAN_MAX_BOMBS, StepPlan};
+use exploder_gpu::plan::{PLAN_MAX_BOMBS, StepPlan, UNROLLED_MAX};
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Bomb, LoadedScene, Simulation};
@@ -29,6 +29,21 @@ fn scene_with_bombs(seed: u64, bombs: usize) -> Simulation {
     let tris = random_mesh(&mut rng);
     let bombs = (0..bombs).map(|_| random_bomb(&mut rng)).collect();
     Simulation::new(Fragments::from_triangles(&tris), bombs, None, 1.0 / 240.0)
+}
+
+/// `sim` with every bomb active from t = 0 for 2 s (random strength, falloff and
+/// expansion kept).
+fn all_active(sim: &Simulation) -> Simulation {
+    let bombs = sim
+        .bombs()
+        .iter()
+        .map(|b| Bomb {
+            start: 0.0,
+            duration: 2.0,
+            ..*b
+        })
+        .collect();
+    Simulation::new(sim.fragments.clone(), bombs, None, sim.step_size())
 }
 
 /// How many of the plans covering steps `0..steps` run specialised to their bomb
@@ -87,9 +102,31 @@ fn unrolled_windows_match_cpu_and_the_one_step_kernel() {
 }
 
 #[test]
+fn every_unrolled_bomb_count_matches_cpu() {
+    // Each count has its own specialised pipeline, whose window slots are written out
+    // one by one (shaders/rk4_step.wgsl): run every count on 64 fused steps.
+    let Some(ctx) = gpu() else { return };
+    for n in 1..=UNROLLED_MAX {
+        let sim = all_active(&scene_with_bombs(40 + n as u64, n));
+        let plan = StepPlan::new(sim.bombs(), 0, sim.step_size(), 64).expect("fits");
+        assert_eq!((plan.unrolled(), plan.steps), (Some(n), 64), "{n} bombs");
+        let p = check_parity_with(
+            &ctx,
+            &format!("unrolled-{n}"),
+            &sim,
+            64,
+            REL_TOL,
+            GpuOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert!(p.worst_relative_error <= REL_TOL, "{n} bombs: {p:?}");
+    }
+}
+
+#[test]
 fn dynamic_windows_match_cpu_and_the_one_step_kernel() {
-    // 20 bombs with random timing: many windows exceed the unrolled size.
-    let sim = scene_with_bombs(7, 20);
+    // 48 bombs with random timing: many windows exceed the unrolled size.
+    let sim = scene_with_bombs(7, 48);
     let (unrolled, dynamic) = plan_kinds(&sim, 240);
     assert!(
         dynamic > 0 && unrolled > 0,
@@ -205,11 +242,14 @@ fn kernel_variants_agree_bit_for_bit() {
     if subgroups {
         configs.extend([(true, true), (true, false)]);
     }
-    // Unrolled windows (2 bombs), host-planned dynamic ones (20 bombs), and GPU-planned
+    // Unrolled windows (2 bombs), host-planned dynamic ones (24 bombs, all active: no
+    // unrolled plans, whose pipelines do not depend on the variant), and GPU-planned
     // ones with the hundreds of bombs that the ball spawns.
+    let crowd = all_active(&scene_with_bombs(7, 24));
+    assert_eq!(plan_kinds(&crowd, 240), (0, 4));
     for (case, sim, steps) in [
         ("2 bombs", scene_with_bombs(5, 2), 120),
-        ("20 bombs", scene_with_bombs(7, 20), 240),
+        ("24 bombs", crowd, 240),
         ("ball", ball, 240),
     ] {
         let run = |(subgroup_window, four_lanes): (bool, bool)| {

@@ -10,8 +10,8 @@
 //! does, and an inactive bomb adds exactly nothing.
 //!
 //! Windows of up to [`UNROLLED_MAX`] bombs run on a pipeline specialised to their
-//! count, whose bomb loop is unrolled: every bomb field is then one load shared by all
-//! lanes. Software drivers (lavapipe) fetch a uniform at a dynamic index lane by lane,
+//! count, whose window is written out slot by slot (no loop the driver might leave
+//! rolled): every bomb field is then one load shared by all lanes. Software drivers (lavapipe) fetch a uniform at a dynamic index lane by lane,
 //! which made the dynamic loop three times slower there. Real GPUs gain as well: the
 //! step stops being bound by memory bandwidth.
 
@@ -31,7 +31,12 @@ pub const PLAN_MAX_STEPS: u32 = 64;
 /// drivers.
 pub const PLAN_MAX_BOMBS: usize = 1024;
 /// Windows of at most this many bombs get a pipeline specialised to their count.
-pub const UNROLLED_MAX: usize = 8;
+/// Keep in sync with the window slots of shaders/rk4_step.wgsl (two groups of 8).
+pub const UNROLLED_MAX: usize = 16;
+/// A window grows over later steps to at most this many bombs (or the first step's
+/// own count, if larger): every listed bomb is summed at every stage, active or not,
+/// so a larger window would buy longer dispatches with wasted terms.
+pub const WINDOW_GROWTH_MAX: usize = 8;
 /// Bytes of one plan: the header, then [`PLAN_MAX_BOMBS`] [`WindowBomb`]s. Within the
 /// 64 KiB uniform binding of wgpu's default limits; a device that allows less runs
 /// every step on `rk4_step` (see `GpuSimulation::with_options`).
@@ -111,8 +116,8 @@ fn pushes_during(bomb: &Bomb, st: &StageTimes) -> bool {
 
 impl StepPlan {
     /// Plans up to `max_steps` steps from step `first`. The window may grow up to
-    /// [`UNROLLED_MAX`] bombs (or the first step's own count, if larger), so inactive
-    /// bombs cost little. `None` when step `first` has more than [`PLAN_MAX_BOMBS`]
+    /// [`WINDOW_GROWTH_MAX`] bombs (or the first step's own count, if larger), so
+    /// inactive bombs cost little. `None` when step `first` has more than [`PLAN_MAX_BOMBS`]
     /// active bombs or its number is too large for exact f32 times: then the one-step
     /// kernel runs it.
     pub fn new(bombs: &[Bomb], first: u64, h: f32, max_steps: u32) -> Option<StepPlan> {
@@ -138,7 +143,7 @@ impl StepPlan {
             }
             count += added.len();
             if steps == 0 {
-                limit = count.max(UNROLLED_MAX);
+                limit = count.max(WINDOW_GROWTH_MAX);
             }
             steps += 1;
         }
@@ -239,19 +244,27 @@ mod tests {
     }
 
     #[test]
-    fn a_window_stops_growing_past_the_unrolled_size() {
+    fn a_window_stops_growing_past_its_growth_limit() {
         // Bomb k starts at step k (h = 1): each step adds one bomb.
         let bombs: Vec<Bomb> = (0..20).map(|k| bomb(k as f32 + 0.25, 100.0)).collect();
         let plan = StepPlan::new(&bombs, 0, 1.0, 64).expect("fits");
-        assert_eq!(plan.window.len(), UNROLLED_MAX);
-        assert_eq!(plan.steps, UNROLLED_MAX as u32);
-        // The first step's own count may exceed it: then the window does not grow.
+        assert_eq!(plan.window.len(), WINDOW_GROWTH_MAX);
+        assert_eq!(plan.steps, WINDOW_GROWTH_MAX as u32);
+        assert_eq!(plan.unrolled(), Some(WINDOW_GROWTH_MAX));
+        // The first step's own count may exceed it: then the window does not grow, and
+        // is unrolled up to UNROLLED_MAX bombs.
         let many = vec![bomb(0.0, 100.0); 12];
         let mut more = many.clone();
         more.push(bomb(3.5, 100.0));
         let plan = StepPlan::new(&more, 0, 1.0, 64).expect("fits");
         assert_eq!((plan.window.len(), plan.steps), (12, 3));
-        assert_eq!(plan.unrolled(), None);
+        assert_eq!(plan.unrolled(), Some(12));
+        let crowd = vec![bomb(0.0, 100.0); UNROLLED_MAX + 1];
+        let plan = StepPlan::new(&crowd, 0, 1.0, 64).expect("fits");
+        assert_eq!(
+            (plan.window.len(), plan.unrolled()),
+            (UNROLLED_MAX + 1, None)
+        );
         let too_many = vec![bomb(0.0, 100.0); PLAN_MAX_BOMBS + 1];
         assert!(StepPlan::new(&too_many, 0, 1.0, 64).is_none());
     }
