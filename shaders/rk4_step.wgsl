@@ -21,10 +21,10 @@
 @group(0) @binding(4) var<uniform> step: StepParams;
 @group(0) @binding(5) var<uniform> chunk: ChunkInfo;
 
-// Bombs of the window when the pipeline is specialised to a count (the loop over them
-// is then unrolled and the bombs are copied to registers before the steps: software
-// drivers fetch a uniform inside a loop lane by lane); `DYNAMIC_COUNT` reads
-// `plan.count` instead.
+// Bombs of the window when the pipeline is specialised to a count (the window is then
+// written out slot by slot and copied to registers before the steps, see
+// `load_window`: software drivers fetch a uniform inside a loop lane by lane);
+// `DYNAMIC_COUNT` reads `plan.count` instead.
 override BOMBS: u32 = 0u;
 override DYNAMIC_COUNT: bool = true;
 
@@ -363,7 +363,9 @@ fn fused_steps(run: Run, w: Window, f: Lane) -> Stepped {
     return Stepped(x, u);
 }
 
-// Fragment lane `i` of the chunk, read through the row view.
+// Fragment lane `i` of the chunk, read through the row view (`rk4_steps` on GPUs).
+// `rk4_step` keeps its scalar `load_lane`: on lavapipe this view's dynamic component
+// pick made the one-step kernel ~15 % slower (1M fragments, 11.0 M → 9.3 M).
 fn load_lane_rows(i: u32) -> Lane {
     let b = i / 8u;
     let half = (i % 8u) / 4u;
