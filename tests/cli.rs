@@ -251,6 +251,19 @@ fn simulate_on_the_gpu_reports_its_adapter_and_the_same_counts() {
 }
 
 #[test]
+fn bench_refuses_more_steps_than_its_bombs_last() {
+    // The synthetic bombs last 100 s at h = 1/240 s: steps 0 … 23 998 have every stage
+    // before the end. With the warm-up step 23 998 timed steps fit; 5 × 4800 do not.
+    let o = exploder(&["bench", "--fragments", "8", "--steps", "4800", "--gpu-only"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("at most 23998 steps in all"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
 fn bench_json_has_the_documented_keys_and_consistent_figures() {
     if !have_gpu() {
         return;

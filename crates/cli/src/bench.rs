@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use exploder_sim::Simulation;
 use exploder_sim::synthetic::bench_simulation;
 
 use crate::engine::{Engine, EngineKind, UsageError, open_gpu};
@@ -40,6 +41,20 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         return Err(UsageError("--fragments, --steps and --repeat must be ≥ 1".into()).into());
     }
     let sim = bench_simulation(args.fragments, args.bombs);
+    // Each engine takes a warm-up step, then `repeat` runs; past the bombs' end the
+    // steps would do less work and the figures would be wrong.
+    let total = (args.steps as u128) * (args.repeat as u128) + 1;
+    let active = active_steps(&sim);
+    if total > u128::from(active) {
+        return Err(UsageError(format!(
+            "--steps × --repeat: at most {} steps in all (the synthetic bombs stay active \
+             for {active} steps), got {} × {}",
+            active.saturating_sub(1),
+            args.steps,
+            args.repeat
+        ))
+        .into());
+    }
     let work = args.fragments as f64 * args.steps as f64;
 
     let mut cpu = (!args.gpu_only).then(|| {
@@ -119,6 +134,18 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// How many whole steps every bomb of `sim` is active for, at all stage times (all of
+/// them start at 0 in the synthetic scene).
+fn active_steps(sim: &Simulation) -> u64 {
+    let end = sim
+        .bombs()
+        .iter()
+        .map(|b| b.start + b.duration)
+        .fold(f32::INFINITY, f32::min);
+    // A step's last stage is at (s + 1)·h, which must stay before the end.
+    ((f64::from(end) / f64::from(sim.step_size())).ceil() as u64).saturating_sub(1)
 }
 
 /// The median of `runs` (the mean of the middle two for an even count); `None` if empty.
