@@ -2,7 +2,7 @@
 
 use wgpu::util::DeviceExt;
 
-use exploder_sim::fragments::{RestBlock, StateBlock};
+use exploder_sim::fragments::{Fragments, RestBlock, StateBlock};
 
 use crate::kernels::Kernels;
 use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, StepParams, WORKGROUP};
@@ -78,6 +78,38 @@ pub(crate) struct Shared<'a> {
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
     pub strengths: &'a [f32],
+}
+
+/// Uploads `frags` as the chunks `spans` (`(first_block, blocks)`, as [`plan_chunks`]
+/// makes them), in order.
+pub(crate) fn upload_chunks(
+    device: &wgpu::Device,
+    shared: &Shared<'_>,
+    frags: &Fragments,
+    spans: &[(u64, u64)],
+) -> Vec<FragmentChunk> {
+    let lanes = LANES as usize;
+    spans
+        .iter()
+        .map(|&(first, blocks)| {
+            let (first, blocks) = (first as usize, blocks as usize);
+            let range = first..first + blocks;
+            let first_fragment = first * lanes;
+            let real = frags
+                .len()
+                .saturating_sub(first_fragment)
+                .min(blocks * lanes);
+            FragmentChunk::new(
+                device,
+                shared,
+                &frags.rest[range.clone()],
+                &frags.state[range.clone()],
+                &frags.hit[range],
+                first_fragment as u32,
+                real as u32,
+            )
+        })
+        .collect()
 }
 
 /// All of `buffer`.

@@ -39,7 +39,7 @@ pub const UNROLLED_MAX: usize = 16;
 pub const WINDOW_GROWTH_MAX: usize = 8;
 /// Bytes of one plan: the header, then [`PLAN_MAX_BOMBS`] [`WindowBomb`]s. Within the
 /// 64 KiB uniform binding of wgpu's default limits; a device that allows less runs
-/// every step on `rk4_step` (see `GpuSimulation::with_options`).
+/// every step on `rk4_step` (see `SimLimits::new`).
 pub const PLAN_BYTES: u64 =
     (size_of::<PlanHeader>() + PLAN_MAX_BOMBS * size_of::<WindowBomb>()) as u64;
 const _: () = assert!(

@@ -11,10 +11,10 @@ use crate::readback::read_pod;
 impl GpuSimulation {
     pub(super) fn check_capacity(&self) -> Result<u64, GpuError> {
         let count = self.bomb_count()?;
-        if count > self.bomb_capacity {
+        if count > self.limits.bomb_capacity {
             return Err(GpuError::SpawnCapacity {
                 needed: count,
-                max: self.bomb_capacity,
+                max: self.limits.bomb_capacity,
             });
         }
         Ok(count)
@@ -22,8 +22,14 @@ impl GpuSimulation {
 
     /// Given plus spawned bombs as the GPU counts them (a 16-byte readback).
     fn bomb_count(&self) -> Result<u64, GpuError> {
-        let c: Vec<Control> =
-            read_pod(&self.device, &self.queue, &self.errors, &self.control, 0, 1)?;
+        let c: Vec<Control> = read_pod(
+            &self.device,
+            &self.queue,
+            &self.errors,
+            &self.buffers.control,
+            0,
+            1,
+        )?;
         Ok(c.first().map_or(0, |c| u64::from(c.bomb_count)))
     }
 
@@ -40,7 +46,7 @@ impl GpuSimulation {
             &self.device,
             &self.queue,
             &self.errors,
-            &self.bombs,
+            &self.buffers.bombs,
             0,
             count,
         )
@@ -49,7 +55,7 @@ impl GpuSimulation {
     /// The state of every fragment block, in fragment order (waits for the GPU).
     pub fn download_state(&self) -> Result<Vec<StateBlock>, GpuError> {
         let mut out = Vec::new();
-        for c in &self.chunks {
+        for c in &self.buffers.chunks {
             out.extend(read_pod::<StateBlock>(
                 &self.device,
                 &self.queue,
@@ -65,7 +71,7 @@ impl GpuSimulation {
     /// The hit flags by block, as the CPU stores them (bit `lane` per fragment).
     pub fn download_hit(&self) -> Result<Vec<u8>, GpuError> {
         let mut out = Vec::new();
-        for c in &self.chunks {
+        for c in &self.buffers.chunks {
             let words: Vec<u32> = read_pod(
                 &self.device,
                 &self.queue,

@@ -1,12 +1,10 @@
 //! Recording steps: which kernel runs which steps, and one submission per batch.
 
 use super::GpuSimulation;
+use super::buffers::PLAN_SLOTS;
 use crate::chunk::dispatch_dims;
 use crate::layout::StepParams;
 use crate::plan::StepPlan;
-
-/// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
-pub(super) const PLAN_SLOTS: usize = 8;
 
 /// One dispatch of a batch.
 pub(super) enum Dispatch {
@@ -38,12 +36,12 @@ impl GpuSimulation {
         let mut singles = 0;
         let mut s = first;
         while s < end {
-            if singles == self.steps_per_submit {
+            if singles == self.limits.steps_per_submit {
                 break;
             }
             let params = StepParams::of_step(s, h, self.ball.as_ref());
             if params.ball_on == 0
-                && self.max_fused_steps > 0
+                && self.limits.max_fused_steps > 0
                 && let Some(bombs) = &self.host_bombs
             {
                 if plans == PLAN_SLOTS {
@@ -51,7 +49,7 @@ impl GpuSimulation {
                 }
                 let ball_off = |t: u64| StepParams::of_step(t, h, self.ball.as_ref()).ball_on == 0;
                 let mut n = 1;
-                while n < self.max_fused_steps
+                while n < self.limits.max_fused_steps
                     && s + u64::from(n) < end
                     && ball_off(s + u64::from(n))
                 {
@@ -75,9 +73,34 @@ impl GpuSimulation {
         work
     }
 
+    /// Records `work` in one compute pass and submits it.
     pub(super) fn submit_batch(&self, work: &[Dispatch]) -> wgpu::SubmissionIndex {
-        let stride = self.param_stride as usize;
-        let plan_stride = self.plan_stride as usize;
+        let offsets = self.write_slots(work);
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("steps"),
+            });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("steps"),
+                timestamp_writes: None,
+            });
+            for (d, &offset) in work.iter().zip(&offsets) {
+                match d {
+                    Dispatch::Plan(plan) => self.record_plan(&mut pass, plan, offset),
+                    Dispatch::Step(p) => self.record_step(&mut pass, p, offset),
+                }
+            }
+        }
+        self.queue.submit(std::iter::once(enc.finish()))
+    }
+
+    /// Writes each dispatch's step parameters or plan into its slot; returns the slots'
+    /// dynamic offsets, in order.
+    fn write_slots(&self, work: &[Dispatch]) -> Vec<u32> {
+        let stride = self.limits.param_stride as usize;
+        let plan_stride = self.limits.plan_stride as usize;
         let steps = work
             .iter()
             .filter(|d| matches!(d, Dispatch::Step(_)))
@@ -100,93 +123,85 @@ impl GpuSimulation {
                     let at = plan_slots * plan_stride;
                     let mut bytes = vec![0u8; plan.byte_len()];
                     plan.write_to(&mut bytes);
-                    self.queue.write_buffer(&self.plans, at as u64, &bytes);
+                    self.queue
+                        .write_buffer(&self.buffers.plans, at as u64, &bytes);
                     offsets.push(at as u32);
                     plan_slots += 1;
                 }
             }
         }
         if !param_bytes.is_empty() {
-            self.queue.write_buffer(&self.params, 0, &param_bytes);
+            self.queue
+                .write_buffer(&self.buffers.params, 0, &param_bytes);
         }
-        let mut enc = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("steps"),
-            });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("steps"),
-                timestamp_writes: None,
-            });
-            for (d, &offset) in work.iter().zip(&offsets) {
-                let p = match d {
-                    Dispatch::Plan(plan) => {
-                        pass.set_pipeline(self.kernels.steps(&self.device, plan.unrolled()));
-                        // Plans exist only when `max_fused_steps > 0`, and then so do
-                        // the bind groups.
-                        for c in &self.chunks {
-                            if let Some((host_plans, _)) = &c.steps_bind {
-                                pass.set_bind_group(0, host_plans, &[offset]);
-                                let (x, y) = dispatch_dims(
-                                    c.steps_groups(self.kernels.four_lanes),
-                                    self.max_dim,
-                                );
-                                pass.dispatch_workgroups(x, y, 1);
-                            }
-                        }
-                        continue;
+        offsets
+    }
+
+    /// `rk4_steps` over a host-made plan, chunk by chunk.
+    fn record_plan(&self, pass: &mut wgpu::ComputePass<'_>, plan: &StepPlan, offset: u32) {
+        pass.set_pipeline(self.kernels.steps(&self.device, plan.unrolled()));
+        // Plans exist only when `max_fused_steps > 0`, and then so do the bind groups.
+        for c in &self.buffers.chunks {
+            if let Some((host_plans, _)) = &c.steps_bind {
+                pass.set_bind_group(0, host_plans, &[offset]);
+                let (x, y) =
+                    dispatch_dims(c.steps_groups(self.kernels.four_lanes), self.limits.max_dim);
+                pass.dispatch_workgroups(x, y, 1);
+            }
+        }
+    }
+
+    /// One step: RK4 for every chunk (planned on the GPU where it can), then the
+    /// contact pass when the ball is on.
+    fn record_step(&self, pass: &mut wgpu::ComputePass<'_>, p: &StepParams, offset: u32) {
+        match &self.buffers.window_bind {
+            Some(window) if p.step_index != u32::MAX => {
+                // The GPU plans the step over every bomb it holds, then each chunk runs
+                // whichever kernel the plan picked.
+                pass.set_pipeline(&self.kernels.window);
+                pass.set_bind_group(0, window, &[offset]);
+                pass.dispatch_workgroups(1, 1, 1);
+                let fused = self.kernels.steps(&self.device, None);
+                for (i, c) in self.buffers.chunks.iter().enumerate() {
+                    let args = 24 * i as u64;
+                    if let Some((_, gpu_plan)) = &c.steps_bind {
+                        pass.set_pipeline(fused);
+                        pass.set_bind_group(0, gpu_plan, &[0]);
+                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args);
                     }
-                    Dispatch::Step(p) => p,
-                };
-                match &self.window_bind {
-                    Some(window) if p.step_index != u32::MAX => {
-                        // The GPU plans the step over every bomb it holds, then each
-                        // chunk runs whichever kernel the plan picked.
-                        pass.set_pipeline(&self.kernels.window);
-                        pass.set_bind_group(0, window, &[offset]);
-                        pass.dispatch_workgroups(1, 1, 1);
-                        let fused = self.kernels.steps(&self.device, None);
-                        for (i, c) in self.chunks.iter().enumerate() {
-                            let args = 24 * i as u64;
-                            if let Some((_, gpu_plan)) = &c.steps_bind {
-                                pass.set_pipeline(fused);
-                                pass.set_bind_group(0, gpu_plan, &[0]);
-                                pass.dispatch_workgroups_indirect(&self.window_args, args);
-                            }
-                            pass.set_pipeline(&self.kernels.rk4);
-                            pass.set_bind_group(0, &c.rk4_bind, &[offset]);
-                            pass.dispatch_workgroups_indirect(&self.window_args, args + 12);
-                        }
-                    }
-                    _ => {
-                        pass.set_pipeline(&self.kernels.rk4);
-                        for c in &self.chunks {
-                            pass.set_bind_group(0, &c.rk4_bind, &[offset]);
-                            let (x, y) = dispatch_dims(c.rk4_groups(), self.max_dim);
-                            pass.dispatch_workgroups(x, y, 1);
-                        }
-                    }
+                    pass.set_pipeline(&self.kernels.rk4);
+                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                    pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 12);
                 }
-                if p.ball_on == 0 {
-                    continue;
-                }
-                // Chunk by chunk, so the scan of chunk k starts from the count that
-                // chunks 0..k left: bombs come out in global fragment order.
-                for c in &self.chunks {
-                    let (x, y) = dispatch_dims(c.contact_groups(), self.max_dim);
-                    pass.set_pipeline(&self.kernels.count);
-                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
-                    pass.dispatch_workgroups(x, y, 1);
-                    pass.set_pipeline(&self.kernels.scan);
-                    pass.set_bind_group(0, &c.scan_bind, &[]);
-                    pass.dispatch_workgroups(1, 1, 1);
-                    pass.set_pipeline(&self.kernels.scatter);
-                    pass.set_bind_group(0, &c.contact_bind, &[offset]);
+            }
+            _ => {
+                pass.set_pipeline(&self.kernels.rk4);
+                for c in &self.buffers.chunks {
+                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
                     pass.dispatch_workgroups(x, y, 1);
                 }
             }
         }
-        self.queue.submit(std::iter::once(enc.finish()))
+        if p.ball_on != 0 {
+            self.record_contact(pass, offset);
+        }
+    }
+
+    /// The contact pass chunk by chunk, so the scan of chunk k starts from the count
+    /// that chunks 0..k left: bombs come out in global fragment order.
+    fn record_contact(&self, pass: &mut wgpu::ComputePass<'_>, offset: u32) {
+        for c in &self.buffers.chunks {
+            let (x, y) = dispatch_dims(c.contact_groups(), self.limits.max_dim);
+            pass.set_pipeline(&self.kernels.count);
+            pass.set_bind_group(0, &c.contact_bind, &[offset]);
+            pass.dispatch_workgroups(x, y, 1);
+            pass.set_pipeline(&self.kernels.scan);
+            pass.set_bind_group(0, &c.scan_bind, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+            pass.set_pipeline(&self.kernels.scatter);
+            pass.set_bind_group(0, &c.contact_bind, &[offset]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
     }
 }

@@ -1,0 +1,170 @@
+//! Everything a [`super::GpuSimulation`] keeps on the device: the fragment chunks, the
+//! buffers they share (bombs, their count, step parameters, plans, the ball) and the
+//! GPU planner's bind group.
+
+use wgpu::util::DeviceExt;
+
+use exploder_sim::Simulation;
+
+use super::limits::SimLimits;
+use super::window::WindowPlanner;
+use crate::chunk::{FragmentChunk, Shared, upload_chunks};
+use crate::kernels::Kernels;
+use crate::layout::{BOMB_BYTES, BallParams, Control, spawn_strengths};
+use crate::plan::PLAN_BYTES;
+
+/// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
+pub(super) const PLAN_SLOTS: usize = 8;
+
+/// The simulation's device buffers and bind groups.
+#[derive(Debug)]
+pub(super) struct SimBuffers {
+    /// The fragment chunks, in fragment order.
+    pub chunks: Vec<FragmentChunk>,
+    /// Given bombs, then spawned ones (`struct Bomb` of accel.wgsl).
+    pub bombs: wgpu::Buffer,
+    /// The bomb count ([`Control`]), which the contact pass raises on the GPU.
+    pub control: wgpu::Buffer,
+    /// One [`crate::layout::StepParams`] slot per single step of a submission.
+    pub params: wgpu::Buffer,
+    /// [`PLAN_SLOTS`] host-made `StepPlan` slots of `rk4_steps`.
+    pub plans: wgpu::Buffer,
+    /// `plan_window`'s bind group (its plan and indirect arguments), when
+    /// [`SimLimits::gpu_plans`]: then the steps whose bombs only the GPU knows get a
+    /// GPU-made plan too.
+    pub window_bind: Option<wgpu::BindGroup>,
+    /// Indirect arguments that `plan_window` writes: per chunk, `rk4_steps` then `rk4_step`.
+    pub window_args: wgpu::Buffer,
+}
+
+/// The buffers every chunk binds, before the chunks exist.
+struct Common {
+    bombs: wgpu::Buffer,
+    control: wgpu::Buffer,
+    params: wgpu::Buffer,
+    plans: wgpu::Buffer,
+    /// The one `StepPlan` that `plan_window` writes (storage there, uniform in
+    /// `rk4_steps`).
+    gpu_plan: wgpu::Buffer,
+    /// The ball's parameters (zeros without a ball).
+    ball: wgpu::Buffer,
+}
+
+impl SimBuffers {
+    /// Creates every buffer at the sizes of `limits`, uploads `sim` and binds it to
+    /// `kernels`.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        kernels: &Kernels,
+        limits: &SimLimits,
+        sim: &Simulation,
+    ) -> SimBuffers {
+        let common = Common::new(device, queue, limits, sim);
+        let frags = &sim.fragments;
+        let strengths = sim
+            .ball()
+            .map(|b| spawn_strengths(frags, b))
+            .unwrap_or_default();
+        let shared = Shared {
+            kernels,
+            bombs: &common.bombs,
+            control: &common.control,
+            params: &common.params,
+            plans: &common.plans,
+            gpu_plan: &common.gpu_plan,
+            fused: limits.max_fused_steps > 0,
+            ball: &common.ball,
+            strengths: &strengths,
+        };
+        let chunks = upload_chunks(device, &shared, frags, &limits.chunks);
+        let planner = WindowPlanner {
+            device,
+            kernels,
+            bombs: &common.bombs,
+            control: &common.control,
+            params: &common.params,
+            gpu_plan: &common.gpu_plan,
+        };
+        let (window_bind, window_args) = planner.build(&chunks, limits.max_dim, limits.gpu_plans);
+        // The bind groups keep the GPU plan and the ball alive.
+        let Common {
+            bombs,
+            control,
+            params,
+            plans,
+            ..
+        } = common;
+        SimBuffers {
+            chunks,
+            bombs,
+            control,
+            params,
+            plans,
+            window_bind,
+            window_args,
+        }
+    }
+}
+
+impl Common {
+    fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        limits: &SimLimits,
+        sim: &Simulation,
+    ) -> Common {
+        let storage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        let uniform = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+        let bombs_now = sim.bombs();
+        let bombs = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bombs"),
+            size: limits.bomb_capacity * BOMB_BYTES,
+            usage: storage,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&bombs, 0, bytemuck::cast_slice(bombs_now));
+        let control = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("control"),
+            contents: bytemuck::bytes_of(&Control {
+                bomb_count: bombs_now.len() as u32,
+                pad: [0; 3],
+            }),
+            usage: storage,
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("step params"),
+            size: limits.param_stride * u64::from(limits.steps_per_submit),
+            usage: uniform,
+            mapped_at_creation: false,
+        });
+        let plans = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("step plans"),
+            size: limits.plan_stride * PLAN_SLOTS as u64,
+            usage: uniform,
+            mapped_at_creation: false,
+        });
+        let gpu_plan = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gpu step plan"),
+            size: PLAN_BYTES,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM,
+            mapped_at_creation: false,
+        });
+        let ball_params = sim.ball().map(BallParams::of).unwrap_or_default();
+        let ball = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("ball"),
+            contents: bytemuck::bytes_of(&ball_params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        Common {
+            bombs,
+            control,
+            params,
+            plans,
+            gpu_plan,
+            ball,
+        }
+    }
+}

@@ -1,0 +1,56 @@
+//! The knobs of [`super::GpuSimulation::with_options`].
+
+use crate::plan::PLAN_MAX_STEPS;
+
+/// Knobs of [`super::GpuSimulation::with_options`]; the defaults suit every scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GpuOptions {
+    /// Caps the bytes of one fragment binding below the device's limit, to force
+    /// chunking (tests). `None`: the device's `max_storage_buffer_binding_size`.
+    pub max_binding_bytes: Option<u64>,
+    /// Caps how many spawned bombs the bomb buffer holds (tests of
+    /// [`crate::GpuError::SpawnCapacity`]). `None`: one per fragment that can still be
+    /// hit, which can never overflow, as long as it fits one binding.
+    pub max_spawned_bombs: Option<u64>,
+    /// Caps workgroups per dispatch dimension below the device's
+    /// `max_compute_workgroups_per_dimension`, to force 2D dispatches (tests).
+    pub max_workgroups_per_dimension: Option<u32>,
+    /// Steps recorded per submission at most (each needs one 256-byte uniform slot).
+    pub steps_per_submit: u32,
+    /// Fragment-steps per submission at most, so one submission stays short (well under
+    /// a second on software drivers): large scenes get fewer steps per submission.
+    /// Steps of `rk4_steps` count [`FUSED_STEP_COST`] each.
+    pub fragment_steps_per_submit: u64,
+    /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
+    /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
+    pub max_fused_steps: u32,
+    /// Sums dynamic windows with subgroup broadcasts where
+    /// [`crate::GpuContext::subgroup_window`] says so ([`crate::kernels::RK4Variant::Subgroup`]);
+    /// `false` always uses [`crate::kernels::RK4Variant::Plain`] (tests compare the two).
+    pub subgroup_window: bool,
+    /// Whether `rk4_steps` takes four fragment lanes per thread (one vec4 load per
+    /// block row for four fragments) or one. `None`: four on software adapters, where
+    /// every load is a loop over the SIMD lanes, one on GPUs, where it keeps fewer
+    /// registers live.
+    pub four_lanes: Option<bool>,
+}
+
+impl Default for GpuOptions {
+    fn default() -> Self {
+        Self {
+            max_binding_bytes: None,
+            max_spawned_bombs: None,
+            max_workgroups_per_dimension: None,
+            steps_per_submit: 256,
+            fragment_steps_per_submit: 1 << 25,
+            max_fused_steps: PLAN_MAX_STEPS,
+            subgroup_window: true,
+            four_lanes: None,
+        }
+    }
+}
+
+/// What one step of `rk4_steps` costs against one of `rk4_step`, as a fraction
+/// (numerator, denominator): state traffic dominates the one-step kernel on software
+/// drivers, so a submission may hold 8 times as many fused steps.
+pub const FUSED_STEP_COST: (u64, u64) = (1, 8);
