@@ -4,8 +4,7 @@
 use crate::error::RenderError;
 use crate::frame::Sphere;
 use crate::readback::{Image, Pending, Readback};
-use crate::renderer::{Renderer, View};
-use crate::source::ChunkBinding;
+use crate::renderer::{ChunkBinding, Renderer, View};
 use crate::target::{RenderTarget, supported_sample_count};
 
 /// Renders frames of one size and reads them back, `slots` frames in flight at most.

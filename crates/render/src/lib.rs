@@ -49,8 +49,8 @@ pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
 pub use headless::Offscreen;
 pub use readback::{Image, Readback};
-pub use renderer::{Renderer, View};
-pub use source::{ChunkBinding, CpuFragments};
+pub use renderer::{ChunkBinding, Renderer, View};
+pub use source::CpuFragments;
 pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 

@@ -1,5 +1,6 @@
 //! The renderer: per-frame preparation (uniforms, sphere instances) and the one render
-//! pass that draws fragments, grid and spheres into a [`RenderTarget`].
+//! pass that draws fragments, grid and spheres into a [`RenderTarget`], and the
+//! [`ChunkBinding`]s it draws fragments from.
 
 use std::ops::Range;
 
@@ -10,7 +11,6 @@ use crate::camera::{Camera, bounds_radius};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
 use crate::pipelines::{Pipelines, SPHERE_INSTANCE_BYTES};
-use crate::source::ChunkBinding;
 use crate::sphere_mesh::SphereMesh;
 use crate::style::Style;
 use crate::target::RenderTarget;
@@ -269,6 +269,56 @@ impl Renderer {
             draw_spheres(&mut pass, &self.sphere_fine, 0..fine);
             draw_spheres(&mut pass, &self.sphere_coarse, fine..all);
         }
+    }
+}
+
+/// One chunk of fragments bound for drawing: its rest and state buffers hold blocks of
+/// [`LANES`](exploder_sim::fragments::LANES) fragments, starting with the chunk's first
+/// fragment.
+#[derive(Debug)]
+pub struct ChunkBinding {
+    bind_group: wgpu::BindGroup,
+    fragments: u32,
+}
+
+impl ChunkBinding {
+    /// Binds `rest` (whole [`RestBlock`](exploder_sim::fragments::RestBlock)s) and `state`
+    /// (whole [`StateBlock`](exploder_sim::fragments::StateBlock)s) holding
+    /// `fragments` fragments. Both buffers need `STORAGE` usage; they are read only.
+    pub fn new(
+        device: &wgpu::Device,
+        renderer: &Renderer,
+        rest: &wgpu::Buffer,
+        state: &wgpu::Buffer,
+        fragments: u32,
+    ) -> ChunkBinding {
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("exploder fragment chunk"),
+            layout: renderer.chunk_layout(),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: rest.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: state.as_entire_binding(),
+                },
+            ],
+        });
+        ChunkBinding {
+            bind_group,
+            fragments,
+        }
+    }
+
+    /// Fragments in the chunk.
+    pub fn fragments(&self) -> u32 {
+        self.fragments
+    }
+
+    pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
     }
 }
 

@@ -1,59 +1,12 @@
 //! Where fragments are drawn from: storage buffers in the simulation's AoSoA layout,
-//! either the GPU simulation's own (no copy) or uploads of the CPU state.
+//! either the GPU simulation's own (bound as they are with [`ChunkBinding::new`]) or
+//! uploads of the CPU state ([`CpuFragments`]).
 
 use exploder_sim::Fragments;
 use exploder_sim::fragments::{LANES, RestBlock, StateBlock};
 use wgpu::util::DeviceExt;
 
-use crate::renderer::Renderer;
-
-/// One chunk of fragments bound for drawing: its rest and state buffers hold blocks of
-/// [`LANES`] fragments, starting with the chunk's first fragment.
-#[derive(Debug)]
-pub struct ChunkBinding {
-    bind_group: wgpu::BindGroup,
-    fragments: u32,
-}
-
-impl ChunkBinding {
-    /// Binds `rest` (whole [`RestBlock`]s) and `state` (whole [`StateBlock`]s) holding
-    /// `fragments` fragments. Both buffers need `STORAGE` usage; they are read only.
-    pub fn new(
-        device: &wgpu::Device,
-        renderer: &Renderer,
-        rest: &wgpu::Buffer,
-        state: &wgpu::Buffer,
-        fragments: u32,
-    ) -> ChunkBinding {
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("exploder fragment chunk"),
-            layout: renderer.chunk_layout(),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: rest.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: state.as_entire_binding(),
-                },
-            ],
-        });
-        ChunkBinding {
-            bind_group,
-            fragments,
-        }
-    }
-
-    /// Fragments in the chunk.
-    pub fn fragments(&self) -> u32 {
-        self.fragments
-    }
-
-    pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
-        &self.bind_group
-    }
-}
+use crate::renderer::{ChunkBinding, Renderer};
 
 /// The largest number of blocks one chunk may hold on `device` (storage binding and
 /// buffer size limits; the rest buffer is the larger of the two).
