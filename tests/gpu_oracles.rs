@@ -4,9 +4,12 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuSimulation, probe_acceleration};
-use exploder_sim::Bomb;
 use exploder_sim::accel::fragment_acceleration;
-use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
+use exploder_sim::synthetic::{
+    ORACLE_FADE_RATES, ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact,
+    oracle_fade_tolerance, oracle_fragment, oracle_simulation, oracle_sum_bomb,
+    oracle_sum_fragment,
+};
 use exploder_tests::gpu::gpu;
 use glam::Vec3;
 
@@ -20,7 +23,7 @@ fn gpu_xu(g: &GpuSimulation) -> (Vec3, Vec3) {
 #[test]
 fn fade_oracle_is_integrated_exactly_on_gpu() {
     let Some(ctx) = gpu() else { return };
-    for steps_per_second in [240u64, 100, 64] {
+    for steps_per_second in ORACLE_FADE_RATES {
         let h = 1.0 / steps_per_second as f32;
         let sim = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h);
         let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
@@ -31,13 +34,9 @@ fn fade_oracle_is_integrated_exactly_on_gpu() {
             g.run_steps(n).unwrap();
             s += n;
             let t = s as f64 / steps_per_second as f64;
-            let (x_exact, u_exact) = if t < 1.0 {
-                (t * t / 2.0 - t * t * t / 6.0, t - t * t / 2.0)
-            } else {
-                (1.0 / 3.0 + 0.5 * (t - 1.0), 0.5)
-            };
+            let (x_exact, u_exact) = oracle_fade_exact(t);
             let (x, u) = gpu_xu(&g);
-            let tol = 1e-6 + s as f64 * f32::EPSILON as f64;
+            let tol = oracle_fade_tolerance(s);
             assert!(
                 (x.x as f64 - x_exact).abs() < tol,
                 "h={h} t={t}: x={x} want {x_exact}"
@@ -78,7 +77,7 @@ fn fade_oracle_acceleration_magnitude_on_gpu() {
 #[test]
 fn front_oracle_nothing_moves_before_d_over_p_on_gpu() {
     let Some(ctx) = gpu() else { return };
-    let p = 2.0f32; // the front reaches D = 1 at t = 0.5
+    let p = ORACLE_FRONT_EXPANSION; // the front reaches D = 1 at t = 0.5
     let h = 1.0 / 240.0;
     let sim = oracle_simulation(vec![oracle_bomb(p)], h);
     let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
@@ -110,20 +109,8 @@ fn front_oracle_nothing_moves_before_d_over_p_on_gpu() {
 #[test]
 fn sum_oracle_two_bombs_twice_one_on_gpu() {
     let Some(ctx) = gpu() else { return };
-    let b = Bomb {
-        origin: [0.3, -0.2, 0.1],
-        start: 0.0,
-        duration: 0.7,
-        a: 1.3,
-        b: 0.2,
-        c: 0.05,
-        expansion: 5.0,
-    };
-    let tri = [
-        Vec3::new(0.5, 0.1, 0.0),
-        Vec3::new(0.6, 0.2, 0.1),
-        Vec3::new(0.4, 0.3, -0.1),
-    ];
+    let b = oracle_sum_bomb();
+    let tri = oracle_sum_fragment();
     let frag = [(tri, Vec3::ZERO), (tri, Vec3::new(0.01, -0.02, 0.03))];
     for t in [0.1f32, 0.2, 0.3] {
         let one = probe_acceleration(&ctx, &[b], t, &frag).unwrap();

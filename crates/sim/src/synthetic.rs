@@ -84,3 +84,50 @@ pub fn oracle_simulation(bombs: Vec<Bomb>, h: f32) -> Simulation {
         h,
     )
 }
+
+/// Steps per second at which the fade oracle is integrated: each divides `ε = 1`.
+pub const ORACLE_FADE_RATES: [u64; 3] = [240, 100, 64];
+
+/// The fade oracle's closed form at time `t`: distance gained along +x and speed,
+/// `(t²/2 − t³/6, t − t²/2)` while the bomb fades (`t < ε = 1`), then coasting at `ε/2`.
+pub fn oracle_fade_exact(t: f64) -> (f64, f64) {
+    if t < 1.0 {
+        (t * t / 2.0 - t * t * t / 6.0, t - t * t / 2.0)
+    } else {
+        (1.0 / 3.0 + 0.5 * (t - 1.0), 0.5)
+    }
+}
+
+/// How far the fade oracle may be from [`oracle_fade_exact`] after `steps` steps: RK4
+/// is exact for the cubic, so what is left is f32 rounding, at most about one unit in
+/// the last place of the state per step.
+pub fn oracle_fade_tolerance(steps: u64) -> f64 {
+    1e-6 + steps as f64 * f32::EPSILON as f64
+}
+
+/// The front oracle's expansion rate `p`: the front reaches the fragment (`D = 1`) at
+/// `t = D/p = 0.5`.
+pub const ORACLE_FRONT_EXPANSION: f32 = 2.0;
+
+/// The sum oracle's bomb: any bomb will do; this one has every term of `g_k` and a
+/// finite front.
+pub fn oracle_sum_bomb() -> Bomb {
+    Bomb {
+        origin: [0.3, -0.2, 0.1],
+        start: 0.0,
+        duration: 0.7,
+        a: 1.3,
+        b: 0.2,
+        c: 0.05,
+        expansion: 5.0,
+    }
+}
+
+/// The sum oracle's fragment: a triangle in general position near [`oracle_sum_bomb`].
+pub fn oracle_sum_fragment() -> [Vec3; 3] {
+    [
+        Vec3::new(0.5, 0.1, 0.0),
+        Vec3::new(0.6, 0.2, 0.1),
+        Vec3::new(0.4, 0.3, -0.1),
+    ]
+}

@@ -5,28 +5,26 @@ use exploder_sim::accel::{accel_block, active_bombs, fragment_acceleration};
 use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step, rk4_step_portable};
-use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
+use exploder_sim::synthetic::{
+    ORACLE_FADE_RATES, ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact,
+    oracle_fade_tolerance, oracle_fragment, oracle_simulation, oracle_sum_bomb,
+    oracle_sum_fragment,
+};
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
 
 #[test]
 fn fade_oracle_is_integrated_exactly() {
-    for substeps_per_second in [240u64, 100, 64] {
+    for substeps_per_second in ORACLE_FADE_RATES {
         let h = 1.0 / substeps_per_second as f32;
         let mut sim = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h);
         for s in 1..=2 * substeps_per_second {
             sim.step();
             let t = s as f64 / substeps_per_second as f64;
-            let (x_exact, u_exact) = if t < 1.0 {
-                (t * t / 2.0 - t * t * t / 6.0, t - t * t / 2.0)
-            } else {
-                (1.0 / 3.0 + 0.5 * (t - 1.0), 0.5)
-            };
+            let (x_exact, u_exact) = oracle_fade_exact(t);
             let x = sim.fragments.displacement(0);
             let u = sim.fragments.velocity(0);
-            // RK4 is exact for this cubic: what is left is f32 rounding, at most about
-            // one unit in the last place of the state per step.
-            let tol = 1e-6 + s as f64 * f32::EPSILON as f64;
+            let tol = oracle_fade_tolerance(s);
             assert!(
                 (x.x as f64 - x_exact).abs() < tol,
                 "h={h} t={t}: x={x} want {x_exact}"
@@ -65,7 +63,7 @@ fn fade_oracle_acceleration_magnitude() {
 
 #[test]
 fn front_oracle_nothing_moves_before_d_over_p() {
-    let p = 2.0f32; // front reaches D = 1 at t = 0.5
+    let p = ORACLE_FRONT_EXPANSION; // the front reaches D = 1 at t = 0.5
     let h = 1.0 / 240.0;
     let mut sim = oracle_simulation(vec![oracle_bomb(p)], h);
     while sim.time() < 0.5 - h {
@@ -87,20 +85,8 @@ fn front_oracle_nothing_moves_before_d_over_p() {
 
 #[test]
 fn sum_oracle_two_bombs_twice_one() {
-    let b = Bomb {
-        origin: [0.3, -0.2, 0.1],
-        start: 0.0,
-        duration: 0.7,
-        a: 1.3,
-        b: 0.2,
-        c: 0.05,
-        expansion: 5.0,
-    };
-    let tri = [
-        Vec3::new(0.5, 0.1, 0.0),
-        Vec3::new(0.6, 0.2, 0.1),
-        Vec3::new(0.4, 0.3, -0.1),
-    ];
+    let b = oracle_sum_bomb();
+    let tri = oracle_sum_fragment();
     for t in [0.1f32, 0.2, 0.3] {
         let one = fragment_acceleration(&[b], t, &tri, Vec3::ZERO);
         let two = fragment_acceleration(&[b, b], t, &tri, Vec3::ZERO);
