@@ -6,7 +6,9 @@ use std::time::Instant;
 use exploder_sim::Simulation;
 use exploder_sim::synthetic::bench_simulation;
 
-use crate::engine::{Engine, EngineKind, UsageError, open_gpu};
+use exploder_engine::{Engine, EngineKind, open_context};
+
+use crate::usage::{UsageError, backend_choice};
 
 /// Arguments of `exploder bench`.
 #[derive(clap::Args, Debug)]
@@ -62,7 +64,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         cpu.step(); // warm the caches and the thread pool
         cpu
     });
-    let ctx = open_gpu(EngineKind::Auto, args.backend.as_deref())?;
+    // Both engines are timed: the GPU one on any adapter, software ones too.
+    let choice = backend_choice(args.backend.as_deref())?;
+    let ctx = match open_context(EngineKind::Gpu, choice) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("note: timing the CPU engine only: {e}");
+            None
+        }
+    };
     let mut gpu = match ctx {
         Some(ctx) => {
             let mut gpu = Engine::with_context(Some(ctx), &sim)?;

@@ -7,11 +7,11 @@
 //! (no GPU, a device lost) exit with code 1.
 
 pub mod bench;
-pub mod engine;
 pub mod info;
 pub mod obj_dump;
 pub mod render_cmd;
 pub mod simulate;
+pub mod usage;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -122,6 +122,6 @@ fn error_chain(e: &anyhow::Error) -> String {
 fn is_user_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<exploder_sim::SimError>().is_some()
-            || c.downcast_ref::<engine::UsageError>().is_some()
+            || c.downcast_ref::<usage::UsageError>().is_some()
     })
 }

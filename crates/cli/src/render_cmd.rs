@@ -1,30 +1,26 @@
-//! `exploder render SCENE`: headless frames to PNG (and a GIF).
-//!
-//! The loop keeps the GPU busy while the CPU encodes: frame `k + 1` is simulated and
-//! submitted before frame `k` is read back, read-back images go through a bounded
-//! queue to PNG encoder threads, and every file is written under a temporary name and
-//! renamed when complete. Existing frames are refused up front unless `--overwrite`.
+//! `exploder render SCENE`: headless frames to PNG (and a GIF). The arguments are
+//! resolved here; the frame loop, file names, atomic writes and the overwrite rule are
+//! `exploder_render::frame_loop`'s.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
-use exploder_gpu::{GpuContext, GpuSimulation};
-use exploder_render::readback::Pending;
-use exploder_render::sink::{FrameSink, GifOptions, SinkStats, existing_outputs, frame_file_name};
-use exploder_render::{
-    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, supported_sample_count,
+use exploder_engine::{Engine, EngineKind, select_context};
+use exploder_gpu::GpuContext;
+use exploder_render::View;
+use exploder_render::frame_loop::{
+    FrameJob, FrameLoopError, FrameProgress, Rendered, check_outputs, render_frames,
 };
-use exploder_sim::{Bomb, LoadedScene, Simulation};
+use exploder_render::sink::GifOptions;
+use exploder_sim::LoadedScene;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::engine::{Engine, EngineKind, UsageError, backend_choice};
+use crate::usage::{UsageError, backend_choice};
 
 /// Widest GIF written; frames are shrunk by an integer factor to fit.
 const GIF_MAX_WIDTH: usize = 480;
-/// Frames in flight on the GPU (readback buffers).
-const READBACK_SLOTS: usize = 3;
 
 /// Arguments of `exploder render`.
 #[derive(clap::Args, Debug)]
@@ -48,7 +44,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
     /// Which engine runs the simulation (auto: the GPU engine on a hardware GPU, the
-    /// CPU engine on a software rasteriser such as lavapipe, which is faster there).
+    /// CPU engine on a software adapter, which shares the cores with the rasteriser).
     #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
     pub engine: EngineKind,
     /// Multisample anti-aliasing: 4 (default, when the adapter supports it) or 1 (off;
@@ -149,39 +145,23 @@ fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
     })
 }
 
-/// Refuses to replace existing outputs without `--overwrite` (before anything renders).
-fn check_outputs(args: &RenderArgs, plan: &Plan) -> anyhow::Result<()> {
-    if args.overwrite {
-        return Ok(());
+/// The frame loop's error, with the overwrite refusal as a usage error (exit code 2).
+fn loop_error(e: FrameLoopError) -> anyhow::Error {
+    match e {
+        FrameLoopError::Exists { .. } => {
+            UsageError(format!("{e}; pass --overwrite to replace it")).into()
+        }
+        e => e.into(),
     }
-    let existing = existing_outputs(&plan.dir, plan.frames, args.gif.as_deref());
-    if let Some(first) = existing.first() {
-        let more = match existing.len() {
-            1 => String::new(),
-            n => format!(" (and {} more of this run's outputs)", n - 1),
-        };
-        return Err(UsageError(format!(
-            "{}: already exists{more}; pass --overwrite to replace it",
-            first.display()
-        ))
-        .into());
-    }
-    Ok(())
 }
 
-/// The fragments the renderer draws from: the GPU simulation's buffers, or uploads of
-/// the CPU state.
-enum Source {
-    Gpu(Vec<ChunkBinding>),
-    Cpu(CpuFragments),
-}
+/// The progress bar as the frame loop's progress.
+struct Bar(ProgressBar);
 
-/// Accumulated time per phase.
-#[derive(Default)]
-struct Profile {
-    simulate: Duration,
-    render: Duration,
-    readback: Duration,
+impl FrameProgress for Bar {
+    fn frame_done(&mut self, done: u64, _total: u64) {
+        self.0.set_position(done);
+    }
 }
 
 /// Runs the command.
@@ -189,85 +169,74 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let loaded = LoadedScene::load(&args.scene)?;
     let plan = plan(args, &loaded)?;
-    check_outputs(args, &plan)?;
+    // Refused before the mesh is built (the frame loop checks again before it renders).
+    check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), args.overwrite)
+        .map_err(loop_error)?;
     let built = loaded.build()?;
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,
     );
-    let kind = match args.engine {
-        EngineKind::Cpu => None,
-        EngineKind::Auto if ctx.summary.is_software() => None,
-        EngineKind::Gpu | EngineKind::Auto => Some(ctx.clone()),
-    };
-    let mut engine = Engine::with_context(kind, &built.simulation)?;
-    std::fs::create_dir_all(&plan.dir)
-        .with_context(|| format!("{}: cannot create the folder", plan.dir.display()))?;
-
-    let bounds = built.mesh.bounds();
-    let view = View::for_scene(
-        &loaded.scene,
-        bounds,
-        plan.width as f32 / plan.height as f32,
-    );
-    let samples = args.samples.min(supported_sample_count(&ctx.adapter));
-    let mut off = Offscreen::with_samples(
-        &ctx.device,
-        samples,
-        plan.width,
-        plan.height,
-        view,
-        READBACK_SLOTS,
-    )?;
-    let source = match engine.gpu() {
-        Some((_, g)) => Source::Gpu(gpu_bindings(&ctx, &off, g)),
-        None => Source::Cpu(CpuFragments::new(
-            &ctx.device,
-            &off.renderer,
-            &engine.cpu().fragments,
-        )),
-    };
-    let threads = std::thread::available_parallelism()
-        .map_or(2, |n| n.get())
-        .clamp(1, 8);
-    let gif = args
-        .gif
-        .as_ref()
-        .map(|p| GifOptions::for_fps(p.clone(), plan.fps, GIF_MAX_WIDTH as u32));
-    let mut sink = FrameSink::new(threads, threads * 2, gif)?;
-    let setup = start.elapsed();
-
-    let bar = progress_bar(plan.frames);
-    let loop_start = Instant::now();
-    let mut frames = Frames {
-        ctx: &ctx,
-        loaded: &loaded,
-        plan: &plan,
-        given: built.simulation.given_bombs().to_vec(),
-        has_ball: built.simulation.ball().is_some(),
+    let mut engine = Engine::with_context(select_context(args.engine, &ctx), &built.simulation)?;
+    let job = FrameJob {
+        dir: plan.dir.clone(),
+        frames: plan.frames,
+        fps: plan.fps,
+        scene: loaded.scene.clone(),
+        size: (plan.width, plan.height),
+        samples: args.samples,
+        view: View::for_scene(
+            &loaded.scene,
+            built.mesh.bounds(),
+            plan.width as f32 / plan.height as f32,
+        ),
+        gif: args
+            .gif
+            .as_ref()
+            .map(|p| GifOptions::for_fps(p.clone(), plan.fps, GIF_MAX_WIDTH as u32)),
+        overwrite: args.overwrite,
         profile: args.profile,
-        prof: Profile::default(),
     };
-    let rendered = frames.render_all(&mut engine, &mut off, &source, &mut sink, &bar);
-    bar.finish_and_clear();
-    rendered?;
-    let stats = sink.finish()?;
-    let wall = loop_start.elapsed();
+    let mut bar = Bar(progress_bar(plan.frames));
+    let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
+    bar.0.finish_and_clear();
+    let rendered = rendered.map_err(loop_error)?;
+    let setup = start.elapsed().saturating_sub(rendered.wall);
+    print_summary(
+        args,
+        &plan,
+        &built.simulation,
+        &engine,
+        &ctx,
+        &rendered,
+        setup,
+    );
+    Ok(())
+}
 
+fn print_summary(
+    args: &RenderArgs,
+    plan: &Plan,
+    sim: &exploder_sim::Simulation,
+    engine: &Engine,
+    ctx: &GpuContext,
+    r: &Rendered,
+    setup: Duration,
+) {
     let adapter = &ctx.summary;
-    let secs = wall.as_secs_f64();
+    let secs = r.wall.as_secs_f64();
     println!(
         "rendered    {} frames of {}×{} ({}× MSAA) to {}",
         plan.frames,
         plan.width,
         plan.height,
-        off.renderer.samples(),
+        r.samples,
         plan.dir.display()
     );
     if let Some(g) = &args.gif {
         println!("gif         {}", g.display());
     }
-    println!("fragments   {}", built.simulation.fragments.len());
+    println!("fragments   {}", sim.fragments.len());
     println!("engine      {}", engine.name());
     println!(
         "adapter     {} ({}, {})",
@@ -279,130 +248,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         setup.as_secs_f64()
     );
     if args.profile {
-        print_profile(&frames.prof, &stats, plan.frames, wall);
+        print_profile(r, plan.frames);
     }
-    Ok(())
-}
-
-/// The frame loop and what it needs.
-struct Frames<'a> {
-    ctx: &'a GpuContext,
-    loaded: &'a LoadedScene,
-    plan: &'a Plan,
-    given: Vec<Bomb>,
-    has_ball: bool,
-    profile: bool,
-    prof: Profile,
-}
-
-impl Frames<'_> {
-    /// The step of frame `k` (frame k is at time k / fps).
-    fn step_of(&self, k: u64) -> u64 {
-        self.loaded.scene.steps_until(k as f32 / self.plan.fps)
-    }
-
-    /// Advances `engine` to frame `k`'s step (waiting for the GPU under `--profile`, so
-    /// that GPU compute counts as simulation rather than as readback).
-    fn simulate(&self, engine: &mut Engine, k: u64) -> anyhow::Result<Duration> {
-        let t = Instant::now();
-        engine.advance_to_step(self.step_of(k))?;
-        if self.profile {
-            engine.finish()?;
-        }
-        Ok(t.elapsed())
-    }
-
-    /// Renders every frame. Frame `k + 1` is simulated right after frame `k` is
-    /// submitted, so the simulation runs while the GPU (or lavapipe's threads) draws,
-    /// and frame `k` is read back only when its readback slot is needed again, by then
-    /// long finished; PNG encoding runs on the sink's threads meanwhile.
-    fn render_all(
-        &mut self,
-        engine: &mut Engine,
-        off: &mut Offscreen,
-        source: &Source,
-        sink: &mut FrameSink,
-        bar: &ProgressBar,
-    ) -> anyhow::Result<()> {
-        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
-        let mut in_flight = std::collections::VecDeque::new();
-        self.prof.simulate += self.simulate(engine, 0)?;
-        for k in 0..self.plan.frames {
-            let spheres = self.spheres(engine, off)?;
-            if !off.can_submit()
-                && let Some((j, pending)) = in_flight.pop_front()
-            {
-                self.write(off, sink, j, pending)?;
-                bar.inc(1);
-            }
-            let t = Instant::now();
-            let chunks = match source {
-                Source::Gpu(b) => b.as_slice(),
-                Source::Cpu(c) => {
-                    c.upload_state(queue, &engine.cpu().fragments);
-                    c.bindings()
-                }
-            };
-            let pending = off.submit(device, queue, chunks, &spheres)?;
-            self.prof.render += t.elapsed();
-            if k + 1 < self.plan.frames {
-                self.prof.simulate += self.simulate(engine, k + 1)?;
-            }
-            in_flight.push_back((k, pending));
-        }
-        while let Some((j, pending)) = in_flight.pop_front() {
-            self.write(off, sink, j, pending)?;
-            bar.inc(1);
-        }
-        Ok(())
-    }
-
-    /// Markers and ball at the engine's time (spawned bombs are read back from the
-    /// GPU only when the scene has a ball).
-    fn spheres(&self, engine: &Engine, off: &Offscreen) -> anyhow::Result<Vec<Sphere>> {
-        let sim: &Simulation = engine.cpu();
-        let downloaded;
-        let spawned: &[Bomb] = match engine.gpu() {
-            Some((_, g)) if self.has_ball && off.view.style.show_spawned => {
-                downloaded = g.download_bombs()?;
-                downloaded.get(self.given.len()..).unwrap_or_default()
-            }
-            Some(_) => &[],
-            None => sim.spawned_bombs(),
-        };
-        Ok(frame_spheres(
-            &off.view.style,
-            off.view.scale(),
-            engine.steps() as f32 * sim.step_size(),
-            &self.given,
-            |i| self.loaded.scene.bomb_color(i),
-            spawned,
-            sim.ball(),
-        ))
-    }
-
-    /// Reads frame `j` back and queues it for encoding.
-    fn write(
-        &mut self,
-        off: &mut Offscreen,
-        sink: &mut FrameSink,
-        j: u64,
-        pending: Pending,
-    ) -> anyhow::Result<()> {
-        let t = Instant::now();
-        let image = off.finish(&self.ctx.device, pending)?;
-        self.prof.readback += t.elapsed();
-        sink.push(j, self.plan.dir.join(frame_file_name(j)), image)?;
-        Ok(())
-    }
-}
-
-/// Bindings of the GPU simulation's own chunk buffers: drawn with no copy.
-fn gpu_bindings(ctx: &GpuContext, off: &Offscreen, g: &GpuSimulation) -> Vec<ChunkBinding> {
-    g.chunks()
-        .iter()
-        .map(|c| ChunkBinding::new(&ctx.device, &off.renderer, &c.rest, &c.state, c.fragments))
-        .collect()
 }
 
 fn progress_bar(frames: u64) -> ProgressBar {
@@ -415,7 +262,8 @@ fn progress_bar(frames: u64) -> ProgressBar {
     bar
 }
 
-fn print_profile(p: &Profile, s: &SinkStats, frames: u64, wall: Duration) {
+fn print_profile(r: &Rendered, frames: u64) {
+    let (p, s, wall) = (&r.profile, &r.sink, r.wall);
     let per = |d: Duration| d.as_secs_f64() * 1000.0 / frames.max(1) as f64;
     let share = |d: Duration| 100.0 * d.as_secs_f64() / wall.as_secs_f64().max(1e-9);
     println!("profile     (ms per frame, share of wall time)");

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use exploder_engine::{Engine, EngineKind};
 use exploder_sim::LoadedScene;
 
-use crate::engine::{Engine, EngineKind, UsageError};
+use crate::usage::{UsageError, backend_choice};
 
 /// Arguments of `exploder simulate`.
 #[derive(clap::Args, Debug)]
@@ -15,7 +16,8 @@ pub struct SimulateArgs {
     /// Simulate up to this time in seconds (default: the scene's duration).
     #[arg(long, value_name = "SECONDS")]
     pub until: Option<f32>,
-    /// Which engine runs the simulation.
+    /// Which engine runs the simulation (auto: the GPU engine on a hardware GPU, the
+    /// CPU engine on a software adapter or none).
     #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
     pub engine: EngineKind,
     /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
@@ -41,7 +43,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
     let built = loaded.build()?;
     let steps = loaded.scene.steps_until(until);
-    let mut engine = Engine::new(args.engine, args.backend.as_deref(), &built.simulation)?;
+    let mut engine = Engine::new(
+        args.engine,
+        backend_choice(args.backend.as_deref())?,
+        &built.simulation,
+    )?;
     let fragments = built.simulation.fragments.len();
     let start = Instant::now();
     engine.run_steps(steps)?;

@@ -171,23 +171,51 @@ pub struct GpuContext {
     kernels: Mutex<Vec<Arc<Kernels>>>,
 }
 
-/// Adapter preference: real GPUs first, then virtual ones, then software.
-fn rank(info: &wgpu::AdapterInfo) -> u32 {
+/// Adapter preference, lowest first: real GPUs, then virtual ones, then software; among
+/// equals native APIs before GL (lavapipe over llvmpipe GL: it supports more and is
+/// faster). A GL driver on a real GPU still beats any software device. The one ranking
+/// used by [`GpuContext::new`] and by the viewer's window.
+pub fn rank(device_type: wgpu::DeviceType, backend: wgpu::Backend) -> u32 {
     use wgpu::{Backend, DeviceType};
-    let native = matches!(
-        info.backend,
-        Backend::Vulkan | Backend::Metal | Backend::Dx12
-    );
-    let ty = match info.device_type {
+    let native = matches!(backend, Backend::Vulkan | Backend::Metal | Backend::Dx12);
+    let ty = match device_type {
         DeviceType::DiscreteGpu => 0,
         DeviceType::IntegratedGpu => 1,
         DeviceType::VirtualGpu => 2,
         DeviceType::Other => 3,
         DeviceType::Cpu => 4,
     };
-    // A GL driver on a real GPU still beats any software device; among equals, prefer
-    // native APIs (lavapipe over llvmpipe GL: it supports more and is faster).
     ty * 2 + u32::from(!native)
+}
+
+/// `WGPU_ADAPTER_NAME` when set and not empty: only adapters whose name contains it
+/// (ignoring case) are considered.
+pub fn wanted_adapter_name() -> Option<String> {
+    std::env::var("WGPU_ADAPTER_NAME")
+        .ok()
+        .filter(|s| !s.is_empty())
+}
+
+/// The best of `adapters` by [`rank`] among those that `usable` accepts and whose name
+/// contains `name` (ignoring case) when given.
+pub fn best_adapter<'a>(
+    adapters: impl IntoIterator<Item = &'a wgpu::Adapter>,
+    name: Option<&str>,
+    usable: impl Fn(&wgpu::Adapter) -> bool,
+) -> Option<&'a wgpu::Adapter> {
+    let name = name.map(str::to_lowercase);
+    adapters
+        .into_iter()
+        .filter(|a| {
+            let info = a.get_info();
+            name.as_deref()
+                .is_none_or(|n| info.name.to_lowercase().contains(n))
+                && usable(a)
+        })
+        .min_by_key(|a| {
+            let info = a.get_info();
+            rank(info.device_type, info.backend)
+        })
 }
 
 /// The message for "no adapter": what was looked for and what to install.
@@ -240,24 +268,16 @@ impl GpuContext {
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);
         let adapters = pollster::block_on(instance.enumerate_adapters(backends));
-        let name = std::env::var("WGPU_ADAPTER_NAME")
-            .ok()
-            .filter(|s| !s.is_empty());
+        let name = wanted_adapter_name();
         let seen: Vec<String> = adapters
             .iter()
             .map(|a| AdapterSummary::of(&a.get_info()).to_string())
             .collect();
-        let adapter = adapters
-            .into_iter()
-            .filter(|a| {
-                let info = a.get_info();
-                backends.contains(info.backend.into())
-                    && name
-                        .as_deref()
-                        .is_none_or(|n| info.name.to_lowercase().contains(&n.to_lowercase()))
-            })
-            .min_by_key(|a| rank(&a.get_info()))
-            .ok_or_else(|| no_adapter_hint(backends, name.as_deref(), &seen))?;
+        let adapter = best_adapter(&adapters, name.as_deref(), |a| {
+            backends.contains(a.get_info().backend.into())
+        })
+        .cloned()
+        .ok_or_else(|| no_adapter_hint(backends, name.as_deref(), &seen))?;
         Self::with_adapter(instance, adapter)
     }
 
@@ -399,6 +419,28 @@ mod tests {
             "webgpu".parse::<BackendChoice>(),
             Err(GpuError::UnknownBackend(_))
         ));
+    }
+
+    #[test]
+    fn real_gpus_rank_before_software_and_native_apis_before_gl() {
+        use wgpu::{Backend, DeviceType};
+        let order = [
+            (DeviceType::DiscreteGpu, Backend::Vulkan),
+            (DeviceType::DiscreteGpu, Backend::Gl),
+            (DeviceType::IntegratedGpu, Backend::Metal),
+            (DeviceType::IntegratedGpu, Backend::Gl),
+            (DeviceType::VirtualGpu, Backend::Dx12),
+            (DeviceType::Other, Backend::Vulkan),
+            (DeviceType::Cpu, Backend::Vulkan),
+            (DeviceType::Cpu, Backend::Gl),
+        ];
+        let ranks: Vec<u32> = order.iter().map(|&(t, b)| rank(t, b)).collect();
+        assert!(ranks.windows(2).all(|w| w[0] < w[1]), "{ranks:?}");
+        // Backends other than the native three count as GL does.
+        assert_eq!(
+            rank(DeviceType::Cpu, Backend::Noop),
+            rank(DeviceType::Cpu, Backend::Gl)
+        );
     }
 
     #[test]

@@ -23,6 +23,7 @@
 //! | [`readback`] | padded texture readback, pipelined |
 //! | [`output`] | PNG / GIF files written atomically |
 //! | [`sink`] | PNG encoder threads and the GIF thread for headless runs |
+//! | [`frame_loop`] | the frame loop of `exploder render` and the viewer's export: engine → frames → files |
 //! | [`compare`] | image differences with a tolerance |
 //!
 //! Shaders: `shaders/render_*.wgsl`.
@@ -31,6 +32,7 @@ pub mod camera;
 pub mod compare;
 pub mod error;
 pub mod frame;
+pub mod frame_loop;
 pub mod grid;
 pub mod headless;
 pub mod output;
@@ -47,6 +49,7 @@ pub mod uniforms;
 pub use camera::Camera;
 pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
+pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_frames};
 pub use headless::Offscreen;
 pub use readback::{Image, Readback};
 pub use renderer::{Renderer, View};

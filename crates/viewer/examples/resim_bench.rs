@@ -11,7 +11,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use exploder_sim::LoadedScene;
-use exploder_viewer::engine::dynamics_of;
 use exploder_viewer::keyframes::DEFAULT_KEYFRAME_BUDGET;
 use exploder_viewer::timeline::Timeline;
 
@@ -19,7 +18,7 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-fn main() {
+fn main() -> Result<(), String> {
     let levels: Vec<u32> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())
@@ -32,14 +31,14 @@ fn main() {
     let path = exploder_viewer::default_scene_path();
     let Ok(mut loaded) = LoadedScene::load(Path::new(&path)) else {
         eprintln!("cannot load {}", path.display());
-        return;
+        return Ok(());
     };
     println!("threads: {}", rayon::current_num_threads());
     for n in levels {
         loaded.scene.mesh.subdivision = n;
         let Ok(built) = loaded.build() else {
             eprintln!("cannot build n = {n}");
-            return;
+            return Ok(());
         };
         let scene = &loaded.scene;
         let frames = scene.frame_count();
@@ -57,7 +56,7 @@ fn main() {
             tl.keyframes().at_or_before(0).map_or(0, |k| k.1.bytes()) as f64 / 1048576.0
         );
         let t = Instant::now();
-        tl.seek(last);
+        tl.seek(last)?;
         println!(
             "  first run to the end ({last} frames): {:.0} ms, RK4 step {:.2} ms",
             ms(t),
@@ -73,7 +72,7 @@ fn main() {
         let targets = [90, 30, 150, 5, 179, 0, 120, 61];
         for &f in &targets {
             let t = Instant::now();
-            tl.seek(f.min(last));
+            tl.seek(f.min(last))?;
             let m = ms(t);
             worst = worst.max(m);
             sum += m;
@@ -85,30 +84,31 @@ fn main() {
             worst
         );
         // Edits while looking at the last frame.
-        tl.seek(last);
-        let (mut bombs, ball) = dynamics_of(scene);
+        tl.seek(last)?;
+        let (mut bombs, ball) = scene.dynamics();
         for (i, what) in [
             (1, "second bomb (t = 0.9 s)"),
             (0, "first bomb (t = 0.2 s)"),
         ] {
             bombs[i].duration *= 1.1;
             let t = Instant::now();
-            let back = tl.set_dynamics(bombs.clone(), ball);
-            tl.seek(last);
+            let back = tl.set_dynamics(bombs.clone(), ball)?;
+            tl.seek(last)?;
             println!(
                 "  change ε of the {what} at frame {last}: back to frame {back}, re-simulated in {:.0} ms",
                 ms(t)
             );
         }
         let mid = 72;
-        tl.seek(mid);
+        tl.seek(mid)?;
         bombs[0].duration *= 1.1;
         let t = Instant::now();
-        tl.set_dynamics(bombs.clone(), ball);
-        tl.seek(mid);
+        tl.set_dynamics(bombs.clone(), ball)?;
+        tl.seek(mid)?;
         println!(
             "  change ε of the first bomb, view at frame {mid} (t = 1.2 s): {:.0} ms",
             ms(t)
         );
     }
+    Ok(())
 }

@@ -1,17 +1,21 @@
-//! PNG export of the whole animation on a background thread: its own copy of the
-//! simulation (CPU reference, from time 0), its own offscreen renderer on the same
-//! wgpu device as the window (or a new one when there is none), frames written as
-//! `frame_0000.png`, `frame_0001.png`, … The UI polls [`ExportJob::progress`] and
-//! stays responsive; [`ExportJob::cancel`] stops after the current frame.
+//! PNG export of the whole animation on a background thread, through the frame loop
+//! of `exploder render` (`exploder_render::frame_loop`): the same file names
+//! (`frame_00000.png`, …), atomic writes and overwrite rule. The export runs its own
+//! copy of the simulation (CPU engine, from time 0) and its own offscreen renderer on
+//! the window's device (or a new one when there is none). The UI polls
+//! [`ExportJob::progress`] and stays responsive; [`ExportJob::cancel`] stops after
+//! the current frame.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use exploder_render::output::write_png;
-use exploder_render::{CpuFragments, Offscreen, View, frame_spheres};
-use exploder_sim::Simulation;
+use exploder_engine::Engine;
+use exploder_gpu::{BackendChoice, GpuContext};
+use exploder_render::View;
+use exploder_render::frame_loop::{FrameJob, FrameLoopError, FrameProgress, render_frames};
+use exploder_sim::{Scene, Simulation};
 
 /// How far an export is.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -26,19 +30,10 @@ pub struct Progress {
     pub cancelled: bool,
     /// Why it failed.
     pub error: Option<String>,
+    /// It was refused before rendering because frames exist in the folder.
+    pub refused: bool,
     /// The folder written to.
     pub dir: PathBuf,
-}
-
-/// The wgpu objects to render with.
-#[derive(Clone, Debug)]
-pub struct Device {
-    /// Adapter (for the sample count).
-    pub adapter: wgpu::Adapter,
-    /// Device.
-    pub device: wgpu::Device,
-    /// Queue.
-    pub queue: wgpu::Queue,
 }
 
 /// Everything an export needs, owned by its thread.
@@ -48,18 +43,18 @@ pub struct ExportSpec {
     pub dir: PathBuf,
     /// Image size in pixels.
     pub size: [u32; 2],
-    /// Frames to write (frame 0 is time 0).
+    /// Frames to write (frame 0 is time 0, frame `k` at `k / fps`).
     pub frames: u64,
-    /// RK4 steps per frame.
-    pub substeps: u32,
+    /// The scene as edited: frame rate, steps, bomb colours.
+    pub scene: Scene,
     /// The simulation at time 0.
     pub start: Simulation,
     /// Camera, style and bounds.
     pub view: View,
-    /// Marker colour of each given bomb.
-    pub colors: Vec<[f32; 3]>,
     /// The window's device, or `None` to open one.
-    pub device: Option<Device>,
+    pub device: Option<Arc<GpuContext>>,
+    /// Replace frames that exist (otherwise the export is refused before it renders).
+    pub overwrite: bool,
 }
 
 /// A running (or finished) export.
@@ -147,72 +142,65 @@ impl Drop for ExportJob {
     }
 }
 
+/// The export thread's progress reports and cancel flag.
+struct Report<'a> {
+    progress: &'a Mutex<Progress>,
+    cancel: &'a AtomicBool,
+    repaint: Option<&'a egui::Context>,
+}
+
+impl FrameProgress for Report<'_> {
+    fn frame_done(&mut self, done: u64, _total: u64) {
+        if let Ok(mut g) = self.progress.lock() {
+            g.done = done;
+        }
+        if let Some(ctx) = self.repaint {
+            ctx.request_repaint();
+        }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
 fn export(
     spec: ExportSpec,
     progress: &Mutex<Progress>,
     cancel: &AtomicBool,
     repaint: Option<&egui::Context>,
 ) -> Result<(), String> {
-    let ExportSpec {
-        dir,
-        size: [w, h],
-        frames,
-        substeps,
-        start: mut sim,
-        view,
-        colors,
-        device,
-    } = spec;
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let own;
-    let dev = match device {
-        Some(d) => d,
-        None => {
-            own = exploder_gpu::GpuContext::new(exploder_gpu::BackendChoice::Auto)
-                .map_err(|e| e.to_string())?;
-            Device {
-                adapter: own.adapter.clone(),
-                device: own.device.clone(),
-                queue: own.queue.clone(),
+    let ctx = match spec.device {
+        Some(ctx) => ctx,
+        None => Arc::new(GpuContext::new(BackendChoice::Auto).map_err(|e| e.to_string())?),
+    };
+    let job = FrameJob {
+        dir: spec.dir,
+        frames: spec.frames,
+        fps: spec.scene.simulation.fps,
+        scene: spec.scene,
+        size: (spec.size[0], spec.size[1]),
+        samples: 4,
+        view: spec.view,
+        gif: None,
+        overwrite: spec.overwrite,
+        profile: false,
+    };
+    let mut engine = Engine::cpu_engine(spec.start);
+    let mut report = Report {
+        progress,
+        cancel,
+        repaint,
+    };
+    match render_frames(&ctx, &mut engine, &job, &mut report) {
+        Ok(_) => Ok(()),
+        Err(e) => {
+            if matches!(e, FrameLoopError::Exists { .. })
+                && let Ok(mut g) = progress.lock()
+            {
+                g.refused = true;
             }
-        }
-    };
-    let mut off =
-        Offscreen::new(&dev.adapter, &dev.device, w, h, view, 2).map_err(|e| e.to_string())?;
-    let fragments = CpuFragments::new(&dev.device, &off.renderer, &sim.fragments);
-    let color = |i: usize| {
-        colors
-            .get(i)
-            .copied()
-            .unwrap_or_else(|| exploder_sim::scene::default_bomb_color(i))
-    };
-    for f in 0..frames {
-        if cancel.load(Ordering::Relaxed) {
-            return Ok(());
-        }
-        if f > 0 {
-            sim.run_steps(u64::from(substeps));
-        }
-        fragments.upload_state(&dev.queue, &sim.fragments);
-        let spheres = frame_spheres(
-            &off.view.style,
-            off.view.scale(),
-            sim.time(),
-            sim.given_bombs(),
-            color,
-            sim.spawned_bombs(),
-            sim.ball(),
-        );
-        let image = off
-            .render(&dev.device, &dev.queue, fragments.bindings(), &spheres)
-            .map_err(|e| e.to_string())?;
-        write_png(&image, &dir.join(format!("frame_{f:04}.png"))).map_err(|e| e.to_string())?;
-        if let Ok(mut g) = progress.lock() {
-            g.done = f + 1;
-        }
-        if let Some(ctx) = repaint {
-            ctx.request_repaint();
+            Err(e.to_string())
         }
     }
-    Ok(())
 }

@@ -17,8 +17,7 @@
 //! | [`app`] | [`ExploderApp`]: state, layout, keyboard shortcuts |
 //! | [`document`] | the edited scene: open, save, relative mesh paths |
 //! | [`keyframes`] | memory-bounded saved states, what an edit invalidates |
-//! | [`timeline`] | the CPU engine: reference simulation over the frames |
-//! | [`engine`] | CPU or GPU engine behind one interface |
+//! | [`timeline`] | the engine (CPU or GPU, `exploder-engine`) over the frames, with keyframes |
 //! | [`camera`] | orbit camera and picking rays |
 //! | [`pick`] | ray casts against fragments and markers |
 //! | [`viewport`] | the 3D view: offscreen render shown as an egui texture, mouse |
@@ -28,7 +27,6 @@
 pub mod app;
 pub mod camera;
 pub mod document;
-pub mod engine;
 pub mod error;
 pub mod export;
 pub mod keyframes;

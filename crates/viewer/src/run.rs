@@ -49,40 +49,25 @@ pub fn run(opts: ViewOptions) -> Result<(), ViewerError> {
     run_with(opts, config)
 }
 
-/// The adapter to draw with: the one `WGPU_ADAPTER_NAME` names, else a real GPU
-/// before a software one and Vulkan before GL; it must be able to present.
+/// The adapter to draw with: the best by [`exploder_gpu::context::rank`] (the
+/// command line's ranking) among those that can present, honouring
+/// `WGPU_ADAPTER_NAME`.
 fn pick_adapter(
     adapters: &[wgpu::Adapter],
     surface: Option<&wgpu::Surface<'_>>,
 ) -> Result<wgpu::Adapter, String> {
-    let wanted = std::env::var("WGPU_ADAPTER_NAME")
-        .ok()
-        .filter(|s| !s.is_empty())
-        .map(|s| s.to_lowercase());
-    let rank = |a: &wgpu::Adapter| {
-        let i = a.get_info();
-        let ty = match i.device_type {
-            wgpu::DeviceType::DiscreteGpu => 0,
-            wgpu::DeviceType::IntegratedGpu => 1,
-            wgpu::DeviceType::VirtualGpu => 2,
-            wgpu::DeviceType::Other => 3,
-            wgpu::DeviceType::Cpu => 4,
-        };
-        ty * 2 + u32::from(i.backend == wgpu::Backend::Gl)
-    };
-    adapters
-        .iter()
-        .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
-        .filter(|a| wanted.as_ref().is_none_or(|w| a.get_info().name.to_lowercase().contains(w)))
-        .min_by_key(|a| rank(a))
-        .cloned()
-        .ok_or_else(|| {
-            let seen: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
-            format!(
-                "no GPU adapter can draw the window (adapters: {}); install a driver, e.g. `apt-get install mesa-vulkan-drivers`",
-                if seen.is_empty() { "none".into() } else { seen.join(", ") }
-            )
-        })
+    let wanted = exploder_gpu::context::wanted_adapter_name();
+    exploder_gpu::context::best_adapter(adapters, wanted.as_deref(), |a| {
+        surface.is_none_or(|s| a.is_surface_supported(s))
+    })
+    .cloned()
+    .ok_or_else(|| {
+        let seen: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        format!(
+            "no GPU adapter can draw the window (adapters: {}); install a driver, e.g. `apt-get install mesa-vulkan-drivers`",
+            if seen.is_empty() { "none".into() } else { seen.join(", ") }
+        )
+    })
 }
 
 /// The device the viewer asks for on `adapter`: limits high enough for the GPU engine

@@ -1,13 +1,18 @@
-//! The CPU engine's timeline: the reference [`Simulation`] advanced frame by frame,
-//! with [`Keyframes`] so that scrubbing and re-simulation need few steps.
+//! The viewer's timeline: an [`Engine`] (the CPU reference or the GPU kernels, chosen
+//! like everywhere else by `exploder-engine`) advanced frame by frame, with
+//! [`Keyframes`] so that scrubbing and re-simulation need few steps.
 //!
 //! Work is bounded by a deadline: [`Timeline::advance_toward`] stops after the first
-//! frame that passes it, so the UI stays responsive while a long re-simulation
-//! catches up over several UI frames.
+//! batch of frames that passes it, so the UI stays responsive while a long
+//! re-simulation catches up over several UI frames. The GPU engine keeps its state on
+//! the device (the renderer draws straight from its buffers); its keyframes are read
+//! back when a keyframe slot is passed and uploaded again to seek.
 
+use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
-use exploder_sim::{Ball, Bomb, Simulation};
+use exploder_engine::{Engine, EngineKind};
+use exploder_sim::{Ball, Bomb, Fragments, Simulation};
 
 use crate::keyframes::{Keyframe, Keyframes, change_time};
 
@@ -16,32 +21,76 @@ use crate::keyframes::{Keyframe, Keyframes, change_time};
 pub struct Timeline {
     /// The simulation at time 0 with the current bombs and ball.
     start: Simulation,
-    /// The working simulation, at frame `frame`.
-    sim: Simulation,
+    /// The working engine, at frame `frame`.
+    engine: Engine,
     frame: u64,
     substeps: u64,
     frames: u64,
     keyframes: Keyframes,
     step_time: Option<Duration>,
+    /// Bombs spawned up to `spawned_frame` (a GPU readback, cached).
+    spawned: Vec<Bomb>,
+    spawned_frame: Option<u64>,
+}
+
+/// Errors of the engine as the viewer shows them.
+fn text(e: exploder_gpu::GpuError) -> String {
+    e.to_string()
 }
 
 impl Timeline {
-    /// A timeline of `frames` frames (frame 0 is time 0) of `substeps` steps each,
-    /// starting from `start` (any simulation; it is reset to time 0), keeping
-    /// keyframes within `budget` bytes.
-    pub fn new(mut start: Simulation, substeps: u32, frames: u64, budget: usize) -> Timeline {
+    /// A timeline on the CPU engine of `frames` frames (frame 0 is time 0) of
+    /// `substeps` steps each, starting from `start` (any simulation; it is reset to
+    /// time 0), keeping keyframes within `budget` bytes.
+    pub fn new(start: Simulation, substeps: u32, frames: u64, budget: usize) -> Timeline {
+        let mut start = start;
         start.reset();
-        let sim = start.clone();
+        let engine = Engine::cpu_engine(start.clone());
+        Self::with_engine(engine, start, substeps, frames, budget)
+    }
+
+    /// [`Timeline::new`] on the GPU engine of `ctx` (`None`: the CPU engine).
+    pub fn on(
+        ctx: Option<std::sync::Arc<exploder_gpu::GpuContext>>,
+        mut start: Simulation,
+        substeps: u32,
+        frames: u64,
+        budget: usize,
+    ) -> Result<Timeline, String> {
+        start.reset();
+        let engine = Engine::with_context(ctx, &start).map_err(text)?;
+        Ok(Self::with_engine(engine, start, substeps, frames, budget))
+    }
+
+    fn with_engine(
+        engine: Engine,
+        start: Simulation,
+        substeps: u32,
+        frames: u64,
+        budget: usize,
+    ) -> Timeline {
         let frames = frames.max(1);
         Timeline {
             keyframes: Keyframes::new(Keyframe::of(&start), frames, budget),
             start,
-            sim,
+            engine,
             frame: 0,
             substeps: u64::from(substeps.max(1)),
             frames,
             step_time: None,
+            spawned: Vec::new(),
+            spawned_frame: Some(0),
         }
+    }
+
+    /// Which engine simulates ([`EngineKind::Cpu`] or [`EngineKind::Gpu`]).
+    pub fn kind(&self) -> EngineKind {
+        self.engine.kind()
+    }
+
+    /// The engine (its GPU chunks are what the renderer draws).
+    pub fn engine(&self) -> &Engine {
+        &self.engine
     }
 
     /// The keyframes.
@@ -59,14 +108,20 @@ impl Timeline {
         self.frames
     }
 
-    /// The working simulation (at [`Timeline::frame`]).
+    /// The working simulation (at [`Timeline::frame`] with the CPU engine; with the
+    /// GPU engine as of its last readback or restore).
     pub fn simulation(&self) -> &Simulation {
-        &self.sim
+        self.engine.cpu()
     }
 
     /// The simulation at time 0.
     pub fn start(&self) -> &Simulation {
         &self.start
+    }
+
+    /// Number of fragments.
+    pub fn fragment_count(&self) -> usize {
+        self.start.fragments.len()
     }
 
     /// Mean wall time of one RK4 step over recent frames.
@@ -79,80 +134,120 @@ impl Timeline {
     }
 
     /// Changes the animation's length.
-    pub fn set_frame_count(&mut self, frames: u64) {
+    pub fn set_frame_count(&mut self, frames: u64) -> Result<(), String> {
         self.frames = frames.max(1);
         self.keyframes.set_frame_count(self.frames);
         if self.frame >= self.frames {
-            self.restore_at_or_before(self.frames - 1);
+            self.restore_at_or_before(self.frames - 1)?;
         }
+        Ok(())
     }
 
     /// New bombs and ball. Keyframes from before the first time the change can matter
     /// ([`change_time`]) are kept; the working simulation goes back to the latest of
     /// them at or before its frame. Returns the frame it went back to.
-    pub fn set_dynamics(&mut self, bombs: Vec<Bomb>, ball: Option<Ball>) -> u64 {
+    pub fn set_dynamics(&mut self, bombs: Vec<Bomb>, ball: Option<Ball>) -> Result<u64, String> {
         let t = change_time(
             (self.start.given_bombs(), self.start.ball()),
             (&bombs, ball.as_ref()),
         );
         if t == f32::INFINITY {
-            return self.frame;
+            return Ok(self.frame);
         }
         let h = self.start.step_size();
         let fragments = std::mem::take(&mut self.start.fragments);
         self.start = Simulation::new(fragments, bombs.clone(), ball, h);
-        let fragments = std::mem::take(&mut self.sim.fragments);
-        self.sim = Simulation::new(fragments, bombs, ball, h);
+        self.engine.set_dynamics(bombs, ball).map_err(text)?;
+        let was = std::mem::replace(&mut self.frame, 0);
+        self.spawned_frame = None;
         let spf = self.seconds_per_frame();
         self.keyframes.invalidate_from(t, spf, h);
-        self.restore_at_or_before(self.frame);
-        self.frame
+        self.restore_at_or_before(was)?;
+        Ok(self.frame)
     }
 
-    /// Puts the latest keyframe at or before `frame` into the working simulation.
-    fn restore_at_or_before(&mut self, frame: u64) {
+    /// Puts the latest keyframe at or before `frame` into the working engine.
+    fn restore_at_or_before(&mut self, frame: u64) -> Result<(), String> {
         if let Some((f, kf)) = self.keyframes.at_or_before(frame) {
-            kf.restore_into(&mut self.sim);
+            self.engine
+                .restore(|sim| kf.restore_into(sim))
+                .map_err(text)?;
             self.frame = f;
         }
+        Ok(())
+    }
+
+    /// The engine's progress as a keyframe (a readback with the GPU engine).
+    fn keyframe(&mut self) -> Result<Keyframe, String> {
+        Ok(Keyframe::of(self.engine.download().map_err(text)?))
     }
 
     /// Moves the working simulation toward frame `target` (clamped to the animation):
-    /// restores the nearest keyframe at or before it when that saves work, then steps
-    /// frame by frame, storing keyframes on the way, until `target` is reached or
-    /// `deadline` has passed (at least one frame is always simulated). Returns true
-    /// when the simulation is at `target`.
-    pub fn advance_toward(&mut self, target: u64, deadline: Instant) -> bool {
+    /// restores the nearest keyframe at or before it when that saves work, then steps,
+    /// storing keyframes on the way, until `target` is reached or `deadline` has
+    /// passed (at least one frame is always simulated). The CPU engine steps frame by
+    /// frame; the GPU engine submits whole frames in batches that double while the
+    /// deadline allows, cut at keyframe slots. Returns true when at `target`.
+    pub fn advance_toward(&mut self, target: u64, deadline: Instant) -> Result<bool, String> {
         let target = target.min(self.frames - 1);
         if let Some((kf, _)) = self.keyframes.at_or_before(target)
             && (self.frame > target || kf > self.frame)
         {
-            self.restore_at_or_before(target);
+            self.restore_at_or_before(target)?;
         }
+        let batches = self.engine.gpu().is_some();
+        let mut batch = 1u64;
         while self.frame < target {
+            let n = batch
+                .min(target - self.frame)
+                .min(self.keyframes.next_slot(self.frame) - self.frame);
             let t0 = Instant::now();
-            self.sim.run_steps(self.substeps);
-            let dt = t0.elapsed() / self.substeps as u32;
+            self.engine.run_steps(n * self.substeps).map_err(text)?;
+            self.engine.finish().map_err(text)?;
+            let dt = t0.elapsed() / (n * self.substeps) as u32;
             self.step_time = Some(self.step_time.map_or(dt, |p| (p * 7 + dt) / 8));
-            self.frame += 1;
+            self.frame += n;
             if self.keyframes.wants(self.frame) {
-                self.keyframes.insert(self.frame, Keyframe::of(&self.sim));
+                let kf = self.keyframe()?;
+                self.keyframes.insert(self.frame, kf);
             }
-            if Instant::now() >= deadline {
+            let now = Instant::now();
+            if now >= deadline {
                 break;
             }
+            if batches && now + t0.elapsed() * 2 < deadline {
+                batch *= 2;
+            }
         }
-        self.frame == target
+        Ok(self.frame == target)
     }
 
     /// Runs to `target` without a deadline.
-    pub fn seek(&mut self, target: u64) {
-        while !self.advance_toward(target, Instant::now() + Duration::from_secs(3600)) {}
+    pub fn seek(&mut self, target: u64) -> Result<(), String> {
+        while !self.advance_toward(target, Instant::now() + Duration::from_secs(3600))? {}
+        Ok(())
+    }
+
+    /// The bombs the ball has spawned up to the current frame.
+    pub fn spawned_bombs(&mut self) -> Result<Vec<Bomb>, String> {
+        if self.spawned_frame != Some(self.frame) {
+            self.spawned = self.engine.spawned_bombs().map_err(text)?;
+            self.spawned_frame = Some(self.frame);
+        }
+        Ok(self.spawned.clone())
+    }
+
+    /// The fragments as they are at the current frame (a readback with the GPU
+    /// engine).
+    pub fn current_fragments(&self) -> Result<Cow<'_, Fragments>, String> {
+        self.engine.fragments().map_err(text)
     }
 }
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
+
     use super::*;
     use exploder_sim::Fragments;
     use glam::Vec3;
@@ -190,13 +285,13 @@ mod tests {
             tl.keyframes().interval() > 1,
             "a tiny budget spaces keyframes"
         );
-        tl.seek(30);
-        tl.seek(7);
+        tl.seek(30).unwrap();
+        tl.seek(7).unwrap();
         let mut straight = small(vec![bomb(0.05)]);
         straight.run_steps(14);
         assert_eq!(tl.simulation().fragments.state, straight.fragments.state);
         assert_eq!(tl.simulation().steps(), 14);
-        tl.seek(39);
+        tl.seek(39).unwrap();
         straight.run_steps(64);
         assert_eq!(tl.simulation().fragments.state, straight.fragments.state);
         assert!(
@@ -208,12 +303,12 @@ mod tests {
     #[test]
     fn new_bombs_keep_the_keyframes_before_they_act() {
         let mut tl = Timeline::new(small(vec![bomb(0.05)]), 2, 60, 1 << 20);
-        tl.seek(50);
+        tl.seek(50).unwrap();
         // A second bomb at 0.25 s (frame 15 at 60 fps): keyframes up to ~frame 14 stay.
         let bombs = vec![bomb(0.05), bomb(0.25)];
-        let back_to = tl.set_dynamics(bombs.clone(), None);
+        let back_to = tl.set_dynamics(bombs.clone(), None).unwrap();
         assert!((13..15).contains(&back_to), "went back to frame {back_to}");
-        tl.seek(50);
+        tl.seek(50).unwrap();
         let mut straight = small(bombs);
         straight.run_steps(100);
         assert_eq!(
@@ -225,6 +320,6 @@ mod tests {
         // Changing the first bomb invalidates everything after its start.
         let mut first = bomb(0.05);
         first.a = 3.0;
-        assert!(tl.set_dynamics(vec![first, bomb(0.25)], None) <= 3);
+        assert!(tl.set_dynamics(vec![first, bomb(0.25)], None).unwrap() <= 3);
     }
 }

@@ -14,9 +14,10 @@ use std::path::Path;
 use egui::accesskit::Role;
 use egui::{Event, Modifiers, PointerButton};
 use egui_kittest::kittest::Queryable;
+use exploder_engine::EngineKind;
 use exploder_sim::LoadedScene;
 use exploder_viewer::document::absolute_lexical;
-use exploder_viewer::engine::EngineKind;
+use exploder_viewer::export::Progress;
 use exploder_viewer::pick::pick_fragment;
 use glam::Vec3;
 use support::*;
@@ -214,6 +215,22 @@ fn a_broken_mesh_shows_an_error_and_keeps_the_scene() {
     assert_eq!(*h.state().scene(), before);
 }
 
+/// Waits for the running export to finish and returns its final progress.
+fn wait_for_export(
+    h: &mut egui_kittest::Harness<'static, exploder_viewer::ExploderApp>,
+) -> Progress {
+    let job = h.state_mut().export_job().expect("an export started");
+    let mut progress = job.progress();
+    for _ in 0..600 {
+        if progress.finished {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        progress = job.progress();
+    }
+    progress
+}
+
 #[test]
 fn export_writes_png_frames_in_the_background() {
     if !have_adapter() {
@@ -228,22 +245,30 @@ fn export_writes_png_frames_in_the_background() {
     let mut h = harness(loaded);
     let out = dir.path().join("frames");
     enter_path(&mut h, "export to", &out, "Export");
-    let job = h.state_mut().export_job().expect("an export started");
-    let mut progress = job.progress();
-    for _ in 0..600 {
-        if progress.finished {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        progress = job.progress();
-    }
+    let progress = wait_for_export(&mut h);
     assert!(
         progress.finished && progress.error.is_none(),
         "{progress:?}"
     );
     assert_eq!(progress.done, 4);
+    // The command line's names: `exploder render` and the export write the same files.
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "frame_00000.png",
+            "frame_00001.png",
+            "frame_00002.png",
+            "frame_00003.png"
+        ],
+        "no other file, no temporary file left"
+    );
     for f in 0..4 {
-        let png = out.join(format!("frame_{f:04}.png"));
+        let png = out.join(format!("frame_{f:05}.png"));
         let img = exploder_render::output::read_png(&png).unwrap();
         assert_eq!((img.width, img.height), (160, 90));
         let first = &img.rgba[..4];
@@ -253,6 +278,48 @@ fn export_writes_png_frames_in_the_background() {
             "frame {f} shows something ({differ} pixels differ from the corner)"
         );
     }
+}
+
+#[test]
+fn export_keeps_existing_frames_until_asked_to_replace_them() {
+    if !have_adapter() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut loaded = two_bombs();
+    loaded.scene.simulation.duration = 0.05; // 4 frames
+    if let Some(r) = loaded.scene.render.as_mut() {
+        (r.width, r.height) = (64, 48);
+    }
+    let out = dir.path().join("frames");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("frame_00002.png"), b"precious").unwrap();
+    let mut h = harness(loaded);
+    enter_path(&mut h, "export to", &out, "Export");
+    let progress = wait_for_export(&mut h);
+    let error = progress.error.clone().unwrap_or_default();
+    assert!(
+        progress.refused && error.contains("frame_00002.png") && error.contains("already exists"),
+        "{progress:?}"
+    );
+    assert_eq!(progress.done, 0);
+    // Refused before rendering anything.
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 1);
+    assert_eq!(
+        std::fs::read(out.join("frame_00002.png")).unwrap(),
+        b"precious"
+    );
+    h.run_steps(2);
+    h.get_by_label("Replace").click();
+    h.run_steps(2);
+    let progress = wait_for_export(&mut h);
+    assert!(
+        progress.finished && progress.error.is_none() && !progress.refused,
+        "{progress:?}"
+    );
+    assert_eq!(progress.done, 4);
+    let img = exploder_render::output::read_png(&out.join("frame_00002.png")).unwrap();
+    assert_eq!((img.width, img.height), (64, 48), "replaced by a frame");
 }
 
 #[test]

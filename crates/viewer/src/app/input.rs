@@ -1,14 +1,15 @@
 //! What the user does: keys, dropped files, the Files section, the mouse in the view.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use egui::{Color32, Key, Modifiers, Stroke};
+use exploder_gpu::GpuContext;
 use exploder_render::{Style, View, frame_spheres};
 
 use super::ExploderApp;
 use crate::document::{FileKind, moved_to, with_mesh, write_scene};
-use crate::engine::Engine;
-use crate::export::{Device, ExportJob, ExportSpec};
+use crate::export::{ExportJob, ExportSpec};
 use crate::panels::bombs::{add_bomb, color32, remove_bomb};
 use crate::panels::files::FileAction;
 use crate::pick::pick_fragment;
@@ -151,7 +152,8 @@ impl ExploderApp {
             FileAction::Save(p) => {
                 self.save(&p);
             }
-            FileAction::Export(dir) => self.start_export(dir, Some(ctx.clone())),
+            FileAction::Export(dir) => self.start_export(dir, false, Some(ctx.clone())),
+            FileAction::ExportReplacing(dir) => self.start_export(dir, true, Some(ctx.clone())),
             FileAction::CancelExport => {
                 if let Some(e) = &self.export {
                     e.cancel();
@@ -160,8 +162,14 @@ impl ExploderApp {
         }
     }
 
-    /// Starts exporting every frame as PNG into `dir` on a background thread.
-    pub fn start_export(&mut self, dir: std::path::PathBuf, repaint: Option<egui::Context>) {
+    /// Starts exporting every frame as PNG into `dir` on a background thread; frames
+    /// that exist there are replaced only when `overwrite`.
+    pub fn start_export(
+        &mut self,
+        dir: std::path::PathBuf,
+        overwrite: bool,
+        repaint: Option<egui::Context>,
+    ) {
         let scene = &self.doc.scene;
         let render = scene.render.clone().unwrap_or_default();
         let bounds = self.applied.bounds;
@@ -176,17 +184,18 @@ impl ExploderApp {
             dir,
             size: [render.width, render.height],
             frames: scene.frame_count(),
-            substeps: scene.simulation.substeps,
+            scene: scene.clone(),
             start,
             view,
-            colors: (0..scene.bombs.len())
-                .map(|i| scene.bomb_color(i))
-                .collect(),
-            device: self.viewport.render_state().map(|r| Device {
-                adapter: r.adapter.clone(),
-                device: r.device.clone(),
-                queue: r.queue.clone(),
+            device: self.viewport.render_state().map(|r| {
+                Arc::new(GpuContext::from_existing(
+                    r.instance.clone(),
+                    r.adapter.clone(),
+                    r.device.clone(),
+                    r.queue.clone(),
+                ))
             }),
+            overwrite,
         };
         self.info = Some(format!(
             "Exporting {} frames to {}",
@@ -232,15 +241,16 @@ impl ExploderApp {
                 radius: marker_radius,
             })
             .collect();
-        let source = match &self.engine {
-            Engine::Cpu(t) => DrawSource::Cpu {
-                fragments: &t.simulation().fragments,
+        let engine = self.engine.engine();
+        let source = match engine.gpu() {
+            None => DrawSource::Cpu {
+                fragments: &engine.cpu().fragments,
                 key: self.scene_key,
                 version: self.version,
             },
-            Engine::Gpu(g) => DrawSource::Gpu {
-                sim: g.gpu(),
-                generation: (self.scene_key << 20) ^ g.generation(),
+            Some((_, g)) => DrawSource::Gpu {
+                sim: g,
+                generation: (self.scene_key << 20) ^ engine.generation(),
                 version: self.version,
             },
         };

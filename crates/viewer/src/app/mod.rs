@@ -17,11 +17,13 @@ use exploder_sim::{Fragments, LoadedScene, Scene};
 use glam::Vec3;
 
 use crate::camera::OrbitCamera;
-use crate::engine::{Engine, EngineKind};
+use exploder_engine::EngineKind;
+
 use crate::export::ExportJob;
 use crate::keyframes::DEFAULT_KEYFRAME_BUDGET;
 use crate::panels::files::FileFields;
 use crate::panels::mesh::MeshEdit;
+use crate::timeline::Timeline;
 use crate::viewport::Viewport;
 
 pub use sync::Applied;
@@ -39,7 +41,8 @@ pub struct AppConfig {
     /// Simulation time allowed per UI frame (at least; up to the frame time when
     /// frames are slower); longer re-simulations continue over the next frames.
     pub sim_budget: Duration,
-    /// The engine to start with.
+    /// The engine to start with (`auto`: the GPU engine on a hardware GPU, else the
+    /// CPU engine, as everywhere).
     pub engine: EngineKind,
     /// Print frame-time statistics to stderr when the window closes.
     pub print_stats: bool,
@@ -57,7 +60,7 @@ impl Default for AppConfig {
             autoplay: false,
             keyframe_budget: DEFAULT_KEYFRAME_BUDGET,
             sim_budget: Duration::from_millis(25),
-            engine: EngineKind::Cpu,
+            engine: EngineKind::Auto,
             print_stats: false,
             msaa: None,
             looping: false,
@@ -70,7 +73,7 @@ pub struct ExploderApp {
     config: AppConfig,
     doc: LoadedScene,
     applied: Applied,
-    engine: Engine,
+    engine: Timeline,
     viewport: Viewport,
     selected: Option<usize>,
     playing: bool,
@@ -218,7 +221,7 @@ impl ExploderApp {
     }
 
     /// The engine.
-    pub fn engine(&self) -> &Engine {
+    pub fn engine(&self) -> &Timeline {
         &self.engine
     }
 

@@ -2,8 +2,10 @@
 //! advancing toward the target frame within the frame's budget.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use exploder_engine::{EngineKind, select_context};
 use exploder_gpu::GpuContext;
 use exploder_sim::scene::{MeshSpec, SimulationSpec};
 use exploder_sim::{Ball, Bomb, LoadedScene, Scene, Simulation};
@@ -12,7 +14,6 @@ use glam::Vec3;
 use super::ExploderApp;
 use crate::camera::OrbitCamera;
 use crate::document::{absolute_lexical, with_mesh};
-use crate::engine::{Engine, EngineKind, GpuEngine, dynamics_of};
 use crate::panels::mesh::MeshEdit;
 use crate::timeline::Timeline;
 
@@ -42,11 +43,13 @@ impl Applied {
 
 /// A built scene: the engine and what it was built from.
 pub(super) struct Built {
-    pub engine: Engine,
+    pub engine: Timeline,
     pub applied: Applied,
 }
 
-/// Makes the engine of `kind` for `start` (a simulation at time 0).
+/// Makes the timeline on the engine `kind` resolves to ([`select_context`]: `auto`
+/// takes the window's adapter when it is a hardware GPU) for `start` (a simulation at
+/// time 0).
 fn make_engine(
     kind: EngineKind,
     start: Simulation,
@@ -54,27 +57,23 @@ fn make_engine(
     frames: u64,
     render_state: Option<&egui_wgpu::RenderState>,
     budget: usize,
-) -> Result<Engine, String> {
-    match kind {
-        EngineKind::Cpu => Ok(Engine::Cpu(Box::new(Timeline::new(
-            start,
-            sim.substeps,
-            frames,
-            budget,
-        )))),
-        EngineKind::Gpu => {
-            let rs = render_state.ok_or("the GPU engine needs the window's wgpu device")?;
-            let ctx = GpuContext::from_existing(
+) -> Result<Timeline, String> {
+    let ctx = match (kind, render_state) {
+        (EngineKind::Cpu, _) | (EngineKind::Auto, None) => None,
+        (EngineKind::Gpu, None) => {
+            return Err("the GPU engine needs the window's wgpu device".into());
+        }
+        (_, Some(rs)) => {
+            let ctx = Arc::new(GpuContext::from_existing(
                 rs.instance.clone(),
                 rs.adapter.clone(),
                 rs.device.clone(),
                 rs.queue.clone(),
-            );
-            let engine = GpuEngine::new(ctx, start, sim.substeps, frames, budget)
-                .map_err(|e| format!("GPU engine: {e}"))?;
-            Ok(Engine::Gpu(Box::new(engine)))
+            ));
+            select_context(kind, &ctx)
         }
-    }
+    };
+    Timeline::on(ctx, start, sim.substeps, frames, budget).map_err(|e| format!("GPU engine: {e}"))
 }
 
 /// Validates, loads and subdivides `loaded` and makes its engine.
@@ -93,7 +92,7 @@ pub(super) fn build(
         triangles: built.report.triangles,
         bounds: built.mesh.bounds(),
         simulation: scene.simulation.clone(),
-        dynamics: dynamics_of(scene),
+        dynamics: scene.dynamics(),
     };
     let engine = make_engine(
         kind,
@@ -140,7 +139,7 @@ impl ExploderApp {
             self.applied.simulation = spec.clone();
             self.set_target_frame(self.target);
         }
-        let dynamics = dynamics_of(&self.doc.scene);
+        let dynamics = self.doc.scene.dynamics();
         if dynamics != self.applied.dynamics {
             if let Err(e) = self.doc.scene.validate(&self.doc.path) {
                 self.error = Some(e.to_string());
@@ -148,7 +147,7 @@ impl ExploderApp {
             }
             let (bombs, ball) = dynamics.clone();
             match self.engine.set_dynamics(bombs, ball) {
-                Ok(()) => {
+                Ok(_) => {
                     self.applied.dynamics = dynamics;
                     self.epoch += 1;
                 }
@@ -161,7 +160,7 @@ impl ExploderApp {
     /// and dynamics (no mesh reload).
     pub(super) fn rebuild_engine(&mut self, kind: EngineKind) {
         let scene = &self.doc.scene;
-        let (bombs, ball) = dynamics_of(scene);
+        let (bombs, ball) = scene.dynamics();
         let mut fragments = self.engine.start().fragments.clone();
         fragments.reset_state();
         let start = Simulation::new(fragments, bombs, ball, scene.step_size());
@@ -177,7 +176,7 @@ impl ExploderApp {
             Ok(engine) => {
                 self.engine = engine;
                 self.applied.simulation = scene.simulation.clone();
-                self.applied.dynamics = dynamics_of(scene);
+                self.applied.dynamics = scene.dynamics();
                 self.scene_key += 1;
             }
             Err(e) => {
@@ -192,7 +191,10 @@ impl ExploderApp {
     pub(super) fn switch_engine(&mut self, kind: EngineKind) {
         self.rebuild_engine(kind);
         if self.engine.kind() == kind {
-            self.info = Some(format!("{} engine in use", kind.label()));
+            self.info = Some(format!(
+                "{} engine in use",
+                crate::panels::simulation::label(kind)
+            ));
         }
     }
 

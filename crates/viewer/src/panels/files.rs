@@ -25,6 +25,8 @@ pub enum FileAction {
     Save(PathBuf),
     /// Export PNG frames into this folder.
     Export(PathBuf),
+    /// Export into this folder, replacing the frames there.
+    ExportReplacing(PathBuf),
     /// Stop the running export.
     CancelExport,
 }
@@ -89,7 +91,7 @@ pub fn ui(
             ui,
             "export to",
             &mut fields.export_dir,
-            "folder for frame_0000.png …",
+            "folder for frame_00000.png …",
             "Export",
             "Render every frame of the animation to PNG files in this folder, in the background",
         ) {
@@ -116,6 +118,14 @@ pub fn ui(
             }
             if running && ui.button("Cancel").clicked() {
                 action = Some(FileAction::CancelExport);
+            }
+            if p.refused
+                && ui
+                    .button("Replace")
+                    .on_hover_text("Export again, replacing the frames in the folder")
+                    .clicked()
+            {
+                action = Some(FileAction::ExportReplacing(p.dir.clone()));
             }
         });
     }

@@ -3,7 +3,7 @@
 use egui::DragValue;
 use exploder_sim::Scene;
 
-use crate::engine::EngineKind;
+use exploder_engine::EngineKind;
 
 /// What the section changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -12,6 +12,15 @@ pub struct SimulationChange {
     pub timing: bool,
     /// Another engine was picked.
     pub engine: Option<EngineKind>,
+}
+
+/// The engine's name in the UI.
+pub fn label(kind: EngineKind) -> &'static str {
+    match kind {
+        EngineKind::Auto => "Auto",
+        EngineKind::Cpu => "CPU",
+        EngineKind::Gpu => "GPU",
+    }
 }
 
 /// Shows the section. `engine` is the engine in use; `gpu_available` whether the GPU
@@ -47,7 +56,7 @@ pub fn ui(
             for kind in [EngineKind::Cpu, EngineKind::Gpu] {
                 let enabled = kind == EngineKind::Cpu || gpu_available;
                 let r = ui
-                    .add_enabled(enabled, egui::Button::selectable(engine == kind, kind.label()))
+                    .add_enabled(enabled, egui::Button::selectable(engine == kind, label(kind)))
                     .on_disabled_hover_text("Needs the wgpu device of the window");
                 if r.clicked() && engine != kind {
                     out.engine = Some(kind);

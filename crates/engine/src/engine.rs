@@ -1,0 +1,230 @@
+//! [`Engine`]: one simulation on the CPU or on the GPU, and opening it for an
+//! [`EngineKind`] through the one rule, [`decide`].
+
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation};
+use exploder_sim::{Ball, Bomb, Fragments, Simulation};
+
+use crate::kind::{EngineKind, decide};
+
+/// The GPU context `kind` runs on with backend `choice`: `None` for the CPU engine.
+/// `auto` falls back to the CPU engine with a notice on stderr ([`decide`]).
+pub fn open_context(
+    kind: EngineKind,
+    choice: BackendChoice,
+) -> Result<Option<Arc<GpuContext>>, GpuError> {
+    if kind == EngineKind::Cpu {
+        return Ok(None);
+    }
+    let ctx = GpuContext::new(choice);
+    let decision = decide(kind, ctx.as_ref().map(|c| &c.summary))?;
+    decision.announce();
+    Ok(match ctx {
+        Ok(ctx) if decision.gpu => Some(Arc::new(ctx)),
+        _ => None,
+    })
+}
+
+/// [`open_context`] where a context exists anyway (the renderer's, the viewer's
+/// window): `ctx` itself for the GPU engine, `None` for the CPU engine.
+pub fn select_context(kind: EngineKind, ctx: &Arc<GpuContext>) -> Option<Arc<GpuContext>> {
+    match decide(kind, Ok(&ctx.summary)) {
+        Ok(d) => {
+            d.announce();
+            d.gpu.then(|| ctx.clone())
+        }
+        Err(_) => None,
+    }
+}
+
+/// A simulation on the CPU or on the GPU.
+#[derive(Debug)]
+pub struct Engine {
+    /// The CPU simulation: the state itself with the CPU engine; with the GPU engine
+    /// the scene's fragments and bombs, with the state of the last readback
+    /// ([`Engine::download`]) or restore ([`Engine::restore`]).
+    cpu: Simulation,
+    gpu: Option<(Arc<GpuContext>, GpuSimulation)>,
+    /// Bumped whenever the GPU buffers are replaced (bind groups must be redone).
+    generation: u64,
+}
+
+impl Engine {
+    /// Opens the engine `kind` resolves to on backend `choice` ([`open_context`]) and
+    /// starts it on a copy of `sim`.
+    pub fn new(
+        kind: EngineKind,
+        choice: BackendChoice,
+        sim: &Simulation,
+    ) -> Result<Engine, GpuError> {
+        let ctx = open_context(kind, choice)?;
+        Self::with_context(ctx, sim)
+    }
+
+    /// The CPU engine on `sim`.
+    pub fn cpu_engine(sim: Simulation) -> Engine {
+        Engine {
+            cpu: sim,
+            gpu: None,
+            generation: 0,
+        }
+    }
+
+    /// The GPU engine on `ctx` (uploads a copy of `sim`), or the CPU one when `ctx` is
+    /// `None`.
+    pub fn with_context(
+        ctx: Option<Arc<GpuContext>>,
+        sim: &Simulation,
+    ) -> Result<Engine, GpuError> {
+        let gpu = match ctx {
+            Some(ctx) => {
+                let g = GpuSimulation::new(&ctx, sim)?;
+                Some((ctx, g))
+            }
+            None => None,
+        };
+        Ok(Engine {
+            cpu: sim.clone(),
+            gpu,
+            generation: 0,
+        })
+    }
+
+    /// [`EngineKind::Cpu`] or [`EngineKind::Gpu`] (never `Auto`).
+    pub fn kind(&self) -> EngineKind {
+        if self.gpu.is_some() {
+            EngineKind::Gpu
+        } else {
+            EngineKind::Cpu
+        }
+    }
+
+    /// `"cpu"` or `"gpu"`.
+    pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+
+    /// The GPU adapter, with the GPU engine.
+    pub fn adapter(&self) -> Option<&AdapterSummary> {
+        self.gpu.as_ref().map(|(ctx, _)| &ctx.summary)
+    }
+
+    /// The GPU context and simulation, with the GPU engine.
+    pub fn gpu(&self) -> Option<(&Arc<GpuContext>, &GpuSimulation)> {
+        self.gpu.as_ref().map(|(c, g)| (c, g))
+    }
+
+    /// Changes whenever the GPU simulation's buffers are replaced.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        match &self.gpu {
+            Some((_, g)) => g.steps(),
+            None => self.cpu.steps(),
+        }
+    }
+
+    /// Takes `n` RK4 steps (with the ball contact pass after each).
+    pub fn run_steps(&mut self, n: u64) -> Result<(), GpuError> {
+        match &mut self.gpu {
+            Some((_, g)) => g.run_steps(n)?,
+            None => self.cpu.run_steps(n),
+        }
+        Ok(())
+    }
+
+    /// Steps until `steps() == target` (never backwards).
+    pub fn advance_to_step(&mut self, target: u64) -> Result<(), GpuError> {
+        let now = self.steps();
+        if target > now {
+            self.run_steps(target - now)?;
+        }
+        Ok(())
+    }
+
+    /// Waits until the GPU has finished everything submitted (no-op on the CPU).
+    pub fn finish(&self) -> Result<(), GpuError> {
+        if let Some((ctx, _)) = &self.gpu {
+            ctx.wait_idle()?;
+        }
+        Ok(())
+    }
+
+    /// Bombs spawned by the ball so far.
+    pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
+        Ok(match &self.gpu {
+            Some((_, g)) => g.spawned_bomb_count()?,
+            None => self.cpu.spawned_bombs().len(),
+        })
+    }
+
+    /// The bombs spawned by the ball so far (read back from the GPU only when the
+    /// scene has a ball).
+    pub fn spawned_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
+        match &self.gpu {
+            Some((_, g)) if self.cpu.ball().is_some() => {
+                let mut all = g.download_bombs()?;
+                all.drain(..self.cpu.given_bombs().len().min(all.len()));
+                Ok(all)
+            }
+            Some(_) => Ok(Vec::new()),
+            None => Ok(self.cpu.spawned_bombs().to_vec()),
+        }
+    }
+
+    /// The current state as a CPU simulation (reads the GPU state back with the GPU
+    /// engine).
+    pub fn download(&mut self) -> Result<&Simulation, GpuError> {
+        if let Some((_, g)) = &self.gpu {
+            g.read_state(&mut self.cpu)?;
+        }
+        Ok(&self.cpu)
+    }
+
+    /// The fragments as they are now (a readback with the GPU engine).
+    pub fn fragments(&self) -> Result<Cow<'_, Fragments>, GpuError> {
+        match &self.gpu {
+            Some((_, g)) => {
+                let mut f = self.cpu.fragments.clone();
+                g.read_fragments(&mut f)?;
+                Ok(Cow::Owned(f))
+            }
+            None => Ok(Cow::Borrowed(&self.cpu.fragments)),
+        }
+    }
+
+    /// The CPU simulation (with the GPU engine: as of the last [`Engine::download`]
+    /// or [`Engine::restore`]).
+    pub fn cpu(&self) -> &Simulation {
+        &self.cpu
+    }
+
+    /// Sets the state through `f` (a saved state put back, for example) and, with the
+    /// GPU engine, uploads it to the device.
+    pub fn restore(&mut self, f: impl FnOnce(&mut Simulation)) -> Result<(), GpuError> {
+        f(&mut self.cpu);
+        if let Some((_, g)) = &mut self.gpu {
+            g.upload(&self.cpu)?;
+        }
+        Ok(())
+    }
+
+    /// New bombs and ball, back at time 0 (the GPU engine gets new buffers: the bomb
+    /// buffer's size depends on the bombs).
+    pub fn set_dynamics(&mut self, bombs: Vec<Bomb>, ball: Option<Ball>) -> Result<(), GpuError> {
+        let h = self.cpu.step_size();
+        let mut fragments = std::mem::take(&mut self.cpu.fragments);
+        fragments.reset_state();
+        self.cpu = Simulation::new(fragments, bombs, ball, h);
+        if let Some((ctx, g)) = &mut self.gpu {
+            *g = GpuSimulation::new(ctx, &self.cpu)?;
+            self.generation += 1;
+        }
+        Ok(())
+    }
+}

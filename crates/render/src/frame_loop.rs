@@ -1,0 +1,299 @@
+//! The frame loop of `exploder render` and of the viewer's export: an [`Engine`]
+//! advanced frame by frame, each frame drawn offscreen, read back and written as PNG
+//! (and into a GIF), with progress reported through [`FrameProgress`].
+//!
+//! The loop keeps the GPU busy while the CPU encodes: frame `k + 1` is simulated and
+//! submitted before frame `k` is read back, read-back images go through a bounded
+//! queue to PNG encoder threads ([`FrameSink`]), and every file is written under a
+//! temporary name and renamed when complete. The file rules are in [`files`].
+
+pub mod files;
+
+use std::collections::VecDeque;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use exploder_engine::Engine;
+use exploder_gpu::{GpuContext, GpuSimulation};
+use exploder_sim::{Bomb, Scene};
+
+use crate::readback::Pending;
+use crate::sink::{FrameSink, GifOptions, SinkStats};
+use crate::{
+    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, supported_sample_count,
+};
+
+pub use files::{FrameLoopError, check_outputs, frame_file_name};
+
+/// Frames in flight on the GPU (readback buffers).
+const READBACK_SLOTS: usize = 3;
+
+/// What to render.
+#[derive(Clone, Debug)]
+pub struct FrameJob {
+    /// Folder of the frames (created if missing).
+    pub dir: PathBuf,
+    /// Frames to render; frame `k` is at time `k / fps`.
+    pub frames: u64,
+    /// Frames per second of the output (the simulation keeps the scene's step).
+    pub fps: f32,
+    /// The scene: its step count at a time, its bomb colours.
+    pub scene: Scene,
+    /// Image size in pixels.
+    pub size: (u32, u32),
+    /// Samples per pixel wanted (1 or 4); fewer when the adapter cannot.
+    pub samples: u32,
+    /// Camera, style and bounds.
+    pub view: View,
+    /// Also write a GIF.
+    pub gif: Option<GifOptions>,
+    /// Replace outputs that exist (else the run is refused before it renders).
+    pub overwrite: bool,
+    /// Wait for the GPU engine after each frame's steps, so that its compute time
+    /// counts as simulation in [`Profile`] rather than as readback.
+    pub profile: bool,
+}
+
+/// Told about the loop's progress; may stop it.
+pub trait FrameProgress {
+    /// `done` of `total` frames have been handed to the encoders.
+    fn frame_done(&mut self, done: u64, total: u64);
+
+    /// True to stop before the next frame (the frames already rendered are written,
+    /// the GIF is dropped).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// No progress reporting.
+impl FrameProgress for () {
+    fn frame_done(&mut self, _: u64, _: u64) {}
+}
+
+/// Accumulated time per phase of the loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Profile {
+    /// Advancing the engine (while the previous frame renders).
+    pub simulate: Duration,
+    /// Upload, encode, submit.
+    pub render: Duration,
+    /// Waiting for the GPU and unpadding.
+    pub readback: Duration,
+}
+
+/// What a finished loop did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rendered {
+    /// Frames written.
+    pub frames: u64,
+    /// Stopped by [`FrameProgress::cancelled`].
+    pub cancelled: bool,
+    /// Samples per pixel used.
+    pub samples: u32,
+    /// Time of the loop itself, from the first frame's steps to the last file.
+    pub wall: Duration,
+    /// Time per phase.
+    pub profile: Profile,
+    /// Time of the encoder threads.
+    pub sink: SinkStats,
+}
+
+/// The fragments the renderer draws from: the GPU simulation's buffers, or uploads of
+/// the CPU state.
+enum Source {
+    Gpu(Vec<ChunkBinding>),
+    Cpu(CpuFragments),
+}
+
+/// Renders every frame of `job`, simulated by `engine` from its current state, on
+/// `ctx` (which must be the GPU engine's own context). Refuses existing outputs first
+/// (see [`check_outputs`]).
+pub fn render_frames(
+    ctx: &GpuContext,
+    engine: &mut Engine,
+    job: &FrameJob,
+    progress: &mut dyn FrameProgress,
+) -> Result<Rendered, FrameLoopError> {
+    check_outputs(
+        &job.dir,
+        job.frames,
+        job.gif.as_ref().map(|g| g.path.as_path()),
+        job.overwrite,
+    )?;
+    files::create_dir(&job.dir)?;
+    let samples = job.samples.min(supported_sample_count(&ctx.adapter));
+    let (width, height) = job.size;
+    let mut off = Offscreen::with_samples(
+        &ctx.device,
+        samples,
+        width,
+        height,
+        job.view.clone(),
+        READBACK_SLOTS,
+    )?;
+    let source = match engine.gpu() {
+        Some((_, g)) => Source::Gpu(gpu_bindings(ctx, &off, g)),
+        None => Source::Cpu(CpuFragments::new(
+            &ctx.device,
+            &off.renderer,
+            &engine.cpu().fragments,
+        )),
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(2, |n| n.get())
+        .clamp(1, 8);
+    let mut sink = FrameSink::new(threads, threads * 2, job.gif.clone())?;
+    let start = Instant::now();
+    let mut frames = Frames {
+        ctx,
+        job,
+        given: engine.cpu().given_bombs().to_vec(),
+        has_ball: engine.cpu().ball().is_some(),
+        prof: Profile::default(),
+        written: 0,
+        progress,
+    };
+    let cancelled = frames.render_all(engine, &mut off, &source, &mut sink)?;
+    let (written, profile) = (frames.written, frames.prof);
+    let sink = if cancelled {
+        // Dropping the sink writes the queued frames and abandons the GIF.
+        drop(sink);
+        SinkStats::default()
+    } else {
+        sink.finish()?
+    };
+    Ok(Rendered {
+        frames: written,
+        cancelled,
+        samples: off.renderer.samples(),
+        wall: start.elapsed(),
+        profile,
+        sink,
+    })
+}
+
+/// The loop's state.
+struct Frames<'a> {
+    ctx: &'a GpuContext,
+    job: &'a FrameJob,
+    given: Vec<Bomb>,
+    has_ball: bool,
+    prof: Profile,
+    written: u64,
+    progress: &'a mut dyn FrameProgress,
+}
+
+impl Frames<'_> {
+    /// The step of frame `k` (frame k is at time k / fps).
+    fn step_of(&self, k: u64) -> u64 {
+        self.job.scene.steps_until(k as f32 / self.job.fps)
+    }
+
+    /// Advances `engine` to frame `k`'s step (waiting for the GPU when profiling).
+    fn simulate(&mut self, engine: &mut Engine, k: u64) -> Result<(), FrameLoopError> {
+        let t = Instant::now();
+        engine.advance_to_step(self.step_of(k))?;
+        if self.job.profile {
+            engine.finish()?;
+        }
+        self.prof.simulate += t.elapsed();
+        Ok(())
+    }
+
+    /// Renders every frame; true when cancelled. Frame `k + 1` is simulated right
+    /// after frame `k` is submitted, so the simulation runs while the GPU (or a
+    /// software rasteriser's threads) draws, and frame `k` is read back only when its
+    /// readback slot is needed again; PNG encoding runs on the sink's threads.
+    fn render_all(
+        &mut self,
+        engine: &mut Engine,
+        off: &mut Offscreen,
+        source: &Source,
+        sink: &mut FrameSink,
+    ) -> Result<bool, FrameLoopError> {
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        let mut in_flight = VecDeque::new();
+        let mut cancelled = false;
+        self.simulate(engine, 0)?;
+        for k in 0..self.job.frames {
+            if self.progress.cancelled() {
+                cancelled = true;
+                break;
+            }
+            let spheres = self.spheres(engine, off)?;
+            if !off.can_submit()
+                && let Some((j, pending)) = in_flight.pop_front()
+            {
+                self.write(off, sink, j, pending)?;
+            }
+            let t = Instant::now();
+            let chunks = match source {
+                Source::Gpu(b) => b.as_slice(),
+                Source::Cpu(c) => {
+                    c.upload_state(queue, &engine.cpu().fragments);
+                    c.bindings()
+                }
+            };
+            let pending = off.submit(device, queue, chunks, &spheres)?;
+            self.prof.render += t.elapsed();
+            if k + 1 < self.job.frames {
+                self.simulate(engine, k + 1)?;
+            }
+            in_flight.push_back((k, pending));
+        }
+        while let Some((j, pending)) = in_flight.pop_front() {
+            self.write(off, sink, j, pending)?;
+        }
+        Ok(cancelled)
+    }
+
+    /// Markers and ball at the engine's time (spawned bombs are read back from the
+    /// GPU only when the scene has a ball and they are shown).
+    fn spheres(&self, engine: &Engine, off: &Offscreen) -> Result<Vec<Sphere>, FrameLoopError> {
+        let sim = engine.cpu();
+        let downloaded;
+        let spawned: &[Bomb] = match engine.gpu() {
+            Some((_, g)) if self.has_ball && off.view.style.show_spawned => {
+                downloaded = g.download_bombs()?;
+                downloaded.get(self.given.len()..).unwrap_or_default()
+            }
+            Some(_) => &[],
+            None => sim.spawned_bombs(),
+        };
+        Ok(frame_spheres(
+            &off.view.style,
+            off.view.scale(),
+            engine.steps() as f32 * sim.step_size(),
+            &self.given,
+            |i| self.job.scene.bomb_color(i),
+            spawned,
+            sim.ball(),
+        ))
+    }
+
+    /// Reads frame `j` back and queues it for encoding.
+    fn write(
+        &mut self,
+        off: &mut Offscreen,
+        sink: &mut FrameSink,
+        j: u64,
+        pending: Pending,
+    ) -> Result<(), FrameLoopError> {
+        let t = Instant::now();
+        let image = off.finish(&self.ctx.device, pending)?;
+        self.prof.readback += t.elapsed();
+        sink.push(j, self.job.dir.join(frame_file_name(j)), image)?;
+        self.written += 1;
+        self.progress.frame_done(self.written, self.job.frames);
+        Ok(())
+    }
+}
+
+/// Bindings of the GPU simulation's own chunk buffers: drawn with no copy.
+fn gpu_bindings(ctx: &GpuContext, off: &Offscreen, g: &GpuSimulation) -> Vec<ChunkBinding> {
+    g.chunks()
+        .iter()
+        .map(|c| ChunkBinding::new(&ctx.device, &off.renderer, &c.rest, &c.state, c.fragments))
+        .collect()
+}
