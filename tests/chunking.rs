@@ -119,7 +119,7 @@ fn chunked_run_equals_unchunked_run() {
     assert_eq!(back.fragments.state, cs);
     assert_eq!(back.spawned_bombs(), &cb[..]);
 
-    // 100-block chunks: `rk4_steps` (one thread per four lanes) needs 4 workgroups per
+    // 100-block chunks: `rk4_window` (one thread per four lanes) needs 4 workgroups per
     // chunk, so it too runs 2D with surplus workgroups: planned on the GPU (the ball
     // is on from t = 0) and, without the ball, planned on the host.
     let no_ball = Simulation::new(

@@ -1,4 +1,4 @@
-//! `rk4_steps`, the kernel that takes many steps per dispatch over a window of bombs
+//! `rk4_window`, the kernel that takes many steps per dispatch over a window of bombs
 //! the host knows (crates/gpu/src/plan.rs), against the CPU and against `rk4_step`, the
 //! one-step kernel: windows specialised to their bomb count, windows too large for
 //! that (the dynamic loop), more active bombs than a window holds (the one-step kernel
@@ -85,10 +85,10 @@ fn both_kernels_match(case: &str, sim: &Simulation, steps: u64) {
     let tol = REL_TOL * bounding_radius(&sim.fragments);
     let hit = sim.fragments.hit.clone();
     if let Some(m) = compare(&reference, &fused, &hit, &[], tol) {
-        panic!("{case}: rk4_steps differs from rk4_step:\n{}", m.report);
+        panic!("{case}: rk4_window differs from rk4_step:\n{}", m.report);
     }
     let same = reference.fragments.state == fused;
-    eprintln!("{case}: rk4_steps and rk4_step bit for bit equal: {same}");
+    eprintln!("{case}: rk4_window and rk4_step bit for bit equal: {same}");
 }
 
 #[test]
@@ -104,7 +104,7 @@ fn unrolled_windows_match_cpu_and_the_one_step_kernel() {
 #[test]
 fn every_unrolled_bomb_count_matches_cpu() {
     // Each count has its own specialised pipeline, whose window slots are written out
-    // one by one (shaders/rk4_step.wgsl): run every count on 64 fused steps.
+    // one by one (shaders/sim/rk4_window.wesl): run every count on 64 fused steps.
     let Some(ctx) = gpu() else { return };
     for n in 1..=UNROLLED_MAX {
         let sim = all_active(&scene_with_bombs(40 + n as u64, n));
@@ -216,7 +216,7 @@ fn an_upload_mid_run_restarts_from_host_known_bombs_with_parity() {
 
 #[test]
 fn kernel_variants_agree_bit_for_bit() {
-    // Subgroup or plain window sums, four fragment lanes per `rk4_steps` thread or one:
+    // Subgroup or plain window sums, four fragment lanes per `rk4_window` thread or one:
     // the same operations in the same order, so the same bits.
     let Some(ctx) = gpu() else { return };
     let subgroups = ctx.subgroup_window();

@@ -1,7 +1,7 @@
 //! GPU steps at 10k, 100k and 1M fragments with 2 active bombs, waiting for completion
 //! (the same scenes as exploder-sim's `rk4_step` bench), with the default engine
-//! (`rk4_steps`, many steps per dispatch) and with the one-step kernel `rk4_step`
-//! alone; and `rk4_steps` at 100k fragments with 1 to 64 bombs (`gpu_steps_by_bombs`,
+//! (`rk4_window`, many steps per dispatch) and with the one-step kernel `rk4_step`
+//! alone; and `rk4_window` at 100k fragments with 1 to 64 bombs (`gpu_steps_by_bombs`,
 //! parameter = bombs), across the unrolled windows (up to 8 bombs) and the dynamic
 //! ones. Criterion reports elements (= fragment-steps) per second. Without an adapter
 //! the bench says so and does nothing.

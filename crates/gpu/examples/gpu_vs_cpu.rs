@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let r = bench_gpu(&ctx, &sim, steps)?;
     println!(
-        "GPU, fused steps (rk4_steps): {:.3} s = {:.3e} fragment-steps/s",
+        "GPU, fused steps (rk4_window): {:.3} s = {:.3e} fragment-steps/s",
         r.seconds, r.fragment_steps_per_second
     );
     let one = GpuOptions {

@@ -28,7 +28,7 @@ pub struct FragmentChunk {
     pub blocks: u32,
     // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,
-    /// `rk4_steps` over the host's plans, and over the plan that `plan_window` writes
+    /// `rk4_window` over the host's plans, and over the plan that `window_plan` writes
     /// on the GPU; `None` when the device's uniform bindings cannot hold a plan.
     pub(crate) steps_bind: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
     pub(crate) contact_bind: wgpu::BindGroup,
@@ -69,11 +69,11 @@ pub(crate) struct Shared<'a> {
     pub bombs: &'a wgpu::Buffer,
     pub control: &'a wgpu::Buffer,
     pub params: &'a wgpu::Buffer,
-    /// `StepPlan` slots of `rk4_steps` (bound at dynamic offsets).
+    /// `StepPlan` slots of `rk4_window` (bound at dynamic offsets).
     pub plans: &'a wgpu::Buffer,
-    /// The one `StepPlan` that `plan_window` writes (storage there, uniform here).
+    /// The one `StepPlan` that `window_plan` writes (storage there, uniform here).
     pub gpu_plan: &'a wgpu::Buffer,
-    /// Whether `rk4_steps` may run (bind groups for the plans are made).
+    /// Whether `rk4_window` may run (bind groups for the plans are made).
     pub fused: bool,
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
@@ -190,8 +190,8 @@ impl FragmentChunk {
         });
         let steps_bind_on = |plans: &wgpu::Buffer| {
             device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("rk4_steps"),
-                layout: &shared.kernels.steps_layout,
+                label: Some("rk4_window"),
+                layout: &shared.kernels.window_layout,
                 entries: &[
                     entire(0, &rest_buf),
                     entire(1, &state_buf),
@@ -252,8 +252,8 @@ impl FragmentChunk {
         (self.blocks * LANES).div_ceil(WORKGROUP)
     }
 
-    /// Workgroups of `rk4_steps`: one thread per four fragment lanes, or per lane.
-    pub(crate) fn steps_groups(&self, four_lanes: bool) -> u32 {
+    /// Workgroups of `rk4_window`: one thread per four fragment lanes, or per lane.
+    pub(crate) fn window_groups(&self, four_lanes: bool) -> u32 {
         let threads = if four_lanes {
             self.blocks * 2
         } else {

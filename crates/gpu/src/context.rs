@@ -9,7 +9,8 @@ use std::str::FromStr;
 use std::sync::{Arc, Mutex};
 
 use crate::error::GpuError;
-use crate::kernels::{Kernels, RK4Variant};
+use crate::kernels::Kernels;
+use crate::variant::KernelVariant;
 
 /// Which graphics API to run on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -165,9 +166,8 @@ pub struct GpuContext {
     pub summary: AdapterSummary,
     /// Errors reported by the device outside error scopes, and device loss.
     pub errors: Arc<ErrorSink>,
-    /// Compiled kernels, one set per [`RK4Variant`] and lanes per thread, shared by the
-    /// simulations on this device: the driver compiles each pipeline once, not once per
-    /// simulation (on lavapipe a new simulation's first step took 30–120 ms of it).
+    /// Compiled kernels, one set per [`KernelVariant`], shared by the simulations on this
+    /// device: the driver compiles each pipeline once, not once per simulation.
     kernels: Mutex<Vec<Arc<Kernels>>>,
 }
 
@@ -221,15 +221,8 @@ pub fn workload_limits(adapter: &wgpu::Limits) -> wgpu::Limits {
     l
 }
 
-/// The features to request: subgroups where [`RK4Variant::Subgroup`] runs (software
-/// adapters that have them), nothing else.
-pub fn workload_features(adapter: &wgpu::Adapter) -> wgpu::Features {
-    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
-        adapter.features() & wgpu::Features::SUBGROUP
-    } else {
-        wgpu::Features::empty()
-    }
-}
+/// The features to request: those of the kernel variant ([`crate::variant`]).
+pub use crate::variant::workload_features;
 
 impl GpuContext {
     /// Picks an adapter for `choice` and creates a device with the limits the
@@ -312,33 +305,21 @@ impl GpuContext {
         }
     }
 
-    /// The kernels of `variant` (and `rk4_steps` lanes per thread) on this device,
-    /// compiled on first use.
-    pub(crate) fn kernels(
-        &self,
-        variant: RK4Variant,
-        four_lanes: bool,
-    ) -> Result<Arc<Kernels>, GpuError> {
+    /// The kernels of `variant` on this device, compiled on first use.
+    pub(crate) fn kernels(&self, variant: KernelVariant) -> Result<Arc<Kernels>, GpuError> {
         let mut cache = self.kernels.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(k) = cache
-            .iter()
-            .find(|k| k.variant == variant && k.four_lanes == four_lanes)
-        {
+        if let Some(k) = cache.iter().find(|k| k.variant == variant) {
             return Ok(k.clone());
         }
-        let k = Arc::new(self.scoped(|| Kernels::new(&self.device, variant, four_lanes))?);
+        let k = Arc::new(self.scoped(|| Kernels::new(&self.device, variant))?);
         cache.push(k.clone());
         Ok(k)
     }
 
-    /// Whether dynamic windows should be summed with subgroup broadcasts
-    /// ([`RK4Variant::Subgroup`]): on a software adapter whose device has subgroups of
-    /// at least 8 lanes. Real GPUs read a uniform at a loop index once for all lanes.
+    /// Whether dynamic windows should be summed with subgroup broadcasts on this
+    /// device ([`crate::variant::subgroup_sums_fit`]).
     pub fn subgroup_window(&self) -> bool {
-        let info = self.adapter.get_info();
-        info.device_type == wgpu::DeviceType::Cpu
-            && info.subgroup_min_size >= 8
-            && self.device.features().contains(wgpu::Features::SUBGROUP)
+        crate::variant::subgroup_sums_fit(&self.adapter.get_info(), self.device.features())
     }
 
     /// The device's limits.

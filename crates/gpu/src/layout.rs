@@ -1,6 +1,6 @@
 //! Host mirrors of the small GPU structs. Each is `#[repr(C)]` Pod and must match the
-//! WGSL struct of the same name: keep in sync with `shaders/step_params.wgsl` (shared
-//! by every simulation kernel) and `shaders/ball_contact.wgsl` (`BallParams`).
+//! WGSL struct of the same name: keep in sync with `shaders/shared/step.wesl` (shared
+//! by every simulation kernel) and `shaders/shared/ball_contact.wesl` (`BallParams`).
 
 use bytemuck::{Pod, Zeroable};
 use exploder_sim::Ball;
@@ -26,7 +26,7 @@ pub struct StepParams {
     /// 1 when the ball exists at `t1` (contact pass runs).
     pub ball_on: u32,
     /// The step number `s` while it is exact in f32 (below 2^24), else `u32::MAX`:
-    /// `window_plan` hands it to `rk4_steps`, which computes `f32(s)·h`.
+    /// `window_plan` hands it to `rk4_window`, which computes `f32(s)·h`.
     pub step_index: u32,
     /// Ball centre `C(t1)` (xyz; w unused).
     pub centre: [f32; 4],
@@ -55,7 +55,7 @@ impl StepParams {
     }
 }
 
-/// The GPU-side bomb count, written by `scan_groups` and read by `rk4_step`, so the
+/// The GPU-side bomb count, written by `spawn_scan` and read by `rk4_step`, so the
 /// next step knows it without a CPU round trip. Keep in sync with `struct Control`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 #[repr(C)]
@@ -78,7 +78,7 @@ pub struct ChunkInfo {
     pub pad: [u32; 2],
 }
 
-/// The ball's constants. Keep in sync with `struct BallParams` in ball_contact.wgsl.
+/// The ball's constants. Keep in sync with `struct BallParams` in shaders/shared/ball_contact.wesl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct BallParams {
@@ -163,7 +163,7 @@ pub const STATE_BLOCK_BYTES: u64 = 6 * 8 * 4;
 pub const BOMB_BYTES: u64 = 9 * 4;
 /// Fragments per block (`exploder_sim::fragments::LANES`).
 pub const LANES: u32 = exploder_sim::fragments::LANES as u32;
-/// Threads per workgroup of `rk4_step`, `count_contacts` and `scatter_contacts`.
+/// Threads per workgroup of `rk4_step`, `ball_contact_count` and `ball_contact_scatter`.
 pub const WORKGROUP: u32 = 64;
 
 const _: () = {

@@ -6,9 +6,11 @@
 //! one submission. Fragment buffers use the CPU's AoSoA block layout unchanged, so the
 //! renderer can draw straight from [`FragmentChunk`]s.
 //!
-//! Kernels (in `shaders/`): `rk4_step.wgsl` (with `accel.wgsl` prepended) advances every
-//! fragment, several steps per dispatch when the host knows every bomb ([`plan`]); `ball_contact.wgsl` + `spawn_scan.wgsl` test contacts, push fragments out
-//! and append spawned bombs in fragment order. The bomb count lives on the GPU, so
+//! Kernels (WESL modules in `shaders/`, linked by `exploder-shaders`): `rk4_step`
+//! advances every fragment one step, `rk4_window` several steps per dispatch when the
+//! host knows every bomb ([`plan`]); `ball_contact_count`, `spawn_scan` and
+//! `ball_contact_scatter` test contacts, push fragments out and append spawned bombs in
+//! fragment order. The driver-specific kernel variant is chosen in [`variant`]. The bomb count lives on the GPU, so
 //! steps follow each other without a CPU round trip.
 
 pub mod bench;
@@ -21,6 +23,7 @@ pub mod plan;
 pub mod probe;
 pub mod readback;
 pub mod simulation;
+pub mod variant;
 
 pub use bench::{BenchResult, bench_gpu, bench_gpu_with};
 pub use chunk::FragmentChunk;

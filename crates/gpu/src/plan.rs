@@ -1,4 +1,4 @@
-//! Plans for `rk4_steps` (shaders/rk4_step.wgsl): several steps in one dispatch over
+//! Plans for `rk4_window` (shaders/sim/rk4_window.wesl): several steps in one dispatch over
 //! a window of bombs that the host knows.
 //!
 //! While the host knows every bomb (nothing can have been spawned on the GPU since the
@@ -25,13 +25,14 @@ use crate::layout::EXACT_STEPS;
 /// Steps one plan covers at most.
 pub const PLAN_MAX_STEPS: u32 = 64;
 /// Bombs one window holds at most. Keep in sync with `PLAN_MAX_BOMBS` in
-/// shaders/plan.wgsl. Large enough for the bombs that a ball spawns and that are
+/// shaders/shared/plan.wesl. Large enough for the bombs that a ball spawns and that are
 /// active at once (the shipped ball scene peaks near 400): beyond it a step runs on
 /// `rk4_step`, which reads the bomb buffer and is several times slower on software
 /// drivers.
 pub const PLAN_MAX_BOMBS: usize = 1024;
 /// Windows of at most this many bombs get a pipeline specialised to their count.
-/// Keep in sync with the window slots of shaders/rk4_step.wgsl (two groups of 8).
+/// Keep in sync with the window slots of shaders/shared/window.wesl and
+/// shaders/shared/bombs_window.wesl.
 pub const UNROLLED_MAX: usize = 16;
 /// A window grows over later steps to at most this many bombs (or the first step's
 /// own count, if larger): every listed bomb is summed at every stage, active or not,
@@ -47,7 +48,7 @@ const _: () = assert!(
     "a plan must fit the default uniform binding"
 );
 
-/// One bomb of a window. Keep in sync with `struct WindowBomb` in shaders/rk4_step.wgsl.
+/// One bomb of a window. Keep in sync with `struct WindowBomb` in shaders/shared/plan.wesl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct WindowBomb {
@@ -71,7 +72,7 @@ impl From<&Bomb> for WindowBomb {
 }
 
 /// The header of a plan. Keep in sync with the first fields of `struct StepPlan` in
-/// shaders/rk4_step.wgsl.
+/// shaders/shared/plan.wesl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct PlanHeader {

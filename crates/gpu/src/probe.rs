@@ -1,4 +1,4 @@
-//! Evaluating the acceleration kernel (`accel.wgsl`) directly, for the SPEC §3 oracles
+//! Evaluating the force seam's acceleration (`shaders/probe/accel_probe.wesl`) directly, for the SPEC §3 oracles
 //! and for tools: `A_i(t, x_i)` of a list of fragments against a list of bombs.
 
 use bytemuck::{Pod, Zeroable};
@@ -9,13 +9,9 @@ use exploder_sim::Bomb;
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::kernels::{ACCEL_WGSL, BOMB_WGSL};
 use crate::readback::read_pod;
 
-/// `shaders/accel_probe.wgsl` (without the prepended files).
-pub const ACCEL_PROBE_WGSL: &str = include_str!("../../../shaders/accel_probe.wgsl");
-
-/// Keep in sync with `struct ProbeParams` in accel_probe.wgsl.
+/// Keep in sync with `struct ProbeParams` in shaders/probe/accel_probe.wesl.
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 #[repr(C)]
 struct ProbeParams {
@@ -60,10 +56,8 @@ pub fn probe_acceleration(
     };
     let out = ctx.scoped(|| {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("accel_probe.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                format!("{BOMB_WGSL}\n{ACCEL_WGSL}\n{ACCEL_PROBE_WGSL}").into(),
-            ),
+            label: Some("accel_probe"),
+            source: wgpu::ShaderSource::Wgsl(exploder_shaders::ACCEL_PROBE.into()),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("accel_probe"),
@@ -110,11 +104,11 @@ pub fn probe_acceleration(
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: bomb_buf.as_entire_binding(),
+                    resource: out.as_entire_binding(),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: out.as_entire_binding(),
+                    resource: bomb_buf.as_entire_binding(),
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,

@@ -11,9 +11,10 @@ use exploder_sim::{Ball, Bomb, Simulation};
 use crate::chunk::{FragmentChunk, Shared, max_blocks_per_chunk, plan_chunks};
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
-use crate::kernels::{Kernels, RK4Variant};
+use crate::kernels::Kernels;
 use crate::layout::{BOMB_BYTES, BallParams, Control, LANES, StepParams, spawn_strengths};
 use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
+use crate::variant::{KernelVariant, RK4Variant};
 
 mod download;
 mod submit;
@@ -39,16 +40,16 @@ pub struct GpuOptions {
     pub steps_per_submit: u32,
     /// Fragment-steps per submission at most, so one submission stays short (well under
     /// a second on software drivers): large scenes get fewer steps per submission.
-    /// Steps of `rk4_steps` count [`FUSED_STEP_COST`] each.
+    /// Steps of `rk4_window` count [`FUSED_STEP_COST`] each.
     pub fragment_steps_per_submit: u64,
-    /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
+    /// Steps one `rk4_window` dispatch may take while the host knows every bomb (at most
     /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
     pub max_fused_steps: u32,
     /// Sums dynamic windows with subgroup broadcasts where
     /// [`GpuContext::subgroup_window`] says so ([`RK4Variant::Subgroup`]); `false`
     /// always uses [`RK4Variant::Plain`] (tests compare the two).
     pub subgroup_window: bool,
-    /// Whether `rk4_steps` takes four fragment lanes per thread (one vec4 load per
+    /// Whether `rk4_window` takes four fragment lanes per thread (one vec4 load per
     /// block row for four fragments) or one. `None`: four on software adapters, where
     /// every load is a loop over the SIMD lanes, one on GPUs, where it keeps fewer
     /// registers live.
@@ -86,18 +87,18 @@ pub struct GpuSimulation {
     param_stride: u64,
     plans: wgpu::Buffer,
     plan_stride: u64,
-    /// `plan_window`'s bind group (its plan and indirect arguments), when the device
+    /// `window_plan`'s bind group (its plan and indirect arguments), when the device
     /// can dispatch indirectly: then the steps whose bombs only the GPU knows get a
     /// GPU-made plan too.
     window_bind: Option<wgpu::BindGroup>,
-    /// Indirect arguments that `plan_window` writes: per chunk, `rk4_steps` then `rk4_step`.
+    /// Indirect arguments that `window_plan` writes: per chunk, `rk4_window` then `rk4_step`.
     window_args: wgpu::Buffer,
     max_fused_steps: u32,
     /// Every bomb on the device, while the host knows them: from the upload until the
-    /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_steps`.
+    /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_window`.
     host_bombs: Option<Vec<Bomb>>,
     steps_per_submit: u32,
-    /// Steps per submission while `rk4_steps` can run (it is cheaper per step).
+    /// Steps per submission while `rk4_window` can run (it is cheaper per step).
     fused_steps_per_submit: u32,
     max_dim: u32,
     ball: Option<Ball>,
@@ -114,7 +115,7 @@ pub struct GpuSimulation {
     wait_each_batch: bool,
 }
 
-/// What one step of `rk4_steps` costs against one of `rk4_step`, as a fraction
+/// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): about a tenth on lavapipe, where state traffic dominates
 /// the one-step kernel, so a submission may hold 8 times as many fused steps.
 pub const FUSED_STEP_COST: (u64, u64) = (1, 8);
@@ -185,13 +186,13 @@ impl GpuSimulation {
         } else {
             0
         };
-        let variant = if opts.subgroup_window && ctx.subgroup_window() {
-            RK4Variant::Subgroup
-        } else {
-            RK4Variant::Plain
-        };
-        let four_lanes = opts.four_lanes.unwrap_or(ctx.summary.is_software());
-        let kernels = ctx.kernels(variant, four_lanes)?;
+        let variant = KernelVariant::choose(
+            ctx.summary.is_software(),
+            ctx.subgroup_window(),
+            opts.subgroup_window,
+            opts.four_lanes,
+        );
+        let kernels = ctx.kernels(variant)?;
         let align = u64::from(limits.min_uniform_buffer_offset_alignment);
         let param_stride = (size_of::<StepParams>() as u64).next_multiple_of(align);
         let plan_stride = PLAN_BYTES.next_multiple_of(align);
@@ -347,12 +348,12 @@ impl GpuSimulation {
 
     /// How the RK4 module sums dynamic windows on this device.
     pub fn rk4_variant(&self) -> RK4Variant {
-        self.kernels.variant
+        self.kernels.variant.sums
     }
 
-    /// Whether `rk4_steps` takes four fragment lanes per thread.
+    /// Whether `rk4_window` takes four fragment lanes per thread.
     pub fn four_lanes(&self) -> bool {
-        self.kernels.four_lanes
+        self.kernels.variant.four_lanes
     }
 
     /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).
@@ -360,7 +361,7 @@ impl GpuSimulation {
         &self.chunks
     }
 
-    /// The bomb buffer: given bombs, then spawned ones (`struct Bomb` of accel.wgsl).
+    /// The bomb buffer: given bombs, then spawned ones (`struct Bomb` of shaders/shared/bomb.wesl).
     pub fn bomb_buffer(&self) -> &wgpu::Buffer {
         &self.bombs
     }
@@ -392,7 +393,7 @@ impl GpuSimulation {
 
     /// Advances `n` steps: every step is RK4 for all chunks, then (when the ball exists
     /// at `t + h`) the contact pass chunk by chunk. While the host knows every bomb and
-    /// the ball is off, runs of up to 64 steps take one `rk4_steps` dispatch per chunk
+    /// the ball is off, runs of up to 64 steps take one `rk4_window` dispatch per chunk
     /// ([`crate::plan`]). Steps are batched into submissions ([`GpuOptions`]); nothing
     /// is read back unless the spawn capacity is bounded.
     /// Returns once the work is submitted, except on GL, where it waits batch by batch.

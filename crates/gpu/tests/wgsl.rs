@@ -2,11 +2,7 @@
 //! the WGSL structs have the sizes the shaders expect.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::kernels::{
-    ACCEL_WGSL, BOMB_WGSL, RK4Variant, contact_source, rk4_source, spawn_scan_source,
-    window_plan_source,
-};
-use exploder_gpu::probe::ACCEL_PROBE_WGSL;
+use exploder_shaders::{Linked, sim};
 
 fn validate(name: &str, src: &str) -> naga::Module {
     validate_with(name, src, naga::valid::Capabilities::empty())
@@ -32,23 +28,51 @@ fn struct_size(module: &naga::Module, name: &str) -> u32 {
     layouter[handle].size
 }
 
+fn validate_linked(l: &Linked) -> naga::Module {
+    let caps = if l.subgroups {
+        naga::valid::Capabilities::SUBGROUP
+    } else {
+        naga::valid::Capabilities::empty()
+    };
+    validate_with(l.name, l.source, caps)
+}
+
 #[test]
-fn kernels_validate_and_structs_match_the_host() {
-    let rk4 = validate("rk4_step", &rk4_source(RK4Variant::Plain));
-    validate_with(
-        "rk4_step (subgroup)",
-        &rk4_source(RK4Variant::Subgroup),
-        naga::valid::Capabilities::SUBGROUP,
-    );
-    let contact = validate("ball_contact", &contact_source());
-    let scan = validate("spawn_scan", &spawn_scan_source());
-    let window = validate("window_plan", &window_plan_source());
-    validate(
-        "accel_probe",
-        &format!("{BOMB_WGSL}\n{ACCEL_WGSL}\n{ACCEL_PROBE_WGSL}"),
-    );
+fn every_linked_module_and_variant_validates() {
+    let all = exploder_shaders::all();
+    // 6 kernels, the probe, 3 render modules, rk4_window in 4 variants.
+    assert_eq!(all.len(), 13);
+    for l in &all {
+        let module = validate_linked(l);
+        if l.name.starts_with("render_") {
+            continue;
+        }
+        // One kernel per module, named like its file.
+        let entries: Vec<&str> = module
+            .entry_points
+            .iter()
+            .map(|e| e.name.as_str())
+            .collect();
+        assert_eq!(entries, [l.name], "{}", l.name);
+    }
+}
+
+#[test]
+fn kernels_structs_match_the_host() {
+    let linked = |source: &'static str| {
+        let l = exploder_shaders::all()
+            .into_iter()
+            .find(|l| l.source == source)
+            .unwrap();
+        validate_linked(&l)
+    };
+    let rk4 = linked(sim::RK4_STEP);
+    let window = linked(sim::rk4_window(false, false));
+    let contact = linked(sim::BALL_CONTACT_SCATTER);
+    let scan = linked(sim::SPAWN_SCAN);
+    let plan = linked(sim::WINDOW_PLAN);
     use exploder_gpu::layout::{BallParams, ChunkInfo, Control, StepParams};
-    for m in [&rk4, &contact] {
+    for m in [&rk4, &contact, &plan] {
         assert_eq!(
             struct_size(m, "Bomb") as usize,
             size_of::<exploder_sim::Bomb>()
@@ -57,33 +81,80 @@ fn kernels_validate_and_structs_match_the_host() {
             struct_size(m, "StepParams") as usize,
             size_of::<StepParams>()
         );
+    }
+    for m in [&rk4, &window, &contact, &scan] {
         assert_eq!(struct_size(m, "ChunkInfo") as usize, size_of::<ChunkInfo>());
     }
-    assert_eq!(struct_size(&rk4, "Control") as usize, size_of::<Control>());
-    assert_eq!(struct_size(&scan, "Control") as usize, size_of::<Control>());
+    for m in [&rk4, &scan, &plan] {
+        assert_eq!(struct_size(m, "Control") as usize, size_of::<Control>());
+    }
     assert_eq!(
         struct_size(&contact, "BallParams") as usize,
         size_of::<BallParams>()
     );
     use exploder_gpu::plan::{PLAN_BYTES, UNROLLED_MAX, WindowBomb};
-    for m in [&rk4, &window] {
+    for m in [&window, &plan] {
         assert_eq!(struct_size(m, "StepPlan") as u64, PLAN_BYTES);
+        assert_eq!(
+            struct_size(m, "WindowBomb") as usize,
+            size_of::<WindowBomb>()
+        );
     }
     assert_eq!(
-        struct_size(&window, "StepParams") as usize,
-        size_of::<StepParams>()
-    );
-    assert_eq!(
-        struct_size(&window, "Control") as usize,
-        size_of::<Control>()
-    );
-    assert_eq!(
-        struct_size(&rk4, "WindowBomb") as usize,
-        size_of::<WindowBomb>()
-    );
-    assert_eq!(
-        struct_size(&rk4, "StageFade") as usize,
+        struct_size(&window, "StageFade") as usize,
         2 * 4 * UNROLLED_MAX
+    );
+    assert_eq!(
+        struct_size(&window, "Window") as usize,
+        size_of::<WindowBomb>() * UNROLLED_MAX
+    );
+}
+
+/// Every `include_str!`/`include_bytes!` path under `dir` that climbs out of its
+/// crate (more `..` than the file is deep below the crate root).
+fn climbing_includes(dir: &std::path::Path, depth: usize, out: &mut Vec<String>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            if !path.ends_with("target") {
+                climbing_includes(&path, depth + 1, out);
+            }
+            continue;
+        }
+        if path.extension().is_none_or(|e| e != "rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        for mac in ["include_str!(\"", "include_bytes!(\""] {
+            for (at, _) in text.match_indices(mac) {
+                let arg = &text[at + mac.len()..];
+                let ups = arg.split('/').take_while(|p| *p == "..").count();
+                if ups > depth {
+                    let end = arg.find('"').unwrap_or(0);
+                    out.push(format!("{}: {}", path.display(), &arg[..end]));
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn no_source_file_includes_a_path_outside_its_crate() {
+    let workspace = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut found = Vec::new();
+    let crates = workspace.join("crates");
+    for entry in std::fs::read_dir(&crates).unwrap() {
+        let krate = entry.unwrap().path();
+        if krate.is_dir() {
+            // Files in `src/` are one level below the crate root, and so on.
+            climbing_includes(&krate, 0, &mut found);
+        }
+    }
+    climbing_includes(&workspace.join("tests"), 0, &mut found);
+    climbing_includes(&workspace.join("shaders"), 0, &mut found);
+    assert!(
+        found.is_empty(),
+        "paths climbing out of a crate: {found:#?}"
     );
 }
 

@@ -25,7 +25,7 @@
 //! | [`sink`] | PNG encoder threads and the GIF thread for headless runs |
 //! | [`compare`] | image differences with a tolerance |
 //!
-//! Shaders: `shaders/render_*.wgsl`.
+//! Shaders: `shaders/render/*.wesl`, linked by `exploder-shaders`.
 
 pub mod camera;
 pub mod compare;
@@ -54,7 +54,9 @@ pub use source::{ChunkBinding, CpuFragments};
 pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 
-/// The WGSL source of every render pipeline, as compiled (for shader validation tests).
-pub fn shader_source() -> String {
-    pipelines::shader_source()
+/// The linked WGSL of the render pipelines, one module each (for shader validation
+/// tests): fragments, spheres, grid.
+pub fn shader_sources() -> [&'static str; 3] {
+    use exploder_shaders::render;
+    [render::FRAGMENTS, render::SPHERES, render::GRID]
 }

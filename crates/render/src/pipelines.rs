@@ -2,16 +2,7 @@
 
 use crate::target::{DEPTH_FORMAT, TARGET_FORMAT};
 
-/// The render shaders, concatenated into one module (see `shaders/render_common.wgsl`).
-pub fn shader_source() -> String {
-    [
-        include_str!("../../../shaders/render_common.wgsl"),
-        include_str!("../../../shaders/render_fragments.wgsl"),
-        include_str!("../../../shaders/render_spheres.wgsl"),
-        include_str!("../../../shaders/render_grid.wgsl"),
-    ]
-    .join("\n")
-}
+use exploder_shaders::render;
 
 /// Bytes per sphere instance: centre + radius, colour + alpha, params.
 pub const SPHERE_INSTANCE_BYTES: u64 = 48;
@@ -71,10 +62,15 @@ const PREMULTIPLIED: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BL
 impl Pipelines {
     /// Compiles the shaders and builds the pipelines for `samples` samples per pixel.
     pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("exploder render shaders"),
-            source: wgpu::ShaderSource::Wgsl(shader_source().into()),
-        });
+        let module = |label, source: &'static str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        let fragment_module = module("render_fragments", render::FRAGMENTS);
+        let sphere_module = module("render_spheres", render::SPHERES);
+        let grid_module = module("render_grid", render::GRID);
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("exploder frame uniforms"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -116,6 +112,7 @@ impl Pipelines {
         ];
         let make = |label,
                     layout,
+                    module: &wgpu::ShaderModule,
                     vs,
                     fs,
                     buffers: &[wgpu::VertexBufferLayout<'_>],
@@ -127,7 +124,7 @@ impl Pipelines {
                 label: Some(label),
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
-                    module: &module,
+                    module,
                     entry_point: Some(vs),
                     compilation_options: Default::default(),
                     buffers: &buffers,
@@ -149,7 +146,7 @@ impl Pipelines {
                     ..Default::default()
                 },
                 fragment: Some(wgpu::FragmentState {
-                    module: &module,
+                    module,
                     entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
@@ -166,6 +163,7 @@ impl Pipelines {
         let fragments = make(
             "exploder fragments",
             &with_chunk,
+            &fragment_module,
             "vs_fragments",
             "fs_fragments",
             &[],
@@ -175,6 +173,7 @@ impl Pipelines {
         let spheres = make(
             "exploder spheres",
             &frame_only,
+            &sphere_module,
             "vs_spheres",
             "fs_spheres",
             &sphere_buffers,
@@ -187,6 +186,7 @@ impl Pipelines {
         let hidden_spheres = make(
             "exploder hidden spheres",
             &frame_only,
+            &sphere_module,
             "vs_spheres",
             "fs_spheres_hidden",
             &sphere_buffers,
@@ -206,6 +206,7 @@ impl Pipelines {
         let grid = make(
             "exploder grid",
             &frame_only,
+            &grid_module,
             "vs_grid",
             "fs_grid",
             &grid_buffers,

@@ -7,7 +7,7 @@ use crate::camera::Camera;
 use crate::grid::grid_placement;
 use crate::style::Style;
 
-/// Keep in sync with `struct Frame` in `shaders/render_common.wgsl`.
+/// Keep in sync with `struct Frame` in `shaders/render/common.wesl`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct FrameUniforms {

@@ -5,12 +5,12 @@ use crate::chunk::dispatch_dims;
 use crate::layout::StepParams;
 use crate::plan::StepPlan;
 
-/// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
+/// `StepPlan` slots of the plan buffer: `rk4_window` dispatches per submission at most.
 pub(super) const PLAN_SLOTS: usize = 8;
 
 /// One dispatch of a batch.
 pub(super) enum Dispatch {
-    /// `rk4_steps` over `plan.steps` steps.
+    /// `rk4_window` over `plan.steps` steps.
     Plan(StepPlan),
     /// `rk4_step` (and the contact pass when the ball is on).
     Step(StepParams),
@@ -26,7 +26,7 @@ impl Dispatch {
 }
 
 impl GpuSimulation {
-    /// Splits steps `first..first + batch` into dispatches: runs of `rk4_steps` while
+    /// Splits steps `first..first + batch` into dispatches: runs of `rk4_window` while
     /// the host knows every bomb and the ball is off, single steps otherwise. May cover
     /// fewer steps than asked (when the plan slots run out, or the single steps reach
     /// `steps_per_submit`); never none.
@@ -122,14 +122,14 @@ impl GpuSimulation {
             for (d, &offset) in work.iter().zip(&offsets) {
                 let p = match d {
                     Dispatch::Plan(plan) => {
-                        pass.set_pipeline(self.kernels.steps(&self.device, plan.unrolled()));
+                        pass.set_pipeline(self.kernels.rk4_window(&self.device, plan.unrolled()));
                         // Plans exist only when `max_fused_steps > 0`, and then so do
                         // the bind groups.
                         for c in &self.chunks {
                             if let Some((host_plans, _)) = &c.steps_bind {
                                 pass.set_bind_group(0, host_plans, &[offset]);
                                 let (x, y) = dispatch_dims(
-                                    c.steps_groups(self.kernels.four_lanes),
+                                    c.window_groups(self.kernels.variant.four_lanes),
                                     self.max_dim,
                                 );
                                 pass.dispatch_workgroups(x, y, 1);
@@ -143,10 +143,10 @@ impl GpuSimulation {
                     Some(window) if p.step_index != u32::MAX => {
                         // The GPU plans the step over every bomb it holds, then each
                         // chunk runs whichever kernel the plan picked.
-                        pass.set_pipeline(&self.kernels.window);
+                        pass.set_pipeline(&self.kernels.window_plan);
                         pass.set_bind_group(0, window, &[offset]);
                         pass.dispatch_workgroups(1, 1, 1);
-                        let fused = self.kernels.steps(&self.device, None);
+                        let fused = self.kernels.rk4_window(&self.device, None);
                         for (i, c) in self.chunks.iter().enumerate() {
                             let args = 24 * i as u64;
                             if let Some((_, gpu_plan)) = &c.steps_bind {

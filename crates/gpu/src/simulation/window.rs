@@ -1,4 +1,4 @@
-//! The buffers and bind group of `plan_window` (shaders/window_plan.wgsl), which plans
+//! The buffers and bind group of `window_plan` (shaders/sim/window_plan.wesl), which plans
 //! on the GPU the steps whose bombs only the GPU knows.
 
 use wgpu::util::DeviceExt;
@@ -7,7 +7,7 @@ use crate::chunk::{FragmentChunk, dispatch_dims, entire, first_bytes};
 use crate::kernels::Kernels;
 use crate::layout::StepParams;
 
-/// What `plan_window` binds that the simulation already has.
+/// What `window_plan` binds that the simulation already has.
 pub(super) struct WindowPlanner<'a> {
     pub device: &'a wgpu::Device,
     pub kernels: &'a Kernels,
@@ -18,8 +18,8 @@ pub(super) struct WindowPlanner<'a> {
 }
 
 impl WindowPlanner<'_> {
-    /// The indirect-argument buffer (24 bytes per chunk: `rk4_steps`, then `rk4_step`)
-    /// and, when `enabled`, the bind group of `plan_window` that fills it.
+    /// The indirect-argument buffer (24 bytes per chunk: `rk4_window`, then `rk4_step`)
+    /// and, when `enabled`, the bind group of `window_plan` that fills it.
     pub fn build(
         &self,
         chunks: &[FragmentChunk],
@@ -27,11 +27,12 @@ impl WindowPlanner<'_> {
         enabled: bool,
     ) -> (Option<wgpu::BindGroup>, wgpu::Buffer) {
         let device = self.device;
-        // Per chunk: the 2D workgroup counts of `rk4_steps`, then of `rk4_step`.
+        // Per chunk: the 2D workgroup counts of `rk4_window`, then of `rk4_step`.
         let dims: Vec<[u32; 4]> = chunks
             .iter()
             .map(|c| {
-                let (x, y) = dispatch_dims(c.steps_groups(self.kernels.four_lanes), max_dim);
+                let (x, y) =
+                    dispatch_dims(c.window_groups(self.kernels.variant.four_lanes), max_dim);
                 let (z, w) = dispatch_dims(c.rk4_groups(), max_dim);
                 [x, y, z, w]
             })
@@ -50,7 +51,7 @@ impl WindowPlanner<'_> {
         let window_bind = enabled.then(|| {
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("window_plan"),
-                layout: &self.kernels.window_layout,
+                layout: &self.kernels.plan_layout,
                 entries: &[
                     entire(0, self.bombs),
                     entire(1, self.control),

@@ -1,8 +1,11 @@
-// Evaluates `fragment_acceleration` of accel.wgsl for a list of fragments at one time,
-// for tests (SPEC §3 oracles) and tools. bomb.wgsl and accel.wgsl are prepended.
+// Test kernel: evaluates the acceleration of the force seam (shared/forces.wesl, bomb
+// buffer source) for a list of fragments at one time, for the SPEC §3 oracles and tools.
 //
 // `tris` holds per fragment 12 f32: r0.xyz, r1.xyz, r2.xyz, x.xyz; `out` gets A as
-// vec4 (w unused).
+// vec4 (w unused). The bombs are bound at binding 2 (shared/bombs_buffer.wesl).
+
+import package::shared::bombs_buffer::{Stage, buffer_bombs};
+import package::shared::forces::acceleration;
 
 // Keep in sync with `ProbeParams` in crates/gpu/src/probe.rs.
 struct ProbeParams {
@@ -13,13 +16,8 @@ struct ProbeParams {
 }
 
 @group(0) @binding(0) var<storage, read> tris: array<f32>;
-@group(0) @binding(1) var<storage, read> bombs: array<Bomb>;
-@group(0) @binding(2) var<storage, read_write> out: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> out: array<vec4<f32>>;
 @group(0) @binding(3) var<uniform> params: ProbeParams;
-
-fn bomb_count() -> u32 {
-    return min(params.bomb_count, arrayLength(&bombs));
-}
 
 @compute @workgroup_size(64)
 fn accel_probe(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -32,5 +30,6 @@ fn accel_probe(@builtin(global_invocation_id) gid: vec3<u32>) {
     let r1 = vec3<f32>(tris[b + 3u], tris[b + 4u], tris[b + 5u]);
     let r2 = vec3<f32>(tris[b + 6u], tris[b + 7u], tris[b + 8u]);
     let x = vec3<f32>(tris[b + 9u], tris[b + 10u], tris[b + 11u]);
-    out[i] = vec4<f32>(fragment_acceleration(params.t, r0, r1, r2, x), 0.0);
+    let stage = Stage(params.t, buffer_bombs(params.bomb_count));
+    out[i] = vec4<f32>(acceleration(stage, r0, r1, r2, x), 0.0);
 }

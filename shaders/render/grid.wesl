@@ -3,6 +3,8 @@
 // Lines cover few pixels, which keeps the grid cheap on software rasterisers.
 // Premultiplied alpha.
 
+import package::render::common::frame;
+
 struct GridIn {
     // xyz: position; w: fade (1 at the centre, 0 at the edge).
     @location(0) position_fade: vec4<f32>,

@@ -1,6 +1,8 @@
 // Spheres: the ball and the bomb markers, instanced from one unit-sphere mesh.
 // Output is premultiplied by alpha (markers fade when their bomb is spent).
 
+import package::render::common::{frame, shade};
+
 struct SphereIn {
     // Unit-sphere vertex (also its normal).
     @location(0) unit: vec3<f32>,

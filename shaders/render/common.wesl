@@ -1,6 +1,4 @@
 // Shared by every render pipeline: the per-frame uniforms and the lighting model.
-// The render shaders are concatenated in this order into one module:
-// render_common.wgsl, render_fragments.wgsl, render_spheres.wgsl, render_grid.wgsl.
 
 // Keep in sync with `FrameUniforms` in crates/render/src/uniforms.rs.
 struct Frame {

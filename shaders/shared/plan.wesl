@@ -1,6 +1,7 @@
-// The plan of an `rk4_steps` dispatch (crates/gpu/src/plan.rs). WGSL has no #include:
-// the host prepends this file to rk4_step.wgsl, which reads plans, and window_plan.wgsl,
-// which writes them on the GPU.
+// The plan of an `rk4_window` dispatch (crates/gpu/src/plan.rs): its steps and its
+// window of bombs, written by the host or by the `window_plan` kernel.
+
+import package::shared::bomb::reach_limit;
 
 // Keep in sync with `WindowBomb` in crates/gpu/src/plan.rs: a `Bomb` in vec4s, since
 // uniform arrays need a 16-byte stride.
@@ -24,4 +25,13 @@ struct StepPlan {
     _pad0: u32,
     _pad1: u32,
     bombs: array<WindowBomb, PLAN_MAX_BOMBS>,
+}
+
+// Fade `1 − δ/ε` (0 while the bomb is not active at `t`) and reach limit of a window's
+// bomb at time `t`.
+fn bomb_fade(bomb: WindowBomb, t: f32) -> vec2<f32> {
+    let duration = bomb.duration_abc.x;
+    let delta = t - bomb.origin_start.w;
+    let on = delta >= 0.0 && delta < duration;
+    return vec2<f32>(select(0.0, 1.0 - delta / duration, on), reach_limit(delta, bomb.expansion.x));
 }

@@ -1,13 +1,18 @@
-// The sums of a dynamic window (`DYNAMIC_COUNT`) for `rk4_steps` with subgroup
-// operations: the variant of window_sum.wgsl for software drivers (lavapipe), where a
-// uniform read inside a loop is a gather of one address lane by lane. Here each lane
-// of a group of 8 reads one bomb (one gather per field for 8 bombs) and computes its
-// fade; then every lane takes the 8 bombs from their lanes in order with
-// `subgroupBroadcast` (a register move on a CPU). Bombs are summed in plan order, as in
-// window_sum.wgsl; the lanes past `n` in the last group carry fade 0 and reach 0,
-// so they add ±0 and the bits are the same. The host uses this file only on devices
-// with `Features::SUBGROUP` and subgroups of at least 8 lanes (naga 30 rejects
+// Software-adapter variant (WESL feature `subgroup_sums`, chosen by `KernelVariant` in
+// crates/gpu/src/variant.rs): the sums of a dynamic window with subgroup broadcasts.
+// On CPU drivers (lavapipe) a uniform read inside a loop is a gather of one address
+// lane by lane; here each lane of a group of 8 reads one bomb and computes its fade,
+// then every lane takes the 8 bombs in order by `subgroupBroadcast` (a register move
+// on a CPU). See docs/performance.md.
+//
+// Bombs are summed in plan order, as the plain sums do; the lanes past `n` in the last
+// group carry fade 0 and reach 0, so they add ±0 and the bits are the same. Needs
+// `Features::SUBGROUP` and subgroups of at least 8 lanes (naga 30 rejects
 // `enable subgroups;` and gates the builtins on the feature instead).
+
+import package::shared::bomb::{VertexSums, add_bomb};
+import package::shared::plan::{PLAN_MAX_BOMBS, bomb_fade};
+import package::shared::window::plan;
 
 // This invocation's lane within its group of 8 (every invocation must be active).
 fn window_lane() -> u32 {
@@ -16,12 +21,12 @@ fn window_lane() -> u32 {
 
 // One bomb broadcast from lane `j` of the group: `m0` = (origin, a), `m1` = (b, c,
 // fade, reach).
-fn add_lane_bomb(s: WindowSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, m0: vec4<f32>, m1: vec4<f32>) -> WindowSums {
+fn add_lane_bomb(s: VertexSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, m0: vec4<f32>, m1: vec4<f32>) -> VertexSums {
     return add_bomb(s, q0, q1, q2, m0.xyz, m0.w, m1.x, m1.y, m1.z, m1.w);
 }
 
-fn dynamic_window_sums(n: u32, t: f32, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, lane: u32) -> WindowSums {
-    var s = WindowSums(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+fn dynamic_sums(n: u32, t: f32, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, lane: u32) -> VertexSums {
+    var s = VertexSums(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var g = 0u; g < n; g += 8u) {
         let k = g + lane;
         let bomb = plan.bombs[min(k, PLAN_MAX_BOMBS - 1u)];

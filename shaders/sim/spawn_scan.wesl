@@ -1,7 +1,10 @@
-// Exclusive prefix sum of the bombs each workgroup of `count_contacts` spawns (see
-// ball_contact.wgsl), offset by the current bomb count, which it then advances. One
-// workgroup walks the group counts in tiles of 256, so chunks are scanned in order
-// and bombs land in fragment order across chunks too.
+// Step 2 of a contact pass (SPEC §4, see shared/ball_contact.wesl): exclusive prefix sum
+// of the bombs each workgroup of `ball_contact_count` spawns, offset by the current bomb
+// count, which it then advances. One workgroup walks the group counts in tiles of 256,
+// so chunks are scanned in order and bombs land in fragment order across chunks too.
+// Twin of the spawn order of `crates/sim/src/ball_contact.rs`.
+
+import package::shared::step::{ChunkInfo, Control};
 
 @group(0) @binding(0) var<storage, read_write> groups: array<u32>;
 @group(0) @binding(1) var<storage, read_write> control: Control;
@@ -11,7 +14,7 @@ var<workgroup> tile: array<u32, 256>;
 var<workgroup> carry: u32;
 
 @compute @workgroup_size(256)
-fn scan_groups(@builtin(local_invocation_index) lid: u32) {
+fn spawn_scan(@builtin(local_invocation_index) lid: u32) {
     let n = chunk.groups;
     if (lid == 0u) {
         carry = control.bomb_count;

@@ -1,0 +1,85 @@
+//! The driver-specific variant of the simulation kernels, decided here and nowhere else.
+//!
+//! Software adapters (CPU drivers such as lavapipe) run `rk4_window` faster with two
+//! changes that would cost registers or nothing on a real GPU (docs/performance.md):
+//! - **subgroup window sums** (WESL feature `subgroup_sums`,
+//!   `shaders/software/subgroup_sums.wesl`): each lane of 8 reads one bomb of a dynamic
+//!   window and the others take it by `subgroupBroadcast`, since such drivers read a
+//!   uniform inside a loop lane by lane. Needs `Features::SUBGROUP` and subgroups of at
+//!   least 8 lanes;
+//! - **four lanes per thread** (WESL feature `four_lanes`,
+//!   `shaders/software/four_lanes.wesl`): a block row is one vec4 load for four
+//!   fragments, since every load is a loop over the SIMD lanes whatever its width.
+//!
+//! Both variants give the same bits as the plain kernels (tests/fused_steps.rs).
+
+/// How `rk4_window` sums a dynamic window (a plan whose bomb count is read at run time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RK4Variant {
+    /// One uniform read per bomb field: one load for all lanes on a GPU.
+    Plain,
+    /// Subgroup broadcasts from the lane that read each bomb (software adapters).
+    Subgroup,
+}
+
+/// The kernel variant one simulation compiles: the software adapter's choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct KernelVariant {
+    /// How dynamic windows are summed.
+    pub sums: RK4Variant,
+    /// Whether `rk4_window` takes four fragment lanes per thread (one vec4 load per
+    /// block row for four fragments) rather than one (see
+    /// `FragmentChunk::window_groups`, which sizes the dispatch).
+    pub four_lanes: bool,
+}
+
+impl KernelVariant {
+    /// The plain kernels of a real GPU.
+    pub const PLAIN: KernelVariant = KernelVariant {
+        sums: RK4Variant::Plain,
+        four_lanes: false,
+    };
+
+    /// The variant for a device: subgroup sums where `subgroup_sums_fit` and the caller
+    /// allows them (`allow_subgroups`), four lanes on software adapters unless
+    /// `four_lanes` says otherwise.
+    pub fn choose(
+        software: bool,
+        subgroup_sums_fit: bool,
+        allow_subgroups: bool,
+        four_lanes: Option<bool>,
+    ) -> KernelVariant {
+        KernelVariant {
+            sums: if allow_subgroups && subgroup_sums_fit {
+                RK4Variant::Subgroup
+            } else {
+                RK4Variant::Plain
+            },
+            four_lanes: four_lanes.unwrap_or(software),
+        }
+    }
+
+    /// The linked WGSL of `rk4_window` in this variant.
+    pub fn rk4_window_source(self) -> &'static str {
+        exploder_shaders::sim::rk4_window(self.sums == RK4Variant::Subgroup, self.four_lanes)
+    }
+}
+
+/// Whether subgroup window sums suit this adapter and device: a software adapter whose
+/// subgroups have at least 8 lanes, on a device created with `Features::SUBGROUP`. Real
+/// GPUs read a uniform at a loop index once for all lanes.
+pub fn subgroup_sums_fit(info: &wgpu::AdapterInfo, device_features: wgpu::Features) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+        && info.subgroup_min_size >= 8
+        && device_features.contains(wgpu::Features::SUBGROUP)
+}
+
+/// The device features the variant needs: subgroups on software adapters that have
+/// them, nothing else.
+pub fn workload_features(adapter: &wgpu::Adapter) -> wgpu::Features {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        adapter.features() & wgpu::Features::SUBGROUP
+    } else {
+        wgpu::Features::empty()
+    }
+}

@@ -1,0 +1,61 @@
+//! Links each kernel's WESL module (with its imports) into one WGSL string per variant,
+//! written to OUT_DIR as `<artifact>.wgsl` and included by src/lib.rs.
+
+use wesl::{ManglerKind, Wesl};
+
+/// Every WESL feature the modules test: each artifact sets all of them.
+const FEATURES: [&str; 4] = ["window", "subgroup_sums", "four_lanes", "render"];
+
+/// Links `root` (a module path such as `package::sim::rk4_step`) into `artifact` with
+/// the features in `on` enabled and the others disabled.
+fn link(root: &str, artifact: &str, on: &[&str]) {
+    let mut compiler = Wesl::new(".");
+    // Names stay as written (no module prefixes): the host sets pipeline constants and
+    // the tests look up structs by name. Modules must not declare the same name twice.
+    compiler.set_mangler(ManglerKind::None);
+    for feature in FEATURES {
+        compiler.set_feature(feature, on.contains(&feature));
+    }
+    let root = root
+        .parse()
+        .unwrap_or_else(|e| panic!("module path {root}: {e}"));
+    compiler.build_artifact(&root, artifact);
+}
+
+fn main() {
+    link("package::sim::rk4_step", "rk4_step", &[]);
+    for (subgroup_sums, four_lanes) in [(false, false), (false, true), (true, false), (true, true)]
+    {
+        let mut on = vec!["window"];
+        let mut name = String::from("rk4_window");
+        if subgroup_sums {
+            on.push("subgroup_sums");
+            name.push_str("_subgroup_sums");
+        }
+        if four_lanes {
+            on.push("four_lanes");
+            name.push_str("_four_lanes");
+        }
+        link("package::sim::rk4_window", &name, &on);
+    }
+    link("package::sim::window_plan", "window_plan", &[]);
+    link(
+        "package::sim::ball_contact_count",
+        "ball_contact_count",
+        &[],
+    );
+    link(
+        "package::sim::ball_contact_scatter",
+        "ball_contact_scatter",
+        &[],
+    );
+    link("package::sim::spawn_scan", "spawn_scan", &[]);
+    link("package::probe::accel_probe", "accel_probe", &[]);
+    link(
+        "package::render::fragments",
+        "render_fragments",
+        &["render"],
+    );
+    link("package::render::spheres", "render_spheres", &["render"]);
+    link("package::render::grid", "render_grid", &["render"]);
+}

@@ -1,0 +1,57 @@
+// The bomb of SPEC §2: its record and its one term `g_k`. GPU twin of
+// `crates/sim/src/bomb.rs`.
+
+// Keep in sync with `exploder_sim::Bomb` (crates/sim/src/bomb.rs): nine f32, 36 bytes,
+// in this order.
+struct Bomb {
+    ox: f32,
+    oy: f32,
+    oz: f32,
+    start: f32,
+    duration: f32,
+    a: f32,
+    b: f32,
+    c: f32,
+    expansion: f32,
+}
+
+// `p = +inf` is tested on the bits: shader compilers may assume floats are finite.
+fn is_inf(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7fffffffu) == 0x7f800000u;
+}
+
+// The largest f32: the reach limit of a bomb with `p = +inf` (every finite distance).
+const EVERYWHERE: f32 = 3.40282347e38;
+
+// The reach limit of a bomb of expansion `p` at age `delta`: `delta·p`, or EVERYWHERE.
+fn reach_limit(delta: f32, p: f32) -> f32 {
+    return select(delta * p, EVERYWHERE, is_inf(p));
+}
+
+// `g_k(t, q)` at one vertex: `diff · fade/(d·denom)`, `denom = a·d² + b·d + c`, where
+// `0 < d ≤ limit`, else 0 (`keep_where_in`, crates/sim/src/lanes.rs). A bomb that does
+// not push (fade 0, or skipped) adds ±0, which leaves a sum's bits unchanged.
+fn bomb_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limit: f32) -> vec3<f32> {
+    let diff = q - o;
+    let d = sqrt(diff.x * diff.x + diff.y * diff.y + diff.z * diff.z);
+    let denom = a * (d * d) + b * d + c;
+    let w = fade / (d * denom);
+    return diff * select(0.0, w, d > 0.0 && d <= limit);
+}
+
+// The per-vertex sums `G_i0`, `G_i1`, `G_i2` of a fragment (SPEC §2: the terms at its
+// vertices q0, q1, q2, summed in bomb order; `accel_block`'s `p0`, `p1`, `p2`).
+struct VertexSums {
+    g0: vec3<f32>,
+    g1: vec3<f32>,
+    g2: vec3<f32>,
+}
+
+// `s` plus one bomb's terms at the three vertices.
+fn add_bomb(s: VertexSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limit: f32) -> VertexSums {
+    return VertexSums(
+        s.g0 + bomb_term(q0, o, a, b, c, fade, limit),
+        s.g1 + bomb_term(q1, o, a, b, c, fade, limit),
+        s.g2 + bomb_term(q2, o, a, b, c, fade, limit),
+    );
+}

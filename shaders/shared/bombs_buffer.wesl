@@ -1,0 +1,38 @@
+// Bomb source of `rk4_step` and `accel_probe`: the bombs are read from the bomb buffer
+// (which the ball may have grown on the GPU) and tested for activity here. Twin of
+// `bomb_acceleration`'s bomb loop (crates/sim/src/rk4_step.rs).
+
+import package::shared::bomb::{Bomb, VertexSums, add_bomb, is_inf, reach_limit};
+
+@group(0) @binding(2) var<storage, read> bombs: array<Bomb>;
+
+// The bombs at one stage: time `t`, the first `n` bombs of the buffer.
+struct Stage {
+    t: f32,
+    n: u32,
+}
+
+// How many bombs the buffer holds of the `count` the kernel was told.
+fn buffer_bombs(count: u32) -> u32 {
+    return min(count, arrayLength(&bombs));
+}
+
+// The bombs' per-vertex sums at `q0`, `q1`, `q2`.
+fn bomb_sums(stage: Stage, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> VertexSums {
+    var s = VertexSums(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var k = 0u; k < stage.n; k++) {
+        let bomb = bombs[k];
+        let delta = stage.t - bomb.start;
+        // Uniform across the dispatch: every thread skips the same bombs.
+        if (delta < 0.0 || delta >= bomb.duration) {
+            continue;
+        }
+        if (!is_inf(bomb.expansion) && delta * bomb.expansion == 0.0) {
+            continue;
+        }
+        let fade = 1.0 - delta / bomb.duration;
+        let o = vec3<f32>(bomb.ox, bomb.oy, bomb.oz);
+        s = add_bomb(s, q0, q1, q2, o, bomb.a, bomb.b, bomb.c, fade, reach_limit(delta, bomb.expansion));
+    }
+    return s;
+}

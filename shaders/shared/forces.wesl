@@ -1,0 +1,26 @@
+// The force seam (SPEC §2): the per-vertex sums `G_ij` of a fragment at one stage, and
+// the acceleration the integrators compose from them. GPU twin of the CPU's force seam
+// (crates/sim/src). Each kernel links its own bomb source behind the same `Stage` and
+// `bomb_sums`: WESL feature `window` picks the planned window of `rk4_window`,
+// otherwise the bomb buffer of `rk4_step` and `accel_probe`.
+
+import package::shared::bomb::VertexSums;
+@publish @if(window) import package::shared::bombs_window::{Stage, bomb_sums};
+@publish @if(!window) import package::shared::bombs_buffer::{Stage, bomb_sums};
+
+// The f32 nearest 1/3, as the CPU's `1.0 / 3.0`.
+const ONE_THIRD: f32 = 0.333333343267;
+
+// `G_i0`, `G_i1`, `G_i2`: every force's terms at the vertices `q0`, `q1`, `q2` at
+// `stage`, summed per vertex. A new force adds its per-vertex terms here.
+fn vertex_sums(stage: Stage, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> VertexSums {
+    return bomb_sums(stage, q0, q1, q2);
+}
+
+// `A_i(t, x_i)` of the fragment with rest vertices r0, r1, r2 at displacement `x`: the
+// vertex sums added in vertex order, scaled by 1/3 (summing per vertex first makes two
+// identical bombs give exactly twice the push of one, SPEC §3 "sum").
+fn acceleration(stage: Stage, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
+    let g = vertex_sums(stage, r0 + x, r1 + x, r2 + x);
+    return ((g.g0 + g.g1) + g.g2) * ONE_THIRD;
+}

@@ -1,0 +1,108 @@
+// The fragment block layout of one chunk's buffers: the CPU's AoSoA blocks unchanged.
+// Keep in sync with `exploder_sim::fragments::{RestBlock, StateBlock}`: fragment i is
+// lane i % LANES of block i / LANES; a rest block is 9 rows of LANES f32 (row 3j + c is
+// component c of rest vertex j), a state block 3 rows of x then 3 rows of u.
+
+const LANES: u32 = 8u;
+const REST_FLOATS: u32 = 72u;
+const STATE_FLOATS: u32 = 48u;
+
+// Compute kernels bind the chunk in group 0; the render pipeline binds it read only in
+// group 1 (vertex shaders cannot write storage).
+@if(!render) @group(0) @binding(0) var<storage, read> rest: array<f32>;
+@if(!render) @group(0) @binding(1) var<storage, read_write> state: array<f32>;
+@if(render) @group(1) @binding(0) var<storage, read> rest: array<f32>;
+@if(render) @group(1) @binding(1) var<storage, read> state: array<f32>;
+
+// Rest vertex `j` of lane `l` of block `b`.
+fn rest_vertex(b: u32, l: u32, j: u32) -> vec3<f32> {
+    let base = b * REST_FLOATS + 3u * j * LANES + l;
+    return vec3<f32>(rest[base], rest[base + LANES], rest[base + 2u * LANES]);
+}
+
+// Row `row` (0: x, 3: u) of lane `l` of state block `b`, as a vector.
+fn state_rows(b: u32, l: u32, row: u32) -> vec3<f32> {
+    let base = b * STATE_FLOATS + row * LANES + l;
+    return vec3<f32>(state[base], state[base + LANES], state[base + 2u * LANES]);
+}
+
+// One fragment lane of the chunk: its rest vertices and state.
+struct Lane {
+    r0: vec3<f32>,
+    r1: vec3<f32>,
+    r2: vec3<f32>,
+    x: vec3<f32>,
+    u: vec3<f32>,
+}
+
+// A fragment's state after a step.
+struct Stepped {
+    x: vec3<f32>,
+    u: vec3<f32>,
+}
+
+fn load_lane(i: u32) -> Lane {
+    let b = i / LANES;
+    let l = i % LANES;
+    return Lane(
+        rest_vertex(b, l, 0u),
+        rest_vertex(b, l, 1u),
+        rest_vertex(b, l, 2u),
+        state_rows(b, l, 0u),
+        state_rows(b, l, 3u),
+    );
+}
+
+// Writes the state of fragment lane `i`.
+@if(!render)
+fn store_state(i: u32, x: vec3<f32>, u: vec3<f32>) {
+    let sb = (i / LANES) * STATE_FLOATS + i % LANES;
+    state[sb] = x.x;
+    state[sb + LANES] = x.y;
+    state[sb + 2u * LANES] = x.z;
+    state[sb + 3u * LANES] = u.x;
+    state[sb + 4u * LANES] = u.y;
+    state[sb + 5u * LANES] = u.z;
+}
+
+// The same buffers seen as vec4 rows, half a block row each: a block is REST_QUADS and
+// STATE_QUADS of them, row r of lanes 4h … 4h + 3 at 2r + h.
+const REST_QUADS: u32 = 18u;
+const STATE_QUADS: u32 = 12u;
+@if(!render) @group(0) @binding(0) var<storage, read> rest_quads: array<vec4<f32>>;
+@if(!render) @group(0) @binding(1) var<storage, read_write> state_quads: array<vec4<f32>>;
+
+// Fragment lane `i` of the chunk, read through the row view.
+@if(!render)
+fn load_lane_rows(i: u32) -> Lane {
+    let b = i / LANES;
+    let half = (i % LANES) / 4u;
+    let c = i % 4u;
+    var v: array<f32, 15>;
+    for (var r = 0u; r < 9u; r++) {
+        v[r] = rest_quads[b * REST_QUADS + r * 2u + half][c];
+    }
+    for (var r = 0u; r < 6u; r++) {
+        v[9u + r] = state_quads[b * STATE_QUADS + r * 2u + half][c];
+    }
+    return Lane(
+        vec3<f32>(v[0], v[1], v[2]),
+        vec3<f32>(v[3], v[4], v[5]),
+        vec3<f32>(v[6], v[7], v[8]),
+        vec3<f32>(v[9], v[10], v[11]),
+        vec3<f32>(v[12], v[13], v[14]),
+    );
+}
+
+// Writes the state of fragment lane `i` through the row view.
+@if(!render)
+fn store_lane_rows(i: u32, st: Stepped) {
+    let at = (i / LANES) * STATE_QUADS + ((i % LANES) / 4u);
+    let c = i % 4u;
+    state_quads[at][c] = st.x.x;
+    state_quads[at + 2u][c] = st.x.y;
+    state_quads[at + 4u][c] = st.x.z;
+    state_quads[at + 6u][c] = st.u.x;
+    state_quads[at + 8u][c] = st.u.y;
+    state_quads[at + 10u][c] = st.u.z;
+}

@@ -1,0 +1,38 @@
+// One RK4 step per fragment (SPEC §3), bombs read from the bomb buffer and tested for
+// activity here: used when the GPU may have spawned bombs the host does not know (ball
+// scenes), or too many bombs push at once for a window. Twin of `rk4_fragment`
+// (crates/sim/src/rk4_step.rs).
+
+import package::shared::bombs_buffer::{Stage, buffer_bombs};
+import package::shared::fragments::{LANES, load_lane, store_state};
+import package::shared::rk4::rk4_stages;
+import package::shared::step::{ChunkInfo, Control, StepParams, WORKGROUP, thread_index};
+
+@group(0) @binding(3) var<storage, read> control: Control;
+@group(0) @binding(4) var<uniform> step: StepParams;
+@group(0) @binding(5) var<uniform> chunk: ChunkInfo;
+
+// One thread per fragment lane.
+@compute @workgroup_size(WORKGROUP)
+fn rk4_step(
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    // Uniforms are read first, outside control flow (docs/performance.md).
+    let h = step.h;
+    let hh = step.hh;
+    let h6 = step.h6;
+    let t0 = step.t0;
+    let t_half = step.t_half;
+    let t1 = step.t1;
+    let lanes = chunk.blocks * LANES;
+    let n = buffer_bombs(control.bomb_count);
+    // Threads past the chunk's end step a copy of its last lane and store nothing.
+    let i = thread_index(wid, nwg, lid);
+    let f = load_lane(min(i, max(lanes, 1u) - 1u));
+    let st = rk4_stages(f, h, hh, h6, Stage(t0, n), Stage(t_half, n), Stage(t1, n));
+    if (i < lanes) {
+        store_state(i, st.x, st.u);
+    }
+}

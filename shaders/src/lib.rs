@@ -1,0 +1,93 @@
+//! Exploder's shaders: the WESL modules under `shaders/` (`shared/` modules, `sim/`
+//! compute kernels, `software/` driver variant, `render/` pipelines, `probe/` test
+//! kernel), linked by build.rs into one plain WGSL string per kernel and variant.
+//!
+//! Each kernel file holds one entry point named after the file.
+
+/// The linked WGSL of build.rs's artifact `$name`.
+macro_rules! linked {
+    ($name:literal) => {
+        include_str!(concat!(env!("OUT_DIR"), "/", $name, ".wgsl"))
+    };
+}
+
+/// The simulation kernels (`shaders/sim/`).
+pub mod sim {
+    /// `rk4_step`: one RK4 step per fragment over the bomb buffer.
+    pub const RK4_STEP: &str = linked!("rk4_step");
+    /// `window_plan`: the GPU's plan of one step for `rk4_window`.
+    pub const WINDOW_PLAN: &str = linked!("window_plan");
+    /// `ball_contact_count`: step 1 of a contact pass.
+    pub const BALL_CONTACT_COUNT: &str = linked!("ball_contact_count");
+    /// `ball_contact_scatter`: step 3 of a contact pass.
+    pub const BALL_CONTACT_SCATTER: &str = linked!("ball_contact_scatter");
+    /// `spawn_scan`: step 2 of a contact pass.
+    pub const SPAWN_SCAN: &str = linked!("spawn_scan");
+
+    /// `rk4_window` (up to 64 steps per dispatch over a planned window of bombs) with
+    /// the software variant's WESL features `subgroup_sums` and `four_lanes`
+    /// (`shaders/software/`) on or off.
+    pub fn rk4_window(subgroup_sums: bool, four_lanes: bool) -> &'static str {
+        match (subgroup_sums, four_lanes) {
+            (false, false) => linked!("rk4_window"),
+            (false, true) => linked!("rk4_window_four_lanes"),
+            (true, false) => linked!("rk4_window_subgroup_sums"),
+            (true, true) => linked!("rk4_window_subgroup_sums_four_lanes"),
+        }
+    }
+}
+
+/// `accel_probe` (`shaders/probe/`): the force seam's acceleration for a list of
+/// fragments, for tests and tools.
+pub const ACCEL_PROBE: &str = linked!("accel_probe");
+
+/// The render pipelines (`shaders/render/`), one module each.
+pub mod render {
+    /// `vs_fragments`, `fs_fragments`.
+    pub const FRAGMENTS: &str = linked!("render_fragments");
+    /// `vs_spheres`, `fs_spheres`, `fs_spheres_hidden`.
+    pub const SPHERES: &str = linked!("render_spheres");
+    /// `vs_grid`, `fs_grid`.
+    pub const GRID: &str = linked!("render_grid");
+}
+
+/// One linked module, for validation.
+#[derive(Clone, Copy, Debug)]
+pub struct Linked {
+    /// The artifact's name.
+    pub name: &'static str,
+    /// Its WGSL.
+    pub source: &'static str,
+    /// Whether it uses subgroup operations (validate with subgroup capabilities).
+    pub subgroups: bool,
+}
+
+/// Every linked module and variant.
+pub fn all() -> Vec<Linked> {
+    let plain = |name, source| Linked {
+        name,
+        source,
+        subgroups: false,
+    };
+    let mut out = vec![
+        plain("rk4_step", sim::RK4_STEP),
+        plain("window_plan", sim::WINDOW_PLAN),
+        plain("ball_contact_count", sim::BALL_CONTACT_COUNT),
+        plain("ball_contact_scatter", sim::BALL_CONTACT_SCATTER),
+        plain("spawn_scan", sim::SPAWN_SCAN),
+        plain("accel_probe", ACCEL_PROBE),
+        plain("render_fragments", render::FRAGMENTS),
+        plain("render_spheres", render::SPHERES),
+        plain("render_grid", render::GRID),
+    ];
+    for subgroup_sums in [false, true] {
+        for four_lanes in [false, true] {
+            out.push(Linked {
+                name: "rk4_window",
+                source: sim::rk4_window(subgroup_sums, four_lanes),
+                subgroups: subgroup_sums,
+            });
+        }
+    }
+    out
+}
