@@ -13,7 +13,8 @@ use exploder_sim::{Ball, Bomb, Simulation};
 use crate::chunk::FragmentChunk;
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
-use crate::kernels::{Kernels, RK4Variant};
+use crate::kernels::Kernels;
+use crate::variant::{KernelVariant, RK4Variant};
 use crate::layout::{Control, LANES};
 
 mod buffers;
@@ -42,7 +43,7 @@ pub struct GpuSimulation {
     limits: SimLimits,
     buffers: SimBuffers,
     /// Every bomb on the device, while the host knows them: from the upload until the
-    /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_steps`.
+    /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_window`.
     host_bombs: Option<Vec<Bomb>>,
     ball: Option<Ball>,
     step_size: f32,
@@ -55,15 +56,15 @@ pub struct GpuSimulation {
 }
 
 /// The RK4 kernels that `opts` asks for on `ctx`'s device: how dynamic windows are
-/// summed, and how many fragment lanes one `rk4_steps` thread takes.
+/// summed, and how many fragment lanes one `rk4_window` thread takes.
 fn kernels_for(ctx: &GpuContext, opts: &GpuOptions) -> Result<Arc<Kernels>, GpuError> {
-    let variant = if opts.subgroup_window && ctx.subgroup_window() {
-        RK4Variant::Subgroup
-    } else {
-        RK4Variant::Plain
-    };
-    let four_lanes = opts.four_lanes.unwrap_or(ctx.summary.is_software());
-    ctx.kernels(variant, four_lanes)
+    let variant = KernelVariant::choose(
+        ctx.summary.is_software(),
+        ctx.subgroup_window(),
+        opts.subgroup_window,
+        opts.four_lanes,
+    );
+    ctx.kernels(variant)
 }
 
 impl GpuSimulation {
@@ -110,12 +111,12 @@ impl GpuSimulation {
 
     /// How the RK4 module sums dynamic windows on this device.
     pub fn rk4_variant(&self) -> RK4Variant {
-        self.kernels.variant
+        self.kernels.variant.sums
     }
 
-    /// Whether `rk4_steps` takes four fragment lanes per thread.
+    /// Whether `rk4_window` takes four fragment lanes per thread.
     pub fn four_lanes(&self) -> bool {
-        self.kernels.four_lanes
+        self.kernels.variant.four_lanes
     }
 
     /// The fragment chunks, in fragment order (one unless the scene exceeds a binding).
@@ -123,7 +124,7 @@ impl GpuSimulation {
         &self.buffers.chunks
     }
 
-    /// The bomb buffer: given bombs, then spawned ones (`struct Bomb` of accel.wgsl).
+    /// The bomb buffer: given bombs, then spawned ones (`struct Bomb` of shaders/shared/bomb.wesl).
     pub fn bomb_buffer(&self) -> &wgpu::Buffer {
         &self.buffers.bombs
     }
@@ -155,7 +156,7 @@ impl GpuSimulation {
 
     /// Advances `n` steps: every step is RK4 for all chunks, then (when the ball exists
     /// at `t + h`) the contact pass chunk by chunk. While the host knows every bomb and
-    /// the ball is off, runs of up to 64 steps take one `rk4_steps` dispatch per chunk
+    /// the ball is off, runs of up to 64 steps take one `rk4_window` dispatch per chunk
     /// ([`crate::plan`]). Steps are batched into submissions ([`GpuOptions`]); nothing
     /// is read back unless the spawn capacity is bounded.
     /// Returns once the work is submitted, except on GL, where it waits batch by batch.

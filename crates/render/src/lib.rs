@@ -26,7 +26,7 @@
 //! | [`frame_loop`] | the frame loop of `exploder render` and the viewer's export: engine → frames → files |
 //! | [`compare`] | image differences with a tolerance |
 //!
-//! Shaders: `shaders/render_*.wgsl`.
+//! Shaders: `shaders/render/*.wesl`, linked by `exploder-shaders`.
 
 pub mod camera;
 pub mod compare;
@@ -57,7 +57,9 @@ pub use source::CpuFragments;
 pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 
-/// The WGSL source of every render pipeline, as compiled (for shader validation tests).
-pub fn shader_source() -> String {
-    pipelines::shader_source()
+/// The linked WGSL of the render pipelines, one module each (for shader validation
+/// tests): fragments, spheres, grid.
+pub fn shader_sources() -> [&'static str; 3] {
+    use exploder_shaders::render;
+    [render::FRAGMENTS, render::SPHERES, render::GRID]
 }

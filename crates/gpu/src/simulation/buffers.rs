@@ -13,7 +13,7 @@ use crate::kernels::Kernels;
 use crate::layout::{BOMB_BYTES, BallParams, Control, spawn_strengths};
 use crate::plan::PLAN_BYTES;
 
-/// `StepPlan` slots of the plan buffer: `rk4_steps` dispatches per submission at most.
+/// `StepPlan` slots of the plan buffer: `rk4_window` dispatches per submission at most.
 pub(super) const PLAN_SLOTS: usize = 8;
 
 /// The simulation's device buffers and bind groups.
@@ -27,13 +27,13 @@ pub(super) struct SimBuffers {
     pub control: wgpu::Buffer,
     /// One [`crate::layout::StepParams`] slot per single step of a submission.
     pub params: wgpu::Buffer,
-    /// [`PLAN_SLOTS`] host-made `StepPlan` slots of `rk4_steps`.
+    /// [`PLAN_SLOTS`] host-made `StepPlan` slots of `rk4_window`.
     pub plans: wgpu::Buffer,
-    /// `plan_window`'s bind group (its plan and indirect arguments), when
+    /// `window_plan`'s bind group (its plan and indirect arguments), when
     /// [`SimLimits::gpu_plans`]: then the steps whose bombs only the GPU knows get a
     /// GPU-made plan too.
     pub window_bind: Option<wgpu::BindGroup>,
-    /// Indirect arguments that `plan_window` writes: per chunk, `rk4_steps` then `rk4_step`.
+    /// Indirect arguments that `window_plan` writes: per chunk, `rk4_window` then `rk4_step`.
     pub window_args: wgpu::Buffer,
 }
 
@@ -43,8 +43,8 @@ struct Common {
     control: wgpu::Buffer,
     params: wgpu::Buffer,
     plans: wgpu::Buffer,
-    /// The one `StepPlan` that `plan_window` writes (storage there, uniform in
-    /// `rk4_steps`).
+    /// The one `StepPlan` that `window_plan` writes (storage there, uniform in
+    /// `rk4_window`).
     gpu_plan: wgpu::Buffer,
     /// The ball's parameters (zeros without a ball).
     ball: wgpu::Buffer,

@@ -58,12 +58,12 @@ pub struct SimLimits {
     /// True when the capacity is below "one bomb per hittable fragment": then spawning
     /// may overflow, and every batch ends with a readback of the count.
     pub bounded: bool,
-    /// Steps one `rk4_steps` dispatch takes at most; 0 when the device's uniform
+    /// Steps one `rk4_window` dispatch takes at most; 0 when the device's uniform
     /// bindings cannot hold a plan (every step then runs on `rk4_step`).
     pub max_fused_steps: u32,
     /// Steps per submission while steps run one by one (one parameter slot each).
     pub steps_per_submit: u32,
-    /// Steps per submission while `rk4_steps` can run (cheaper per step).
+    /// Steps per submission while `rk4_window` can run (cheaper per step).
     pub fused_steps_per_submit: u32,
     /// Workgroups per dispatch dimension at most; larger dispatches go 2D.
     pub max_dim: u32,
@@ -71,7 +71,7 @@ pub struct SimLimits {
     pub param_stride: u64,
     /// Bytes between plan slots.
     pub plan_stride: u64,
-    /// Whether the GPU plans the steps whose bombs only it knows (`plan_window`, then
+    /// Whether the GPU plans the steps whose bombs only it knows (`window_plan`, then
     /// indirect dispatches): needs indirect execution and fused steps.
     pub gpu_plans: bool,
 }

@@ -19,16 +19,16 @@ pub struct GpuOptions {
     pub steps_per_submit: u32,
     /// Fragment-steps per submission at most, so one submission stays short (well under
     /// a second on software drivers): large scenes get fewer steps per submission.
-    /// Steps of `rk4_steps` count [`FUSED_STEP_COST`] each.
+    /// Steps of `rk4_window` count [`FUSED_STEP_COST`] each.
     pub fragment_steps_per_submit: u64,
-    /// Steps one `rk4_steps` dispatch may take while the host knows every bomb (at most
+    /// Steps one `rk4_window` dispatch may take while the host knows every bomb (at most
     /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
     pub max_fused_steps: u32,
     /// Sums dynamic windows with subgroup broadcasts where
-    /// [`crate::GpuContext::subgroup_window`] says so ([`crate::kernels::RK4Variant::Subgroup`]);
-    /// `false` always uses [`crate::kernels::RK4Variant::Plain`] (tests compare the two).
+    /// [`crate::GpuContext::subgroup_window`] says so ([`crate::variant::RK4Variant::Subgroup`]);
+    /// `false` always uses [`crate::variant::RK4Variant::Plain`] (tests compare the two).
     pub subgroup_window: bool,
-    /// Whether `rk4_steps` takes four fragment lanes per thread (one vec4 load per
+    /// Whether `rk4_window` takes four fragment lanes per thread (one vec4 load per
     /// block row for four fragments) or one. `None`: four on software adapters, where
     /// every load is a loop over the SIMD lanes, one on GPUs, where it keeps fewer
     /// registers live.
@@ -50,7 +50,7 @@ impl Default for GpuOptions {
     }
 }
 
-/// What one step of `rk4_steps` costs against one of `rk4_step`, as a fraction
+/// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): state traffic dominates the one-step kernel on software
 /// drivers, so a submission may hold 8 times as many fused steps.
 pub const FUSED_STEP_COST: (u64, u64) = (1, 8);
