@@ -5,7 +5,7 @@
 
 use exploder_gpu::{GpuSimulation, probe_acceleration};
 use exploder_sim::Bomb;
-use exploder_sim::accel::fragment_acceleration;
+use exploder_sim::forces::fragment_acceleration;
 use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
 use exploder_tests::gpu::gpu;
 use glam::Vec3;

@@ -4,7 +4,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use exploder_sim::Ball;
-use exploder_sim::rk4_step::StageTimes;
+use exploder_sim::window_plan::StageTimes;
 
 /// Per-step parameters (a uniform bound with a dynamic offset, one slot per step).
 /// Keep in sync with `struct StepParams` in the shaders.

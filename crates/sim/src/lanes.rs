@@ -1,8 +1,12 @@
-//! `F8`: eight `f32` lanes with element-wise operations, the vocabulary of the CPU's
-//! hot loops. Every operation is a fixed loop over 8 lanes that the compiler turns into
-//! one SIMD instruction (one AVX register, two SSE/NEON registers), so the physics
-//! code reads like scalar code while running 8 fragments at once. Each lane computes
-//! exactly the IEEE operation the scalar code would, so results are bit-identical.
+//! The lane vocabulary of the CPU's hot loops: [`Lanes`], eight `f32` lanes with the
+//! IEEE operations the physics needs, and [`LaneVec3`], a vector of three lane rows.
+//!
+//! A SIMD body is written once, generic over `L: Lanes`, as a [`LaneKernel`], and run
+//! by [`run_dispatched`]: on x86-64 CPUs with AVX2 with one 256-bit instruction per
+//! operation (the private `avx2` module), elsewhere with the portable [`F8`], whose
+//! operations are fixed loops over 8 lanes that the compiler vectorises. Every
+//! implementation computes in each lane exactly the IEEE operation the scalar code
+//! would, so every path gives the same bits as the scalar reference.
 #![expect(
     clippy::needless_range_loop,
     reason = "indexed lane loops are what the vectoriser reads best, like GPU shader code"
@@ -12,7 +16,60 @@ use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 use crate::fragments::LANES;
 
-/// Eight lanes of `f32`.
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
+/// Eight `f32` lanes with element-wise IEEE `+ − × ÷ √` and a blend. Implementations
+/// must compute exactly the scalar operation in each lane (no FMA contraction, no
+/// approximate reciprocals), so that every SIMD path equals the scalar reference.
+pub trait Lanes:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
+{
+    /// All lanes `v`.
+    fn splat(v: f32) -> Self;
+    /// The lanes of one row of a block.
+    fn from_row(row: [f32; LANES]) -> Self;
+    /// The lanes as one row of a block.
+    fn to_row(self) -> [f32; LANES];
+    /// Lane-wise square root.
+    fn sqrt(self) -> Self;
+    /// `self` where `lo < d ≤ hi` (lane-wise on `d`; false for NaN), else `+0.0`: a
+    /// blend, not a branch.
+    fn keep_where_in(self, d: Self, lo: f32, hi: f32) -> Self;
+}
+
+/// A body over lanes, written once and run with the widest lanes the CPU has
+/// ([`run_dispatched`]) or with the portable ones ([`run_portable`]).
+pub trait LaneKernel {
+    /// What the body returns.
+    type Output;
+    /// The body. Implementations should be `#[inline(always)]`, so that it is compiled
+    /// inside the dispatching function with that function's target features.
+    fn run<L: Lanes>(self) -> Self::Output;
+}
+
+/// Runs `kernel` with AVX2 lanes where the CPU has AVX2, else with the portable [`F8`].
+#[inline]
+pub fn run_dispatched<K: LaneKernel>(kernel: K) -> K::Output {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU supports AVX2, checked on the line above.
+        return unsafe { avx2::run(kernel) };
+    }
+    run_portable(kernel)
+}
+
+/// Runs `kernel` with the portable [`F8`] lanes, compiled for several SIMD widths and
+/// picked at run time. Only the instruction selection differs between them: IEEE
+/// `+ − × ÷ √` give the same bits on every version (Rust does not contract to FMA).
+/// Public so that tests can check that the portable path equals the dispatched one.
+#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+avx", "aarch64+neon"))]
+pub fn run_portable<K: LaneKernel>(kernel: K) -> K::Output {
+    kernel.run::<F8>()
+}
+
+/// Eight lanes of `f32`, the portable [`Lanes`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
 pub struct F8(pub [f32; LANES]);
@@ -26,17 +83,6 @@ macro_rules! lanewise {
                 let mut r = [0.0; LANES];
                 for i in 0..LANES {
                     r[i] = self.0[i] $op o.0[i];
-                }
-                F8(r)
-            }
-        }
-        impl $trait<f32> for F8 {
-            type Output = F8;
-            #[inline(always)]
-            fn $method(self, o: f32) -> F8 {
-                let mut r = [0.0; LANES];
-                for i in 0..LANES {
-                    r[i] = self.0[i] $op o;
                 }
                 F8(r)
             }
@@ -56,16 +102,24 @@ impl AddAssign for F8 {
     }
 }
 
-impl F8 {
-    /// All lanes `v`.
+impl Lanes for F8 {
     #[inline(always)]
-    pub fn splat(v: f32) -> F8 {
+    fn splat(v: f32) -> F8 {
         F8([v; LANES])
     }
 
-    /// Lane-wise square root.
     #[inline(always)]
-    pub fn sqrt(self) -> F8 {
+    fn from_row(row: [f32; LANES]) -> F8 {
+        F8(row)
+    }
+
+    #[inline(always)]
+    fn to_row(self) -> [f32; LANES] {
+        self.0
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> F8 {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
             r[i] = self.0[i].sqrt();
@@ -73,19 +127,8 @@ impl F8 {
         F8(r)
     }
 
-    /// `scalar / self`, lane-wise.
     #[inline(always)]
-    pub fn recip_scaled(self, scalar: f32) -> F8 {
-        let mut r = [0.0; LANES];
-        for i in 0..LANES {
-            r[i] = scalar / self.0[i];
-        }
-        F8(r)
-    }
-
-    /// `self` where `lo < d ≤ hi` (lane-wise on `d`), else 0: a blend, not a branch.
-    #[inline(always)]
-    pub fn keep_where_in(self, d: F8, lo: f32, hi: f32) -> F8 {
+    fn keep_where_in(self, d: F8, lo: f32, hi: f32) -> F8 {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
             let keep = (d.0[i] > lo) & (d.0[i] <= hi);
@@ -95,11 +138,55 @@ impl F8 {
     }
 }
 
-/// A vector of 8 lanes: x, y and z rows.
-pub type V8 = [F8; 3];
+/// A 3-vector of lanes: the x, y and z rows of [`LANES`] vectors.
+///
+/// Its operations, like everything a SIMD body calls, are `#[inline(always)]` and use
+/// no closures: a closure is compiled as a function of its own unless the optimiser
+/// chooses to inline it, and outside the dispatching function it would lack the target
+/// features.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneVec3<L>(pub [L; 3]);
 
-/// `a + b·s` for each row.
-#[inline(always)]
-pub fn axpy(a: &V8, b: &V8, s: f32) -> V8 {
-    [a[0] + b[0] * s, a[1] + b[1] * s, a[2] + b[2] * s]
+impl<L: Lanes> LaneVec3<L> {
+    /// All lanes zero.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self([L::splat(0.0); 3])
+    }
+
+    /// The lanes of three rows of a block (x, y, z).
+    #[inline(always)]
+    pub fn from_rows(rows: &[[f32; LANES]; 3]) -> Self {
+        Self([
+            L::from_row(rows[0]),
+            L::from_row(rows[1]),
+            L::from_row(rows[2]),
+        ])
+    }
+
+    /// The lanes as three rows of a block.
+    #[inline(always)]
+    pub fn to_rows(self) -> [[f32; LANES]; 3] {
+        let [x, y, z] = self.0;
+        [x.to_row(), y.to_row(), z.to_row()]
+    }
+}
+
+impl<L: Lanes> Add for LaneVec3<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let [a, b] = [self.0, o.0];
+        Self([a[0] + b[0], a[1] + b[1], a[2] + b[2]])
+    }
+}
+
+impl<L: Lanes> Mul<f32> for LaneVec3<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: f32) -> Self {
+        let s = L::splat(s);
+        let [x, y, z] = self.0;
+        Self([x * s, y * s, z * s])
+    }
 }

@@ -3,28 +3,29 @@
 //! A pure-Rust implementation of the explosion model of `SPEC.md` (after the paper
 //! "Exploding Object via Particle System"): meshes are loaded ([`mesh`]), cut into
 //! `n²` rigid fragments per triangle ([`subdivide`]), pushed by point bombs
-//! ([`bomb`], [`accel`]) through a classical RK4 integrator ([`rk4_step`]) and hit by a
-//! ball that spawns explosions where it touches ([`ball_contact`]). Scenes are TOML
-//! files ([`scene`]).
+//! ([`bomb`], [`forces`]) through a classical RK4 integrator ([`rk4_step`], run over
+//! every fragment by [`rk4_window`] with the bombs of [`window_plan`]) and hit by a ball
+//! that spawns explosions where it touches ([`ball_contact`]). Scenes are TOML files
+//! ([`scene`]).
 //!
 //! Every module that has a WGSL kernel in `shaders/` carries the kernel's name and is
 //! written to read like it; it never shares code with the GPU path, so parity tests
 //! compare two independent implementations.
 
-pub mod accel;
 pub mod ball_contact;
 pub mod bomb;
 pub mod error;
+pub mod forces;
 pub mod fragments;
 pub mod lanes;
 pub mod mesh;
-#[cfg(target_arch = "x86_64")]
-mod rk4_avx2;
 pub mod rk4_step;
+pub mod rk4_window;
 pub mod scene;
 pub mod simulation;
 pub mod subdivide;
 pub mod synthetic;
+pub mod window_plan;
 
 pub use ball_contact::Ball;
 pub use bomb::Bomb;

@@ -4,7 +4,8 @@
 use crate::ball_contact::{Ball, ball_contact};
 use crate::bomb::Bomb;
 use crate::fragments::Fragments;
-use crate::rk4_step::{StageBombs, StageTimes, rk4_step};
+use crate::rk4_window::rk4_window;
+use crate::window_plan::{StageBombs, StageTimes};
 
 /// Fragments and everything that pushes them, advanced by fixed RK4 steps.
 #[derive(Clone, Debug)]
@@ -74,7 +75,7 @@ impl Simulation {
     pub fn step(&mut self) -> usize {
         let st = StageTimes::of_step(self.steps, self.step_size);
         self.stage.prepare(&self.bombs, &st);
-        rk4_step(&mut self.fragments, &self.stage, &st);
+        rk4_window(&mut self.fragments, &self.stage, &st);
         let spawned = match &self.ball {
             Some(ball) => ball_contact(&mut self.fragments, ball, st.t1, &mut self.bombs),
             None => 0,

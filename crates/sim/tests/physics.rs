@@ -1,11 +1,15 @@
 //! SPEC §2–4 oracles and properties of the CPU reference.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_sim::accel::{accel_block, active_bombs, fragment_acceleration};
+mod common;
+
+use common::Lcg;
 use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
+use exploder_sim::forces::{fragment_acceleration, fragment_acceleration_block};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::rk4_step::{StageBombs, StageTimes, rk4_fragment, rk4_step, rk4_step_portable};
+use exploder_sim::lanes::{F8, LaneVec3};
 use exploder_sim::synthetic::{oracle_bomb, oracle_fragment, oracle_simulation};
+use exploder_sim::window_plan::active_bombs;
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
 
@@ -111,81 +115,17 @@ fn sum_oracle_two_bombs_twice_one() {
         let (mut a1, mut a2) = (Vec::new(), Vec::new());
         active_bombs(&[b], t, &mut a1);
         active_bombs(&[b, b], t, &mut a2);
-        let x = [exploder_sim::lanes::F8::default(); 3];
-        let g1 = accel_block(&frags.rest[0], &x, &a1);
-        let g2 = accel_block(&frags.rest[0], &x, &a2);
+        let x = LaneVec3::<F8>::zero();
+        let g1 = fragment_acceleration_block(&frags.rest[0], &x, &a1);
+        let g2 = fragment_acceleration_block(&frags.rest[0], &x, &a2);
         for c in 0..3 {
-            assert_eq!(g2[c].0[0], 2.0 * g1[c].0[0]);
-            assert_eq!(g1[c].0[0], one[c], "block path equals the scalar reference");
+            assert_eq!(g2.0[c].0[0], 2.0 * g1.0[c].0[0]);
+            assert_eq!(
+                g1.0[c].0[0], one[c],
+                "block path equals the scalar reference"
+            );
         }
     }
-}
-
-/// A deterministic pseudo-random generator for the tests (no dependency).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
-    }
-    fn v(&mut self, s: f32) -> Vec3 {
-        Vec3::new(self.next() - 0.5, self.next() - 0.5, self.next() - 0.5) * s
-    }
-}
-
-#[test]
-fn block_step_equals_scalar_reference_bitwise() {
-    let mut rng = Lcg(7);
-    let tris: Vec<[Vec3; 3]> = (0..37)
-        .map(|_| {
-            let c = rng.v(2.0);
-            [c + rng.v(0.1), c + rng.v(0.1), c + rng.v(0.1)]
-        })
-        .collect();
-    let bombs: Vec<Bomb> = (0..3)
-        .map(|i| Bomb {
-            origin: rng.v(1.0).to_array(),
-            start: 0.01 * i as f32,
-            duration: 0.3,
-            a: rng.next(),
-            b: rng.next(),
-            c: 0.01 + rng.next(),
-            expansion: if i == 0 { f32::INFINITY } else { 3.0 },
-        })
-        .collect();
-    let mut frags = Fragments::from_triangles(&tris);
-    let mut portable = frags.clone();
-    let h = 1.0 / 240.0;
-    let mut stage = StageBombs::default();
-    for s in 0..40 {
-        let st = StageTimes::of_step(s, h);
-        let expected: Vec<(Vec3, Vec3)> = (0..tris.len())
-            .map(|i| {
-                rk4_fragment(
-                    &bombs,
-                    &st,
-                    &frags.rest_vertices(i),
-                    frags.displacement(i),
-                    frags.velocity(i),
-                )
-            })
-            .collect();
-        stage.prepare(&bombs, &st);
-        rk4_step(&mut frags, &stage, &st);
-        rk4_step_portable(&mut portable, &stage, &st);
-        assert_eq!(
-            frags.state, portable.state,
-            "SIMD dispatch and portable path, step {s}"
-        );
-        for (i, (x, u)) in expected.iter().enumerate() {
-            assert_eq!(frags.displacement(i), *x, "step {s} fragment {i}");
-            assert_eq!(frags.velocity(i), *u, "step {s} fragment {i}");
-        }
-    }
-    assert!(frags.velocity(0).length() > 0.0);
 }
 
 #[test]
