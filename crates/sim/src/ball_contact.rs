@@ -166,10 +166,13 @@ pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec
                 let i = bi * LANES + l;
                 debug_assert!(i < len, "padding lanes are flagged as hit");
                 let x = Vec3::new(sb.x[0][l], sb.x[1][l], sb.x[2][l]);
-                let r = [0, 1, 2]
-                    .map(|j| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]));
+                // Written out, not `array::map`: this loop is hot and the map is not
+                // reliably inlined.
+                let rest =
+                    |j: usize| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]);
+                let r = [rest(0), rest(1), rest(2)];
                 let n = (r[1] - r[0]).cross(r[2] - r[0]).normalize_or_zero();
-                let tri = r.map(|p| p + x);
+                let tri = [r[0] + x, r[1] + x, r[2] + x];
                 if let Some((q, push)) = contact(&tri, n, c, ball.radius, ball.velocity) {
                     *hb |= 1 << l;
                     for k in 0..3 {
