@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuSimulation, probe_acceleration};
-use exploder_sim::accel::fragment_acceleration;
+use exploder_sim::forces::fragment_acceleration;
 use exploder_sim::synthetic::{
     ORACLE_FADE_RATES, ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact,
     oracle_fade_tolerance, oracle_fragment, oracle_simulation, oracle_sum_bomb,
