@@ -43,6 +43,27 @@ pub enum SimError {
         /// Why the value is rejected.
         reason: String,
     },
+    /// A model names a file outside its own folder (see `mesh::LoadOptions`).
+    #[error("{}: {what} refers to {uri:?} outside the model's folder", path.display())]
+    OutsideFolder {
+        /// The model file.
+        path: PathBuf,
+        /// What names the file: `buffer 0`, `image 1`, `line 2: mtllib`.
+        what: String,
+        /// The reference as the model writes it.
+        uri: String,
+    },
+    /// The mesh holds more triangles than [`crate::mesh::LoadOptions::max_triangles`];
+    /// found before decoding them.
+    #[error("{}: the mesh has at least {at_least} triangles, over the limit of {limit}", path.display())]
+    TriangleLimit {
+        /// The mesh file.
+        path: PathBuf,
+        /// How many triangles were counted when the limit was passed.
+        at_least: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// The fragments would need more memory than the configured limit.
     #[error(
         "{}: {fragments} fragments would need {needed_mib:.1} MiB, over the limit of {limit_mib} MiB (raise simulation.memory_limit_mib or lower mesh.subdivision)",

@@ -16,6 +16,7 @@ pub mod ball_contact;
 pub mod bomb;
 pub mod error;
 pub mod fragments;
+pub mod fuzz_targets;
 pub mod lanes;
 pub mod mesh;
 #[cfg(target_arch = "x86_64")]

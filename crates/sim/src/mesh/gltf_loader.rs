@@ -14,6 +14,7 @@ use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 
 use super::Mesh;
+use super::files::{FileRef, LoadOptions};
 use crate::error::{Result, SimError};
 
 /// Size of the GLB file header: magic, version, length.
@@ -22,58 +23,75 @@ const GLB_HEADER: usize = 12;
 /// Node instances visited at most, against exponential blow-up in (invalid) node DAGs.
 const MAX_NODE_VISITS: usize = 1 << 20;
 
-/// Loads every triangle primitive of every mesh reachable from the default scene (or the
-/// first scene, or else all root nodes) with node transforms applied. Returns the mesh and
-/// how many primitive instances contributed triangles.
-pub(super) fn load(path: &Path) -> Result<(Mesh, usize)> {
-    let bytes = std::fs::read(path).map_err(|source| SimError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let err = |reason: String| SimError::mesh(path, reason);
+/// Reads the files a glTF names (its external buffers), already checked by the folder rule.
+pub(super) type ReadFile<'a> = dyn FnMut(&FileRef) -> Result<Vec<u8>> + 'a;
 
-    check_glb_header(&bytes).map_err(err)?;
-    let gltf = gltf::Gltf::from_slice_without_validation(&bytes)
+/// Loads every triangle primitive of every mesh reachable from the default scene (or the
+/// first scene, or else all root nodes) with node transforms applied, from the `.gltf` or
+/// `.glb` bytes of `model`. Returns the mesh and how many primitive instances contributed
+/// triangles.
+pub(super) fn parse(
+    bytes: &[u8],
+    model: &Path,
+    options: &LoadOptions,
+    read: &mut ReadFile<'_>,
+) -> Result<(Mesh, usize)> {
+    let err = |reason: String| SimError::mesh(model, reason);
+
+    check_glb_header(bytes).map_err(err)?;
+    let gltf = gltf::Gltf::from_slice_without_validation(bytes)
         .map_err(|e| err(format!("invalid glTF: {e}")))?;
     let gltf::Gltf { document, mut blob } = gltf;
     check_before_validation(document.as_json()).map_err(err)?;
     let document =
         gltf::Document::from_json(document.into_json()).map_err(|e| err(format!("{e}")))?;
 
-    let base = path.parent().unwrap_or_else(|| Path::new("."));
+    for image in document.images() {
+        // Images are never read, but a model naming a file outside its folder is refused
+        // all the same, so a later reader of textures cannot start leaking files.
+        // Other schemes and undecodable names stay as harmless as before: nothing fetches them.
+        if let gltf::image::Source::Uri { uri, .. } = image.source()
+            && let Err(e @ SimError::OutsideFolder { .. }) =
+                external(model, format!("image {}", image.index()), uri, options)
+        {
+            return Err(e);
+        }
+    }
     let mut buffers = Vec::new();
     for buffer in document.buffers() {
-        let i = buffer.index();
-        let source = buffer.source();
-        if let gltf::buffer::Source::Uri(uri) = source
-            && !uri.contains(':')
-            && !percent_decodes_to_utf8(uri)
-        {
+        let data = buffer_data(&buffer, model, options, &mut blob, read)?;
+        if data.len() < buffer.length() {
             return Err(err(format!(
-                "buffer {i}: URI {uri:?} does not decode to a UTF-8 file name"
-            )));
-        }
-        let data = gltf::buffer::Data::from_source_and_blob(source.clone(), Some(base), &mut blob)
-            .map_err(|e| {
-                let what = match source {
-                    gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
-                        format!("buffer {i} ({uri:?})")
-                    }
-                    _ => format!("buffer {i}"),
-                };
-                err(format!("{what}: {e}"))
-            })?;
-        if data.0.len() < buffer.length() {
-            return Err(err(format!(
-                "buffer {i} holds {} bytes but the file says it has {}",
-                data.0.len(),
+                "buffer {} holds {} bytes but the file says it has {}",
+                buffer.index(),
+                data.len(),
                 buffer.length()
             )));
         }
-        buffers.push(data.0);
+        buffers.push(data);
     }
 
-    let roots: Vec<gltf::Node<'_>> = match document
+    let roots = roots(&document);
+    let mut walk = Walk {
+        buffers: &buffers,
+        mesh: Mesh::default(),
+        objects: 0,
+        on_path: vec![false; document.nodes().len()],
+        visits: 0,
+        triangles: 0,
+        max_triangles: options.max_triangles,
+        model,
+    };
+    for node in roots {
+        walk.node(&node, Mat4::IDENTITY)?;
+    }
+    Ok((walk.mesh, walk.objects))
+}
+
+/// The nodes to start from: the default scene's, or the first scene's, or else every node
+/// that is no other node's child.
+fn roots(document: &gltf::Document) -> Vec<gltf::Node<'_>> {
+    match document
         .default_scene()
         .or_else(|| document.scenes().next())
     {
@@ -92,19 +110,67 @@ pub(super) fn load(path: &Path) -> Result<(Mesh, usize)> {
                 .filter(|n| !is_child.get(n.index()).copied().unwrap_or(false))
                 .collect()
         }
-    };
-
-    let mut walk = Walk {
-        buffers: &buffers,
-        mesh: Mesh::default(),
-        objects: 0,
-        on_path: vec![false; document.nodes().len()],
-        visits: 0,
-    };
-    for node in roots {
-        walk.node(&node, Mat4::IDENTITY).map_err(err)?;
     }
-    Ok((walk.mesh, walk.objects))
+}
+
+/// The bytes of one buffer: the GLB's binary chunk, a `data:` URI, or a file inside the
+/// model's folder.
+fn buffer_data(
+    buffer: &gltf::Buffer<'_>,
+    model: &Path,
+    options: &LoadOptions,
+    blob: &mut Option<Vec<u8>>,
+    read: &mut ReadFile<'_>,
+) -> Result<Vec<u8>> {
+    let i = buffer.index();
+    let source = buffer.source();
+    if let gltf::buffer::Source::Uri(uri) = source
+        && let Some(file) = external(model, format!("buffer {i}"), uri, options)?
+    {
+        return read(&file).map_err(|e| match e {
+            SimError::OutsideFolder { .. } => e,
+            e => SimError::mesh(model, format!("buffer {i} ({uri:?}): {e}")),
+        });
+    }
+    // With no folder given, `gltf` decodes `data:` URIs and takes the binary chunk, and
+    // never touches the file system.
+    gltf::buffer::Data::from_source_and_blob(source, None, blob)
+        .map(|d| d.0)
+        .map_err(|e| SimError::mesh(model, format!("buffer {i}: {e}")))
+}
+
+/// The file a URI names, resolved by the folder rule; `None` for a `data:` URI. Relative
+/// URIs are percent-decoded (as `gltf` does), `file:` URIs too.
+fn external(
+    model: &Path,
+    what: String,
+    uri: &str,
+    options: &LoadOptions,
+) -> Result<Option<FileRef>> {
+    if uri.starts_with("data:") {
+        return Ok(None);
+    }
+    let encoded = if uri.contains(':') {
+        let Some(rest) = uri
+            .strip_prefix("file://")
+            .or_else(|| uri.strip_prefix("file:"))
+        else {
+            return Err(SimError::mesh(
+                model,
+                format!("{what}: URI {uri:?} has an unsupported scheme (only data: and files)"),
+            ));
+        };
+        rest
+    } else {
+        uri
+    };
+    let Some(path) = percent_decode(encoded) else {
+        return Err(SimError::mesh(
+            model,
+            format!("{what}: URI {uri:?} does not decode to a UTF-8 file name"),
+        ));
+    };
+    FileRef::resolve(model, what, uri, &path, options).map(Some)
 }
 
 /// A GLB's header must be whole and its length must fit the file; `gltf` would otherwise
@@ -159,8 +225,8 @@ fn check_before_validation(root: &gltf::json::Root) -> std::result::Result<(), S
     Ok(())
 }
 
-/// Whether percent-decoding `uri` (as the `urlencoding` crate does it) gives valid UTF-8.
-fn percent_decodes_to_utf8(uri: &str) -> bool {
+/// `uri` percent-decoded (as the `urlencoding` crate does it), if that gives UTF-8.
+fn percent_decode(uri: &str) -> Option<String> {
     let b = uri.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
@@ -177,7 +243,7 @@ fn percent_decodes_to_utf8(uri: &str) -> bool {
             i += 1;
         }
     }
-    std::str::from_utf8(&out).is_ok()
+    String::from_utf8(out).ok()
 }
 
 /// Depth-first traversal state.
@@ -187,26 +253,33 @@ struct Walk<'b> {
     objects: usize,
     on_path: Vec<bool>,
     visits: usize,
+    /// Triangles declared so far (with degenerate ones), against `max_triangles`.
+    triangles: u64,
+    max_triangles: u64,
+    model: &'b Path,
 }
 
 impl Walk<'_> {
-    fn node(&mut self, node: &gltf::Node<'_>, parent: Mat4) -> std::result::Result<(), String> {
+    fn node(&mut self, node: &gltf::Node<'_>, parent: Mat4) -> Result<()> {
+        let err = |reason: String| SimError::mesh(self.model, reason);
         let idx = node.index();
         self.visits += 1;
         if self.visits > MAX_NODE_VISITS {
-            return Err(format!(
+            return Err(err(format!(
                 "the node hierarchy has more than {MAX_NODE_VISITS} node instances"
-            ));
+            )));
         }
         if self.on_path.get(idx).copied().unwrap_or(false) {
-            return Err(format!(
+            return Err(err(format!(
                 "node {idx} is its own ancestor (the node hierarchy has a cycle)"
-            ));
+            )));
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
-                self.primitive(&mesh, &prim, world)?;
+                self.count_triangles(&prim)?;
+                self.primitive(&mesh, &prim, world)
+                    .map_err(|reason| SimError::mesh(self.model, reason))?;
             }
         }
         if let Some(flag) = self.on_path.get_mut(idx) {
@@ -217,6 +290,26 @@ impl Walk<'_> {
         }
         if let Some(flag) = self.on_path.get_mut(idx) {
             *flag = false;
+        }
+        Ok(())
+    }
+
+    /// Adds the triangles `prim` declares (degenerate ones too) and refuses them, before
+    /// anything is decoded, past the limit the scene's memory allows.
+    fn count_triangles(&mut self, prim: &gltf::Primitive<'_>) -> Result<()> {
+        let vertices = match prim.indices() {
+            Some(acc) => acc.count(),
+            None => prim
+                .get(&gltf::Semantic::Positions)
+                .map_or(0, |a| a.count()),
+        };
+        self.triangles = self.triangles.saturating_add(vertices as u64 / 3);
+        if self.triangles > self.max_triangles {
+            return Err(SimError::TriangleLimit {
+                path: self.model.to_owned(),
+                at_least: self.triangles,
+                limit: self.max_triangles,
+            });
         }
         Ok(())
     }

@@ -1,13 +1,77 @@
 //! Triangle meshes: loading (OBJ, glTF/GLB), validation and normalisation (SPEC §1).
 
+pub(crate) mod files;
 mod gltf_loader;
 mod obj_loader;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
 use crate::error::{Result, SimError};
+
+pub use files::{
+    DEFAULT_MAX_FILE_BYTES, FileRef, LoadOptions, lexically_inside, read_capped, read_ref,
+};
+
+/// The name in errors of a mesh loaded from memory.
+pub const IN_MEMORY: &str = "<memory>";
+
+/// The mesh formats, chosen by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Wavefront `.obj`.
+    Obj,
+    /// glTF 2.0, `.gltf` or `.glb`.
+    Gltf,
+}
+
+impl Format {
+    /// The format of `path` by its extension, or the error that names the file.
+    pub fn of(path: &Path) -> Result<Format> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        match ext.as_str() {
+            "obj" => Ok(Format::Obj),
+            "gltf" | "glb" => Ok(Format::Gltf),
+            _ => Err(SimError::mesh(
+                path,
+                format!("unsupported mesh format {ext:?}: expected .obj, .gltf or .glb"),
+            )),
+        }
+    }
+}
+
+/// Loads OBJ text from memory (named [`IN_MEMORY`] in errors), as [`Mesh::load`] does.
+/// `mtllib` names are checked by the folder rule of `options` and never read.
+pub fn load_obj_bytes(bytes: &[u8], options: &LoadOptions) -> Result<(Mesh, LoadReport)> {
+    let path = Path::new(IN_MEMORY);
+    let (mesh, objects) = obj_loader::parse(bytes, path, options)?;
+    mesh.validated(path, objects)
+}
+
+/// Loads a `.gltf` or `.glb` from memory (named [`IN_MEMORY`] in errors), as
+/// [`Mesh::load`] does; external buffers come from `files`, which gets each path after the
+/// folder rule of `options` (relative and without `..` when inside) and returns its bytes,
+/// or `None` for a missing file.
+pub fn load_gltf_bytes(
+    bytes: &[u8],
+    options: &LoadOptions,
+    files: &dyn Fn(&Path) -> Option<Vec<u8>>,
+) -> Result<(Mesh, LoadReport)> {
+    let path = Path::new(IN_MEMORY);
+    let mut read = |file: &FileRef| {
+        files(&file.path).ok_or_else(|| SimError::Io {
+            path: PathBuf::from(&file.path),
+            source: std::io::ErrorKind::NotFound.into(),
+        })
+    };
+    let (mesh, objects) = gltf_loader::parse(bytes, path, options, &mut read)?;
+    mesh.validated(path, objects)
+}
 
 /// An indexed triangle mesh in world space.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -32,22 +96,23 @@ pub struct LoadReport {
 }
 
 impl Mesh {
-    /// Loads an `.obj`, `.gltf` or `.glb` file (by extension), validates it and drops
-    /// degenerate triangles.
+    /// Loads an `.obj`, `.gltf` or `.glb` file (by extension) with the default
+    /// [`LoadOptions`], validates it and drops degenerate triangles.
     pub fn load(path: &Path) -> Result<(Mesh, LoadReport)> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .unwrap_or_default();
-        let (mesh, objects) = match ext.as_str() {
-            "obj" => obj_loader::load(path)?,
-            "gltf" | "glb" => gltf_loader::load(path)?,
-            _ => {
-                return Err(SimError::mesh(
-                    path,
-                    format!("unsupported mesh format {ext:?}: expected .obj, .gltf or .glb"),
-                ));
+        Self::load_with(path, &LoadOptions::default())
+    }
+
+    /// [`Mesh::load`] with the folder rule and caps of `options`: the file (and each
+    /// external buffer) must be a regular file within the size limit, checked before it is
+    /// opened, and files it names must stay inside its folder.
+    pub fn load_with(path: &Path, options: &LoadOptions) -> Result<(Mesh, LoadReport)> {
+        let format = Format::of(path)?;
+        let bytes = read_capped(path, options.max_file_bytes)?;
+        let (mesh, objects) = match format {
+            Format::Obj => obj_loader::parse(&bytes, path, options)?,
+            Format::Gltf => {
+                let mut read = |file: &FileRef| read_ref(path, file, options);
+                gltf_loader::parse(&bytes, path, options, &mut read)?
             }
         };
         mesh.validated(path, objects)

@@ -16,12 +16,12 @@ use std::path::Path;
 use glam::Vec3;
 
 use super::Mesh;
+use super::files::{FileRef, LoadOptions};
 use crate::error::{Result, SimError};
 
 /// Statements of the OBJ format that carry nothing a triangle mesh needs; they are skipped.
 const IGNORED_STATEMENTS: &[&str] = &[
     "s",
-    "mtllib",
     "usemtl",
     "vp",
     "l",
@@ -49,29 +49,40 @@ const IGNORED_STATEMENTS: &[&str] = &[
     "d_interp",
     "shadow_obj",
     "trace_obj",
-    "maplib",
     "usemap",
     "call",
     "csh",
 ];
 
-/// Loads every model of an OBJ file into one mesh. Returns the mesh and how many models
-/// (split by `o`/`g` statements) contributed triangles.
-pub(super) fn load(path: &Path) -> Result<(Mesh, usize)> {
-    let bytes = std::fs::read(path).map_err(|source| SimError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+/// Statements that name other files (material and texture libraries). They are never
+/// read, but must stay inside the model's folder all the same.
+const FILE_STATEMENTS: &[&str] = &["mtllib", "maplib"];
+
+/// Loads every model of the OBJ text `bytes` of the file `path` into one mesh. Returns the
+/// mesh and how many models (split by `o`/`g` statements) contributed triangles.
+pub(super) fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<(Mesh, usize)> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
         SimError::mesh(
             path,
             format!(
                 "not an OBJ text file: invalid UTF-8 at byte {}",
-                e.utf8_error().valid_up_to()
+                e.valid_up_to()
             ),
         )
     })?;
-    let clean = sanitize(&text).map_err(|reason| SimError::mesh(path, reason))?;
+    let (total, triangles) = count(text);
+    if triangles > options.max_triangles {
+        return Err(SimError::TriangleLimit {
+            path: path.to_owned(),
+            at_least: triangles,
+            limit: options.max_triangles,
+        });
+    }
+    let (clean, files) = sanitize(text, total).map_err(|reason| SimError::mesh(path, reason))?;
+    for (lineno, keyword, name) in files {
+        let what = format!("line {lineno}: {keyword}");
+        FileRef::resolve(path, what, name, name, options)?;
+    }
 
     let options = tobj::LoadOptions {
         triangulate: true,
@@ -138,20 +149,35 @@ struct Counts {
     vn: usize,
 }
 
-/// Checks the whole file and returns the clean copy that `tobj` reads (see the module docs),
-/// or what is wrong, starting with the line number.
-fn sanitize(text: &str) -> std::result::Result<String, String> {
-    // Positive indices may refer forward, so the totals come first.
+/// The indexable elements of the file, and the triangles its faces make (one per face
+/// vertex past the second), counted before anything is built.
+fn count(text: &str) -> (Counts, u64) {
     let mut total = Counts::default();
+    let mut triangles = 0u64;
     for line in text.lines() {
-        match line.split_whitespace().next() {
+        let mut words = line.split_whitespace();
+        match words.next() {
             Some("v") => total.v += 1,
             Some("vt") => total.vt += 1,
             Some("vn") => total.vn += 1,
+            Some("f") => triangles += words.count().saturating_sub(2) as u64,
             _ => {}
         }
     }
+    (total, triangles)
+}
 
+/// A file named by a statement: line number, keyword, file name.
+type NamedFile<'t> = (usize, &'t str, &'t str);
+
+/// Checks the whole file and returns the clean copy that `tobj` reads (see the module docs)
+/// and the files it names, or what is wrong, starting with the line number. Positive
+/// indices may refer forward, so `total` counts the whole file first.
+fn sanitize(
+    text: &str,
+    total: Counts,
+) -> std::result::Result<(String, Vec<NamedFile<'_>>), String> {
+    let mut files = Vec::new();
     let mut seen = Counts::default();
     // All positions go first: `tobj` keeps one position list for the whole file, and faces
     // are rewritten with absolute indices, so this keeps forward references working.
@@ -209,6 +235,9 @@ fn sanitize(text: &str) -> std::result::Result<String, String> {
                 out.push_str(line.trim_start());
                 out.push('\n');
             }
+            k if FILE_STATEMENTS.contains(&k) => {
+                files.extend(args.iter().map(|name| (lineno, k, *name)));
+            }
             k if IGNORED_STATEMENTS.contains(&k) => {}
             other => {
                 return Err(at(format!(
@@ -218,7 +247,7 @@ fn sanitize(text: &str) -> std::result::Result<String, String> {
         }
     }
     positions.push_str(&out);
-    Ok(positions)
+    Ok((positions, files))
 }
 
 /// Parses the arguments of a `v` statement: `x y z`, optionally followed by a weight `w`

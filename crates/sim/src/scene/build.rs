@@ -9,7 +9,7 @@ use crate::ball_contact::Ball;
 use crate::bomb::Bomb;
 use crate::error::{Result, SimError};
 use crate::fragments::BYTES_PER_FRAGMENT;
-use crate::mesh::{LoadReport, Mesh};
+use crate::mesh::{LoadOptions, LoadReport, Mesh};
 use crate::simulation::Simulation;
 use crate::subdivide::{fragments_per_triangle, subdivide};
 
@@ -30,20 +30,26 @@ pub struct BuiltScene {
     pub simulation: Simulation,
 }
 
-pub(super) fn build(loaded: &LoadedScene) -> Result<BuiltScene> {
+pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<BuiltScene> {
     let scene = &loaded.scene;
     let mesh_path = loaded.mesh_path();
-    let (mut mesh, report) = Mesh::load(&mesh_path)?;
-    let fragments = report.triangles as u64 * fragments_per_triangle(scene.mesh.subdivision);
-    let needed = fragments as f64 * BYTES_PER_FRAGMENT;
-    let limit = scene.simulation.memory_limit_mib;
-    if needed > (limit as f64) * 1024.0 * 1024.0 {
-        return Err(SimError::MemoryLimit {
-            path: loaded.path.clone(),
-            fragments,
-            needed_mib: needed / (1024.0 * 1024.0),
-            limit_mib: limit,
-        });
+    let budget = MemoryBudget {
+        scene: loaded,
+        per_triangle: fragments_per_triangle(scene.mesh.subdivision),
+    };
+    let triangles = budget.max_triangles();
+    let options = LoadOptions {
+        max_triangles: options.max_triangles.min(triangles),
+        ..options.clone()
+    };
+    let (mut mesh, report) = match Mesh::load_with(&mesh_path, &options) {
+        Err(SimError::TriangleLimit { at_least, .. }) if at_least > triangles => {
+            return Err(budget.error(at_least));
+        }
+        r => r?,
+    };
+    if !budget.fits(report.triangles as u64) {
+        return Err(budget.error(report.triangles as u64));
     }
     if scene.mesh.normalize {
         mesh.normalize();
@@ -56,6 +62,50 @@ pub(super) fn build(loaded: &LoadedScene) -> Result<BuiltScene> {
         mesh_path,
         simulation: Simulation::new(frags, bombs, ball, scene.step_size()),
     })
+}
+
+/// The fragments' share of `simulation.memory_limit_mib`, counted in mesh triangles so
+/// that a mesh too big for it is refused before it is decoded and subdivided.
+struct MemoryBudget<'a> {
+    scene: &'a LoadedScene,
+    /// Fragments per triangle, `n²`.
+    per_triangle: u64,
+}
+
+impl MemoryBudget<'_> {
+    fn limit_bytes(&self) -> f64 {
+        self.scene.scene.simulation.memory_limit_mib as f64 * 1024.0 * 1024.0
+    }
+
+    fn needed_bytes(&self, triangles: u64) -> f64 {
+        triangles.saturating_mul(self.per_triangle) as f64 * BYTES_PER_FRAGMENT
+    }
+
+    fn fits(&self, triangles: u64) -> bool {
+        self.needed_bytes(triangles) <= self.limit_bytes()
+    }
+
+    /// The most triangles that fit, by the same sum as [`MemoryBudget::fits`].
+    fn max_triangles(&self) -> u64 {
+        let per = self.per_triangle as f64 * BYTES_PER_FRAGMENT;
+        let mut t = (self.limit_bytes() / per) as u64;
+        while t > 0 && !self.fits(t) {
+            t -= 1;
+        }
+        while t < u64::MAX && self.fits(t + 1) {
+            t += 1;
+        }
+        t
+    }
+
+    fn error(&self, triangles: u64) -> SimError {
+        SimError::MemoryLimit {
+            path: self.scene.path.clone(),
+            fragments: triangles.saturating_mul(self.per_triangle),
+            needed_mib: self.needed_bytes(triangles) / (1024.0 * 1024.0),
+            limit_mib: self.scene.scene.simulation.memory_limit_mib,
+        }
+    }
 }
 
 impl BombSpec {

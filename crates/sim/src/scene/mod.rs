@@ -16,6 +16,11 @@ use serde::{Deserialize, Serialize};
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
 
 use crate::error::{Result, SimError};
+use crate::mesh::LoadOptions;
+use crate::mesh::files::{ReadError, read_regular_file};
+
+/// The largest scene file read: far above any hand-written or saved scene.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 /// A whole scene, as in the TOML file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -346,11 +351,25 @@ impl Scene {
 }
 
 impl LoadedScene {
-    /// Reads, parses and validates a scene file.
+    /// Reads, parses and validates a scene file: a regular file of at most
+    /// [`MAX_SCENE_BYTES`], checked before it is opened.
     pub fn load(path: &Path) -> Result<LoadedScene> {
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
+        let bytes = read_regular_file(path, MAX_SCENE_BYTES, "scene").map_err(|e| match e {
+            ReadError::Io(source) => SimError::Io {
+                path: path.to_owned(),
+                source,
+            },
+            ReadError::Refused(reason) => SimError::SceneParse {
+                path: path.to_owned(),
+                reason,
+            },
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| SimError::SceneParse {
             path: path.to_owned(),
-            source,
+            reason: format!(
+                "not a text file: invalid UTF-8 at byte {}",
+                e.utf8_error().valid_up_to()
+            ),
         })?;
         Ok(LoadedScene {
             scene: Scene::from_toml_str(&text, path)?,
@@ -358,7 +377,9 @@ impl LoadedScene {
         })
     }
 
-    /// The mesh file, resolved against the scene file's folder.
+    /// The mesh file, resolved against the scene file's folder. It may lie anywhere
+    /// (absolute, or `..` out of the folder): the scene is the user's own file, and the
+    /// folder rule applies to what the mesh names in turn.
     pub fn mesh_path(&self) -> PathBuf {
         let dir = self.path.parent().unwrap_or_else(|| Path::new(""));
         dir.join(&self.scene.mesh.path)
@@ -367,6 +388,12 @@ impl LoadedScene {
     /// Loads the mesh, checks the memory limit, subdivides and returns the simulation
     /// at time 0.
     pub fn build(&self) -> Result<BuiltScene> {
-        build::build(self)
+        self.build_with(&LoadOptions::default())
+    }
+
+    /// [`LoadedScene::build`] with the mesh read under `options`; the memory limit also
+    /// caps the triangles read (see [`LoadOptions::max_triangles`]).
+    pub fn build_with(&self, options: &LoadOptions) -> Result<BuiltScene> {
+        build::build(self, options)
     }
 }
