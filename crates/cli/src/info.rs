@@ -13,6 +13,9 @@ pub struct InfoArgs {
     /// Subdivision level to count fragments for (meshes only; scenes use theirs).
     #[arg(short = 'n', long, default_value_t = 1)]
     pub subdivision: u32,
+    /// How meshes are read (`--allow-outside-paths`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
 }
 
 /// Prints the load report.
@@ -25,7 +28,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         let loaded = LoadedScene::load(&args.file)?;
         let s = &loaded.scene;
         let mesh_path = loaded.mesh_path();
-        let (mesh, report) = Mesh::load(&mesh_path)?;
+        let (mesh, report) = Mesh::load_with(&mesh_path, &args.load.options())?;
         println!("scene        {}", args.file.display());
         print_mesh(&mesh_path, &mesh, &report, s.mesh.subdivision);
         println!("normalize    {}", s.mesh.normalize);
@@ -52,7 +55,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             None => println!("ball         none"),
         }
     } else {
-        let (mesh, report) = Mesh::load(&args.file)?;
+        let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
         print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
     }
     Ok(())

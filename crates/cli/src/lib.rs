@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod engine;
 pub mod info;
+pub mod load_args;
 pub mod obj_dump;
 pub mod render_cmd;
 pub mod simulate;

@@ -67,6 +67,9 @@ pub struct RenderArgs {
     /// Graphics backend: vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).
     #[arg(long)]
     pub backend: Option<String>,
+    /// How meshes are read (`--allow-outside-paths`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
 }
 
 /// Parses `--samples`: 1 or 4.
@@ -190,7 +193,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let loaded = LoadedScene::load(&args.scene)?;
     let plan = plan(args, &loaded)?;
     check_outputs(args, &plan)?;
-    let built = loaded.build()?;
+    let built = loaded.build_with(&args.load.options())?;
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,

@@ -27,6 +27,9 @@ pub struct SimulateArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// How meshes are read (`--allow-outside-paths`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
 }
 
 /// Runs the scene and prints the summary.
@@ -39,7 +42,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let built = loaded.build()?;
+    let built = loaded.build_with(&args.load.options())?;
     let steps = loaded.scene.steps_until(until);
     let mut engine = Engine::new(args.engine, args.backend.as_deref(), &built.simulation)?;
     let fragments = built.simulation.fragments.len();
