@@ -119,6 +119,11 @@ fn gltf_corpus() {
             format!("<memory>: {what} refers to {uri:?} outside the model's folder")
         );
     }
+    // Found by the fuzzer: `gltf::Image::source` panicked on an image with no URI.
+    assert_eq!(
+        error_of(&results, "crash_image_without_source.gltf").to_string(),
+        "<memory>: buffer 0 holds 48 bytes but the file says it has 96"
+    );
     let e = error_of(&results, "oversized_accessor.gltf").to_string();
     assert!(
         e.contains(

@@ -46,13 +46,14 @@ pub(super) fn parse(
     let document =
         gltf::Document::from_json(document.into_json()).map_err(|e| err(format!("{e}")))?;
 
-    for image in document.images() {
-        // Images are never read, but a model naming a file outside its folder is refused
-        // all the same, so a later reader of textures cannot start leaking files.
-        // Other schemes and undecodable names stay as harmless as before: nothing fetches them.
-        if let gltf::image::Source::Uri { uri, .. } = image.source()
+    // Images are never read, but a model naming a file outside its folder is refused all
+    // the same, so a later reader of textures cannot start leaking files. Other schemes and
+    // undecodable names stay as harmless as before: nothing fetches them. The JSON is read
+    // directly: `gltf::Image::source` panics on an image with neither URI nor MIME type.
+    for (i, image) in document.as_json().images.iter().enumerate() {
+        if let Some(uri) = &image.uri
             && let Err(e @ SimError::OutsideFolder { .. }) =
-                external(model, format!("image {}", image.index()), uri, options)
+                external(model, format!("image {i}"), uri, options)
         {
             return Err(e);
         }
