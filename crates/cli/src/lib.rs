@@ -8,6 +8,7 @@
 
 pub mod bench;
 pub mod info;
+pub mod load_args;
 pub mod obj_dump;
 pub mod render_cmd;
 pub mod simulate;

@@ -63,6 +63,9 @@ pub struct RenderArgs {
     /// Graphics backend: vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).
     #[arg(long)]
     pub backend: Option<String>,
+    /// How meshes are read (`--allow-outside-paths`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
 }
 
 /// Parses `--samples`: 1 or 4.
@@ -172,7 +175,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     // Refused before the mesh is built (the frame loop checks again before it renders).
     check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), args.overwrite)
         .map_err(loop_error)?;
-    let built = loaded.build()?;
+    let built = loaded.build_with(&args.load.options())?;
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,

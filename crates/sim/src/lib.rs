@@ -17,6 +17,7 @@ pub mod bomb;
 pub mod error;
 pub mod forces;
 pub mod fragments;
+pub mod fuzz_targets;
 pub mod lanes;
 pub mod mesh;
 pub mod rk4_step;
