@@ -86,16 +86,35 @@ pub fn ui(
         action = Some(FileAction::Save(PathBuf::from(fields.save.trim())));
     }
     let running = export.is_some_and(|p| !p.finished);
+    // After a refusal because frames exist, the same folder's button replaces them.
+    let export_dir = PathBuf::from(fields.export_dir.trim());
+    let replace = export.is_some_and(|p| p.refused && p.dir == export_dir);
+    let (button, tip) = if replace {
+        (
+            "Replace",
+            "Render every frame again, replacing the frames in this folder",
+        )
+    } else {
+        (
+            "Export",
+            "Render every frame of the animation to PNG files in this folder, in the background",
+        )
+    };
     ui.add_enabled_ui(!running, |ui| {
         if path_row(
             ui,
             "export to",
             &mut fields.export_dir,
             "folder for frame_00000.png …",
-            "Export",
-            "Render every frame of the animation to PNG files in this folder, in the background",
+            button,
+            tip,
         ) {
-            action = Some(FileAction::Export(PathBuf::from(fields.export_dir.trim())));
+            let dir = PathBuf::from(fields.export_dir.trim());
+            action = Some(if replace && dir == export_dir {
+                FileAction::ExportReplacing(dir)
+            } else {
+                FileAction::Export(dir)
+            });
         }
     });
     if let Some(p) = export {
@@ -118,14 +137,6 @@ pub fn ui(
             }
             if running && ui.button("Cancel").clicked() {
                 action = Some(FileAction::CancelExport);
-            }
-            if p.refused
-                && ui
-                    .button("Replace")
-                    .on_hover_text("Export again, replacing the frames in the folder")
-                    .clicked()
-            {
-                action = Some(FileAction::ExportReplacing(p.dir.clone()));
             }
         });
     }
