@@ -14,6 +14,7 @@ use exploder_render::frame_loop::{FrameJob, FrameLoopError, FrameProgress, rende
 use exploder_render::output::read_png;
 use exploder_render::sink::GifOptions;
 use exploder_sim::LoadedScene;
+use exploder_tests::files::listing;
 use exploder_tests::gpu::{gpu, repo_root};
 
 /// Records every report; cancels once `cancel_after` frames are done.
@@ -51,15 +52,6 @@ fn setup(dir: &Path, frames: u64) -> (Engine, FrameJob) {
         profile: true,
     };
     (Engine::cpu_engine(built.simulation), job)
-}
-
-fn listing(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use exploder_render::output::read_png;
+use exploder_tests::files::listing;
 use exploder_tests::gpu::{gpu, repo_root};
 
 fn exploder(args: &[&str]) -> Output {
@@ -59,16 +60,6 @@ fn render(dir: &Path, frames: u32, extra: &[&str]) -> Output {
 fn scene_str() -> &'static str {
     static S: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     S.get_or_init(scene)
-}
-
-/// Every entry of `dir`, sorted.
-fn listing(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 fn frame(dir: &Path, k: u32) -> PathBuf {

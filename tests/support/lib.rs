@@ -1,4 +1,5 @@
 //! test support
 
+pub mod files;
 pub mod gpu;
 pub mod random_scene;

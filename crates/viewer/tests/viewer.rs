@@ -215,6 +215,16 @@ fn a_broken_mesh_shows_an_error_and_keeps_the_scene() {
     assert_eq!(*h.state().scene(), before);
 }
 
+/// The two-bombs scene cut to 4 frames of `width × height` (quick to export).
+fn four_frames_of(width: u32, height: u32) -> LoadedScene {
+    let mut loaded = two_bombs();
+    loaded.scene.simulation.duration = 0.05;
+    if let Some(r) = loaded.scene.render.as_mut() {
+        (r.width, r.height) = (width, height);
+    }
+    loaded
+}
+
 /// Waits for the running export to finish and returns its final progress.
 fn wait_for_export(
     h: &mut egui_kittest::Harness<'static, exploder_viewer::ExploderApp>,
@@ -237,12 +247,7 @@ fn export_writes_png_frames_in_the_background() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let mut loaded = two_bombs();
-    loaded.scene.simulation.duration = 0.05; // 4 frames
-    if let Some(r) = loaded.scene.render.as_mut() {
-        (r.width, r.height) = (160, 90);
-    }
-    let mut h = harness(loaded);
+    let mut h = harness(four_frames_of(160, 90));
     let out = dir.path().join("frames");
     enter_path(&mut h, "export to", &out, "Export");
     let progress = wait_for_export(&mut h);
@@ -286,15 +291,10 @@ fn export_keeps_existing_frames_until_asked_to_replace_them() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let mut loaded = two_bombs();
-    loaded.scene.simulation.duration = 0.05; // 4 frames
-    if let Some(r) = loaded.scene.render.as_mut() {
-        (r.width, r.height) = (64, 48);
-    }
     let out = dir.path().join("frames");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("frame_00002.png"), b"precious").unwrap();
-    let mut h = harness(loaded);
+    let mut h = harness(four_frames_of(64, 48));
     enter_path(&mut h, "export to", &out, "Export");
     let progress = wait_for_export(&mut h);
     let error = progress.error.clone().unwrap_or_default();
