@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use exploder_engine::{EngineKind, select_context};
-use exploder_gpu::GpuContext;
+use exploder_engine::{EngineKind, decide};
+use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_sim::scene::{MeshSpec, SimulationSpec};
 use exploder_sim::{Ball, Bomb, LoadedScene, Scene, Simulation};
 use glam::Vec3;
@@ -47,8 +47,8 @@ pub(super) struct Built {
     pub applied: Applied,
 }
 
-/// Makes the timeline on the engine `kind` resolves to ([`select_context`]: `auto`
-/// takes the window's adapter when it is a hardware GPU) for `start` (a simulation at
+/// Makes the timeline on the engine `kind` resolves to on the window's adapter
+/// ([`decide`]: `auto` takes it when it is a hardware GPU) for `start` (a simulation at
 /// time 0).
 fn make_engine(
     kind: EngineKind,
@@ -64,13 +64,17 @@ fn make_engine(
             return Err("the GPU engine needs the window's wgpu device".into());
         }
         (_, Some(rs)) => {
-            let ctx = Arc::new(GpuContext::from_existing(
-                rs.instance.clone(),
-                rs.adapter.clone(),
-                rs.device.clone(),
-                rs.queue.clone(),
-            ));
-            select_context(kind, &ctx)
+            let adapter = AdapterSummary::of(&rs.adapter.get_info());
+            let decision = decide(kind, Ok(&adapter)).map_err(|e| e.to_string())?;
+            decision.announce();
+            decision.gpu.then(|| {
+                Arc::new(GpuContext::from_existing(
+                    rs.instance.clone(),
+                    rs.adapter.clone(),
+                    rs.device.clone(),
+                    rs.queue.clone(),
+                ))
+            })
         }
     };
     Timeline::on(ctx, start, sim.substeps, frames, budget).map_err(|e| format!("GPU engine: {e}"))
