@@ -2,8 +2,8 @@
 //!
 //! `auto` runs the GPU engine on a hardware adapter and the CPU engine otherwise. A
 //! software adapter (a CPU rasteriser) runs the GPU kernels on the same cores as the
-//! CPU engine, without its SIMD body, and competes with the rasteriser when rendering:
-//! the CPU engine is the quicker or equal choice there, and it is the reference.
+//! CPU engine and, when rendering, competes with the rasteriser for them: the CPU
+//! engine is the quicker or equal choice there, and it is the reference.
 
 use std::fmt;
 use std::str::FromStr;

@@ -172,8 +172,8 @@ pub struct GpuContext {
 }
 
 /// Adapter preference, lowest first: real GPUs, then virtual ones, then software; among
-/// equals native APIs before GL (lavapipe over llvmpipe GL: it supports more and is
-/// faster). A GL driver on a real GPU still beats any software device. The one ranking
+/// equals native APIs before GL (a software Vulkan driver over a software GL one: it
+/// supports more and is faster). A GL driver on a real GPU still beats any software device. The one ranking
 /// used by [`GpuContext::new`] and by the viewer's window.
 pub fn rank(device_type: wgpu::DeviceType, backend: wgpu::Backend) -> u32 {
     use wgpu::{Backend, DeviceType};
