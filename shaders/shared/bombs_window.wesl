@@ -49,10 +49,6 @@ struct Stage {
     lane: u32,
 }
 
-fn window_stage(w: Window, n: u32, t: f32, lane: u32) -> Stage {
-    return Stage(w, n, t, stage_fade(w, t), lane);
-}
-
 // `s` plus the terms of an unrolled window's bomb with fade and reach `fl`.
 fn add_slot(s: VertexSums, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>, bomb: WindowBomb, fl: vec2<f32>) -> VertexSums {
     let d = bomb.duration_abc;

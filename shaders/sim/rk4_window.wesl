@@ -3,7 +3,7 @@
 // registers across the steps, its state read once and written once. Twin of
 // `rk4_blocks` with its `StageBombs` (crates/sim/src/rk4_window.rs).
 
-import package::shared::bombs_window::{window_lane, window_stage};
+import package::shared::bombs_window::{Stage, stage_fade, window_lane};
 import package::shared::fragments::{LANES, Lane, Stepped, load_lane_rows, store_lane_rows};
 import package::shared::rk4::rk4_stages;
 import package::shared::step::{ChunkInfo, WORKGROUP, thread_index};
@@ -30,17 +30,20 @@ fn window_steps(run: Run, w: Window, f: Lane) -> Stepped {
     var x = f.x;
     var u = f.u;
     var t0 = f32(run.first) * run.h;
-    var s0 = window_stage(w, run.n, t0, run.lane);
+    var f0 = stage_fade(w, t0);
     for (var s = 0u; s < run.steps; s++) {
         let t_half = t0 + run.hh;
         let t1 = f32(run.first + s + 1u) * run.h;
-        let sh = window_stage(w, run.n, t_half, run.lane);
-        let s1 = window_stage(w, run.n, t1, run.lane);
+        let fh = stage_fade(w, t_half);
+        let f1 = stage_fade(w, t1);
+        let s0 = Stage(w, run.n, t0, f0, run.lane);
+        let sh = Stage(w, run.n, t_half, fh, run.lane);
+        let s1 = Stage(w, run.n, t1, f1, run.lane);
         let st = rk4_stages(Lane(f.r0, f.r1, f.r2, x, u), run.h, run.hh, run.h6, s0, sh, s1);
         x = st.x;
         u = st.u;
         t0 = t1;
-        s0 = s1;
+        f0 = f1;
     }
     return Stepped(x, u);
 }

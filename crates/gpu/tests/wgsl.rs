@@ -4,10 +4,6 @@
 
 use exploder_shaders::{Linked, sim};
 
-fn validate(name: &str, src: &str) -> naga::Module {
-    validate_with(name, src, naga::valid::Capabilities::empty())
-}
-
 fn validate_with(name: &str, src: &str, caps: naga::valid::Capabilities) -> naga::Module {
     let module = naga::front::wgsl::parse_str(src)
         .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
