@@ -83,3 +83,44 @@ pub fn workload_features(adapter: &wgpu::Adapter) -> wgpu::Features {
         wgpu::Features::empty()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn software_adapters_get_the_software_variant_where_it_fits() {
+        let sub = RK4Variant::Subgroup;
+        let plain = RK4Variant::Plain;
+        let v = |software, fit, allow, four| KernelVariant::choose(software, fit, allow, four);
+        assert_eq!(
+            v(true, true, true, None),
+            KernelVariant {
+                sums: sub,
+                four_lanes: true
+            }
+        );
+        assert_eq!(v(false, false, true, None), KernelVariant::PLAIN);
+        // Subgroup sums need both the device's fit and the caller's consent.
+        assert_eq!(v(true, false, true, None).sums, plain);
+        assert_eq!(v(true, true, false, None).sums, plain);
+        // An explicit lane count wins over the adapter kind.
+        assert!(!v(true, true, true, Some(false)).four_lanes);
+        assert!(v(false, false, false, Some(true)).four_lanes);
+    }
+
+    #[test]
+    fn each_variant_links_its_own_rk4_window() {
+        for sums in [RK4Variant::Plain, RK4Variant::Subgroup] {
+            for four_lanes in [false, true] {
+                let src = KernelVariant { sums, four_lanes }.rk4_window_source();
+                assert_eq!(
+                    src.contains("subgroupBroadcast"),
+                    sums == RK4Variant::Subgroup
+                );
+                assert_eq!(src.contains("fn load_quad"), four_lanes);
+                assert!(src.contains("fn rk4_window("));
+            }
+        }
+    }
+}
