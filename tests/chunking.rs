@@ -94,6 +94,13 @@ fn chunked_run_equals_unchunked_run() {
             .windows(2)
             .all(|w| w[1].first_fragment == w[0].first_fragment + 8 * w[0].blocks)
     );
+    // The chunks made are the ones the limits planned.
+    let planned: Vec<(u64, u64)> = chunks
+        .iter()
+        .map(|c| (u64::from(c.first_fragment / 8), u64::from(c.blocks)))
+        .collect();
+    assert_eq!(chunked.limits().chunks, planned);
+    assert_eq!(chunked.limits().max_dim, 3);
 
     whole.run_steps(steps).unwrap();
     chunked.run_steps(steps).unwrap();

@@ -169,6 +169,7 @@ fn steps_per_submit(opts: &GpuOptions, blocks: u64) -> (u32, u32) {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::layout::REST_BLOCK_BYTES;
