@@ -137,17 +137,29 @@ pub(crate) fn first_bytes(
     }
 }
 
-impl FragmentChunk {
-    /// Uploads blocks `rest`, `state`, `hit` (global first fragment `first_fragment`,
-    /// `fragments` of them real).
-    pub(crate) fn new(
+/// A chunk's own buffers besides those the renderer reads, before they are bound.
+struct ChunkBuffers {
+    rest: wgpu::Buffer,
+    state: wgpu::Buffer,
+    hit: wgpu::Buffer,
+    /// Per block: which lanes touch the ball (contact count pass).
+    masks: wgpu::Buffer,
+    /// Per contact workgroup: its spawn count, then its offset (spawn scan).
+    groups: wgpu::Buffer,
+    /// [`ChunkInfo`].
+    info: wgpu::Buffer,
+    /// The chunk's slice of [`Shared::strengths`].
+    strength: wgpu::Buffer,
+}
+
+impl ChunkBuffers {
+    fn new(
         device: &wgpu::Device,
         shared: &Shared<'_>,
         rest: &[RestBlock],
         state: &[StateBlock],
         hit: &[u8],
         first_fragment: u32,
-        fragments: u32,
     ) -> Self {
         let blocks = rest.len() as u32;
         let groups = blocks.div_ceil(WORKGROUP);
@@ -207,6 +219,40 @@ impl FragmentChunk {
             contents: bytemuck::cast_slice(&strengths),
             usage: wgpu::BufferUsages::STORAGE,
         });
+        ChunkBuffers {
+            rest: rest_buf,
+            state: state_buf,
+            hit: hit_buf,
+            masks,
+            groups: groups_buf,
+            info,
+            strength,
+        }
+    }
+}
+
+impl FragmentChunk {
+    /// Uploads blocks `rest`, `state`, `hit` (global first fragment `first_fragment`,
+    /// `fragments` of them real) and binds them to the kernels.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        shared: &Shared<'_>,
+        rest: &[RestBlock],
+        state: &[StateBlock],
+        hit: &[u8],
+        first_fragment: u32,
+        fragments: u32,
+    ) -> Self {
+        let blocks = rest.len() as u32;
+        let ChunkBuffers {
+            rest: rest_buf,
+            state: state_buf,
+            hit: hit_buf,
+            masks,
+            groups: groups_buf,
+            info,
+            strength,
+        } = ChunkBuffers::new(device, shared, rest, state, hit, first_fragment);
         let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
         let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rk4_step"),

@@ -182,13 +182,18 @@ mod tests {
         }
     }
 
-    fn typical(scene: SceneSize) -> Result<SimLimits, GpuError> {
+    /// wgpu's default limits, every downlevel capability, `opts`.
+    fn with_opts(opts: GpuOptions, scene: SceneSize) -> Result<SimLimits, GpuError> {
         SimLimits::new(
             &wgpu::Limits::default(),
             wgpu::DownlevelFlags::all(),
-            &GpuOptions::default(),
+            &opts,
             scene,
         )
+    }
+
+    fn typical(scene: SceneSize) -> Result<SimLimits, GpuError> {
+        with_opts(GpuOptions::default(), scene)
     }
 
     #[test]
@@ -259,13 +264,7 @@ mod tests {
             max_binding_bytes: Some(REST_BLOCK_BYTES - 1),
             ..GpuOptions::default()
         };
-        let err = SimLimits::new(
-            &wgpu::Limits::default(),
-            wgpu::DownlevelFlags::all(),
-            &opts,
-            scene(8, 1, 0),
-        )
-        .unwrap_err();
+        let err = with_opts(opts, scene(8, 1, 0)).unwrap_err();
         assert!(matches!(err, GpuError::Limits(m) if m.contains("holds no fragment block")));
     }
 
@@ -305,13 +304,7 @@ mod tests {
             max_fused_steps: 0,
             ..GpuOptions::default()
         };
-        let l = SimLimits::new(
-            &wgpu::Limits::default(),
-            wgpu::DownlevelFlags::all(),
-            &one_step,
-            scene(1000, 2, 0),
-        )
-        .unwrap();
+        let l = with_opts(one_step, scene(1000, 2, 0)).unwrap();
         assert_eq!(l.max_fused_steps, 0);
         assert!(!l.gpu_plans);
     }
@@ -342,13 +335,7 @@ mod tests {
             max_binding_bytes: Some(0),
             ..GpuOptions::default()
         };
-        let l = SimLimits::new(
-            &wgpu::Limits::default(),
-            wgpu::DownlevelFlags::all(),
-            &opts,
-            scene(0, 3, 0),
-        )
-        .unwrap();
+        let l = with_opts(opts, scene(0, 3, 0)).unwrap();
         assert!(l.chunks.is_empty());
         assert_eq!(l.bomb_capacity, 3);
     }
@@ -361,13 +348,7 @@ mod tests {
             max_spawned_bombs: Some(10),
             ..GpuOptions::default()
         };
-        let l = SimLimits::new(
-            &wgpu::Limits::default(),
-            wgpu::DownlevelFlags::all(),
-            &capped,
-            scene(1000, 2, 1000),
-        )
-        .unwrap();
+        let l = with_opts(capped, scene(1000, 2, 1000)).unwrap();
         assert_eq!((l.bomb_capacity, l.bounded), (12, true));
     }
 
