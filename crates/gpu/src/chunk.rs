@@ -244,26 +244,18 @@ impl FragmentChunk {
         fragments: u32,
     ) -> Self {
         let blocks = rest.len() as u32;
-        let ChunkBuffers {
-            rest: rest_buf,
-            state: state_buf,
-            hit: hit_buf,
-            masks,
-            groups: groups_buf,
-            info,
-            strength,
-        } = ChunkBuffers::new(device, shared, rest, state, hit, first_fragment);
+        let b = ChunkBuffers::new(device, shared, rest, state, hit, first_fragment);
         let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
         let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rk4_step"),
             layout: &shared.kernels.rk4_layout,
             entries: &[
-                entire(0, &rest_buf),
-                entire(1, &state_buf),
+                entire(0, &b.rest),
+                entire(1, &b.state),
                 entire(2, shared.bombs),
                 entire(3, shared.control),
                 step(4),
-                entire(5, &info),
+                entire(5, &b.info),
             ],
         });
         let steps_bind_on = |plans: &wgpu::Buffer| {
@@ -271,9 +263,9 @@ impl FragmentChunk {
                 label: Some("rk4_steps"),
                 layout: &shared.kernels.steps_layout,
                 entries: &[
-                    entire(0, &rest_buf),
-                    entire(1, &state_buf),
-                    entire(5, &info),
+                    entire(0, &b.rest),
+                    entire(1, &b.state),
+                    entire(5, &b.info),
                     first_bytes(6, plans, PLAN_BYTES),
                 ],
             })
@@ -285,31 +277,31 @@ impl FragmentChunk {
             label: Some("ball_contact"),
             layout: &shared.kernels.contact_layout,
             entries: &[
-                entire(0, &rest_buf),
-                entire(1, &state_buf),
-                entire(2, &hit_buf),
+                entire(0, &b.rest),
+                entire(1, &b.state),
+                entire(2, &b.hit),
                 entire(3, shared.bombs),
-                entire(4, &masks),
-                entire(5, &groups_buf),
+                entire(4, &b.masks),
+                entire(5, &b.groups),
                 step(6),
-                entire(7, &info),
+                entire(7, &b.info),
                 entire(8, shared.ball),
-                entire(9, &strength),
+                entire(9, &b.strength),
             ],
         });
         let scan_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("spawn_scan"),
             layout: &shared.kernels.scan_layout,
             entries: &[
-                entire(0, &groups_buf),
+                entire(0, &b.groups),
                 entire(1, shared.control),
-                entire(2, &info),
+                entire(2, &b.info),
             ],
         });
         Self {
-            rest: rest_buf,
-            state: state_buf,
-            hit: hit_buf,
+            rest: b.rest,
+            state: b.state,
+            hit: b.hit,
             first_fragment,
             fragments,
             blocks,
