@@ -14,8 +14,8 @@ use crate::chunk::FragmentChunk;
 use crate::context::{ErrorSink, GpuContext, scoped};
 use crate::error::GpuError;
 use crate::kernels::Kernels;
-use crate::variant::{KernelVariant, RK4Variant};
 use crate::layout::{Control, LANES};
+use crate::variant::{KernelVariant, RK4Variant};
 
 mod buffers;
 mod download;

@@ -144,8 +144,10 @@ impl GpuSimulation {
         for c in &self.buffers.chunks {
             if let Some((host_plans, _)) = &c.steps_bind {
                 pass.set_bind_group(0, host_plans, &[offset]);
-                let (x, y) =
-                    dispatch_dims(c.window_groups(self.kernels.variant.four_lanes), self.limits.max_dim);
+                let (x, y) = dispatch_dims(
+                    c.window_groups(self.kernels.variant.four_lanes),
+                    self.limits.max_dim,
+                );
                 pass.dispatch_workgroups(x, y, 1);
             }
         }
