@@ -40,7 +40,7 @@ fn bomb_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limi
 }
 
 // The per-vertex sums `G_i0`, `G_i1`, `G_i2` of a fragment (SPEC §2: the terms at its
-// vertices q0, q1, q2, summed in bomb order; `accel_block`'s `p0`, `p1`, `p2`).
+// vertices q0, q1, q2, summed in bomb order; `forces::bomb_sums_block` on the CPU).
 struct VertexSums {
     g0: vec3<f32>,
     g1: vec3<f32>,

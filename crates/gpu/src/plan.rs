@@ -11,9 +11,9 @@
 //!
 //! Windows of up to [`UNROLLED_MAX`] bombs run on a pipeline specialised to their
 //! count, whose window is written out slot by slot (no loop the driver might leave
-//! rolled): every bomb field is then one load shared by all lanes. Software drivers (lavapipe) fetch a uniform at a dynamic index lane by lane,
-//! which made the dynamic loop three times slower there. Real GPUs gain as well: the
-//! step stops being bound by memory bandwidth.
+//! rolled): every bomb field is then one load shared by all lanes, where a driver may
+//! fetch a uniform at a dynamic index lane by lane (docs/performance.md). Real GPUs gain
+//! as well: the step stops being bound by memory bandwidth.
 
 use bytemuck::{Pod, Zeroable};
 use exploder_sim::Bomb;

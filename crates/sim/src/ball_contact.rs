@@ -1,4 +1,5 @@
-//! Collision via explosion (SPEC §4). CPU twin of `shaders/ball_contact.wgsl`.
+//! Collision via explosion (SPEC §4). CPU twin of `shaders/sim/ball_contact_count.wesl`
+//! and `ball_contact_scatter.wesl`.
 //!
 //! After the RK4 advance of a step from `t` to `t + h`, the ball is placed at
 //! `C(t + h)` and every fragment not yet hit is tested: `Q` is the point of the

@@ -6,7 +6,7 @@ use glam::Vec3;
 /// A bomb as the simulation sees it: centre `o`, start `t`, active duration `ε`,
 /// attenuation `a, b, c` and expansion rate `p` (may be `+inf`).
 ///
-/// Keep in sync with `struct Bomb` in `shaders/accel.wgsl` (nine `f32`, 36 bytes).
+/// Keep in sync with `struct Bomb` in `shaders/shared/bomb.wesl` (nine `f32`, 36 bytes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct Bomb {

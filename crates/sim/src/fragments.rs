@@ -25,7 +25,7 @@ pub const BYTES_PER_FRAGMENT: f64 = (15 * 4) as f64 + 1.0 / 8.0;
 /// The rest geometry of [`LANES`] fragments: `r[3*j + c][lane]` is component `c`
 /// (x, y, z) of rest vertex `j` (0, 1, 2).
 ///
-/// Uploaded to the GPU as is: keep in sync with the rest layout in `shaders/rk4_step.wgsl`.
+/// Uploaded to the GPU as is: keep in sync with the rest layout in `shaders/shared/fragments.wesl`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct RestBlock {
@@ -35,7 +35,7 @@ pub struct RestBlock {
 
 /// The state of [`LANES`] fragments: displacement `x` and velocity `u`, 3 rows each.
 ///
-/// Uploaded to the GPU as is: keep in sync with the state layout in `shaders/rk4_step.wgsl`.
+/// Uploaded to the GPU as is: keep in sync with the state layout in `shaders/shared/fragments.wesl`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct StateBlock {

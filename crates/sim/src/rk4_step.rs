@@ -1,6 +1,6 @@
 //! One classical RK4 step (SPEC §3): the stage sequence, written once for every state
 //! type ([`rk4_stages`]), and the scalar reference of one step of one fragment
-//! ([`rk4_fragment`]). CPU twin of `shaders/sim/rk4_step.wgsl`.
+//! ([`rk4_fragment`]). CPU twin of `shaders/sim/rk4_step.wesl`.
 //!
 //! With `y = (x, u)` and `f(t, y) = (u, A(t, x))`:
 //! `k1 = f(t, y)`, `k2 = f(t + h/2, y + h/2·k1)`, `k3 = f(t + h/2, y + h/2·k2)`,

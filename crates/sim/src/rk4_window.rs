@@ -1,6 +1,6 @@
 //! One RK4 step of every fragment over the bombs planned for the step
 //! ([`StageBombs`]), block by block in parallel. CPU twin of
-//! `shaders/sim/rk4_window.wgsl`.
+//! `shaders/sim/rk4_window.wesl`.
 //!
 //! The block body is written once, generic over the lanes ([`Rk4Blocks`]), from the
 //! stage sequence [`rk4_stages`] and the force seam

@@ -1,5 +1,5 @@
 //! Which bombs push during one step, planned once per step before the hot loop. CPU
-//! twin of `shaders/sim/window_plan.wgsl`.
+//! twin of `shaders/sim/window_plan.wesl`.
 //!
 //! A step from `t` evaluates the acceleration at three times ([`StageTimes`]); for
 //! each, [`active_bombs`] lists the bombs that can push then ([`ActiveBomb`], with fade

@@ -21,7 +21,7 @@ pub(super) const PLAN_SLOTS: usize = 8;
 pub(super) struct SimBuffers {
     /// The fragment chunks, in fragment order.
     pub chunks: Vec<FragmentChunk>,
-    /// Given bombs, then spawned ones (`struct Bomb` of accel.wgsl).
+    /// Given bombs, then spawned ones (`struct Bomb` of `shaders/shared/bomb.wesl`).
     pub bombs: wgpu::Buffer,
     /// The bomb count ([`Control`]), which the contact pass raises on the GPU.
     pub control: wgpu::Buffer,
