@@ -1,5 +1,5 @@
-// The bomb of SPEC §2: its record and its one term `g_k`. GPU twin of
-// `crates/sim/src/bomb.rs`.
+// The bomb of SPEC §2: its record and its one term `g_k`. GPU twin of `Bomb`
+// (crates/sim/src/bomb.rs) and `bomb_acceleration` (crates/sim/src/forces.rs).
 
 // Keep in sync with `exploder_sim::Bomb` (crates/sim/src/bomb.rs): nine f32, 36 bytes,
 // in this order.

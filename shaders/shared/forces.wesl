@@ -1,6 +1,6 @@
 // The force seam (SPEC §2): the per-vertex sums `G_ij` of a fragment at one stage, and
-// the acceleration the integrators compose from them. GPU twin of the CPU's force seam
-// (crates/sim/src). Each kernel links its own bomb source behind the same `Stage` and
+// the acceleration the integrators compose from them. GPU twin of the CPU force seam
+// (crates/sim/src/forces.rs). Each kernel links its own bomb source behind the same `Stage` and
 // `bomb_sums`: WESL feature `window` picks the planned window of `rk4_window`,
 // otherwise the bomb buffer of `rk4_step` and `accel_probe`.
 
