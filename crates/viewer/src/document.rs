@@ -22,18 +22,22 @@ pub enum FileKind {
 impl FileKind {
     /// The kind of `path`, or an error naming the extensions understood.
     pub fn of(path: &Path) -> Result<FileKind, String> {
-        let ext = path
+        let toml = path
             .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .unwrap_or_default();
-        match ext.as_str() {
-            "toml" => Ok(FileKind::Scene),
-            "obj" | "gltf" | "glb" => Ok(FileKind::Mesh),
-            _ => Err(format!(
-                "{}: cannot open files of type {ext:?}: expected a scene (.toml) or a mesh (.obj, .gltf, .glb)",
-                path.display()
-            )),
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+        if toml {
+            Ok(FileKind::Scene)
+        } else if exploder_sim::mesh::Format::of(path).is_ok() {
+            Ok(FileKind::Mesh)
+        } else {
+            let ext = path
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase());
+            Err(format!(
+                "{}: cannot open files of type {:?}: expected a scene (.toml) or a mesh (.obj, .gltf, .glb)",
+                path.display(),
+                ext.unwrap_or_default()
+            ))
         }
     }
 }
