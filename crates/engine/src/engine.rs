@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use std::sync::Arc;
 
 use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation};
-use exploder_sim::{Ball, Bomb, Fragments, Simulation};
+use exploder_sim::{Ball, Bomb, Fragments, Physics, Simulation};
 
 use crate::kind::{EngineKind, decide};
 
@@ -220,7 +220,19 @@ impl Engine {
         let h = self.cpu.step_size();
         let mut fragments = std::mem::take(&mut self.cpu.fragments);
         fragments.reset_state();
-        self.cpu = Simulation::new(fragments, bombs, ball, h);
+        let physics = *self.cpu.physics();
+        self.cpu = Simulation::new(fragments, bombs, ball, h).with_physics(physics);
+        if let Some((ctx, g)) = &mut self.gpu {
+            *g = GpuSimulation::new(ctx, &self.cpu)?;
+            self.generation += 1;
+        }
+        Ok(())
+    }
+
+    /// New §5 extensions (the viewer's Physics panel), back at time 0; the GPU engine
+    /// gets new buffers (the rotational state exists only with rotation on).
+    pub fn set_physics(&mut self, physics: Physics) -> Result<(), GpuError> {
+        self.cpu.set_physics(physics);
         if let Some((ctx, g)) = &mut self.gpu {
             *g = GpuSimulation::new(ctx, &self.cpu)?;
             self.generation += 1;

@@ -17,6 +17,9 @@ pub struct FragmentChunk {
     pub rest: wgpu::Buffer,
     /// `StateBlock`s (x rows, then u rows; 3 × 8 f32 each).
     pub state: wgpu::Buffer,
+    /// `SpinBlock`s (q rows x, y, z, w, then ℓ rows; 7 × 8 f32 each) with rotation
+    /// on (SPEC §5.3), `None` otherwise. The renderer rotates the fragments by it.
+    pub spin: Option<wgpu::Buffer>,
     /// One u32 per block: bit `lane` is set once that fragment has been hit by the ball
     /// (padding lanes are set).
     pub hit: wgpu::Buffer,
@@ -301,6 +304,7 @@ impl FragmentChunk {
         Self {
             rest: b.rest,
             state: b.state,
+            spin: None,
             hit: b.hit,
             first_fragment,
             fragments,

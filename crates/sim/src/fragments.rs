@@ -6,21 +6,42 @@
 //! and rayon splits the work by block, so every fragment is computed by the same code in
 //! the same order whatever the thread count (bitwise determinism).
 //!
-//! Memory: 9 floats of rest vertices + 6 floats of state + 1 bit of "hit" flag
-//! = 60.125 bytes per fragment (the limit is 64).
+//! Memory in paper mode: 9 floats of rest vertices + 6 floats of state + 1 bit of
+//! "hit" flag = 60.125 bytes per fragment (the limit is 64). The rigid extensions of
+//! SPEC §5 add per-fragment constants ([`BodyBlock`], 7 floats, with rotation or mass
+//! ∝ area) and the rotational state ([`SpinBlock`], 7 floats, with rotation), only
+//! when a scene turns them on ([`bytes_per_fragment`]).
 //!
 //! The last block is padded with zero-area fragments at the origin. Padding lanes are
 //! marked as already hit by the ball so they never collide; their motion is computed
 //! but never reported.
 
 use bytemuck::{Pod, Zeroable};
-use glam::Vec3;
+use glam::{Mat3, Quat, Vec3};
+
+use crate::physics::{Physics, body_blocks};
 
 /// Fragments per block. 8 × f32 fills one AVX register and two NEON/SSE registers.
 pub const LANES: usize = 8;
 
-/// Bytes of simulation state per fragment, used for the memory limit of SPEC §6.
+/// Bytes of simulation state per fragment in paper mode, used for the memory limit of
+/// SPEC §6.
 pub const BYTES_PER_FRAGMENT: f64 = (15 * 4) as f64 + 1.0 / 8.0;
+
+/// Bytes per fragment with the extensions `physics` turns on (SPEC §5): paper mode's
+/// [`BYTES_PER_FRAGMENT`], plus a [`BodyBlock`] lane with rotation or mass ∝ area, plus
+/// a [`SpinBlock`] lane with rotation.
+pub fn bytes_per_fragment(physics: &Physics) -> f64 {
+    let lane = |bytes: usize| (bytes / LANES) as f64;
+    let mut b = BYTES_PER_FRAGMENT;
+    if physics.needs_body() {
+        b += lane(std::mem::size_of::<BodyBlock>());
+    }
+    if physics.rotation {
+        b += lane(std::mem::size_of::<SpinBlock>());
+    }
+    b
+}
 
 /// The rest geometry of [`LANES`] fragments: `r[3*j + c][lane]` is component `c`
 /// (x, y, z) of rest vertex `j` (0, 1, 2).
@@ -45,6 +66,45 @@ pub struct StateBlock {
     pub u: [[f32; LANES]; 3],
 }
 
+/// The rotational state of [`LANES`] fragments (SPEC §5.1): the orientation `q` as
+/// rows x, y, z (vector part) and w (scalar part), and the angular momentum per unit
+/// mass `ℓ`. [`SpinBlock::default`] is the identity orientation at rest.
+///
+/// Uploaded to the GPU as is: keep in sync with the spin layout in `shaders/shared/fragments.wesl`.
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct SpinBlock {
+    /// Orientation quaternion `q_i` by component: x, y, z, w.
+    pub q: [[f32; LANES]; 4],
+    /// Angular momentum per unit mass `ℓ_i` by component.
+    pub l: [[f32; LANES]; 3],
+}
+
+impl Default for SpinBlock {
+    fn default() -> Self {
+        let mut q = [[0.0; LANES]; 4];
+        q[3] = [1.0; LANES];
+        Self {
+            q,
+            l: [[0.0; LANES]; 3],
+        }
+    }
+}
+
+/// The per-fragment constants of [`LANES`] fragments (SPEC §5.2–5.3), computed once on
+/// the host ([`crate::physics::body_blocks`]) and shared by both engines: the mass
+/// scale `s_i` and the symmetric regularised inverse inertia `J_i⁻¹` per unit mass.
+///
+/// Uploaded to the GPU as is: keep in sync with the body layout in `shaders/shared/fragments.wesl`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct BodyBlock {
+    /// `s_i = min(Ā / A_i, 100)` (1 with uniform mass; 0 in padding lanes).
+    pub s: [f32; LANES],
+    /// `J_i⁻¹` entries `xx, yy, zz, xy, xz, yz` (0 in padding lanes).
+    pub jinv: [[f32; LANES]; 6],
+}
+
 /// All fragments of a subdivided mesh.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Fragments {
@@ -55,6 +115,12 @@ pub struct Fragments {
     pub state: Vec<StateBlock>,
     /// Bit `lane` of `hit[block]` is set once the fragment has been hit by the ball.
     pub hit: Vec<u8>,
+    /// Orientation and angular momentum by block: one per block with rotation on
+    /// (SPEC §5.3), empty otherwise.
+    pub spin: Vec<SpinBlock>,
+    /// Per-fragment constants by block: one per block with rotation or mass ∝ area
+    /// on (SPEC §5.2–5.3), empty otherwise.
+    pub body: Vec<BodyBlock>,
 }
 
 impl Fragments {
@@ -75,7 +141,30 @@ impl Fragments {
             rest,
             state: vec![StateBlock::default(); blocks],
             hit: fresh_hit_flags(tris.len()),
+            spin: Vec::new(),
+            body: Vec::new(),
         }
+    }
+
+    /// Allocates (or drops) the rotational state and the per-fragment constants that
+    /// `physics` needs, and resets the state to time 0.
+    pub fn set_physics(&mut self, physics: &Physics) {
+        self.body = if physics.needs_body() {
+            body_blocks(&self.rest, self.len, physics)
+        } else {
+            Vec::new()
+        };
+        self.spin = if physics.rotation {
+            vec![SpinBlock::default(); self.rest.len()]
+        } else {
+            Vec::new()
+        };
+        self.reset_state();
+    }
+
+    /// Whether the fragments rotate (SPEC §5.3).
+    pub fn rotates(&self) -> bool {
+        !self.spin.is_empty()
     }
 
     /// Number of fragments (without padding).
@@ -124,10 +213,57 @@ impl Fragments {
         self.hit[i / LANES] & (1 << (i % LANES)) != 0
     }
 
-    /// Current vertices `q_ij = r_ij + x_i` of fragment `i`.
+    /// Orientation `q_i` (identity without rotation), as stored (not normalised).
+    pub fn orientation(&self, i: usize) -> Quat {
+        match self.spin.get(i / LANES) {
+            Some(s) => {
+                let l = i % LANES;
+                Quat::from_xyzw(s.q[0][l], s.q[1][l], s.q[2][l], s.q[3][l])
+            }
+            None => Quat::IDENTITY,
+        }
+    }
+
+    /// Angular momentum per unit mass `ℓ_i` (zero without rotation).
+    pub fn angular_momentum(&self, i: usize) -> Vec3 {
+        match self.spin.get(i / LANES) {
+            Some(s) => {
+                let l = i % LANES;
+                Vec3::new(s.l[0][l], s.l[1][l], s.l[2][l])
+            }
+            None => Vec3::ZERO,
+        }
+    }
+
+    /// Sets the rotational state of fragment `i` (tests and GPU readback); ignored
+    /// without rotation.
+    pub fn set_spin(&mut self, i: usize, q: Quat, l: Vec3) {
+        if let Some(s) = self.spin.get_mut(i / LANES) {
+            let lane = i % LANES;
+            for (c, v) in q.to_array().into_iter().enumerate() {
+                s.q[c][lane] = v;
+            }
+            for c in 0..3 {
+                s.l[c][lane] = l[c];
+            }
+        }
+    }
+
+    /// Current centroid `c_i = m_i + x_i`.
+    pub fn centroid(&self, i: usize) -> Vec3 {
+        self.rest_centroid(i) + self.displacement(i)
+    }
+
+    /// Current vertices of fragment `i`: `q_ij = r_ij + x_i` in paper mode (SPEC §2),
+    /// `q_ij = c_i + R(q̂_i)·ρ_ij` with rotation (SPEC §5.1).
     pub fn vertices(&self, i: usize) -> [Vec3; 3] {
         let x = self.displacement(i);
-        self.rest_vertices(i).map(|r| r + x)
+        if !self.rotates() {
+            return self.rest_vertices(i).map(|r| r + x);
+        }
+        let m = self.rest_centroid(i);
+        let rot = Mat3::from_quat(self.orientation(i).normalize());
+        self.rest_vertices(i).map(|r| m + x + rot * (r - m))
     }
 
     /// Rest centroid `m_i`.
@@ -136,16 +272,28 @@ impl Fragments {
         (a + b + c) / 3.0
     }
 
-    /// Unit normal `n_i` from the winding (paper mode: fragments only translate, so the
-    /// rest normal is the current one).
-    pub fn normal(&self, i: usize) -> Vec3 {
+    /// Unit rest normal `n_i` from the winding.
+    pub fn rest_normal(&self, i: usize) -> Vec3 {
         let [a, b, c] = self.rest_vertices(i);
         (b - a).cross(c - a).normalize_or_zero()
     }
 
-    /// Resets displacement, velocity and hit flags to the start of a simulation.
+    /// Current unit normal: the rest normal in paper mode (fragments only translate),
+    /// rotated by `R(q̂_i)` with rotation.
+    pub fn normal(&self, i: usize) -> Vec3 {
+        let n = self.rest_normal(i);
+        if self.rotates() {
+            (self.orientation(i).normalize() * n).normalize_or_zero()
+        } else {
+            n
+        }
+    }
+
+    /// Resets displacement, velocity, orientation, angular momentum and hit flags to
+    /// the start of a simulation.
     pub fn reset_state(&mut self) {
         self.state.fill(StateBlock::default());
+        self.spin.fill(SpinBlock::default());
         self.hit = fresh_hit_flags(self.len);
     }
 }

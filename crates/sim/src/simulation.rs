@@ -4,6 +4,7 @@
 use crate::ball_contact::{Ball, ball_contact};
 use crate::bomb::Bomb;
 use crate::fragments::Fragments;
+use crate::physics::Physics;
 use crate::rk4_window::rk4_window;
 use crate::window_plan::{StageBombs, StageTimes};
 
@@ -19,6 +20,8 @@ pub struct Simulation {
     step_size: f32,
     steps: u64,
     stage: StageBombs,
+    /// The §5 extensions; paper mode unless set ([`Simulation::set_physics`]).
+    physics: Physics,
 }
 
 impl Simulation {
@@ -32,7 +35,27 @@ impl Simulation {
             step_size,
             steps: 0,
             stage: StageBombs::default(),
+            physics: Physics::default(),
         }
+    }
+
+    /// This simulation with the extensions `physics` (SPEC §5), back at time 0.
+    pub fn with_physics(mut self, physics: Physics) -> Self {
+        self.set_physics(physics);
+        self
+    }
+
+    /// Turns the extensions `physics` on or off (SPEC §5): the fragments get the state
+    /// and constants they need, and the simulation goes back to time 0.
+    pub fn set_physics(&mut self, physics: Physics) {
+        self.physics = physics;
+        self.fragments.set_physics(&physics);
+        self.reset();
+    }
+
+    /// The §5 extensions in force.
+    pub fn physics(&self) -> &Physics {
+        &self.physics
     }
 
     /// The step `h`.
@@ -92,16 +115,19 @@ impl Simulation {
     }
 
     /// Replaces the progress of the simulation with state computed elsewhere (the GPU
-    /// engine's readback): fragment state by block, the bombs spawned so far and the
-    /// number of steps taken. Hit flags are kept unless given.
+    /// engine's readback, a saved keyframe): fragment state by block, the rotational
+    /// state (with rotation on), the bombs spawned so far and the number of steps taken.
+    /// Hit flags are kept unless given.
     pub fn overwrite(
         &mut self,
         state: &[crate::fragments::StateBlock],
+        spin: &[crate::fragments::SpinBlock],
         hit: Option<&[u8]>,
         spawned: &[Bomb],
         steps: u64,
     ) {
         self.fragments.state.copy_from_slice(state);
+        self.fragments.spin.copy_from_slice(spin);
         if let Some(hit) = hit {
             self.fragments.hit.copy_from_slice(hit);
         }

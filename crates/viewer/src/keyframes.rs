@@ -12,7 +12,7 @@
 
 use std::collections::BTreeMap;
 
-use exploder_sim::fragments::StateBlock;
+use exploder_sim::fragments::{SpinBlock, StateBlock};
 use exploder_sim::{Ball, Bomb, Simulation};
 
 /// Keyframe memory when none is configured: 256 MiB.
@@ -23,6 +23,8 @@ pub const DEFAULT_KEYFRAME_BUDGET: usize = 256 << 20;
 pub struct Keyframe {
     /// Fragment state by block.
     pub state: Vec<StateBlock>,
+    /// Orientation and angular momentum by block (empty without rotation).
+    pub spin: Vec<SpinBlock>,
     /// Hit flags by block.
     pub hit: Vec<u8>,
     /// Bombs the ball had spawned.
@@ -36,6 +38,7 @@ impl Keyframe {
     pub fn of(sim: &Simulation) -> Keyframe {
         Keyframe {
             state: sim.fragments.state.clone(),
+            spin: sim.fragments.spin.clone(),
             hit: sim.fragments.hit.clone(),
             spawned: sim.spawned_bombs().to_vec(),
             steps: sim.steps(),
@@ -45,13 +48,20 @@ impl Keyframe {
     /// Bytes it takes.
     pub fn bytes(&self) -> usize {
         self.state.len() * size_of::<StateBlock>()
+            + self.spin.len() * size_of::<SpinBlock>()
             + self.hit.len()
             + self.spawned.len() * size_of::<Bomb>()
     }
 
     /// Puts this progress into `sim` (same fragments; its own given bombs and ball).
     pub fn restore_into(&self, sim: &mut Simulation) {
-        sim.overwrite(&self.state, Some(&self.hit), &self.spawned, self.steps);
+        sim.overwrite(
+            &self.state,
+            &self.spin,
+            Some(&self.hit),
+            &self.spawned,
+            self.steps,
+        );
     }
 }
 

@@ -107,7 +107,9 @@ impl GpuSimulation {
         }
         let (state, spawned) = self.download()?;
         let hit = self.download_hit()?;
-        into.overwrite(&state, Some(&hit), &spawned, self.steps);
+        // The rotational state stays on the host until the GPU engine has rotation.
+        let spin = into.fragments.spin.clone();
+        into.overwrite(&state, &spin, Some(&hit), &spawned, self.steps);
         Ok(())
     }
 

@@ -4,12 +4,13 @@ use std::path::PathBuf;
 
 use glam::Vec3;
 
-use super::{BallSpec, BombSpec, LoadedScene, Scene};
+use super::{BallSpec, BombSpec, GroundSpec, LoadedScene, MassSpec, PhysicsSpec, Scene};
 use crate::ball_contact::Ball;
 use crate::bomb::Bomb;
 use crate::error::{Result, SimError};
-use crate::fragments::BYTES_PER_FRAGMENT;
+use crate::fragments::bytes_per_fragment;
 use crate::mesh::{LoadOptions, LoadReport, Mesh};
+use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
 use crate::subdivide::{fragments_per_triangle, subdivide};
 
@@ -60,7 +61,8 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         mesh,
         report,
         mesh_path,
-        simulation: Simulation::new(frags, bombs, ball, scene.step_size()),
+        simulation: Simulation::new(frags, bombs, ball, scene.step_size())
+            .with_physics(scene.physics()),
     })
 }
 
@@ -73,12 +75,16 @@ struct MemoryBudget<'a> {
 }
 
 impl MemoryBudget<'_> {
+    fn per_fragment(&self) -> f64 {
+        bytes_per_fragment(&self.scene.scene.physics())
+    }
+
     fn limit_bytes(&self) -> f64 {
         self.scene.scene.simulation.memory_limit_mib as f64 * 1024.0 * 1024.0
     }
 
     fn needed_bytes(&self, triangles: u64) -> f64 {
-        triangles.saturating_mul(self.per_triangle) as f64 * BYTES_PER_FRAGMENT
+        triangles.saturating_mul(self.per_triangle) as f64 * self.per_fragment()
     }
 
     fn fits(&self, triangles: u64) -> bool {
@@ -87,7 +93,7 @@ impl MemoryBudget<'_> {
 
     /// The most triangles that fit, by the same sum as [`MemoryBudget::fits`].
     fn max_triangles(&self) -> u64 {
-        let per = self.per_triangle as f64 * BYTES_PER_FRAGMENT;
+        let per = self.per_triangle as f64 * self.per_fragment();
         let mut t = (self.limit_bytes() / per) as u64;
         while t > 0 && !self.fits(t) {
             t -= 1;
@@ -123,6 +129,17 @@ impl BombSpec {
     }
 }
 
+impl GroundSpec {
+    /// The simulation's ground for this scene ground.
+    pub fn to_ground(&self) -> Ground {
+        Ground {
+            height: self.height,
+            restitution: self.restitution,
+            friction: self.friction,
+        }
+    }
+}
+
 impl BallSpec {
     /// The simulation's ball for this scene ball.
     pub fn to_ball(&self) -> Ball {
@@ -140,6 +157,44 @@ impl BallSpec {
 }
 
 impl Scene {
+    /// The §5 extensions this scene turns on (paper mode when `[physics]` and
+    /// `[ground]` are absent).
+    pub fn physics(&self) -> Physics {
+        let p = self.physics.clone().unwrap_or_default();
+        Physics {
+            rotation: p.rotation,
+            mass: match p.mass {
+                MassSpec::Uniform => Mass::Uniform,
+                MassSpec::Area => Mass::Area,
+            },
+            gravity: p.gravity,
+            drag: p.drag,
+            angular_drag: p.angular_drag,
+            ground: self.ground.as_ref().map(GroundSpec::to_ground),
+        }
+    }
+
+    /// Sets `[physics]` and `[ground]` from `physics` (the viewer's Physics panel);
+    /// paper mode removes both tables.
+    pub fn set_physics(&mut self, physics: &Physics) {
+        let p = PhysicsSpec {
+            rotation: physics.rotation,
+            mass: match physics.mass {
+                Mass::Uniform => MassSpec::Uniform,
+                Mass::Area => MassSpec::Area,
+            },
+            gravity: physics.gravity,
+            drag: physics.drag,
+            angular_drag: physics.angular_drag,
+        };
+        self.physics = (p != PhysicsSpec::default()).then_some(p);
+        self.ground = physics.ground.map(|g| GroundSpec {
+            height: g.height,
+            restitution: g.restitution,
+            friction: g.friction,
+        });
+    }
+
     /// The bombs and ball as the simulation takes them (what [`LoadedScene::build`]
     /// gives the simulation, without loading the mesh).
     pub fn dynamics(&self) -> (Vec<Bomb>, Option<Ball>) {

@@ -37,6 +37,12 @@ pub struct Scene {
     /// The optional ball (`[ball]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ball: Option<BallSpec>,
+    /// Rigid-fragment physics (`[physics]`, SPEC §5); paper mode when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<PhysicsSpec>,
+    /// The ground plane (`[ground]`, SPEC §5.5); present = on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground: Option<GroundSpec>,
     /// Camera for rendering and the viewer; framed on the mesh when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<CameraSpec>,
@@ -183,6 +189,63 @@ impl Default for BallSpec {
     }
 }
 
+/// `[physics]` (SPEC §5): every key optional, the defaults are paper mode.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsSpec {
+    /// Rotation from torque (§5.3).
+    #[serde(default)]
+    pub rotation: bool,
+    /// `"uniform"` (paper mode) or `"area"` (§5.2).
+    #[serde(default)]
+    pub mass: MassSpec,
+    /// Gravity in scene units/s² (§5.4).
+    #[serde(default)]
+    pub gravity: [f32; 3],
+    /// Linear drag `k_d` in 1/s.
+    #[serde(default)]
+    pub drag: f32,
+    /// Angular drag `k_a` in 1/s.
+    #[serde(default)]
+    pub angular_drag: f32,
+}
+
+/// `physics.mass`: how bombs scale with fragment size.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MassSpec {
+    /// Every fragment the same acceleration.
+    #[default]
+    Uniform,
+    /// Mass ∝ area.
+    Area,
+}
+
+/// `[ground]` (SPEC §5.5): the plane `y = height`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSpec {
+    /// `y_g`.
+    #[serde(default = "default_ground_height")]
+    pub height: f32,
+    /// `e ∈ [0, 1]`.
+    #[serde(default = "default_restitution")]
+    pub restitution: f32,
+    /// `μ ≥ 0`.
+    #[serde(default = "default_friction")]
+    pub friction: f32,
+}
+
+impl Default for GroundSpec {
+    fn default() -> Self {
+        Self {
+            height: default_ground_height(),
+            restitution: default_restitution(),
+            friction: default_friction(),
+        }
+    }
+}
+
 /// `[camera]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -282,6 +345,15 @@ fn default_k() -> f32 {
 }
 fn default_contact_duration() -> f32 {
     0.3
+}
+fn default_ground_height() -> f32 {
+    -1.0
+}
+fn default_restitution() -> f32 {
+    0.3
+}
+fn default_friction() -> f32 {
+    0.5
 }
 fn default_fov() -> f32 {
     40.0

@@ -120,6 +120,22 @@ impl Scene {
             ck.attenuation("ball", ball.a, ball.b, ball.c)?;
             ck.expansion("ball.expansion", ball.expansion)?;
         }
+        if let Some(p) = &self.physics {
+            ck.finite3("physics.gravity", p.gravity)?;
+            ck.non_negative("physics.drag", p.drag)?;
+            ck.non_negative("physics.angular_drag", p.angular_drag)?;
+        }
+        if let Some(g) = &self.ground {
+            ck.finite("ground.height", g.height)?;
+            ck.finite("ground.restitution", g.restitution)?;
+            if !(0.0..=1.0).contains(&g.restitution) {
+                return Err(ck.err(
+                    "ground.restitution",
+                    format!("must lie in [0, 1], got {}", g.restitution),
+                ));
+            }
+            ck.non_negative("ground.friction", g.friction)?;
+        }
         if let Some(cam) = &self.camera {
             ck.finite3("camera.eye", cam.eye)?;
             ck.finite3("camera.target", cam.target)?;
