@@ -11,7 +11,8 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::bomb::Bomb;
-use crate::fragments::{Fragments, LANES};
+use crate::fragments::{Fragments, LANES, SpinBlock};
+use crate::rigid_step::{current_normal, current_vertices};
 
 /// A ball moving at constant velocity (SPEC §4).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,9 +148,15 @@ pub fn contact(tri: &[Vec3; 3], n: Vec3, c: Vec3, r: f32, v: Vec3) -> Option<(Ve
 pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec<Bomb>) -> usize {
     let Some(c) = ball.centre(t1) else { return 0 };
     let len = frags.len();
+    let rotates = frags.rotates();
     let Fragments {
-        rest, state, hit, ..
+        rest,
+        state,
+        hit,
+        spin,
+        ..
     } = frags;
+    let spin: &[SpinBlock] = spin;
     let per_block: Vec<Vec<Contact>> = rest
         .par_iter()
         .zip(state.par_iter_mut())
@@ -172,8 +179,15 @@ pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec
                 let rest =
                     |j: usize| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]);
                 let r = [rest(0), rest(1), rest(2)];
-                let n = (r[1] - r[0]).cross(r[2] - r[0]).normalize_or_zero();
-                let tri = [r[0] + x, r[1] + x, r[2] + x];
+                let (tri, n) = if rotates {
+                    // SPEC §4 on the current rotated triangle and normal.
+                    let q = spin[bi].q;
+                    let q = Some([q[0][l], q[1][l], q[2][l], q[3][l]]);
+                    (current_vertices(&r, x, q), current_normal(&r, q))
+                } else {
+                    let n = (r[1] - r[0]).cross(r[2] - r[0]).normalize_or_zero();
+                    ([r[0] + x, r[1] + x, r[2] + x], n)
+                };
                 if let Some((q, push)) = contact(&tri, n, c, ball.radius, ball.velocity) {
                     *hb |= 1 << l;
                     for k in 0..3 {

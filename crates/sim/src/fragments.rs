@@ -17,9 +17,10 @@
 //! but never reported.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, Quat, Vec3};
+use glam::{Quat, Vec3};
 
 use crate::physics::{Physics, body_blocks};
+use crate::rigid_step::{current_normal, current_vertices};
 
 /// Fragments per block. 8 × f32 fills one AVX register and two NEON/SSE registers.
 pub const LANES: usize = 8;
@@ -254,22 +255,23 @@ impl Fragments {
         self.rest_centroid(i) + self.displacement(i)
     }
 
-    /// Current vertices of fragment `i`: `q_ij = r_ij + x_i` in paper mode (SPEC §2),
-    /// `q_ij = c_i + R(q̂_i)·ρ_ij` with rotation (SPEC §5.1).
-    pub fn vertices(&self, i: usize) -> [Vec3; 3] {
-        let x = self.displacement(i);
-        if !self.rotates() {
-            return self.rest_vertices(i).map(|r| r + x);
-        }
-        let m = self.rest_centroid(i);
-        let rot = Mat3::from_quat(self.orientation(i).normalize());
-        self.rest_vertices(i).map(|r| m + x + rot * (r - m))
+    /// The stored orientation as `(x, y, z, w)` with rotation on, else `None`.
+    fn spin_q(&self, i: usize) -> Option<[f32; 4]> {
+        self.rotates().then(|| self.orientation(i).to_array())
     }
 
-    /// Rest centroid `m_i`.
+    /// Current vertices of fragment `i`: `q_ij = r_ij + x_i` in paper mode (SPEC §2),
+    /// `q_ij = c_i + R(q̂_i)·ρ_ij` with rotation (SPEC §5.1), computed with the
+    /// engine's own formula ([`current_vertices`]), so the ground test sees the same
+    /// bits.
+    pub fn vertices(&self, i: usize) -> [Vec3; 3] {
+        current_vertices(&self.rest_vertices(i), self.displacement(i), self.spin_q(i))
+    }
+
+    /// Rest centroid `m_i = ((r_0 + r_1) + r_2)·(1/3)`, as the engines compute it.
     pub fn rest_centroid(&self, i: usize) -> Vec3 {
         let [a, b, c] = self.rest_vertices(i);
-        (a + b + c) / 3.0
+        (a + b + c) * (1.0 / 3.0)
     }
 
     /// Unit rest normal `n_i` from the winding.
@@ -281,12 +283,7 @@ impl Fragments {
     /// Current unit normal: the rest normal in paper mode (fragments only translate),
     /// rotated by `R(q̂_i)` with rotation.
     pub fn normal(&self, i: usize) -> Vec3 {
-        let n = self.rest_normal(i);
-        if self.rotates() {
-            (self.orientation(i).normalize() * n).normalize_or_zero()
-        } else {
-            n
-        }
+        current_normal(&self.rest_vertices(i), self.spin_q(i))
     }
 
     /// Resets displacement, velocity, orientation, angular momentum and hit flags to

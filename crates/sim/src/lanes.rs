@@ -19,23 +19,45 @@ use crate::fragments::LANES;
 #[cfg(target_arch = "x86_64")]
 mod avx2;
 
-/// Eight `f32` lanes with element-wise IEEE `+ − × ÷ √` and a blend. Implementations
-/// must compute exactly the scalar operation in each lane (no FMA contraction, no
-/// approximate reciprocals), so that every SIMD path equals the scalar reference.
-pub trait Lanes:
+/// A number the physics is written over once: `f32` for the scalar references and
+/// every [`Lanes`] for the SIMD bodies, so a formula written generic over `Real` is the
+/// same IEEE operations in the same order on both (SPEC §5.3's rigid math).
+pub trait Real:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
 {
-    /// All lanes `v`.
+    /// `v` (in every lane).
     fn splat(v: f32) -> Self;
+    /// IEEE square root (lane-wise).
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn splat(v: f32) -> f32 {
+        v
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+}
+
+/// Eight `f32` lanes with element-wise IEEE `+ − × ÷ √` ([`Real`]) and a blend.
+/// Implementations must compute exactly the scalar operation in each lane (no FMA
+/// contraction, no approximate reciprocals), so that every SIMD path equals the scalar
+/// reference.
+pub trait Lanes: Real {
     /// The lanes of one row of a block.
     fn from_row(row: [f32; LANES]) -> Self;
     /// The lanes as one row of a block.
     fn to_row(self) -> [f32; LANES];
-    /// Lane-wise square root.
-    fn sqrt(self) -> Self;
     /// `self` where `lo < d ≤ hi` (lane-wise on `d`; false for NaN), else `+0.0`: a
     /// blend, not a branch.
     fn keep_where_in(self, d: Self, lo: f32, hi: f32) -> Self;
+    /// Bit `i` set where lane `i` is `< v` (false for NaN): which lanes need a scalar
+    /// look (the ground contact's test `q.y < y_g`).
+    fn below_mask(self, v: f32) -> u8;
 }
 
 /// A body over lanes, written once and run with the widest lanes the CPU has
@@ -102,12 +124,23 @@ impl AddAssign for F8 {
     }
 }
 
-impl Lanes for F8 {
+impl Real for F8 {
     #[inline(always)]
     fn splat(v: f32) -> F8 {
         F8([v; LANES])
     }
 
+    #[inline(always)]
+    fn sqrt(self) -> F8 {
+        let mut r = [0.0; LANES];
+        for i in 0..LANES {
+            r[i] = self.0[i].sqrt();
+        }
+        F8(r)
+    }
+}
+
+impl Lanes for F8 {
     #[inline(always)]
     fn from_row(row: [f32; LANES]) -> F8 {
         F8(row)
@@ -119,15 +152,6 @@ impl Lanes for F8 {
     }
 
     #[inline(always)]
-    fn sqrt(self) -> F8 {
-        let mut r = [0.0; LANES];
-        for i in 0..LANES {
-            r[i] = self.0[i].sqrt();
-        }
-        F8(r)
-    }
-
-    #[inline(always)]
     fn keep_where_in(self, d: F8, lo: f32, hi: f32) -> F8 {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
@@ -135,6 +159,15 @@ impl Lanes for F8 {
             r[i] = if keep { self.0[i] } else { 0.0 };
         }
         F8(r)
+    }
+
+    #[inline(always)]
+    fn below_mask(self, v: f32) -> u8 {
+        let mut m = 0u8;
+        for i in 0..LANES {
+            m |= u8::from(self.0[i] < v) << i;
+        }
+        m
     }
 }
 
@@ -147,13 +180,46 @@ impl Lanes for F8 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LaneVec3<L>(pub [L; 3]);
 
-impl<L: Lanes> LaneVec3<L> {
+impl<L: Real> LaneVec3<L> {
     /// All lanes zero.
     #[inline(always)]
     pub fn zero() -> Self {
         Self([L::splat(0.0); 3])
     }
 
+    /// `(x, y, z)` in every lane.
+    #[inline(always)]
+    pub fn splat(v: [f32; 3]) -> Self {
+        Self([L::splat(v[0]), L::splat(v[1]), L::splat(v[2])])
+    }
+
+    /// Every component times `s`.
+    #[inline(always)]
+    pub fn scale(self, s: L) -> Self {
+        let [x, y, z] = self.0;
+        Self([x * s, y * s, z * s])
+    }
+
+    /// `self · o = (x·x' + y·y') + z·z'`.
+    #[inline(always)]
+    pub fn dot(self, o: Self) -> L {
+        let [a, b] = [self.0, o.0];
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    /// `self × o = (y·z' − z·y', z·x' − x·z', x·y' − y·x')`.
+    #[inline(always)]
+    pub fn cross(self, o: Self) -> Self {
+        let [a, b] = [self.0, o.0];
+        Self([
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ])
+    }
+}
+
+impl<L: Lanes> LaneVec3<L> {
     /// The lanes of three rows of a block (x, y, z).
     #[inline(always)]
     pub fn from_rows(rows: &[[f32; LANES]; 3]) -> Self {
@@ -172,7 +238,7 @@ impl<L: Lanes> LaneVec3<L> {
     }
 }
 
-impl<L: Lanes> Add for LaneVec3<L> {
+impl<L: Real> Add for LaneVec3<L> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -181,7 +247,16 @@ impl<L: Lanes> Add for LaneVec3<L> {
     }
 }
 
-impl<L: Lanes> Mul<f32> for LaneVec3<L> {
+impl<L: Real> Sub for LaneVec3<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        let [a, b] = [self.0, o.0];
+        Self([a[0] - b[0], a[1] - b[1], a[2] - b[2]])
+    }
+}
+
+impl<L: Real> Mul<f32> for LaneVec3<L> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, s: f32) -> Self {

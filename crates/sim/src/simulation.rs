@@ -4,7 +4,10 @@
 use crate::ball_contact::{Ball, ball_contact};
 use crate::bomb::Bomb;
 use crate::fragments::Fragments;
+use crate::ground_contact::{GroundStep, ground_contact};
 use crate::physics::Physics;
+use crate::rigid_step::WholeForces;
+use crate::rigid_window::{StepConsts, rigid_window};
 use crate::rk4_window::rk4_window;
 use crate::window_plan::{StageBombs, StageTimes};
 
@@ -93,16 +96,33 @@ impl Simulation {
         self.ball.as_ref()
     }
 
-    /// One step from `t` to `t + h`: RK4 for every fragment, then the ball contact pass.
-    /// Returns the number of bombs spawned in this step.
+    /// One step from `t` to `t + h`: RK4 for every fragment, then the ball contact pass,
+    /// then (SPEC §5.5) the ground contact. Returns the number of bombs spawned in this
+    /// step. Paper mode takes the §3–4 path unchanged.
     pub fn step(&mut self) -> usize {
         let st = StageTimes::of_step(self.steps, self.step_size);
         self.stage.prepare(&self.bombs, &st);
-        rk4_window(&mut self.fragments, &self.stage, &st);
+        let ground = GroundStep::of(&self.physics, st.h);
+        if self.physics.is_paper() {
+            rk4_window(&mut self.fragments, &self.stage, &st);
+        } else {
+            // Without a ball the ground contact follows each block's RK4 in registers.
+            let fused = if self.ball.is_none() { ground } else { None };
+            let step = StepConsts {
+                bombs: &self.stage,
+                h: st.h,
+                forces: WholeForces::from(&self.physics),
+                ground: fused,
+            };
+            rigid_window(&mut self.fragments, step);
+        }
         let spawned = match &self.ball {
             Some(ball) => ball_contact(&mut self.fragments, ball, st.t1, &mut self.bombs),
             None => 0,
         };
+        if let (Some(gs), Some(_)) = (&ground, &self.ball) {
+            ground_contact(&mut self.fragments, gs);
+        }
         self.steps += 1;
         spawned
     }

@@ -9,7 +9,14 @@ use common::Lcg;
 use exploder_sim::Bomb;
 use exploder_sim::forces::{bomb_acceleration, bomb_sums, bomb_sums_block};
 use exploder_sim::fragments::{Fragments, LANES};
+use exploder_sim::ground_contact::{GroundStep, ground_contact};
 use exploder_sim::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
+use exploder_sim::physics::{Ground, Mass, Physics};
+use exploder_sim::rigid_step::{
+    Body, Rigid, WholeForces, moving_fragment, rigid_fragment, v3, vec3,
+};
+use exploder_sim::rigid_window::{StepConsts, rigid_window, rigid_window_portable};
+use exploder_sim::rk4_step::Motion;
 use exploder_sim::rk4_step::rk4_fragment;
 use exploder_sim::rk4_window::{rk4_window, rk4_window_portable};
 use exploder_sim::window_plan::{ActiveBomb, StageBombs, StageTimes, active_bombs};
@@ -171,4 +178,144 @@ fn block_step_equals_scalar_reference_bitwise_as_bombs_start_and_end() {
     bombs[0].origin = tris[2][0].to_array();
     let frags = assert_block_steps_equal_scalar(&tris, &bombs, 70);
     assert!((0..tris.len()).all(|i| frags.velocity(i).length() > 0.0));
+}
+
+/// Steps `tris` under `bombs` with `physics` through the dispatched lanes (ground
+/// contact fused into the block loop), the portable lanes and the scalar references
+/// ([`rigid_fragment`] / [`moving_fragment`], then the separate ground pass), asserting
+/// the same bits after every step. Returns the fragments and how many ground contacts
+/// happened.
+fn assert_rigid_steps_equal_scalar(
+    tris: &[[Vec3; 3]],
+    bombs: &[Bomb],
+    physics: &Physics,
+    steps: u64,
+) -> (Fragments, usize) {
+    let mut frags = Fragments::from_triangles(tris);
+    frags.set_physics(physics);
+    let mut portable = frags.clone();
+    let mut scalar = frags.clone();
+    let h = 1.0 / 240.0;
+    let forces = WholeForces::from(physics);
+    let ground = GroundStep::of(physics, h);
+    let mut stage = StageBombs::default();
+    let mut contacts = 0;
+    for s in 0..steps {
+        let st = StageTimes::of_step(s, h);
+        for i in 0..tris.len() {
+            let (b, l) = (i / LANES, i % LANES);
+            let rest = scalar.rest_vertices(i);
+            let mass = scalar.body.get(b).map_or(1.0, |body| body.s[l]);
+            let (x, u) = (scalar.displacement(i), scalar.velocity(i));
+            if physics.rotation {
+                let jinv = std::array::from_fn(|k| scalar.body[b].jinv[k][l]);
+                let body = Body::new(&rest.map(v3), mass, jinv);
+                let y = Rigid {
+                    x: v3(x),
+                    u: v3(u),
+                    q: scalar.orientation(i).to_array(),
+                    l: v3(scalar.angular_momentum(i)),
+                };
+                let y = rigid_fragment(bombs, &st, &body, &forces, y);
+                scalar.set_state(i, vec3(y.x), vec3(y.u));
+                scalar.set_spin(i, glam::Quat::from_array(y.q), vec3(y.l));
+            } else {
+                let y = moving_fragment(bombs, &st, &rest, mass, &forces, Motion { x, u });
+                scalar.set_state(i, y.x, y.u);
+            }
+        }
+        if let Some(gs) = &ground {
+            let before = scalar.state.clone();
+            ground_contact(&mut scalar, gs);
+            contacts += (0..tris.len())
+                .filter(|&i| {
+                    let (b, l) = (i / LANES, i % LANES);
+                    before[b].x[1][l] != scalar.state[b].x[1][l]
+                })
+                .count();
+        }
+        stage.prepare(bombs, &st);
+        let step = StepConsts {
+            bombs: &stage,
+            h,
+            forces,
+            ground,
+        };
+        rigid_window(&mut frags, step);
+        rigid_window_portable(&mut portable, step);
+        assert_eq!(
+            bytemuck::cast_slice::<_, u32>(&frags.state),
+            bytemuck::cast_slice::<_, u32>(&portable.state),
+            "dispatched and portable: x, u after step {s}"
+        );
+        assert_eq!(
+            bytemuck::cast_slice::<_, u32>(&frags.spin),
+            bytemuck::cast_slice::<_, u32>(&portable.spin),
+            "dispatched and portable: q, ℓ after step {s}"
+        );
+        // Padding lanes move in the block loop only; compare the real fragments.
+        for i in 0..tris.len() {
+            let q = |f: &Fragments| f.orientation(i).to_array().map(f32::to_bits);
+            assert_eq!(
+                bits(frags.displacement(i)),
+                bits(scalar.displacement(i)),
+                "x: step {s} fragment {i}"
+            );
+            assert_eq!(
+                bits(frags.velocity(i)),
+                bits(scalar.velocity(i)),
+                "u: step {s} fragment {i}"
+            );
+            assert_eq!(q(&frags), q(&scalar), "q: step {s} fragment {i}");
+            assert_eq!(
+                bits(frags.angular_momentum(i)),
+                bits(scalar.angular_momentum(i)),
+                "ℓ: step {s} fragment {i}"
+            );
+        }
+    }
+    (frags, contacts)
+}
+
+fn rigid_physics(rotation: bool, mass: Mass) -> Physics {
+    Physics {
+        rotation,
+        mass,
+        gravity: [0.3, -30.0, 0.1],
+        drag: 0.2,
+        angular_drag: 0.4,
+        ground: Some(Ground {
+            height: -0.7,
+            restitution: 0.5,
+            friction: 0.4,
+        }),
+    }
+}
+
+#[test]
+fn rigid_block_step_equals_scalar_reference_bitwise() {
+    let mut rng = Lcg(31);
+    let tris = random_triangles(&mut rng, 45, 0.3);
+    let mut bombs = random_bombs(&mut rng, 4, 0.02, 0.2);
+    bombs[1].origin = tris[3][2].to_array();
+    let (frags, contacts) =
+        assert_rigid_steps_equal_scalar(&tris, &bombs, &rigid_physics(true, Mass::Area), 90);
+    assert!(contacts > 20, "the ground was hit: {contacts}");
+    let turned = (0..tris.len())
+        .filter(|&i| frags.angular_momentum(i).length() > 1e-3)
+        .count();
+    assert!(turned > 30, "fragments turn: {turned}");
+}
+
+#[test]
+fn translating_block_step_with_extras_equals_scalar_reference_bitwise() {
+    let mut rng = Lcg(37);
+    let tris = random_triangles(&mut rng, 27, 0.3);
+    let bombs = random_bombs(&mut rng, 3, 0.02, 0.2);
+    for mass in [Mass::Uniform, Mass::Area] {
+        let (frags, contacts) =
+            assert_rigid_steps_equal_scalar(&tris, &bombs, &rigid_physics(false, mass), 90);
+        assert!(contacts > 10, "{mass:?}: the ground was hit: {contacts}");
+        assert!(frags.spin.is_empty());
+    }
 }

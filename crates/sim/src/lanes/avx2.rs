@@ -16,12 +16,13 @@
 )]
 
 use std::arch::x86_64::{
-    __m256, _CMP_GT_OQ, _CMP_LE_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps, _mm256_div_ps,
-    _mm256_mul_ps, _mm256_set1_ps, _mm256_sqrt_ps, _mm256_sub_ps,
+    __m256, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps,
+    _mm256_div_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_sqrt_ps,
+    _mm256_sub_ps,
 };
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
-use super::{LaneKernel, Lanes};
+use super::{LaneKernel, Lanes, Real};
 use crate::fragments::LANES;
 
 /// Eight `f32` lanes in one AVX register. Exists only inside [`run`].
@@ -59,13 +60,21 @@ impl AddAssign for Avx8 {
     }
 }
 
-impl Lanes for Avx8 {
+impl Real for Avx8 {
     #[inline(always)]
     fn splat(v: f32) -> Avx8 {
         // SAFETY: an `Avx8` is only made on a CPU with AVX2 (module docs).
         Avx8(unsafe { _mm256_set1_ps(v) })
     }
 
+    #[inline(always)]
+    fn sqrt(self) -> Avx8 {
+        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs).
+        Avx8(unsafe { _mm256_sqrt_ps(self.0) })
+    }
+}
+
+impl Lanes for Avx8 {
     #[inline(always)]
     fn from_row(row: [f32; LANES]) -> Avx8 {
         Avx8(bytemuck::cast(row))
@@ -74,12 +83,6 @@ impl Lanes for Avx8 {
     #[inline(always)]
     fn to_row(self) -> [f32; LANES] {
         bytemuck::cast(self.0)
-    }
-
-    #[inline(always)]
-    fn sqrt(self) -> Avx8 {
-        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs).
-        Avx8(unsafe { _mm256_sqrt_ps(self.0) })
     }
 
     #[inline(always)]
@@ -92,5 +95,13 @@ impl Lanes for Avx8 {
             );
             _mm256_and_ps(self.0, keep)
         })
+    }
+
+    #[inline(always)]
+    fn below_mask(self, v: f32) -> u8 {
+        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs).
+        let m =
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, _mm256_set1_ps(v))) };
+        m as u8
     }
 }

@@ -1,0 +1,331 @@
+//! One RK4 step of a rigid fragment (SPEC §5.3–5.4): the 13-number state
+//! ([`Rigid`]), its derivative ([`rigid_rates`]) and the scalar reference of one step
+//! of one fragment ([`rigid_fragment`]); and the rotation-off case with gravity, drag
+//! or mass ∝ area ([`moving_fragment`]). CPU twin of `shaders/sim/rigid_step.wesl`.
+//!
+//! The math is written once, generic over [`Real`] (`f32` here, the lanes in
+//! [`crate::rigid_window`]), so the scalar reference and the SIMD body compute the
+//! same IEEE operations in the same order (`tests/simd_parity.rs` checks the bits):
+//!
+//! ```text
+//! m = ((r0 + r1) + r2)·(1/3),  ρ_j = r_j − m,  q̂ = q·(1/|q|),  R = R(q̂)
+//! d_j = R ρ_j,  c = m + x,  p_j = c + d_j,  G_j = bomb sums at p_j
+//! x' = u
+//! u' = (s·(((G0 + G1) + G2)·(1/3)) + g) − k_d·u
+//! ℓ' = s·(((d0×G0 + d1×G1) + d2×G2)·(1/3)) − k_a·ℓ
+//! ω  = R·(J⁻¹·(Rᵀ·ℓ))
+//! q' = ((q̂.w·ω + ω×q̂.xyz)·½,  (ω·q̂.xyz)·(−½))
+//! ```
+
+use std::ops::{Add, Mul};
+
+use glam::Vec3;
+
+use crate::bomb::Bomb;
+use crate::forces::{bomb_sums, fragment_acceleration, vertex_mean};
+use crate::lanes::{LaneVec3, Real};
+use crate::physics::Physics;
+use crate::rk4_step::{Motion, rk4_stages};
+use crate::window_plan::{Stage, StageTimes};
+
+/// A 3-vector over [`Real`]: glam's `Vec3` for `f32`, three lane rows for SIMD.
+pub type V3<R> = LaneVec3<R>;
+
+/// The state `y = (x, u, q, ℓ)` of a rigid fragment (or a block of them), and its
+/// derivative. `q` is `(x, y, z, w)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rigid<R> {
+    /// Displacement of the centroid.
+    pub x: V3<R>,
+    /// Velocity of the centroid.
+    pub u: V3<R>,
+    /// Orientation quaternion (not necessarily unit inside a step).
+    pub q: [R; 4],
+    /// Angular momentum per unit mass.
+    pub l: V3<R>,
+}
+
+impl<R: Real> Add for Rigid<R> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let (a, b) = (self.q, o.q);
+        Self {
+            x: self.x + o.x,
+            u: self.u + o.u,
+            q: [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]],
+            l: self.l + o.l,
+        }
+    }
+}
+
+impl<R: Real> Mul<f32> for Rigid<R> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: f32) -> Self {
+        let (q, k) = (self.q, R::splat(s));
+        Self {
+            x: self.x * s,
+            u: self.u * s,
+            q: [q[0] * k, q[1] * k, q[2] * k, q[3] * k],
+            l: self.l * s,
+        }
+    }
+}
+
+/// The forces on a fragment as a whole (SPEC §5.4): gravity `g`, drag `k_d`, angular
+/// drag `k_a`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WholeForces {
+    /// `g`.
+    pub gravity: [f32; 3],
+    /// `k_d`.
+    pub drag: f32,
+    /// `k_a`.
+    pub angular_drag: f32,
+}
+
+impl From<&Physics> for WholeForces {
+    fn from(p: &Physics) -> Self {
+        Self {
+            gravity: p.gravity,
+            drag: p.drag,
+            angular_drag: p.angular_drag,
+        }
+    }
+}
+
+/// The per-fragment constants the rigid derivative reads: rest centroid `m`, body
+/// offsets `ρ_j`, mass scale `s` and `J⁻¹` (`xx, yy, zz, xy, xz, yz`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body<R> {
+    /// `m = ((r0 + r1) + r2)·(1/3)`.
+    pub m: V3<R>,
+    /// `ρ_j = r_j − m`.
+    pub rho: [V3<R>; 3],
+    /// `s_i`.
+    pub s: R,
+    /// `J_i⁻¹`.
+    pub jinv: [R; 6],
+}
+
+impl<R: Real> Body<R> {
+    /// The constants of a fragment with rest vertices `r`.
+    #[inline(always)]
+    pub fn new(r: &[V3<R>; 3], s: R, jinv: [R; 6]) -> Self {
+        let m = vertex_mean(*r);
+        Self {
+            m,
+            rho: [r[0] - m, r[1] - m, r[2] - m],
+            s,
+            jinv,
+        }
+    }
+}
+
+/// `q̂ = q·(1/|q|)` with `|q|² = ((x² + y²) + z²) + w²`; also the renormalisation
+/// after each step.
+#[inline(always)]
+pub fn unit<R: Real>(q: [R; 4]) -> [R; 4] {
+    let [x, y, z, w] = q;
+    let inv = R::splat(1.0) / (x * x + y * y + z * z + w * w).sqrt();
+    [x * inv, y * inv, z * inv, w * inv]
+}
+
+/// `R(q̂)`, rows first, for a unit quaternion `(x, y, z, w)`.
+#[inline(always)]
+pub fn rotation<R: Real>(q: [R; 4]) -> [V3<R>; 3] {
+    let [x, y, z, w] = q;
+    let (one, two) = (R::splat(1.0), R::splat(2.0));
+    [
+        LaneVec3([
+            one - two * (y * y + z * z),
+            two * (x * y - z * w),
+            two * (x * z + y * w),
+        ]),
+        LaneVec3([
+            two * (x * y + z * w),
+            one - two * (x * x + z * z),
+            two * (y * z - x * w),
+        ]),
+        LaneVec3([
+            two * (x * z - y * w),
+            two * (y * z + x * w),
+            one - two * (x * x + y * y),
+        ]),
+    ]
+}
+
+/// `M·v`, each component `(M_a0·v0 + M_a1·v1) + M_a2·v2`.
+#[inline(always)]
+pub fn mat_vec<R: Real>(m: &[V3<R>; 3], v: V3<R>) -> V3<R> {
+    LaneVec3([m[0].dot(v), m[1].dot(v), m[2].dot(v)])
+}
+
+/// `Mᵀ·v`, each component `(M_0a·v0 + M_1a·v1) + M_2a·v2`.
+#[inline(always)]
+pub fn mat_t_vec<R: Real>(m: &[V3<R>; 3], v: V3<R>) -> V3<R> {
+    let [a, b, c] = v.0;
+    (m[0].scale(a) + m[1].scale(b)) + m[2].scale(c)
+}
+
+/// `W·v = R·(J⁻¹·(Rᵀ·v))`, the world inverse inertia applied to `v` (`ω = W·ℓ`).
+#[inline(always)]
+pub fn world_inverse_inertia<R: Real>(rot: &[V3<R>; 3], jinv: &[R; 6], v: V3<R>) -> V3<R> {
+    let [b0, b1, b2] = mat_t_vec(rot, v).0;
+    let [xx, yy, zz, xy, xz, yz] = *jinv;
+    let jb = LaneVec3([
+        xx * b0 + xy * b1 + xz * b2,
+        xy * b0 + yy * b1 + yz * b2,
+        xz * b0 + yz * b1 + zz * b2,
+    ]);
+    mat_vec(rot, jb)
+}
+
+/// Where a rigid fragment is: `q̂`, `R(q̂)`, the centroid `c = m + x` and the body
+/// offsets in the world `d_j = R ρ_j` (vertices `p_j = c + d_j`).
+#[derive(Clone, Copy, Debug)]
+pub struct Pose<R> {
+    /// `q̂`.
+    pub qhat: [R; 4],
+    /// `R(q̂)`.
+    pub rot: [V3<R>; 3],
+    /// `c`.
+    pub c: V3<R>,
+    /// `d_j`.
+    pub d: [V3<R>; 3],
+}
+
+impl<R: Real> Pose<R> {
+    /// The pose of a fragment with constants `body`, displacement `x`, orientation `q`.
+    #[inline(always)]
+    pub fn new(body: &Body<R>, x: V3<R>, q: [R; 4]) -> Self {
+        let qhat = unit(q);
+        let rot = rotation(qhat);
+        let d = [
+            mat_vec(&rot, body.rho[0]),
+            mat_vec(&rot, body.rho[1]),
+            mat_vec(&rot, body.rho[2]),
+        ];
+        Self {
+            qhat,
+            rot,
+            c: body.m + x,
+            d,
+        }
+    }
+
+    /// The current vertices `p_j = c + d_j`.
+    #[inline(always)]
+    pub fn vertices(&self) -> [V3<R>; 3] {
+        [self.c + self.d[0], self.c + self.d[1], self.c + self.d[2]]
+    }
+}
+
+/// `u' = (s·A + g) − k_d·u`: the centroid's acceleration from the bombs' mean `a`.
+#[inline(always)]
+pub fn centroid_rate<R: Real>(a: V3<R>, u: V3<R>, s: R, k: &WholeForces) -> V3<R> {
+    (a.scale(s) + V3::splat(k.gravity)) - u.scale(R::splat(k.drag))
+}
+
+/// `y' = f(t, y)` of a rigid fragment at pose `pose` (of `y`) with the per-vertex bomb
+/// sums `g` at its vertices (SPEC §5.3).
+#[inline(always)]
+pub fn rigid_rates<R: Real>(
+    body: &Body<R>,
+    k: &WholeForces,
+    y: &Rigid<R>,
+    pose: &Pose<R>,
+    g: [V3<R>; 3],
+) -> Rigid<R> {
+    let d = &pose.d;
+    let torque = vertex_mean([d[0].cross(g[0]), d[1].cross(g[1]), d[2].cross(g[2])]);
+    let l_rate = torque.scale(body.s) - y.l.scale(R::splat(k.angular_drag));
+    let omega = world_inverse_inertia(&pose.rot, &body.jinv, y.l);
+    let [qx, qy, qz, qw] = pose.qhat;
+    let v = LaneVec3([qx, qy, qz]);
+    let (half, minus_half) = (R::splat(0.5), R::splat(-0.5));
+    let qv = (omega.scale(qw) + omega.cross(v)).scale(half);
+    Rigid {
+        x: y.u,
+        u: centroid_rate(vertex_mean(g), y.u, body.s, k),
+        q: [qv.0[0], qv.0[1], qv.0[2], omega.dot(v) * minus_half],
+        l: l_rate,
+    }
+}
+
+/// glam's vector as a [`V3<f32>`].
+pub fn v3(v: Vec3) -> V3<f32> {
+    LaneVec3(v.to_array())
+}
+
+/// A [`V3<f32>`] as glam's vector.
+pub fn vec3(v: V3<f32>) -> Vec3 {
+    Vec3::from_array(v.0)
+}
+
+/// Scalar reference: one RK4 step of one rigid fragment with constants `body` under
+/// `bombs` and the whole-fragment forces `k`; `q` is renormalised after the step.
+pub fn rigid_fragment(
+    bombs: &[Bomb],
+    st: &StageTimes,
+    body: &Body<f32>,
+    k: &WholeForces,
+    y: Rigid<f32>,
+) -> Rigid<f32> {
+    let mut f = |stage: Stage, y: Rigid<f32>| {
+        let pose = Pose::new(body, y.x, y.q);
+        let p = pose.vertices().map(vec3);
+        let g = bomb_sums(bombs, st.at(stage), &p).map(v3);
+        rigid_rates(body, k, &y, &pose, g)
+    };
+    let y = rk4_stages(y, st.h, &mut f);
+    Rigid { q: unit(y.q), ..y }
+}
+
+/// Scalar reference with rotation off but gravity, drag or mass ∝ area on: one RK4
+/// step of `(x, u)` with vertices exactly `r_j + x` (SPEC §2) and
+/// `u' = (s·A + g) − k_d·u`.
+pub fn moving_fragment(
+    bombs: &[Bomb],
+    st: &StageTimes,
+    rest: &[Vec3; 3],
+    s: f32,
+    k: &WholeForces,
+    y: Motion<Vec3>,
+) -> Motion<Vec3> {
+    let mut f = |stage: Stage, y: Motion<Vec3>| Motion {
+        x: y.u,
+        u: vec3(centroid_rate(
+            v3(fragment_acceleration(bombs, st.at(stage), rest, y.x)),
+            v3(y.u),
+            s,
+            k,
+        )),
+    };
+    rk4_stages(y, st.h, &mut f)
+}
+
+/// The current vertices of a fragment with rest vertices `rest` and displacement `x`:
+/// `r_j + x` without rotation (exactly SPEC §2), `c + R(q̂)ρ_j` with orientation `q`.
+pub fn current_vertices(rest: &[Vec3; 3], x: Vec3, q: Option<[f32; 4]>) -> [Vec3; 3] {
+    match q {
+        None => [rest[0] + x, rest[1] + x, rest[2] + x],
+        Some(q) => {
+            let body = Body::new(&rest.map(v3), 1.0, [0.0; 6]);
+            Pose::new(&body, v3(x), q).vertices().map(vec3)
+        }
+    }
+}
+
+/// The current unit normal: the rest normal `normalize((r1 − r0) × (r2 − r0))`, turned
+/// by `R(q̂)` and normalised again with orientation `q` (SPEC §4 on rotated fragments).
+pub fn current_normal(rest: &[Vec3; 3], q: Option<[f32; 4]>) -> Vec3 {
+    let n = (rest[1] - rest[0])
+        .cross(rest[2] - rest[0])
+        .normalize_or_zero();
+    match q {
+        None => n,
+        Some(q) => vec3(mat_vec(&rotation(unit(q)), v3(n))).normalize_or_zero(),
+    }
+}
