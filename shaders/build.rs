@@ -4,7 +4,7 @@
 use wesl::{ManglerKind, Wesl};
 
 /// Every WESL feature the modules test: each artifact sets all of them.
-const FEATURES: [&str; 4] = ["window", "subgroup_sums", "four_lanes", "render"];
+const FEATURES: [&str; 5] = ["window", "subgroup_sums", "four_lanes", "render", "rotation"];
 
 /// Links `root` (a module path such as `package::sim::rk4_step`) into `artifact` with
 /// the features in `on` enabled and the others disabled.
@@ -50,6 +50,29 @@ fn main() {
         &[],
     );
     link("package::sim::spawn_scan", "spawn_scan", &[]);
+    // The rigid kernels (SPEC §5), rotation off and on; the contact kernels on the
+    // rotated triangle.
+    for (rotation, suffix) in [(false, ""), (true, "_rotation")] {
+        let on: &[&str] = if rotation { &["rotation"] } else { &[] };
+        let window: &[&str] = if rotation {
+            &["window", "rotation"]
+        } else {
+            &["window"]
+        };
+        link("package::sim::rigid_step", &format!("rigid_step{suffix}"), on);
+        link("package::sim::rigid_window", &format!("rigid_window{suffix}"), window);
+        link("package::sim::ground_contact", &format!("ground_contact{suffix}"), on);
+    }
+    link(
+        "package::sim::ball_contact_count",
+        "ball_contact_count_rotation",
+        &["rotation"],
+    );
+    link(
+        "package::sim::ball_contact_scatter",
+        "ball_contact_scatter_rotation",
+        &["rotation"],
+    );
     link("package::probe::accel_probe", "accel_probe", &[]);
     link(
         "package::render::fragments",

@@ -13,13 +13,21 @@
 // The decisions are made once (step 1), so steps 1 and 3 can never disagree. Hit flags
 // are one u32 word per block (the CPU's u8, widened). Kernels 1 and 3 share one bind
 // group layout, declared here.
+//
+// WESL feature `rotation` (SPEC §5.3 on): the contact is with the current rotated
+// triangle and normal (`p_j = c + R(q̂)ρ_j`, `n = normalize(R(q̂)·n_rest)`), so `l` is
+// computed here from that normal, and binding 9 is the spin buffer instead of
+// `strength`. Off, everything is exactly the paper's.
 
 import package::shared::bomb::{Bomb, is_inf};
-import package::shared::fragments::{rest_vertex, state_rows};
+import package::shared::fragments::{LANES, rest_vertex, state_rows};
+@if(rotation) import package::shared::fragments::{SPIN_FLOATS, spin};
+@if(rotation) import package::shared::pose::{pose_of, pose_vertices, rest_centroid, rot_mul};
 import package::shared::step::{ChunkInfo, StepParams};
+import package::shared::vec3::{cross3, dot3};
 
-// Keep in sync with `BallParams` in crates/gpu/src/layout.rs. `vhat`, `speed` and `k`
-// are informational: the kernels read `l` from `strength`.
+// Keep in sync with `BallParams` in crates/gpu/src/layout.rs. Without rotation `vhat`,
+// `speed` and `k` are informational: the kernels read `l` from `strength`.
 struct BallParams {
     velocity: vec4<f32>,
     vhat: vec4<f32>,
@@ -43,16 +51,7 @@ struct BallParams {
 // `l = |v̂·n̂|^k · |v|` per fragment (0: spawns no bomb), computed on the host: it only
 // depends on the rest normal, and GPU `pow` is not correctly rounded, which would
 // shift the spawned bombs' fronts by an ulp and flip front-arrival ties.
-@group(0) @binding(9) var<storage, read> strength: array<f32>;
-
-// glam's operation order, so the CPU and GPU round alike where the compiler lets them.
-fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
-    return (a.x * b.x) + (a.y * b.y) + (a.z * b.z);
-}
-
-fn cross3(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
-    return vec3<f32>(a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y);
-}
+@if(!rotation) @group(0) @binding(9) var<storage, read> strength: array<f32>;
 
 fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
     let len = sqrt(dot3(v, v));
@@ -69,16 +68,78 @@ struct Contact {
     n: vec3<f32>,
 }
 
-// `closest_point_on_triangle` and `contact` of ball_contact.rs for fragment (b, l).
-fn fragment_contact(b: u32, l: u32) -> Contact {
+// The current triangle and unit normal of a fragment.
+struct Triangle {
+    a: vec3<f32>,
+    b: vec3<f32>,
+    c: vec3<f32>,
+    n: vec3<f32>,
+}
+
+// Paper mode: the fragment only translates, so its normal is the rest normal.
+@if(!rotation)
+fn current_triangle(b: u32, l: u32) -> Triangle {
     let r0 = rest_vertex(b, l, 0u);
     let r1 = rest_vertex(b, l, 1u);
     let r2 = rest_vertex(b, l, 2u);
     let n = normalize_or_zero(cross3(r1 - r0, r2 - r0));
     let x = state_rows(b, l, 0u);
-    let ta = r0 + x;
-    let tb = r1 + x;
-    let tc = r2 + x;
+    return Triangle(r0 + x, r1 + x, r2 + x, n);
+}
+
+// The rotated triangle `c + R(q̂)ρ_j` and normal `normalize(R(q̂)·n_rest)`
+// (`current_vertices`, `current_normal` of crates/sim/src/rigid_step.rs).
+@if(rotation)
+fn current_triangle(b: u32, l: u32) -> Triangle {
+    let r0 = rest_vertex(b, l, 0u);
+    let r1 = rest_vertex(b, l, 1u);
+    let r2 = rest_vertex(b, l, 2u);
+    let n = normalize_or_zero(cross3(r1 - r0, r2 - r0));
+    let x = state_rows(b, l, 0u);
+    let base = b * SPIN_FLOATS + l;
+    let q = vec4<f32>(spin[base], spin[base + LANES], spin[base + 2u * LANES], spin[base + 3u * LANES]);
+    let m = rest_centroid(r0, r1, r2);
+    let p = pose_of(m, r0 - m, r1 - m, r2 - m, x, q);
+    let v = pose_vertices(p);
+    return Triangle(v.p0, v.p1, v.p2, normalize_or_zero(rot_mul(p.rot, n)));
+}
+
+// `l = |v̂·n̂|^k · |v|` of fragment (b, l) whose current normal is `n`; 0 when it spawns
+// no bomb. Paper mode: the host's, from the rest normal.
+@if(!rotation)
+fn spawn_strength(b: u32, l: u32, n: vec3<f32>) -> f32 {
+    return strength[b * LANES + l];
+}
+
+// With rotation the normal turns, so `l` is computed here: `k` of 0, ½, 1 and 2 (the
+// usual ones) exactly as the host's `powf` rounds them, any other `k` by GPU `pow`.
+@if(rotation)
+fn spawn_strength(b: u32, l: u32, n: vec3<f32>) -> f32 {
+    let c = abs(dot3(ball.vhat.xyz, n));
+    let k = ball.k;
+    var p = pow(c, k);
+    if (k == 0.0) {
+        p = 1.0;
+    } else if (k == 0.5) {
+        p = sqrt(c);
+    } else if (k == 1.0) {
+        p = c;
+    } else if (k == 2.0) {
+        p = c * c;
+    } else if (c == 0.0) {
+        p = 0.0;
+    }
+    let s = p * ball.speed;
+    return select(0.0, s, s != 0.0 && !is_inf(s));
+}
+
+// `closest_point_on_triangle` and `contact` of ball_contact.rs for fragment (b, l).
+fn fragment_contact(b: u32, l: u32) -> Contact {
+    let tri = current_triangle(b, l);
+    let n = tri.n;
+    let ta = tri.a;
+    let tb = tri.b;
+    let tc = tri.c;
     let p = step.centre.xyz;
 
     let proj = p - n * dot3(p - ta, n);

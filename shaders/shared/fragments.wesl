@@ -1,11 +1,16 @@
 // The fragment block layout of one chunk's buffers: the CPU's AoSoA blocks unchanged.
-// Keep in sync with `exploder_sim::fragments::{RestBlock, StateBlock}`: fragment i is
-// lane i % LANES of block i / LANES; a rest block is 9 rows of LANES f32 (row 3j + c is
-// component c of rest vertex j), a state block 3 rows of x then 3 rows of u.
+// Keep in sync with `exploder_sim::fragments::{RestBlock, StateBlock, SpinBlock,
+// BodyBlock}`: fragment i is lane i % LANES of block i / LANES; a rest block is 9 rows
+// of LANES f32 (row 3j + c is component c of rest vertex j), a state block 3 rows of x
+// then 3 rows of u. With the rigid extensions (SPEC §5): a spin block is 7 rows, q's
+// x, y, z, w then ℓ's x, y, z (rotation only); a body block 7 rows, s then J⁻¹'s xx,
+// yy, zz, xy, xz, yz (rotation or mass ∝ area).
 
 const LANES: u32 = 8u;
 const REST_FLOATS: u32 = 72u;
 const STATE_FLOATS: u32 = 48u;
+const SPIN_FLOATS: u32 = 56u;
+const BODY_FLOATS: u32 = 56u;
 
 // Compute kernels bind the chunk in group 0; the render pipeline binds it read only in
 // group 1 (vertex shaders cannot write storage).
@@ -105,4 +110,55 @@ fn store_lane_rows(i: u32, st: Stepped) {
     state_quads[at + 6u][c] = st.u.x;
     state_quads[at + 8u][c] = st.u.y;
     state_quads[at + 10u][c] = st.u.z;
+}
+
+// The rigid kernels' blocks (SPEC §5). `body` may be a single block of `s = 1` (mass
+// uniform, rotation off: no per-fragment constants are stored), so its block index is
+// clamped to what it holds.
+@if(!render) @group(0) @binding(9) var<storage, read_write> spin: array<f32>;
+@if(!render) @group(0) @binding(10) var<storage, read> body: array<f32>;
+
+// Orientation `q` (x, y, z, w) and angular momentum `ℓ` of fragment lane `i`.
+struct Spin {
+    q: vec4<f32>,
+    l: vec3<f32>,
+}
+
+@if(!render)
+fn load_spin(i: u32) -> Spin {
+    let base = (i / LANES) * SPIN_FLOATS + i % LANES;
+    return Spin(
+        vec4<f32>(spin[base], spin[base + LANES], spin[base + 2u * LANES], spin[base + 3u * LANES]),
+        vec3<f32>(spin[base + 4u * LANES], spin[base + 5u * LANES], spin[base + 6u * LANES]),
+    );
+}
+
+@if(!render)
+fn store_spin(i: u32, sp: Spin) {
+    let base = (i / LANES) * SPIN_FLOATS + i % LANES;
+    spin[base] = sp.q.x;
+    spin[base + LANES] = sp.q.y;
+    spin[base + 2u * LANES] = sp.q.z;
+    spin[base + 3u * LANES] = sp.q.w;
+    spin[base + 4u * LANES] = sp.l.x;
+    spin[base + 5u * LANES] = sp.l.y;
+    spin[base + 6u * LANES] = sp.l.z;
+}
+
+// The constants of fragment lane `i`: `s`, then J⁻¹ as (xx, yy, zz) and (xy, xz, yz).
+struct BodyConsts {
+    s: f32,
+    jd: vec3<f32>,
+    jo: vec3<f32>,
+}
+
+@if(!render)
+fn load_body(i: u32) -> BodyConsts {
+    let b = min(i / LANES, arrayLength(&body) / BODY_FLOATS - 1u);
+    let base = b * BODY_FLOATS + i % LANES;
+    return BodyConsts(
+        body[base],
+        vec3<f32>(body[base + LANES], body[base + 2u * LANES], body[base + 3u * LANES]),
+        vec3<f32>(body[base + 4u * LANES], body[base + 5u * LANES], body[base + 6u * LANES]),
+    );
 }

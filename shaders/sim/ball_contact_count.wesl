@@ -2,7 +2,7 @@
 // mask, and each workgroup's count of spawned bombs. Twin of the contact tests of
 // `crates/sim/src/ball_contact.rs`.
 
-import package::shared::ball_contact::{chunk, fragment_contact, groups, hit, masks, step, strength};
+import package::shared::ball_contact::{chunk, fragment_contact, groups, hit, masks, spawn_strength, step};
 import package::shared::fragments::LANES;
 import package::shared::step::{WORKGROUP, workgroup_index};
 
@@ -27,7 +27,7 @@ fn ball_contact_count(
                 let c = fragment_contact(b, l);
                 if (c.found) {
                     mask |= 1u << l;
-                    if (strength[b * LANES + l] != 0.0) {
+                    if (spawn_strength(b, l, c.n) != 0.0) {
                         mask |= 1u << (l + 8u);
                     }
                 }

@@ -2,7 +2,7 @@
 // out and marked hit, their bombs written at the block's offset from `spawn_scan`, in
 // lane order. Twin of the pushes and spawns of `crates/sim/src/ball_contact.rs`.
 
-import package::shared::ball_contact::{ball, bombs, chunk, fragment_contact, groups, hit, masks, step, strength};
+import package::shared::ball_contact::{ball, bombs, chunk, fragment_contact, groups, hit, masks, spawn_strength, step};
 import package::shared::bomb::Bomb;
 import package::shared::fragments::{LANES, STATE_FLOATS, state};
 import package::shared::step::{WORKGROUP, workgroup_index};
@@ -49,7 +49,7 @@ fn ball_contact_scatter(
         state[sb + LANES] += c.n.y * c.push;
         state[sb + 2u * LANES] += c.n.z * c.push;
         if ((mask & (1u << (l + 8u))) != 0u) {
-            let s = strength[b * LANES + l];
+            let s = spawn_strength(b, l, c.n);
             // Past the capacity the count still grows: the host sees it and reports
             // GpuError::SpawnCapacity instead of losing bombs silently.
             if (slot < cap) {

@@ -24,6 +24,39 @@ pub mod sim {
     /// `spawn_scan`: step 2 of a contact pass.
     pub const SPAWN_SCAN: &str = linked!("spawn_scan");
 
+    /// `rigid_step`: one rigid RK4 step per fragment (SPEC §5), with rotation or without.
+    pub fn rigid_step(rotation: bool) -> &'static str {
+        if rotation {
+            linked!("rigid_step_rotation")
+        } else {
+            linked!("rigid_step")
+        }
+    }
+
+    /// `rigid_window`: up to 64 rigid steps per dispatch with the ground contact after
+    /// each, with rotation or without.
+    pub fn rigid_window(rotation: bool) -> &'static str {
+        if rotation {
+            linked!("rigid_window_rotation")
+        } else {
+            linked!("rigid_window")
+        }
+    }
+
+    /// `ground_contact`: SPEC §5.5's contact pass, with rotation or without.
+    pub fn ground_contact(rotation: bool) -> &'static str {
+        if rotation {
+            linked!("ground_contact_rotation")
+        } else {
+            linked!("ground_contact")
+        }
+    }
+
+    /// `ball_contact_count` on the rotated triangle (SPEC §5.3 with §4).
+    pub const BALL_CONTACT_COUNT_ROTATION: &str = linked!("ball_contact_count_rotation");
+    /// `ball_contact_scatter` on the rotated triangle.
+    pub const BALL_CONTACT_SCATTER_ROTATION: &str = linked!("ball_contact_scatter_rotation");
+
     /// `rk4_window` (up to 64 steps per dispatch over a planned window of bombs) with
     /// the software variant's WESL features `subgroup_sums` and `four_lanes`
     /// (`shaders/software/`) on or off.
@@ -80,6 +113,19 @@ pub fn all() -> Vec<Linked> {
         plain("render_spheres", render::SPHERES),
         plain("render_grid", render::GRID),
     ];
+    for rotation in [false, true] {
+        out.push(plain("rigid_step", sim::rigid_step(rotation)));
+        out.push(plain("rigid_window", sim::rigid_window(rotation)));
+        out.push(plain("ground_contact", sim::ground_contact(rotation)));
+    }
+    out.push(plain(
+        "ball_contact_count",
+        sim::BALL_CONTACT_COUNT_ROTATION,
+    ));
+    out.push(plain(
+        "ball_contact_scatter",
+        sim::BALL_CONTACT_SCATTER_ROTATION,
+    ));
     for subgroup_sums in [false, true] {
         for four_lanes in [false, true] {
             out.push(Linked {

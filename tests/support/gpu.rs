@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use exploder_gpu::{BackendChoice, GpuContext, GpuOptions, GpuSimulation};
-use exploder_sim::fragments::{Fragments, StateBlock};
+use exploder_sim::fragments::{Fragments, SpinBlock, StateBlock};
 use exploder_sim::{Bomb, Simulation};
 use glam::Vec3;
 
@@ -99,10 +99,18 @@ pub fn failure_dir() -> PathBuf {
     target.join("parity-failures")
 }
 
-/// The fragments of `frags` with state `state` as an OBJ file.
-pub fn to_obj(frags: &Fragments, state: &[StateBlock]) -> String {
+/// `frags` with the state `state` and rotational state `spin` (empty without rotation).
+pub fn with_state(frags: &Fragments, state: &[StateBlock], spin: &[SpinBlock]) -> Fragments {
     let mut view = frags.clone();
     view.state = state.to_vec();
+    view.spin = spin.to_vec();
+    view
+}
+
+/// The fragments of `frags` with state `state` and spin `spin` as an OBJ file of their
+/// current (rotated) vertices.
+pub fn to_obj(frags: &Fragments, state: &[StateBlock], spin: &[SpinBlock]) -> String {
+    let view = with_state(frags, state, spin);
     let mut s = String::new();
     for i in 0..view.len() {
         for v in view.vertices(i) {
@@ -136,28 +144,44 @@ pub fn compare(
     gpu_spawned: &[Bomb],
     tol: f32,
 ) -> Option<Mismatch> {
+    compare_rigid(cpu, gpu_state, &[], gpu_hit, gpu_spawned, tol)
+}
+
+/// The largest distance between the current vertices of fragment `i` in `a` and `b`.
+pub fn vertex_error(a: &Fragments, b: &Fragments, i: usize) -> f32 {
+    let (va, vb) = (a.vertices(i), b.vertices(i));
+    (0..3)
+        .map(|j| (va[j] - vb[j]).length())
+        .fold(0.0f32, f32::max)
+}
+
+/// [`compare`] with the GPU's rotational state `gpu_spin` (empty without rotation):
+/// the current, rotated vertices are compared.
+pub fn compare_rigid(
+    cpu: &Simulation,
+    gpu_state: &[StateBlock],
+    gpu_spin: &[SpinBlock],
+    gpu_hit: &[u8],
+    gpu_spawned: &[Bomb],
+    tol: f32,
+) -> Option<Mismatch> {
     let frags = &cpu.fragments;
+    let view = with_state(frags, gpu_state, gpu_spin);
     let mut report = String::new();
     let mut bad = 0usize;
     let mut worst = (0.0f32, 0usize);
     for i in 0..frags.len() {
         let (b, l) = (i / 8, i % 8);
-        let g = Vec3::new(
-            gpu_state[b].x[0][l],
-            gpu_state[b].x[1][l],
-            gpu_state[b].x[2][l],
-        );
-        let rest = frags.rest_vertices(i);
-        let c = frags.displacement(i);
-        let err = rest
-            .iter()
-            .map(|r| ((*r + g) - (*r + c)).length())
-            .fold(0.0f32, f32::max);
+        let err = vertex_error(frags, &view, i);
         if !within(err, tol) {
             if bad < 5 {
                 let _ = writeln!(
                     report,
-                    "fragment {i}: CPU x = {c}, GPU x = {g}, |Δ| = {err:e}"
+                    "fragment {i}: CPU x = {}, GPU x = {}, q {} / {}, |Δ| = {err:e}",
+                    frags.displacement(i),
+                    view.displacement(i),
+                    frags.orientation(i),
+                    view.orientation(i)
                 );
             }
             bad += 1;
@@ -241,6 +265,9 @@ pub fn check_parity_with(
     let hit = gpu
         .download_hit()
         .map_err(|e| format!("{case}: download: {e}"))?;
+    let spin = gpu
+        .download_spin()
+        .map_err(|e| format!("{case}: download: {e}"))?;
     if gpu.steps() != cpu.steps() || gpu.time() != cpu.time() {
         return Err(format!(
             "{case}: GPU at step {} (t={}), CPU at {} (t={})",
@@ -250,16 +277,17 @@ pub fn check_parity_with(
             cpu.time()
         ));
     }
-    if let Some(m) = compare(&cpu, &state, &hit, &spawned, tol) {
+    if let Some(m) = compare_rigid(&cpu, &state, &spin, &hit, &spawned, tol) {
         let dir = failure_dir();
+        let f = &cpu.fragments;
         let written = std::fs::create_dir_all(&dir).and_then(|()| {
             std::fs::write(
                 dir.join(format!("{case}-cpu.obj")),
-                to_obj(&cpu.fragments, &cpu.fragments.state),
+                to_obj(f, &f.state, &f.spin),
             )?;
             std::fs::write(
                 dir.join(format!("{case}-gpu.obj")),
-                to_obj(&cpu.fragments, &state),
+                to_obj(f, &state, &spin),
             )
         });
         let where_ = match written {
@@ -274,12 +302,10 @@ pub fn check_parity_with(
             ctx.summary, m.report
         ));
     }
-    let mut worst = 0.0f32;
-    for i in 0..sim.fragments.len() {
-        let (b, l) = (i / 8, i % 8);
-        let g = Vec3::new(state[b].x[0][l], state[b].x[1][l], state[b].x[2][l]);
-        worst = worst.max((g - cpu.fragments.displacement(i)).length());
-    }
+    let view = with_state(&cpu.fragments, &state, &spin);
+    let worst = (0..sim.fragments.len())
+        .map(|i| vertex_error(&cpu.fragments, &view, i))
+        .fold(0.0f32, f32::max);
     Ok(Parity {
         worst_relative_error: worst / radius,
         spawned: spawned.len(),

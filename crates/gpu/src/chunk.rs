@@ -2,11 +2,16 @@
 
 use wgpu::util::DeviceExt;
 
-use exploder_sim::fragments::{Fragments, RestBlock, StateBlock};
+use exploder_sim::fragments::{BodyBlock, Fragments, RestBlock, SpinBlock, StateBlock};
 
 use crate::kernels::Kernels;
 use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, StepParams, WORKGROUP};
 use crate::plan::PLAN_BYTES;
+
+mod rigid;
+
+pub(crate) use rigid::RigidShared;
+use rigid::{Common, RigidBinds, RigidChunk};
 
 /// One run of whole fragment blocks with its own buffers, in the CPU's AoSoA layout:
 /// fragment `first_fragment + i` is block `i / 8`, lane `i % 8` of `rest` and `state`.
@@ -20,6 +25,9 @@ pub struct FragmentChunk {
     /// `SpinBlock`s (q rows x, y, z, w, then ℓ rows; 7 × 8 f32 each) with rotation
     /// on (SPEC §5.3), `None` otherwise. The renderer rotates the fragments by it.
     pub spin: Option<wgpu::Buffer>,
+    /// `BodyBlock`s (`s`, then the six `J⁻¹` rows; 7 × 8 f32 each) with rotation or
+    /// mass ∝ area (SPEC §5.2–5.3), `None` otherwise; never written after upload.
+    pub body: Option<wgpu::Buffer>,
     /// One u32 per block: bit `lane` is set once that fragment has been hit by the ball
     /// (padding lanes are set).
     pub hit: wgpu::Buffer,
@@ -36,6 +44,8 @@ pub struct FragmentChunk {
     pub(crate) steps_bind: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
     pub(crate) contact_bind: wgpu::BindGroup,
     pub(crate) scan_bind: wgpu::BindGroup,
+    /// The rigid kernels' bind groups, with any §5 extension on.
+    pub(crate) rigid: Option<RigidBinds>,
 }
 
 /// Splits `total_blocks` into runs of at most `max_blocks` blocks: `(first_block, blocks)`.
@@ -81,6 +91,19 @@ pub(crate) struct Shared<'a> {
     pub ball: &'a wgpu::Buffer,
     /// `spawn_strengths` of all fragments; empty without a ball.
     pub strengths: &'a [f32],
+    /// The rigid kernels and their shared buffers, with any §5 extension on.
+    pub rigid: Option<RigidShared<'a>>,
+}
+
+/// One chunk's blocks, as the CPU holds them.
+pub(crate) struct ChunkData<'a> {
+    pub rest: &'a [RestBlock],
+    pub state: &'a [StateBlock],
+    pub hit: &'a [u8],
+    /// With rotation.
+    pub spin: Option<&'a [SpinBlock]>,
+    /// With rotation or mass ∝ area.
+    pub body: Option<&'a [BodyBlock]>,
 }
 
 /// Uploads `frags` as the chunks `spans` (`(first_block, blocks)`, as [`plan_chunks`]
@@ -102,15 +125,14 @@ pub(crate) fn upload_chunks(
                 .len()
                 .saturating_sub(first_fragment)
                 .min(blocks * lanes);
-            FragmentChunk::new(
-                device,
-                shared,
-                &frags.rest[range.clone()],
-                &frags.state[range.clone()],
-                &frags.hit[range],
-                first_fragment as u32,
-                real as u32,
-            )
+            let data = ChunkData {
+                rest: &frags.rest[range.clone()],
+                state: &frags.state[range.clone()],
+                hit: &frags.hit[range.clone()],
+                spin: frags.spin.get(range.clone()),
+                body: frags.body.get(range),
+            };
+            FragmentChunk::new(device, shared, &data, first_fragment as u32, real as u32)
         })
         .collect()
 }
@@ -235,19 +257,48 @@ impl ChunkBuffers {
 }
 
 impl FragmentChunk {
-    /// Uploads blocks `rest`, `state`, `hit` (global first fragment `first_fragment`,
-    /// `fragments` of them real) and binds them to the kernels.
+    /// Uploads the blocks `data` (global first fragment `first_fragment`, `fragments`
+    /// of them real) and binds them to the kernels.
     pub(crate) fn new(
         device: &wgpu::Device,
         shared: &Shared<'_>,
-        rest: &[RestBlock],
-        state: &[StateBlock],
-        hit: &[u8],
+        data: &ChunkData<'_>,
         first_fragment: u32,
         fragments: u32,
     ) -> Self {
-        let blocks = rest.len() as u32;
-        let b = ChunkBuffers::new(device, shared, rest, state, hit, first_fragment);
+        let blocks = data.rest.len() as u32;
+        let b = ChunkBuffers::new(
+            device,
+            shared,
+            data.rest,
+            data.state,
+            data.hit,
+            first_fragment,
+        );
+        let label = format!("fragments {first_fragment}..");
+        let (spin, body) = rigid::upload(device, &label, data.spin, data.body);
+        let rigid = shared.rigid.as_ref().map(|r| {
+            let chunk = RigidChunk {
+                rest: &b.rest,
+                state: &b.state,
+                spin: spin.as_ref(),
+                body: body.as_ref(),
+                info: &b.info,
+                hit: &b.hit,
+                masks: &b.masks,
+                groups: &b.groups,
+            };
+            let common = Common {
+                bombs: shared.bombs,
+                control: shared.control,
+                params: shared.params,
+                plans: shared.plans,
+                gpu_plan: shared.gpu_plan,
+                ball: shared.ball,
+                fused: shared.fused,
+            };
+            chunk.bind(device, r, &common)
+        });
         let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
         let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rk4_step"),
@@ -304,7 +355,8 @@ impl FragmentChunk {
         Self {
             rest: b.rest,
             state: b.state,
-            spin: None,
+            spin,
+            body,
             hit: b.hit,
             first_fragment,
             fragments,
@@ -313,6 +365,7 @@ impl FragmentChunk {
             steps_bind,
             contact_bind,
             scan_bind,
+            rigid,
         }
     }
 

@@ -7,7 +7,10 @@ use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use exploder_shaders::sim;
 use std::sync::OnceLock;
 
+mod rigid;
+
 pub use crate::variant::{KernelVariant, RK4Variant};
+pub use rigid::{BODY_BINDING, PHYSICS_BINDING, RigidKernels, SPIN_BINDING};
 
 /// A shader module of linked WGSL (`exploder_shaders`), labelled with its kernel.
 fn module(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
@@ -77,6 +80,8 @@ pub struct Kernels {
     pub plan_layout: wgpu::BindGroupLayout,
     /// `window_plan`.
     pub window_plan: wgpu::ComputePipeline,
+    /// The rigid kernels (SPEC §5) without and with rotation, compiled on first use.
+    rigid: [OnceLock<RigidKernels>; 2],
 }
 
 fn pipeline(
@@ -187,11 +192,18 @@ impl Kernels {
             ),
             scan: kernel(&scan_layout, "spawn_scan", sim::SPAWN_SCAN),
             window_plan: kernel(&plan_layout, "window_plan", sim::WINDOW_PLAN),
+            rigid: Default::default(),
             plan_layout,
             rk4_layout,
             contact_layout,
             scan_layout,
         }
+    }
+
+    /// The rigid kernels with rotation on or off, compiled the first time they are
+    /// asked for. Errors surface through the caller's error scope.
+    pub fn rigid(&self, device: &wgpu::Device, rotation: bool) -> &RigidKernels {
+        self.rigid[usize::from(rotation)].get_or_init(|| RigidKernels::new(device, rotation))
     }
 
     /// The `rk4_window` pipeline for a window of `unrolled` bombs (`None`: any count),

@@ -1,9 +1,10 @@
 //! Host mirrors of the small GPU structs. Each is `#[repr(C)]` Pod and must match the
 //! WGSL struct of the same name: keep in sync with `shaders/shared/step.wesl` (shared
-//! by every simulation kernel) and `shaders/shared/ball_contact.wesl` (`BallParams`).
+//! by every simulation kernel), `shaders/shared/ball_contact.wesl` (`BallParams`) and
+//! `shaders/shared/physics.wesl` (`PhysicsParams`).
 
 use bytemuck::{Pod, Zeroable};
-use exploder_sim::Ball;
+use exploder_sim::{Ball, Physics};
 use exploder_sim::window_plan::StageTimes;
 
 /// Per-step parameters (a uniform bound with a dynamic offset, one slot per step).
@@ -151,6 +152,51 @@ pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32>
     out
 }
 
+/// The §5 constants of a simulation (SPEC §5.4–5.5), a uniform of the rigid kernels.
+/// Keep in sync with `struct PhysicsParams` in shaders/shared/physics.wesl.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct PhysicsParams {
+    /// `g` (xyz) and `|g|` (w, [`Physics::gravity_magnitude`]).
+    pub gravity: [f32; 4],
+    /// `k_d`.
+    pub drag: f32,
+    /// `k_a`.
+    pub angular_drag: f32,
+    /// The step `h` (the ground contact's micro-bounce rule).
+    pub h: f32,
+    /// 1 with a ground plane.
+    pub ground_on: u32,
+    /// `y_g`.
+    pub ground_height: f32,
+    /// `e`.
+    pub restitution: f32,
+    /// `μ`.
+    pub friction: f32,
+    /// 1 where `rigid_window` applies the ground contact after each of its steps (over
+    /// host plans, the ball off); 0 where the `ground_contact` pass follows instead.
+    pub window_ground: u32,
+}
+
+impl PhysicsParams {
+    /// The constants of `physics` with step `h`; `window_ground` as the field says.
+    pub fn of(physics: &Physics, h: f32, window_ground: bool) -> Self {
+        let [gx, gy, gz] = physics.gravity;
+        let ground = physics.ground;
+        Self {
+            gravity: [gx, gy, gz, physics.gravity_magnitude()],
+            drag: physics.drag,
+            angular_drag: physics.angular_drag,
+            h,
+            ground_on: u32::from(ground.is_some()),
+            ground_height: ground.map_or(0.0, |g| g.height),
+            restitution: ground.map_or(0.0, |g| g.restitution),
+            friction: ground.map_or(0.0, |g| g.friction),
+            window_ground: u32::from(window_ground),
+        }
+    }
+}
+
 /// Step numbers up to here are exact in f32, so `f32(s)·h` on the GPU is the host's
 /// `s as f32 * h`.
 pub const EXACT_STEPS: u64 = 1 << 24;
@@ -159,6 +205,10 @@ pub const EXACT_STEPS: u64 = 1 << 24;
 pub const REST_BLOCK_BYTES: u64 = 9 * 8 * 4;
 /// Bytes of one `StateBlock` (6 × 8 f32).
 pub const STATE_BLOCK_BYTES: u64 = 6 * 8 * 4;
+/// Bytes of one `SpinBlock` (7 × 8 f32).
+pub const SPIN_BLOCK_BYTES: u64 = 7 * 8 * 4;
+/// Bytes of one `BodyBlock` (7 × 8 f32).
+pub const BODY_BLOCK_BYTES: u64 = 7 * 8 * 4;
 /// Bytes of one `Bomb` (9 f32).
 pub const BOMB_BYTES: u64 = 9 * 4;
 /// Fragments per block (`exploder_sim::fragments::LANES`).
@@ -169,6 +219,9 @@ pub const WORKGROUP: u32 = 64;
 const _: () = {
     assert!(size_of::<StepParams>() == 48);
     assert!(size_of::<BallParams>() == 64);
+    assert!(size_of::<PhysicsParams>() == 48);
+    assert!(size_of::<exploder_sim::fragments::SpinBlock>() as u64 == SPIN_BLOCK_BYTES);
+    assert!(size_of::<exploder_sim::fragments::BodyBlock>() as u64 == BODY_BLOCK_BYTES);
     assert!(size_of::<exploder_sim::Bomb>() as u64 == BOMB_BYTES);
     assert!(size_of::<exploder_sim::fragments::RestBlock>() as u64 == REST_BLOCK_BYTES);
     assert!(size_of::<exploder_sim::fragments::StateBlock>() as u64 == STATE_BLOCK_BYTES);

@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use exploder_sim::{Ball, Bomb, Simulation};
+use exploder_sim::{Ball, Bomb, Physics, Simulation};
 
 use crate::chunk::FragmentChunk;
 use crate::context::{ErrorSink, GpuContext, scoped};
@@ -24,7 +24,7 @@ mod options;
 mod submit;
 mod window;
 
-pub use limits::{STORAGE_BUFFERS_NEEDED, SceneSize, SimLimits};
+pub use limits::{STORAGE_BUFFERS_NEEDED, SceneSize, SimLimits, device_bytes_per_fragment};
 pub use options::{FUSED_STEP_COST, GpuOptions};
 
 use buffers::SimBuffers;
@@ -46,6 +46,9 @@ pub struct GpuSimulation {
     /// first contact pass (which may spawn bombs on the GPU). Enables `rk4_window`.
     host_bombs: Option<Vec<Bomb>>,
     ball: Option<Ball>,
+    /// The §5 extensions: paper mode runs the paper's kernels, anything else the rigid
+    /// ones (`kernels.rigid`).
+    physics: Physics,
     step_size: f32,
     steps: u64,
     fragments: usize,
@@ -96,12 +99,18 @@ impl GpuSimulation {
             buffers,
             host_bombs: Some(sim.bombs().to_vec()),
             ball: sim.ball().copied(),
+            physics: *sim.physics(),
             step_size: sim.step_size(),
             steps: sim.steps(),
             fragments: sim.fragments.len(),
             given_bombs: sim.given_bombs().len(),
             wait_each_batch: ctx.adapter.get_info().backend == wgpu::Backend::Gl,
         })
+    }
+
+    /// The §5 extensions this simulation runs with (paper mode by default).
+    pub fn physics(&self) -> &Physics {
+        &self.physics
     }
 
     /// The sizes and switches this simulation was built with.
@@ -199,8 +208,9 @@ impl GpuSimulation {
         self.errors.check()
     }
 
-    /// Puts `sim`'s state, hit flags, bombs and step count back on the device (to
-    /// restart a run without re-creating buffers). `sim` must have the same fragments.
+    /// Puts `sim`'s state (with its rotational state), hit flags, bombs and step count
+    /// back on the device (to restart a run without re-creating buffers). `sim` must
+    /// have the same fragments and physics.
     pub fn upload(&mut self, sim: &Simulation) -> Result<(), GpuError> {
         let frags = &sim.fragments;
         if frags.len() != self.fragments {
@@ -209,6 +219,11 @@ impl GpuSimulation {
                 frags.len(),
                 self.fragments
             )));
+        }
+        if *sim.physics() != self.physics {
+            return Err(GpuError::Limits(
+                "upload of a simulation with other physics (make a new GpuSimulation)".into(),
+            ));
         }
         let bombs = sim.bombs();
         if bombs.len() as u64 > self.limits.bomb_capacity {
@@ -227,6 +242,10 @@ impl GpuSimulation {
                     0,
                     bytemuck::cast_slice(&frags.state[range.clone()]),
                 );
+                if let (Some(buf), Some(spin)) = (&c.spin, frags.spin.get(range.clone())) {
+                    self.queue
+                        .write_buffer(buf, 0, bytemuck::cast_slice(spin));
+                }
                 let hit: Vec<u32> = frags.hit[range].iter().map(|&h| u32::from(h)).collect();
                 self.queue
                     .write_buffer(&c.hit, 0, bytemuck::cast_slice(&hit));

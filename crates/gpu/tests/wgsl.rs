@@ -36,8 +36,9 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 6 kernels, the probe, 3 render modules, rk4_window in 4 variants.
-    assert_eq!(all.len(), 13);
+    // 6 kernels, the probe, 3 render modules, rk4_window in 4 variants; the 3 rigid
+    // kernels with and without rotation, the 2 contact kernels with rotation.
+    assert_eq!(all.len(), 21);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
@@ -104,6 +105,62 @@ fn kernels_structs_match_the_host() {
         struct_size(&window, "Window") as usize,
         size_of::<WindowBomb>() * UNROLLED_MAX
     );
+}
+
+/// The value of the `u32` constant `name` of `module`.
+fn const_u32(module: &naga::Module, name: &str) -> u32 {
+    let (_, c) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no constant {name}"));
+    match module.global_expressions[c.init] {
+        naga::Expression::Literal(naga::Literal::U32(v)) => v,
+        ref e => panic!("{name} = {e:?}"),
+    }
+}
+
+#[test]
+fn rigid_kernels_structs_and_blocks_match_the_host() {
+    use exploder_gpu::layout::{PhysicsParams, StepParams};
+    use exploder_sim::fragments::{BodyBlock, RestBlock, SpinBlock, StateBlock};
+    let floats = |bytes: usize| (bytes / 4) as u32;
+    for rotation in [false, true] {
+        for (name, source) in [
+            ("rigid_step", sim::rigid_step(rotation)),
+            ("rigid_window", sim::rigid_window(rotation)),
+            ("ground_contact", sim::ground_contact(rotation)),
+        ] {
+            let m = validate_with(name, source, naga::valid::Capabilities::empty());
+            assert_eq!(
+                struct_size(&m, "PhysicsParams") as usize,
+                size_of::<PhysicsParams>(),
+                "{name}"
+            );
+            // Keep in sync with exploder_sim::fragments: the block layouts.
+            assert_eq!(const_u32(&m, "LANES"), exploder_sim::fragments::LANES as u32);
+            assert_eq!(const_u32(&m, "REST_FLOATS"), floats(size_of::<RestBlock>()));
+            assert_eq!(const_u32(&m, "STATE_FLOATS"), floats(size_of::<StateBlock>()));
+            assert_eq!(const_u32(&m, "BODY_FLOATS"), floats(size_of::<BodyBlock>()));
+            if rotation {
+                assert_eq!(const_u32(&m, "SPIN_FLOATS"), floats(size_of::<SpinBlock>()));
+            }
+            if name == "rigid_step" {
+                assert_eq!(struct_size(&m, "StepParams") as usize, size_of::<StepParams>());
+            }
+        }
+    }
+    // The rotated contact kernels read the spin blocks.
+    let m = validate_with(
+        "ball_contact_count",
+        sim::BALL_CONTACT_COUNT_ROTATION,
+        naga::valid::Capabilities::empty(),
+    );
+    assert_eq!(const_u32(&m, "SPIN_FLOATS"), floats(size_of::<SpinBlock>()));
+    // Paper mode's kernels know nothing of the rigid blocks.
+    for src in [sim::RK4_STEP, sim::BALL_CONTACT_COUNT, sim::BALL_CONTACT_SCATTER] {
+        assert!(!src.contains("spin") && !src.contains("PhysicsParams"));
+    }
 }
 
 /// Every `include_str!`/`include_bytes!` path under `dir` that climbs out of its

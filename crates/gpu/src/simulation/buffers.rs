@@ -8,9 +8,10 @@ use exploder_sim::Simulation;
 
 use super::limits::SimLimits;
 use super::window::WindowPlanner;
-use crate::chunk::{FragmentChunk, Shared, upload_chunks};
+use crate::chunk::{FragmentChunk, RigidShared, Shared, upload_chunks};
 use crate::kernels::Kernels;
-use crate::layout::{BOMB_BYTES, BallParams, Control, spawn_strengths};
+use crate::layout::{BOMB_BYTES, BallParams, Control, PhysicsParams, spawn_strengths};
+use exploder_sim::fragments::BodyBlock;
 use crate::plan::PLAN_BYTES;
 
 /// `StepPlan` slots of the plan buffer: `rk4_window` dispatches per submission at most.
@@ -62,10 +63,18 @@ impl SimBuffers {
     ) -> SimBuffers {
         let common = Common::new(device, queue, limits, sim);
         let frags = &sim.fragments;
-        let strengths = sim
-            .ball()
-            .map(|b| spawn_strengths(frags, b))
-            .unwrap_or_default();
+        // With rotation the contact kernels compute `l` from the turning normal.
+        let strengths = match sim.ball() {
+            Some(b) if !frags.rotates() => spawn_strengths(frags, b),
+            _ => Vec::new(),
+        };
+        let rigid = RigidBuffers::new(device, sim);
+        let rigid_shared = rigid.as_ref().map(|r| RigidShared {
+            kernels: kernels.rigid(device, frags.rotates()),
+            physics_window: &r.physics_window,
+            physics_step: &r.physics_step,
+            unit_body: &r.unit_body,
+        });
         let shared = Shared {
             kernels,
             bombs: &common.bombs,
@@ -76,6 +85,7 @@ impl SimBuffers {
             fused: limits.max_fused_steps > 0,
             ball: &common.ball,
             strengths: &strengths,
+            rigid: rigid_shared,
         };
         let chunks = upload_chunks(device, &shared, frags, &limits.chunks);
         let planner = WindowPlanner {
@@ -86,7 +96,10 @@ impl SimBuffers {
             params: &common.params,
             gpu_plan: &common.gpu_plan,
         };
-        let (window_bind, window_args) = planner.build(&chunks, limits.max_dim, limits.gpu_plans);
+        // The rigid kernels take one fragment lane per thread.
+        let four_lanes = kernels.variant.four_lanes && rigid.is_none();
+        let (window_bind, window_args) =
+            planner.build(&chunks, limits.max_dim, limits.gpu_plans, four_lanes);
         // The bind groups keep the GPU plan and the ball alive.
         let Common {
             bombs,
@@ -166,5 +179,46 @@ impl Common {
             gpu_plan,
             ball,
         }
+    }
+}
+
+/// The uniforms and the unit body block of the rigid kernels (any §5 extension on).
+struct RigidBuffers {
+    /// `PhysicsParams` for `rigid_window` over host plans (ground contact in it).
+    physics_window: wgpu::Buffer,
+    /// `PhysicsParams` for every other rigid kernel.
+    physics_step: wgpu::Buffer,
+    /// One `BodyBlock` of `s = 1`, for scenes that store no body blocks.
+    unit_body: wgpu::Buffer,
+}
+
+impl RigidBuffers {
+    /// `None` in paper mode, which takes the paper's kernels.
+    fn new(device: &wgpu::Device, sim: &Simulation) -> Option<RigidBuffers> {
+        let physics = sim.physics();
+        if physics.is_paper() {
+            return None;
+        }
+        let params = |label, window_ground| {
+            let p = PhysicsParams::of(physics, sim.step_size(), window_ground);
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::bytes_of(&p),
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let unit = BodyBlock {
+            s: [1.0; 8],
+            ..BodyBlock::default()
+        };
+        Some(RigidBuffers {
+            physics_window: params("physics (fused)", true),
+            physics_step: params("physics", false),
+            unit_body: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("unit body"),
+                contents: bytemuck::bytes_of(&unit),
+                usage: wgpu::BufferUsages::STORAGE,
+            }),
+        })
     }
 }

@@ -1,6 +1,7 @@
-//! Reading a [`GpuSimulation`] back: bombs, state, hit flags (each call waits for the GPU).
+//! Reading a [`GpuSimulation`] back: bombs, state, rotational state, hit flags (each
+//! call waits for the GPU).
 
-use exploder_sim::fragments::{Fragments, StateBlock};
+use exploder_sim::fragments::{Fragments, SpinBlock, StateBlock};
 use exploder_sim::{Bomb, Simulation};
 
 use super::GpuSimulation;
@@ -68,6 +69,25 @@ impl GpuSimulation {
         Ok(out)
     }
 
+    /// The rotational state of every fragment block, in fragment order (waits for the
+    /// GPU); empty without rotation.
+    pub fn download_spin(&self) -> Result<Vec<SpinBlock>, GpuError> {
+        let mut out = Vec::new();
+        for c in &self.buffers.chunks {
+            if let Some(spin) = &c.spin {
+                out.extend(read_pod::<SpinBlock>(
+                    &self.device,
+                    &self.queue,
+                    &self.errors,
+                    spin,
+                    0,
+                    c.blocks as usize,
+                )?);
+            }
+        }
+        Ok(out)
+    }
+
     /// The hit flags by block, as the CPU stores them (bit `lane` per fragment).
     pub fn download_hit(&self) -> Result<Vec<u8>, GpuError> {
         let mut out = Vec::new();
@@ -105,10 +125,14 @@ impl GpuSimulation {
                 into.given_bombs().len()
             )));
         }
+        if into.fragments.spin.len() != self.spin_blocks() {
+            return Err(GpuError::Readback(
+                "read_state into a simulation with other physics".into(),
+            ));
+        }
         let (state, spawned) = self.download()?;
         let hit = self.download_hit()?;
-        // The rotational state stays on the host until the GPU engine has rotation.
-        let spin = into.fragments.spin.clone();
+        let spin = self.download_spin()?;
         into.overwrite(&state, &spin, Some(&hit), &spawned, self.steps);
         Ok(())
     }
@@ -122,8 +146,24 @@ impl GpuSimulation {
                 into.len()
             )));
         }
+        if into.spin.len() != self.spin_blocks() {
+            return Err(GpuError::Readback(
+                "read_fragments into fragments with other physics".into(),
+            ));
+        }
         into.state = self.download_state()?;
         into.hit = self.download_hit()?;
+        into.spin = self.download_spin()?;
         Ok(())
+    }
+
+    /// Spin blocks on the device: one per block with rotation, else none.
+    fn spin_blocks(&self) -> usize {
+        self.buffers
+            .chunks
+            .iter()
+            .filter(|c| c.spin.is_some())
+            .map(|c| c.blocks as usize)
+            .sum()
     }
 }

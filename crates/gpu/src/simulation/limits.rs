@@ -1,13 +1,16 @@
 //! The sizes a [`super::GpuSimulation`] is built with, from the device's limits, the
 //! options and the scene's size alone: one pure function, tested without a GPU.
 
-use exploder_sim::Simulation;
 use exploder_sim::fragments::Fragments;
+use exploder_sim::{Physics, Simulation};
 
 use super::options::{FUSED_STEP_COST, GpuOptions};
 use crate::chunk::{max_blocks_per_chunk, plan_chunks};
 use crate::error::GpuError;
-use crate::layout::{BOMB_BYTES, LANES, StepParams};
+use crate::layout::{
+    BODY_BLOCK_BYTES, BOMB_BYTES, LANES, REST_BLOCK_BYTES, SPIN_BLOCK_BYTES, STATE_BLOCK_BYTES,
+    StepParams,
+};
 use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
 /// Storage buffers one kernel binds at most (the contact kernels: rest, state, hit,
@@ -45,6 +48,30 @@ impl SceneSize {
 /// Fragments that the ball can still hit (padding lanes count as hit).
 fn hittable(frags: &Fragments) -> u64 {
     frags.hit.iter().map(|h| u64::from(h.count_zeros())).sum()
+}
+
+/// Device memory per fragment, in bytes (SPEC §6's limit is about the CPU's
+/// [`exploder_sim::fragments::bytes_per_fragment`]; this is what the GPU holds): rest
+/// blocks 36, state 24, the hit flags and contact masks (one u32 per block each) 1;
+/// with a ball, one spawned-bomb slot per fragment (36) and, without rotation, the
+/// host's spawn strength (4); with rotation or mass ∝ area the body blocks (28), with
+/// rotation the spin blocks (28).
+pub fn device_bytes_per_fragment(physics: &Physics, ball: bool) -> f64 {
+    let lane = |block: u64| block as f64 / f64::from(LANES);
+    let mut b = lane(REST_BLOCK_BYTES) + lane(STATE_BLOCK_BYTES) + 2.0 * lane(4);
+    if ball {
+        b += BOMB_BYTES as f64;
+        if !physics.rotation {
+            b += 4.0;
+        }
+    }
+    if physics.needs_body() {
+        b += lane(BODY_BLOCK_BYTES);
+    }
+    if physics.rotation {
+        b += lane(SPIN_BLOCK_BYTES);
+    }
+    b
 }
 
 /// Every size and switch of one simulation on one device ([`SimLimits::new`]).
@@ -172,7 +199,6 @@ fn steps_per_submit(opts: &GpuOptions, blocks: u64) -> (u32, u32) {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::layout::REST_BLOCK_BYTES;
 
     fn scene(fragments: u64, bombs: u64, hittable: u64) -> SceneSize {
         SceneSize {
@@ -217,6 +243,25 @@ mod tests {
         let l = typical(scene(100, 8, 0)).unwrap();
         assert_eq!(l.chunks, vec![(0, 13)]);
         assert_eq!((l.steps_per_submit, l.fused_steps_per_submit), (256, 256));
+    }
+
+    #[test]
+    fn device_memory_per_fragment_by_mode() {
+        let paper = Physics::default();
+        assert_eq!(device_bytes_per_fragment(&paper, false), 61.0);
+        assert_eq!(device_bytes_per_fragment(&paper, true), 101.0);
+        let rigid = Physics {
+            rotation: true,
+            mass: exploder_sim::Mass::Area,
+            ..Physics::default()
+        };
+        assert_eq!(device_bytes_per_fragment(&rigid, false), 117.0);
+        assert_eq!(device_bytes_per_fragment(&rigid, true), 153.0);
+        let area = Physics {
+            mass: exploder_sim::Mass::Area,
+            ..Physics::default()
+        };
+        assert_eq!(device_bytes_per_fragment(&area, false), 89.0);
     }
 
     #[test]

@@ -4,6 +4,7 @@ use super::GpuSimulation;
 use super::buffers::PLAN_SLOTS;
 use crate::chunk::dispatch_dims;
 use crate::layout::StepParams;
+use crate::kernels::RigidKernels;
 use crate::plan::StepPlan;
 
 /// One dispatch of a batch.
@@ -137,8 +138,25 @@ impl GpuSimulation {
         offsets
     }
 
-    /// `rk4_window` over a host-made plan, chunk by chunk.
+    /// The rigid kernels, with any §5 extension on.
+    fn rigid(&self) -> Option<&RigidKernels> {
+        (!self.physics.is_paper()).then(|| self.kernels.rigid(&self.device, self.physics.rotation))
+    }
+
+    /// `rk4_window` over a host-made plan, chunk by chunk (`rigid_window`, with the
+    /// ground contact after each step, with §5 extensions).
     fn record_plan(&self, pass: &mut wgpu::ComputePass<'_>, plan: &StepPlan, offset: u32) {
+        if let Some(rigid) = self.rigid() {
+            pass.set_pipeline(rigid.window(&self.device, plan.unrolled()));
+            for c in &self.buffers.chunks {
+                if let Some((host_plans, _)) = c.rigid.as_ref().and_then(|r| r.windows.as_ref()) {
+                    pass.set_bind_group(0, host_plans, &[offset]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+            }
+            return;
+        }
         pass.set_pipeline(self.kernels.rk4_window(&self.device, plan.unrolled()));
         // Plans exist only when `max_fused_steps > 0`, and then so do the bind groups.
         for c in &self.buffers.chunks {
@@ -154,8 +172,12 @@ impl GpuSimulation {
     }
 
     /// One step: RK4 for every chunk (planned on the GPU where it can), then the
-    /// contact pass when the ball is on.
+    /// contact pass when the ball is on, then (§5.5) the ground contact.
     fn record_step(&self, pass: &mut wgpu::ComputePass<'_>, p: &StepParams, offset: u32) {
+        if let Some(rigid) = self.rigid() {
+            self.record_rigid_step(pass, rigid, p, offset);
+            return;
+        }
         match &self.buffers.window_bind {
             Some(window) if p.step_index != u32::MAX => {
                 // The GPU plans the step over every bomb it holds, then each chunk runs
@@ -203,6 +225,89 @@ impl GpuSimulation {
             pass.dispatch_workgroups(1, 1, 1);
             pass.set_pipeline(&self.kernels.scatter);
             pass.set_bind_group(0, &c.contact_bind, &[offset]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+    }
+}
+
+impl GpuSimulation {
+    /// One step with §5 extensions: `rigid_window` over the GPU's plan or
+    /// `rigid_step`, then the contact pass (on the rotated triangle with rotation),
+    /// then `ground_contact` with a ground.
+    fn record_rigid_step(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        rigid: &RigidKernels,
+        p: &StepParams,
+        offset: u32,
+    ) {
+        let chunks = self.buffers.chunks.iter().filter_map(|c| Some((c, c.rigid.as_ref()?)));
+        match &self.buffers.window_bind {
+            Some(window) if p.step_index != u32::MAX => {
+                pass.set_pipeline(&self.kernels.window_plan);
+                pass.set_bind_group(0, window, &[offset]);
+                pass.dispatch_workgroups(1, 1, 1);
+                let fused = rigid.window(&self.device, None);
+                for (i, (_, binds)) in chunks.enumerate() {
+                    let args = 24 * i as u64;
+                    if let Some((_, gpu_plan)) = &binds.windows {
+                        pass.set_pipeline(fused);
+                        pass.set_bind_group(0, gpu_plan, &[0]);
+                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args);
+                    }
+                    pass.set_pipeline(&rigid.step);
+                    pass.set_bind_group(0, &binds.step, &[offset]);
+                    pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 12);
+                }
+            }
+            _ => {
+                pass.set_pipeline(&rigid.step);
+                for (c, binds) in chunks {
+                    pass.set_bind_group(0, &binds.step, &[offset]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+            }
+        }
+        if p.ball_on != 0 {
+            match &rigid.contact {
+                Some((_, count, scatter)) => self.record_rotated_contact(pass, count, scatter, offset),
+                None => self.record_contact(pass, offset),
+            }
+        }
+        if self.physics.ground.is_some() {
+            pass.set_pipeline(&rigid.ground);
+            for c in &self.buffers.chunks {
+                if let Some(binds) = &c.rigid {
+                    pass.set_bind_group(0, &binds.ground, &[]);
+                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
+                    pass.dispatch_workgroups(x, y, 1);
+                }
+            }
+        }
+    }
+
+    /// The contact pass on the rotated triangle, as [`Self::record_contact`].
+    fn record_rotated_contact(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        count: &wgpu::ComputePipeline,
+        scatter: &wgpu::ComputePipeline,
+        offset: u32,
+    ) {
+        for c in &self.buffers.chunks {
+            let Some(bind) = c.rigid.as_ref().and_then(|r| r.contact.as_ref()) else {
+                continue;
+            };
+            let (x, y) = dispatch_dims(c.contact_groups(), self.limits.max_dim);
+            pass.set_pipeline(count);
+            pass.set_bind_group(0, bind, &[offset]);
+            pass.dispatch_workgroups(x, y, 1);
+            pass.set_pipeline(&self.kernels.scan);
+            pass.set_bind_group(0, &c.scan_bind, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+            pass.set_pipeline(scatter);
+            pass.set_bind_group(0, bind, &[offset]);
             pass.dispatch_workgroups(x, y, 1);
         }
     }

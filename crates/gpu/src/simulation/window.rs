@@ -20,19 +20,20 @@ pub(super) struct WindowPlanner<'a> {
 impl WindowPlanner<'_> {
     /// The indirect-argument buffer (24 bytes per chunk: `rk4_window`, then `rk4_step`)
     /// and, when `enabled`, the bind group of `window_plan` that fills it.
+    /// `four_lanes`: whether the fused kernel takes four fragment lanes per thread.
     pub fn build(
         &self,
         chunks: &[FragmentChunk],
         max_dim: u32,
         enabled: bool,
+        four_lanes: bool,
     ) -> (Option<wgpu::BindGroup>, wgpu::Buffer) {
         let device = self.device;
         // Per chunk: the 2D workgroup counts of `rk4_window`, then of `rk4_step`.
         let dims: Vec<[u32; 4]> = chunks
             .iter()
             .map(|c| {
-                let (x, y) =
-                    dispatch_dims(c.window_groups(self.kernels.variant.four_lanes), max_dim);
+                let (x, y) = dispatch_dims(c.window_groups(four_lanes), max_dim);
                 let (z, w) = dispatch_dims(c.rk4_groups(), max_dim);
                 [x, y, z, w]
             })

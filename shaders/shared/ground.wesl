@@ -1,0 +1,108 @@
+// The ground contact of SPEC §5.5 for one fragment, after its RK4 step and the ball
+// contact: push out of the plane `y = y_g` (normal n = (0, 1, 0)), then an impulse at
+// the mean of the vertices below it, with restitution and Coulomb friction. WESL feature
+// `rotation`: off, `W = 0` and the vertices are `r_j + x`. GPU twin of
+// crates/sim/src/ground_contact.rs.
+
+import package::shared::physics::PhysicsParams;
+import package::shared::pose::{Rot, pose_of, pose_vertices, world_inverse};
+import package::shared::rigid::{Body, Rigid};
+import package::shared::vec3::{cross3, dot3};
+
+// The current vertices, centroid and rotation of `y`.
+struct Placed {
+    p0: vec3<f32>,
+    p1: vec3<f32>,
+    p2: vec3<f32>,
+    c: vec3<f32>,
+    rot: Rot,
+}
+
+@if(rotation)
+fn placed(b: Body, y: Rigid) -> Placed {
+    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
+    let v = pose_vertices(p);
+    return Placed(v.p0, v.p1, v.p2, p.c, p.rot);
+}
+
+@if(!rotation)
+fn placed(b: Body, y: Rigid) -> Placed {
+    let id = Rot(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+    return Placed(b.r0 + y.x, b.r1 + y.x, b.r2 + y.x, b.m + y.x, id);
+}
+
+// `W·v` (0 without rotation).
+@if(rotation)
+fn w_times(pl: Placed, b: Body, v: vec3<f32>) -> vec3<f32> {
+    return world_inverse(pl.rot, b.k.jd, b.k.jo, v);
+}
+
+@if(!rotation)
+fn w_times(pl: Placed, b: Body, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(0.0);
+}
+
+// `1 + d·((W (r × d)) × r)`: the inverse effective mass along unit `d` at `r`.
+fn inverse_mass(pl: Placed, b: Body, r: vec3<f32>, d: vec3<f32>) -> f32 {
+    return 1.0 + dot3(d, cross3(w_times(pl, b, cross3(r, d)), r));
+}
+
+// Vertex `p` below the plane: adds it to the contact sum and the depth.
+struct Below {
+    n: u32,
+    sum: vec3<f32>,
+    depth: f32,
+}
+
+fn below(acc: Below, p: vec3<f32>, yg: f32) -> Below {
+    if (!(p.y < yg)) {
+        return acc;
+    }
+    return Below(acc.n + 1u, acc.sum + p, max(acc.depth, yg - p.y));
+}
+
+// `y` after the ground contact of SPEC §5.5 with the constants `ph`.
+fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
+    let yg = ph.ground_height;
+    let pl = placed(b, y);
+    var acc = Below(0u, vec3<f32>(0.0), 0.0);
+    acc = below(acc, pl.p0, yg);
+    acc = below(acc, pl.p1, yg);
+    acc = below(acc, pl.p2, yg);
+    if (acc.n == 0u) {
+        return y;
+    }
+    var out = y;
+    out.x.y += acc.depth;
+    let r = acc.sum / f32(acc.n) - pl.c;
+    let vp = y.u + cross3(w_times(pl, b, y.l), r);
+    let vn = vp.y;
+    if (!(vn < 0.0)) {
+        return out;
+    }
+    let n = vec3<f32>(0.0, 1.0, 0.0);
+    let e = select(0.0, ph.restitution, -vn > 2.0 * ph.gravity.w * ph.h);
+    let jn = -(1.0 + e) * vn / inverse_mass(pl, b, r, n);
+    let vt = vp - n * vn;
+    let vt_len = sqrt(dot3(vt, vt));
+    var delta = n * jn;
+    if (vt_len > 1e-12) {
+        let t = vt / vt_len;
+        let jt = min(ph.friction * jn, vt_len / inverse_mass(pl, b, r, t));
+        delta = n * jn - t * jt;
+    }
+    out.u = y.u + delta;
+    out.l = add_spin(y.l, r, delta);
+    return out;
+}
+
+// `ℓ + r × Δ` with rotation; `ℓ` unchanged without.
+@if(rotation)
+fn add_spin(l: vec3<f32>, r: vec3<f32>, delta: vec3<f32>) -> vec3<f32> {
+    return l + cross3(r, delta);
+}
+
+@if(!rotation)
+fn add_spin(l: vec3<f32>, r: vec3<f32>, delta: vec3<f32>) -> vec3<f32> {
+    return l;
+}

@@ -1,0 +1,91 @@
+// Where a rigid fragment is (SPEC §5.1, §5.3): `q̂`, `R(q̂)`, the rest centroid and the
+// current vertices `p_j = c + R(q̂)·ρ_j`. No bindings, so the render shaders may import
+// it too. GPU twin of `unit`, `rotation`, `mat_vec`, `mat_t_vec`,
+// `world_inverse_inertia` and `Pose` (crates/sim/src/rigid_step.rs), in their
+// operation order.
+
+import package::shared::vec3::{cross3, dot3};
+
+// The f32 nearest 1/3, as the CPU's `1.0 / 3.0`.
+const THIRD: f32 = 0.333333343267;
+
+// `q·(1/|q|)` with `|q|² = ((x² + y²) + z²) + w²`.
+fn unit_quat(q: vec4<f32>) -> vec4<f32> {
+    let inv = 1.0 / sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return vec4<f32>(q.x * inv, q.y * inv, q.z * inv, q.w * inv);
+}
+
+// `R(q̂)` by rows, for a unit quaternion `(x, y, z, w)`.
+struct Rot {
+    r0: vec3<f32>,
+    r1: vec3<f32>,
+    r2: vec3<f32>,
+}
+
+fn rotation(q: vec4<f32>) -> Rot {
+    let x = q.x;
+    let y = q.y;
+    let z = q.z;
+    let w = q.w;
+    return Rot(
+        vec3<f32>(1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)),
+        vec3<f32>(2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)),
+        vec3<f32>(2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)),
+    );
+}
+
+// `R·v`, each component `(R_a0·v0 + R_a1·v1) + R_a2·v2`.
+fn rot_mul(r: Rot, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot3(r.r0, v), dot3(r.r1, v), dot3(r.r2, v));
+}
+
+// `Rᵀ·v = (r0·v0 + r1·v1) + r2·v2`.
+fn rot_t_mul(r: Rot, v: vec3<f32>) -> vec3<f32> {
+    return r.r0 * v.x + r.r1 * v.y + r.r2 * v.z;
+}
+
+// `W·v = R·(J⁻¹·(Rᵀ·v))`: the world inverse inertia (per unit mass) applied to `v`;
+// `jd` = J⁻¹ (xx, yy, zz), `jo` = (xy, xz, yz).
+fn world_inverse(r: Rot, jd: vec3<f32>, jo: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    let b = rot_t_mul(r, v);
+    let jb = vec3<f32>(
+        jd.x * b.x + jo.x * b.y + jo.y * b.z,
+        jo.x * b.x + jd.y * b.y + jo.z * b.z,
+        jo.y * b.x + jo.z * b.y + jd.z * b.z,
+    );
+    return rot_mul(r, jb);
+}
+
+// The rest centroid `m = ((r0 + r1) + r2)·(1/3)`.
+fn rest_centroid(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
+    return ((r0 + r1) + r2) * THIRD;
+}
+
+// A fragment's pose: `R(q̂)`, the centroid `c = m + x` and the offsets `d_j = R·ρ_j`.
+struct Pose {
+    qhat: vec4<f32>,
+    rot: Rot,
+    c: vec3<f32>,
+    d0: vec3<f32>,
+    d1: vec3<f32>,
+    d2: vec3<f32>,
+}
+
+// The pose of a fragment with rest centroid `m`, body offsets `rho0..2`, displacement
+// `x` and orientation `q` (not necessarily unit).
+fn pose_of(m: vec3<f32>, rho0: vec3<f32>, rho1: vec3<f32>, rho2: vec3<f32>, x: vec3<f32>, q: vec4<f32>) -> Pose {
+    let qhat = unit_quat(q);
+    let rot = rotation(qhat);
+    return Pose(qhat, rot, m + x, rot_mul(rot, rho0), rot_mul(rot, rho1), rot_mul(rot, rho2));
+}
+
+// The current vertices `c + d_j` of fragment pose `p`.
+struct Vertices {
+    p0: vec3<f32>,
+    p1: vec3<f32>,
+    p2: vec3<f32>,
+}
+
+fn pose_vertices(p: Pose) -> Vertices {
+    return Vertices(p.c + p.d0, p.c + p.d1, p.c + p.d2);
+}

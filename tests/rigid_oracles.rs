@@ -1,0 +1,239 @@
+//! SPEC §5's exact checks on the GPU engine (the CPU's are in crates/sim/tests):
+//! angular momentum about a lone bomb is conserved (finite and infinite front), the
+//! symmetric fade oracle does not turn, rotation with zero torque is §2's result,
+//! gravity alone gives `x = g t²/2`, a flat drop bounces to about `e²·H`, and no vertex
+//! ends a step below the ground.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use exploder_gpu::{GpuOptions, GpuSimulation};
+use exploder_sim::fragments::Fragments;
+use exploder_sim::synthetic::{
+    oracle_bomb, oracle_fade_exact, oracle_fade_tolerance, oracle_simulation,
+};
+use exploder_sim::{Bomb, Ground, Mass, Physics, Simulation};
+use exploder_tests::gpu::{GpuLock, bounding_radius, gpu, with_state};
+use exploder_tests::random_scene::{Rng, random_scene};
+use glam::{DVec3, Vec3};
+
+fn rotation_only() -> Physics {
+    Physics {
+        rotation: true,
+        ..Physics::default()
+    }
+}
+
+/// The GPU's fragments after `steps` steps of `sim` (fused where it can, or one step
+/// per dispatch).
+fn run(ctx: &GpuLock, sim: &Simulation, steps: u64, opts: GpuOptions) -> Fragments {
+    let mut g = GpuSimulation::with_options(ctx, sim, opts).unwrap();
+    g.run_steps(steps).unwrap();
+    let mut f = sim.fragments.clone();
+    g.read_fragments(&mut f).unwrap();
+    f
+}
+
+fn one_step() -> GpuOptions {
+    GpuOptions {
+        max_fused_steps: 0,
+        ..GpuOptions::default()
+    }
+}
+
+/// Triangles in general position around a bomb at `o`, at distances 0.4–1.4.
+fn lone_bomb_scene(o: Vec3, expansion: f32) -> Simulation {
+    let mut rng = Rng::new(7);
+    let tris: Vec<[Vec3; 3]> = (0..40)
+        .map(|_| {
+            let c = o + rng.dir() * rng.range(0.4, 1.4);
+            let s = rng.range(0.05, 0.25);
+            [c + rng.cube(s), c + rng.cube(s), c + rng.cube(s)]
+        })
+        .collect();
+    let bomb = Bomb {
+        origin: o.to_array(),
+        start: 0.05,
+        duration: 0.6,
+        a: 0.5,
+        b: 0.2,
+        c: 0.3,
+        expansion,
+    };
+    Simulation::new(Fragments::from_triangles(&tris), vec![bomb], None, 1.0 / 240.0)
+}
+
+#[test]
+fn angular_momentum_about_a_lone_bomb_is_conserved_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let o = Vec3::new(0.2, -0.1, 0.3);
+    for expansion in [f32::INFINITY, 3.0] {
+        for mass in [Mass::Uniform, Mass::Area] {
+            let physics = Physics {
+                mass,
+                ..rotation_only()
+            };
+            let sim = lone_bomb_scene(o, expansion).with_physics(physics);
+            for (name, opts) in [("fused", GpuOptions::default()), ("one-step", one_step())] {
+                let f = run(&ctx, &sim, 240, opts);
+                let mut worst = 0.0f64;
+                let mut moved = 0;
+                for i in 0..f.len() {
+                    let c = (f.centroid(i) - o).as_dvec3();
+                    let u = f.velocity(i).as_dvec3();
+                    let l = f.angular_momentum(i).as_dvec3();
+                    let orbital = c.cross(u);
+                    let scale = c.length() * u.length() + l.length();
+                    if u.length() > 0.01 {
+                        moved += 1;
+                    }
+                    worst = worst.max((orbital + l).length() / scale);
+                }
+                eprintln!("p={expansion} {mass:?} {name}: worst relative |(c−o)×u + ℓ| = {worst:e}");
+                assert_eq!(moved, f.len(), "every fragment is pushed");
+                assert!(worst <= 1e-6, "p={expansion} {mass:?} {name}: {worst:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn symmetric_fade_oracle_does_not_turn_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let h = 1.0 / 240.0;
+    let sim = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h).with_physics(rotation_only());
+    let paper = oracle_simulation(vec![oracle_bomb(f32::INFINITY)], h);
+    for steps in [120u64, 240, 360] {
+        let f = run(&ctx, &sim, steps, GpuOptions::default());
+        let l = f.angular_momentum(0);
+        assert!(l.length() <= 1e-7, "{steps} steps: ℓ = {l}");
+        let (x_exact, u_exact) = oracle_fade_exact(steps as f64 * f64::from(h));
+        let tol = oracle_fade_tolerance(steps);
+        let (x, u) = (f.displacement(0), f.velocity(0));
+        assert!((f64::from(x.x) - x_exact).abs() < tol, "{steps}: x = {x}, want {x_exact}");
+        assert!((f64::from(u.x) - u_exact).abs() < tol, "{steps}: u = {u}, want {u_exact}");
+        // Rotation on with zero torque is §2's result: the paper-mode run's vertices.
+        let p = run(&ctx, &paper, steps, GpuOptions::default());
+        for (a, b) in f.vertices(0).iter().zip(p.vertices(0)) {
+            assert!((*a - b).length() <= 1e-6, "{steps}: {a} vs paper {b}");
+        }
+    }
+}
+
+#[test]
+fn gravity_alone_gives_half_g_t_squared_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let g = [0.5f32, -9.81, 0.25];
+    let (base, _) = random_scene(0);
+    let tris: Vec<[Vec3; 3]> = (0..base.fragments.len().min(64))
+        .map(|i| base.fragments.rest_vertices(i))
+        .collect();
+    for rotation in [false, true] {
+        let physics = Physics {
+            rotation,
+            gravity: g,
+            ..Physics::default()
+        };
+        let sim = Simulation::new(Fragments::from_triangles(&tris), Vec::new(), None, 1.0 / 120.0)
+            .with_physics(physics);
+        for (name, opts) in [("fused", GpuOptions::default()), ("one-step", one_step())] {
+            let f = run(&ctx, &sim, 120, opts);
+            let t = 1.0f64;
+            let want = DVec3::from_array(g.map(f64::from)) * (t * t / 2.0);
+            for i in 0..f.len() {
+                let x = f.displacement(i).as_dvec3();
+                assert!((x - want).length() < 2e-5, "rotation {rotation} {name}: x = {x}, want {want}");
+                assert_eq!(f.orientation(i).to_array(), [0.0, 0.0, 0.0, 1.0]);
+            }
+        }
+    }
+}
+
+/// A horizontal square of two fragments at height `y`, as triangles.
+fn flat_square(y: f32) -> Vec<[Vec3; 3]> {
+    let p = |x: f32, z: f32| Vec3::new(x, y, z);
+    vec![
+        [p(-0.1, -0.1), p(0.1, 0.1), p(0.1, -0.1)],
+        [p(-0.1, -0.1), p(-0.1, 0.1), p(0.1, 0.1)],
+    ]
+}
+
+#[test]
+fn flat_drop_bounces_to_e_squared_h_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let (height, e) = (1.0f32, 0.6f32);
+    for rotation in [false, true] {
+        let physics = Physics {
+            rotation,
+            gravity: [0.0, -9.81, 0.0],
+            ground: Some(Ground {
+                height: 0.0,
+                restitution: e,
+                friction: 0.5,
+            }),
+            ..Physics::default()
+        };
+        let sim = Simulation::new(Fragments::from_triangles(&flat_square(height)), Vec::new(), None, 1.0 / 480.0)
+            .with_physics(physics);
+        let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
+        let mut f = sim.fragments.clone();
+        // Falls 0.45 s, bounces, rises 0.27 s: the peak after the bounce, every 4 steps.
+        let (mut bounced, mut peak, mut lowest) = (false, 0.0f32, f32::INFINITY);
+        for _ in 0..160 {
+            g.run_steps(4).unwrap();
+            g.read_fragments(&mut f).unwrap();
+            let y = f.centroid(0).y;
+            let vy = f.velocity(0).y;
+            lowest = lowest.min(y);
+            bounced |= vy > 0.0;
+            if bounced {
+                peak = peak.max(y);
+            }
+        }
+        let want = e * e * height;
+        eprintln!("rotation {rotation}: bounce peak {peak}, e²H = {want}, lowest {lowest}");
+        assert!(lowest >= -1e-6, "below the ground: {lowest}");
+        assert!((peak - want).abs() < 0.05 * want, "rotation {rotation}: peak {peak}, want about {want}");
+        assert!(f.angular_momentum(0).length() < 1e-6, "a flat landing does not spin");
+    }
+}
+
+#[test]
+fn no_vertex_ends_a_step_below_the_ground_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let ground = Ground {
+        height: -0.8,
+        restitution: 0.3,
+        friction: 0.8,
+    };
+    for seed in [0u64, 2, 3, 6] {
+        let (sim, _) = random_scene(seed);
+        let physics = Physics {
+            rotation: true,
+            mass: Mass::Area,
+            gravity: [0.0, -9.81, 0.0],
+            ground: Some(ground),
+            ..Physics::default()
+        };
+        let sim = sim.with_physics(physics);
+        let tol = 1e-5 * bounding_radius(&sim.fragments);
+        for opts in [GpuOptions::default(), one_step()] {
+            let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+            let mut touching = 0;
+            // After every step for the first 60, then every 8 steps to 1.5 s.
+            for k in 0..100 {
+                g.run_steps(if k < 60 { 1 } else { 8 }).unwrap();
+                let state = g.download_state().unwrap();
+                let spin = g.download_spin().unwrap();
+                let f = with_state(&sim.fragments, &state, &spin);
+                for i in 0..f.len() {
+                    for v in f.vertices(i) {
+                        assert!(v.y >= ground.height - tol, "seed {seed} step {}: fragment {i} at {v}", g.steps());
+                        if v.y < ground.height + tol {
+                            touching += 1;
+                        }
+                    }
+                }
+            }
+            assert!(touching > 0, "seed {seed}: the scene reaches the ground");
+        }
+    }
+}
