@@ -10,7 +10,9 @@ use std::path::Path;
 
 use exploder_engine::Engine;
 use exploder_render::View;
-use exploder_render::frame_loop::{FrameJob, FrameLoopError, FrameProgress, render_frames};
+use exploder_render::frame_loop::{
+    DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, render_frames,
+};
 use exploder_render::output::read_png;
 use exploder_render::sink::GifOptions;
 use exploder_sim::LoadedScene;
@@ -48,7 +50,8 @@ fn setup(dir: &Path, frames: u64) -> (Engine, FrameJob) {
         size: (48, 32),
         samples: 1,
         gif: None,
-        overwrite: false,
+        existing: Existing::Refuse,
+        max_frames: DEFAULT_MAX_FRAMES,
         profile: true,
     };
     (Engine::cpu_engine(built.simulation), job)
@@ -113,10 +116,56 @@ fn existing_outputs_are_refused_before_anything_renders() {
     assert!(rec.reports.is_empty());
     assert_eq!(engine.steps(), 0, "nothing simulated");
     assert_eq!(listing(tmp.path()), ["frame_00001.png"]);
-    job.overwrite = true;
+    job.existing = Existing::Replace;
     render_frames(&ctx, &mut engine, &job, &mut rec).unwrap();
     assert_eq!(
         read_png(&tmp.path().join("frame_00001.png")).unwrap().width,
         48
     );
+}
+
+#[test]
+fn a_resumed_run_keeps_good_frames_and_ends_with_the_same_bytes_and_gif() {
+    let Some(ctx) = gpu() else { return };
+    let whole = tempfile::tempdir().unwrap();
+    let (mut engine, mut job) = setup(whole.path(), 6);
+    job.gif = Some(GifOptions::for_fps(whole.path().join("a.gif"), job.fps, 48));
+    render_frames(&ctx, &mut engine, &job, &mut Record::default()).unwrap();
+
+    // Frames 0, 1 and 4 kept from "before"; 2 missing, 3 cut short, 5 another size.
+    let part = tempfile::tempdir().unwrap();
+    let copy = |k: u64| {
+        let name = format!("frame_{k:05}.png");
+        std::fs::copy(whole.path().join(&name), part.path().join(&name)).unwrap();
+    };
+    for k in [0, 1, 4] {
+        copy(k);
+    }
+    let three = std::fs::read(whole.path().join("frame_00003.png")).unwrap();
+    std::fs::write(
+        part.path().join("frame_00003.png"),
+        &three[..three.len() / 2],
+    )
+    .unwrap();
+    std::fs::copy(
+        repo_root().join("tests/golden/two_bombs_t0.00.png"),
+        part.path().join("frame_00005.png"),
+    )
+    .unwrap();
+    let (mut engine, mut resumed) = setup(part.path(), 6);
+    resumed.gif = Some(GifOptions::for_fps(part.path().join("a.gif"), job.fps, 48));
+    resumed.existing = Existing::Resume;
+    let mut rec = Record::default();
+    let r = render_frames(&ctx, &mut engine, &resumed, &mut rec).unwrap();
+    assert_eq!((r.frames, r.kept, r.cancelled), (3, 3, false));
+    assert_eq!(rec.reports.last(), Some(&(6, 6)));
+    assert_eq!(engine.steps(), job.scene.steps_until(5.0 / 20.0));
+    assert_eq!(listing(part.path()), listing(whole.path()));
+    for name in listing(whole.path()) {
+        assert!(
+            std::fs::read(whole.path().join(&name)).unwrap()
+                == std::fs::read(part.path().join(&name)).unwrap(),
+            "{name} differs from the uninterrupted run's"
+        );
+    }
 }

@@ -4,7 +4,8 @@
 //!
 //! Errors caused by user input (a missing file, a malformed mesh, a scene value SPEC §6
 //! rejects) print `error: <file>: <what is wrong>` and exit with code 2; other failures
-//! (no GPU, a device lost) exit with code 1.
+//! (no GPU, a device lost, a write error) exit with code 1; a render stopped by SIGINT
+//! or SIGTERM exits with 130 or 143.
 
 pub mod bench;
 pub mod info;
@@ -95,6 +96,10 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            if let Some(i) = e.downcast_ref::<render_cmd::Interrupted>() {
+                eprintln!("exploder: {i}");
+                return ExitCode::from(i.exit_code());
+            }
             eprintln!("error: {}", error_chain(&e));
             if is_user_error(&e) {
                 ExitCode::from(2)

@@ -1,6 +1,7 @@
 //! `exploder render SCENE`: headless frames to PNG (and a GIF). The arguments are
-//! resolved here; the frame loop, file names, atomic writes and the overwrite rule are
-//! `exploder_render::frame_loop`'s.
+//! resolved here; the frame loop, file names, atomic writes, the overwrite and resume
+//! rules and the frame cap are `exploder_render::frame_loop`'s. SIGINT and SIGTERM stop
+//! the run cleanly (exit code 130 or 143, see [`Interrupted`]).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -11,7 +12,8 @@ use exploder_engine::{Engine, EngineKind, select_context};
 use exploder_gpu::GpuContext;
 use exploder_render::View;
 use exploder_render::frame_loop::{
-    FrameJob, FrameLoopError, FrameProgress, Rendered, check_outputs, render_frames,
+    DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, Interrupt, Rendered,
+    check_frame_count, check_outputs, render_frames,
 };
 use exploder_render::sink::GifOptions;
 use exploder_sim::LoadedScene;
@@ -55,8 +57,16 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     pub gif: Option<PathBuf>,
     /// Replace frames (and the GIF) that already exist.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     pub overwrite: bool,
+    /// Finish an interrupted run: keep the frames that exist and decode as PNGs of this
+    /// size, render the others (replacing broken ones) and rebuild the GIF from all of
+    /// them. The result is the same bytes as one uninterrupted run.
+    #[arg(long)]
+    pub resume: bool,
+    /// Refuse to start a run of more frames than this.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
+    pub max_frames: u64,
     /// Print where the time went: simulate, render, readback, encode.
     #[arg(long)]
     pub profile: bool,
@@ -123,6 +133,11 @@ fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
             (d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1
         }
     };
+    check_frame_count(frames, args.max_frames).map_err(|e| {
+        UsageError(format!(
+            "{e}; pass --max-frames {frames} (or more) to render them"
+        ))
+    })?;
     let render = scene.render.clone().unwrap_or_default();
     let (width, height) = match &args.size {
         Some(s) => parse_size(s)?,
@@ -158,22 +173,80 @@ fn loop_error(e: FrameLoopError) -> anyhow::Error {
     }
 }
 
-/// The progress bar as the frame loop's progress.
-struct Bar(ProgressBar);
+/// A run stopped by SIGINT or SIGTERM: what it left, and the exit code 128 + the
+/// signal's number (130, 143) that [`crate::main`] returns.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "stopped by {}: {written} of {total} frames written in {}{}; `exploder render \
+     --resume` with the same arguments renders the rest",
+    Interrupt::name(*signal),
+    dir.display(),
+    match kept {
+        0 => String::new(),
+        n => format!(" and {n} kept from before"),
+    }
+)]
+pub struct Interrupted {
+    /// The signal's number.
+    pub signal: i32,
+    /// Frames this run wrote.
+    pub written: u64,
+    /// Frames kept from an earlier run (`--resume`).
+    pub kept: u64,
+    /// Frames of the whole run.
+    pub total: u64,
+    /// The output folder.
+    pub dir: PathBuf,
+}
+
+impl Interrupted {
+    /// The process's exit code.
+    pub fn exit_code(&self) -> u8 {
+        Interrupt::exit_code(self.signal)
+    }
+}
+
+/// The progress bar as the frame loop's progress; a signal cancels the loop.
+struct Bar(ProgressBar, Interrupt);
 
 impl FrameProgress for Bar {
     fn frame_done(&mut self, done: u64, _total: u64) {
         self.0.set_position(done);
+    }
+
+    fn cancelled(&self) -> bool {
+        self.1.stopped()
+    }
+}
+
+/// What the frame loop does with existing outputs.
+fn existing(args: &RenderArgs) -> Existing {
+    match (args.resume, args.overwrite) {
+        (true, _) => Existing::Resume,
+        (false, true) => Existing::Replace,
+        (false, false) => Existing::Refuse,
     }
 }
 
 /// Runs the command.
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let start = Instant::now();
+    // From here on a signal is a request to stop: nothing is written before the frame
+    // loop, which stops within a frame; the setup before it is checked between steps.
+    let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
+    let stopped = |written, kept, total, dir: &std::path::Path| {
+        interrupt.signal().map(|signal| Interrupted {
+            signal,
+            written,
+            kept,
+            total,
+            dir: dir.to_owned(),
+        })
+    };
     let loaded = LoadedScene::load(&args.scene)?;
     let plan = plan(args, &loaded)?;
     // Refused before the mesh is built (the frame loop checks again before it renders).
-    check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), args.overwrite)
+    check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), existing(args))
         .map_err(loop_error)?;
     let built = loaded.build_with(&args.load.options())?;
     let ctx = Arc::new(
@@ -181,6 +254,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             .context("the renderer needs a GPU adapter")?,
     );
     let mut engine = Engine::with_context(select_context(args.engine, &ctx), &built.simulation)?;
+    if let Some(i) = stopped(0, 0, plan.frames, &plan.dir) {
+        return Err(i.into());
+    }
     let job = FrameJob {
         dir: plan.dir.clone(),
         frames: plan.frames,
@@ -197,13 +273,19 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             .gif
             .as_ref()
             .map(|p| GifOptions::for_fps(p.clone(), plan.fps, GIF_MAX_WIDTH as u32)),
-        overwrite: args.overwrite,
+        existing: existing(args),
+        max_frames: args.max_frames,
         profile: args.profile,
     };
-    let mut bar = Bar(progress_bar(plan.frames));
+    let mut bar = Bar(progress_bar(plan.frames), interrupt.clone());
     let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
     bar.0.finish_and_clear();
     let rendered = rendered.map_err(loop_error)?;
+    if rendered.cancelled
+        && let Some(i) = stopped(rendered.frames, rendered.kept, plan.frames, &plan.dir)
+    {
+        return Err(i.into());
+    }
     let setup = start.elapsed().saturating_sub(rendered.wall);
     print_summary(
         args,
@@ -229,12 +311,16 @@ fn print_summary(
     let adapter = &ctx.summary;
     let secs = r.wall.as_secs_f64();
     println!(
-        "rendered    {} frames of {}×{} ({}× MSAA) to {}",
-        plan.frames,
+        "rendered    {} frames of {}×{} ({}× MSAA) to {}{}",
+        r.frames,
         plan.width,
         plan.height,
         r.samples,
-        plan.dir.display()
+        plan.dir.display(),
+        match r.kept {
+            0 => String::new(),
+            n => format!(" ({n} complete frames kept)"),
+        }
     );
     if let Some(g) = &args.gif {
         println!("gif         {}", g.display());

@@ -5,9 +5,11 @@
 //! The loop keeps the GPU busy while the CPU encodes: frame `k + 1` is simulated and
 //! submitted before frame `k` is read back, read-back images go through a bounded
 //! queue to PNG encoder threads ([`FrameSink`]), and every file is written under a
-//! temporary name and renamed when complete. The file rules are in [`files`].
+//! temporary name and renamed when complete. The file rules are in [`files`]; the
+//! signals that stop a run cleanly in [`interrupt`].
 
 pub mod files;
+pub mod interrupt;
 
 use std::collections::VecDeque;
 use std::path::PathBuf;
@@ -23,7 +25,10 @@ use crate::{
     ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, supported_sample_count,
 };
 
-pub use files::{FrameLoopError, check_outputs, frame_file_name};
+pub use files::{
+    DEFAULT_MAX_FRAMES, Existing, FrameLoopError, check_frame_count, check_outputs, frame_file_name,
+};
+pub use interrupt::Interrupt;
 
 /// Frames in flight on the GPU (readback buffers).
 const READBACK_SLOTS: usize = 3;
@@ -47,8 +52,12 @@ pub struct FrameJob {
     pub view: View,
     /// Also write a GIF.
     pub gif: Option<GifOptions>,
-    /// Replace outputs that exist (else the run is refused before it renders).
-    pub overwrite: bool,
+    /// What to do with outputs that exist: refuse before rendering, replace, or keep
+    /// the good frames and render the rest.
+    pub existing: Existing,
+    /// The most frames this run may have ([`DEFAULT_MAX_FRAMES`] unless the user
+    /// raised it); more is refused before anything starts.
+    pub max_frames: u64,
     /// Wait for the GPU engine after each frame's steps, so that its compute time
     /// counts as simulation in [`Profile`] rather than as readback.
     pub profile: bool,
@@ -59,8 +68,9 @@ pub trait FrameProgress {
     /// `done` of `total` frames have been handed to the encoders.
     fn frame_done(&mut self, done: u64, total: u64);
 
-    /// True to stop before the next frame (the frames already rendered are written,
-    /// the GIF is dropped).
+    /// True to stop before the next frame: the frames queued for writing are written
+    /// whole, those still on the GPU are dropped and so is the GIF; no temporary file
+    /// stays.
     fn cancelled(&self) -> bool {
         false
     }
@@ -87,6 +97,8 @@ pub struct Profile {
 pub struct Rendered {
     /// Frames written.
     pub frames: u64,
+    /// Frames a resumed run found complete and kept.
+    pub kept: u64,
     /// Stopped by [`FrameProgress::cancelled`].
     pub cancelled: bool,
     /// Samples per pixel used.
@@ -107,21 +119,25 @@ enum Source {
 }
 
 /// Renders every frame of `job`, simulated by `engine` from its current state, on
-/// `ctx` (which must be the GPU engine's own context). Refuses existing outputs first
-/// (see [`check_outputs`]).
+/// `ctx` (which must be the GPU engine's own context). Refuses too many frames and
+/// existing outputs first (see [`check_frame_count`], [`check_outputs`]).
 pub fn render_frames(
     ctx: &GpuContext,
     engine: &mut Engine,
     job: &FrameJob,
     progress: &mut dyn FrameProgress,
 ) -> Result<Rendered, FrameLoopError> {
+    check_frame_count(job.frames, job.max_frames)?;
     check_outputs(
         &job.dir,
         job.frames,
         job.gif.as_ref().map(|g| g.path.as_path()),
-        job.overwrite,
+        job.existing,
     )?;
     files::create_dir(&job.dir)?;
+    if job.existing == Existing::Resume {
+        files::remove_stale_temporaries(&job.dir);
+    }
     let samples = job.samples.min(supported_sample_count(&ctx.adapter));
     let (width, height) = job.size;
     let mut off = Offscreen::with_samples(
@@ -151,20 +167,22 @@ pub fn render_frames(
         given: engine.cpu().given_bombs().to_vec(),
         has_ball: engine.cpu().ball().is_some(),
         prof: Profile::default(),
-        written: 0,
+        done: 0,
+        kept: 0,
         progress,
     };
+    // On an error the sink is dropped, which stops it like a cancel.
     let cancelled = frames.render_all(engine, &mut off, &source, &mut sink)?;
-    let (written, profile) = (frames.written, frames.prof);
-    let sink = if cancelled {
-        // Dropping the sink writes the queued frames and abandons the GIF.
-        drop(sink);
-        SinkStats::default()
+    let (kept, profile) = (frames.kept, frames.prof);
+    let (written, sink) = if cancelled {
+        (sink.cancel(), SinkStats::default())
     } else {
-        sink.finish()?
+        let stats = sink.finish()?;
+        (stats.written, stats)
     };
     Ok(Rendered {
         frames: written,
+        kept,
         cancelled,
         samples: off.renderer.samples(),
         wall: start.elapsed(),
@@ -180,9 +198,15 @@ struct Frames<'a> {
     given: Vec<Bomb>,
     has_ball: bool,
     prof: Profile,
-    written: u64,
+    /// Frames handed to the sink or kept.
+    done: u64,
+    /// Frames kept by a resumed run.
+    kept: u64,
     progress: &'a mut dyn FrameProgress,
 }
+
+/// A frame rendered and waiting for its readback.
+type InFlight = VecDeque<(u64, Pending)>;
 
 impl Frames<'_> {
     /// The step of frame `k` (frame k is at time k / fps).
@@ -201,10 +225,12 @@ impl Frames<'_> {
         Ok(())
     }
 
-    /// Renders every frame; true when cancelled. Frame `k + 1` is simulated right
-    /// after frame `k` is submitted, so the simulation runs while the GPU (or a
-    /// software rasteriser's threads) draws, and frame `k` is read back only when its
-    /// readback slot is needed again; PNG encoding runs on the sink's threads.
+    /// Renders every frame; true when cancelled (the frames in flight are then
+    /// dropped unread). Frame `k + 1` is simulated right after frame `k` is submitted,
+    /// so the simulation runs while the GPU (or a software rasteriser's threads) draws,
+    /// and frame `k` is read back only when its readback slot is needed again; PNG
+    /// encoding runs on the sink's threads. A frame a resumed run keeps is still
+    /// simulated through (the state of later frames depends on it), not drawn.
     fn render_all(
         &mut self,
         engine: &mut Engine,
@@ -212,40 +238,85 @@ impl Frames<'_> {
         source: &Source,
         sink: &mut FrameSink,
     ) -> Result<bool, FrameLoopError> {
-        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
-        let mut in_flight = VecDeque::new();
-        let mut cancelled = false;
+        let mut in_flight = InFlight::new();
         self.simulate(engine, 0)?;
         for k in 0..self.job.frames {
             if self.progress.cancelled() {
-                cancelled = true;
-                break;
+                return Ok(true);
             }
-            let spheres = self.spheres(engine, off)?;
-            if !off.can_submit()
-                && let Some((j, pending)) = in_flight.pop_front()
-            {
-                self.write(off, sink, j, pending)?;
-            }
-            let t = Instant::now();
-            let chunks = match source {
-                Source::Gpu(b) => b.as_slice(),
-                Source::Cpu(c) => {
-                    c.upload_state(queue, &engine.cpu().fragments);
-                    c.bindings()
+            match self.kept_frame(k) {
+                Some(image) => {
+                    if sink.wants_for_gif(k) {
+                        // The GIF takes the frames in order: the earlier ones go first.
+                        self.flush(off, sink, &mut in_flight)?;
+                        sink.keep(k, image)?;
+                    }
+                    self.kept += 1;
+                    self.done += 1;
+                    self.progress.frame_done(self.done, self.job.frames);
                 }
-            };
-            let pending = off.submit(device, queue, chunks, &spheres)?;
-            self.prof.render += t.elapsed();
+                None => {
+                    let pending = self.submit(engine, off, source, sink, &mut in_flight)?;
+                    in_flight.push_back((k, pending));
+                }
+            }
             if k + 1 < self.job.frames {
                 self.simulate(engine, k + 1)?;
             }
-            in_flight.push_back((k, pending));
         }
+        self.flush(off, sink, &mut in_flight)?;
+        Ok(false)
+    }
+
+    /// The existing frame `k` when resuming and it is complete.
+    fn kept_frame(&self, k: u64) -> Option<crate::Image> {
+        if self.job.existing != Existing::Resume {
+            return None;
+        }
+        files::kept_frame(&self.job.dir.join(frame_file_name(k)), self.job.size)
+    }
+
+    /// Draws the engine's current state (reading back the oldest frame in flight first
+    /// when every readback slot is busy).
+    fn submit(
+        &mut self,
+        engine: &Engine,
+        off: &mut Offscreen,
+        source: &Source,
+        sink: &mut FrameSink,
+        in_flight: &mut InFlight,
+    ) -> Result<Pending, FrameLoopError> {
+        let (device, queue) = (&self.ctx.device, &self.ctx.queue);
+        let spheres = self.spheres(engine, off)?;
+        if !off.can_submit()
+            && let Some((j, pending)) = in_flight.pop_front()
+        {
+            self.write(off, sink, j, pending)?;
+        }
+        let t = Instant::now();
+        let chunks = match source {
+            Source::Gpu(b) => b.as_slice(),
+            Source::Cpu(c) => {
+                c.upload_state(queue, &engine.cpu().fragments);
+                c.bindings()
+            }
+        };
+        let pending = off.submit(device, queue, chunks, &spheres)?;
+        self.prof.render += t.elapsed();
+        Ok(pending)
+    }
+
+    /// Reads back and queues every frame in flight, oldest first.
+    fn flush(
+        &mut self,
+        off: &mut Offscreen,
+        sink: &mut FrameSink,
+        in_flight: &mut InFlight,
+    ) -> Result<(), FrameLoopError> {
         while let Some((j, pending)) = in_flight.pop_front() {
             self.write(off, sink, j, pending)?;
         }
-        Ok(cancelled)
+        Ok(())
     }
 
     /// Markers and ball at the engine's time (spawned bombs are read back from the
@@ -284,8 +355,8 @@ impl Frames<'_> {
         let image = off.finish(&self.ctx.device, pending)?;
         self.prof.readback += t.elapsed();
         sink.push(j, self.job.dir.join(frame_file_name(j)), image)?;
-        self.written += 1;
-        self.progress.frame_done(self.written, self.job.frames);
+        self.done += 1;
+        self.progress.frame_done(self.done, self.job.frames);
         Ok(())
     }
 }

@@ -66,7 +66,8 @@ pub fn write_png(image: &Image, path: &Path) -> Result<(), RenderError> {
     write_atomically(path, |w| encode_png(image, w))
 }
 
-/// Reads an 8-bit RGBA or RGB PNG (the references of the golden tests).
+/// Reads an 8-bit RGBA or RGB PNG (the references of the golden tests, the frames a
+/// resumed run keeps), through its end chunk: a file cut short is an error.
 pub fn read_png(path: &Path) -> Result<Image, RenderError> {
     let file = File::open(path).map_err(|e| write_error(path, e))?;
     let mut dec = png::Decoder::new(std::io::BufReader::new(file));
@@ -80,6 +81,7 @@ pub fn read_png(path: &Path) -> Result<Image, RenderError> {
         .next_frame(&mut buf)
         .map_err(|e| write_error(path, e))?;
     buf.truncate(info.buffer_size());
+    reader.finish().map_err(|e| write_error(path, e))?;
     let rgba = match (info.color_type, info.bit_depth) {
         (png::ColorType::Rgba, png::BitDepth::Eight) => buf,
         (png::ColorType::Rgb, png::BitDepth::Eight) => buf

@@ -64,6 +64,8 @@ impl GifOptions {
 /// Time spent by the sink's threads.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SinkStats {
+    /// Frames written.
+    pub written: u64,
     /// PNG encoding and writing, summed over the encoder threads.
     pub encode: Duration,
     /// GIF quantisation and writing.
@@ -93,6 +95,8 @@ pub struct FrameSink {
     workers: Vec<JoinHandle<()>>,
     errors: Receiver<RenderError>,
     encode_nanos: Arc<AtomicU64>,
+    /// Frames written completely.
+    written: Arc<AtomicU64>,
     gif: Option<GifThread>,
     /// Set when the sink is dropped without [`FrameSink::finish`]: the GIF is abandoned.
     abandoned: Arc<AtomicBool>,
@@ -120,11 +124,13 @@ impl FrameSink {
         let rx = Arc::new(Mutex::new(rx));
         let (err_tx, errors) = mpsc::channel();
         let encode_nanos = Arc::new(AtomicU64::new(0));
+        let written = Arc::new(AtomicU64::new(0));
         let mut workers = Vec::with_capacity(threads);
         for i in 0..threads {
             let rx = rx.clone();
             let err_tx = err_tx.clone();
             let nanos = encode_nanos.clone();
+            let written = written.clone();
             let spawned = std::thread::Builder::new()
                 .name(format!("png-encoder-{i}"))
                 .spawn(move || {
@@ -138,8 +144,13 @@ impl FrameSink {
                         let start = Instant::now();
                         let result = write_png(&job.image, &job.path);
                         nanos.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
-                        if let Err(e) = result {
-                            let _ = err_tx.send(e);
+                        match result {
+                            Ok(()) => {
+                                written.fetch_add(1, Ordering::SeqCst);
+                            }
+                            Err(e) => {
+                                let _ = err_tx.send(e);
+                            }
                         }
                     }
                 })
@@ -158,6 +169,9 @@ impl FrameSink {
                         let mut writer = GifWriter::new(&opts.path, opts.max_width, opts.delay_cs);
                         let mut busy = Duration::ZERO;
                         for image in rx {
+                            if abandoned.load(Ordering::SeqCst) {
+                                break;
+                            }
                             let start = Instant::now();
                             writer.push(&image)?;
                             busy += start.elapsed();
@@ -182,6 +196,7 @@ impl FrameSink {
             workers,
             errors,
             encode_nanos,
+            written,
             gif,
             abandoned,
             blocked: Duration::ZERO,
@@ -217,6 +232,33 @@ impl FrameSink {
         Ok(())
     }
 
+    /// Feeds frame `k`, which is not written again (a frame a resumed run keeps), to
+    /// the GIF, in its place among the frames pushed.
+    pub fn keep(&mut self, k: u64, image: Image) -> Result<(), RenderError> {
+        if let Some((every, tx, _)) = &self.gif
+            && k.is_multiple_of(*every)
+            && tx.send(Arc::new(image)).is_err()
+        {
+            return Err(self.gif_failure());
+        }
+        Ok(())
+    }
+
+    /// Whether frame `k` goes into the GIF.
+    pub fn wants_for_gif(&self, k: u64) -> bool {
+        self.gif
+            .as_ref()
+            .is_some_and(|(every, _, _)| k.is_multiple_of(*every))
+    }
+
+    /// Stops (an interrupted run): the frames queued (a few: the queue is bounded) are
+    /// still written whole, the GIF is abandoned. Returns the frames written.
+    pub fn cancel(self) -> u64 {
+        let written = self.written.clone();
+        drop(self);
+        written.load(Ordering::SeqCst)
+    }
+
     /// The GIF thread's error after it stopped early.
     fn gif_failure(&mut self) -> RenderError {
         match self.gif.take() {
@@ -232,8 +274,9 @@ impl FrameSink {
     }
 
     /// Waits for every queued frame, then completes the GIF unless a frame failed;
-    /// returns the first error or the threads' statistics. Dropping the sink instead abandons the GIF (its temporary
-    /// file is removed) but still finishes the frames already queued.
+    /// returns the first error or the threads' statistics. Dropping the sink instead
+    /// (or [`FrameSink::cancel`]) abandons the GIF (its temporary file is removed) but
+    /// still finishes the frames already queued.
     pub fn finish(mut self) -> Result<SinkStats, RenderError> {
         self.jobs = None;
         for w in self.workers.drain(..) {
@@ -254,6 +297,7 @@ impl FrameSink {
             None => Duration::ZERO,
         };
         Ok(SinkStats {
+            written: self.written.load(Ordering::SeqCst),
             encode: Duration::from_nanos(self.encode_nanos.load(Ordering::Relaxed)),
             gif,
             blocked: self.blocked,
@@ -263,9 +307,10 @@ impl FrameSink {
 }
 
 impl Drop for FrameSink {
-    /// A sink dropped without [`FrameSink::finish`] (an error elsewhere): frames already
-    /// queued are still written whole, the GIF is abandoned and leaves no file; every
-    /// thread is joined so nothing is left half-written when the process exits.
+    /// A sink dropped without [`FrameSink::finish`] (an error elsewhere, a cancelled
+    /// run): frames already queued are still written whole, the GIF is abandoned and
+    /// leaves no file; every thread is joined so nothing is left half-written when the
+    /// process exits.
     fn drop(&mut self) {
         self.abandoned.store(true, Ordering::SeqCst);
         self.jobs = None;
