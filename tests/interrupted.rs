@@ -166,7 +166,8 @@ fn sigterm_stops_a_render_cleanly_with_exit_code_143() {
 #[test]
 fn resume_finishes_a_stopped_run_to_the_same_bytes() {
     let Some(_gpu) = gpu() else { return };
-    let frames = 60;
+    // Enough frames that the signal, sent once frame 0 exists, lands before the last.
+    let frames = 30;
     let whole = tempfile::tempdir().unwrap();
     let gif = |dir: &Path| dir.join("anim.gif").display().to_string();
     let o = run(&render_args(

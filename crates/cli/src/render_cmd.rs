@@ -284,6 +284,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if rendered.cancelled
         && let Some(i) = stopped(rendered.frames, rendered.kept, plan.frames, &plan.dir)
     {
+        // Leave now: dropping the device would first wait for the frames still
+        // rendering on it, which nobody will read. The files are all closed.
+        std::mem::forget(engine);
+        std::mem::forget(ctx);
         return Err(i.into());
     }
     let setup = start.elapsed().saturating_sub(rendered.wall);
