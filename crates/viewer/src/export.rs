@@ -40,14 +40,14 @@ impl Signals {
         static SIGNALS: OnceLock<Option<Signals>> = OnceLock::new();
         SIGNALS
             .get_or_init(|| {
-                let interrupt = Interrupt::install().ok()?;
                 let idle = Arc::new(AtomicBool::new(true));
+                // First, so that a signal still ends an idle viewer if what follows fails.
                 for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
                     let code = i32::from(Interrupt::exit_code(sig));
-                    // After the interrupt's own actions, so a first signal is recorded.
                     signal_hook::flag::register_conditional_shutdown(sig, code, idle.clone())
                         .ok()?;
                 }
+                let interrupt = Interrupt::install().ok()?;
                 Some(Signals { interrupt, idle })
             })
             .as_ref()
