@@ -304,3 +304,100 @@ fn bench_json_has_the_documented_keys_and_consistent_figures() {
     assert!(!v["adapter"].as_str().unwrap().is_empty());
     assert!(!v["backend"].as_str().unwrap().is_empty());
 }
+
+/// A scene with a valid mesh line and `tables` (the §5 tables, one value bad).
+fn rigid_scene(tables: &str) -> String {
+    format!("[mesh]\npath = \"x.obj\"\n{tables}")
+}
+
+const RIGID_TABLES: &str = "[physics]\nrotation = true\nmass = \"area\"\n\
+    gravity = [0.0, -9.81, 0.0]\ndrag = 0.1\nangular_drag = 0.2\n\
+    [ground]\nheight = -1.0\nrestitution = 0.3\nfriction = 0.5\n";
+
+#[test]
+fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "restitution = 0.3",
+            "restitution = 1.5",
+            "ground.restitution",
+        ),
+        (
+            "restitution = 0.3",
+            "restitution = -0.1",
+            "ground.restitution",
+        ),
+        ("friction = 0.5", "friction = -0.5", "ground.friction"),
+        ("drag = 0.1", "drag = -0.1", "physics.drag"),
+        (
+            "angular_drag = 0.2",
+            "angular_drag = -2.0",
+            "physics.angular_drag",
+        ),
+        (
+            "gravity = [0.0, -9.81, 0.0]",
+            "gravity = [0.0, nan, 0.0]",
+            "physics.gravity",
+        ),
+        (
+            "gravity = [0.0, -9.81, 0.0]",
+            "gravity = [inf, 0.0, 0.0]",
+            "physics.gravity",
+        ),
+        (
+            "mass = \"area\"",
+            "mass = \"heavy\"",
+            "expected `uniform` or `area`",
+        ),
+        ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
+        ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (from, to, what)) in cases.iter().enumerate() {
+        assert!(RIGID_TABLES.contains(from), "{from}");
+        let path = dir.path().join(format!("bad_rigid_{i}.toml"));
+        std::fs::write(&path, rigid_scene(&RIGID_TABLES.replacen(from, to, 1))).unwrap();
+        let file = path.to_str().unwrap();
+        for sub in ["simulate", "info"] {
+            let o = exploder(&[sub, file]);
+            assert_user_error(&o, file, what);
+        }
+    }
+}
+
+#[test]
+fn info_shows_physics_ground_and_memory_per_fragment() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        root().join("assets/bunny.obj"),
+        dir.path().join("bunny.obj"),
+    )
+    .unwrap();
+    let path = dir.path().join("rigid.toml");
+    std::fs::write(
+        &path,
+        format!("[mesh]\npath = \"bunny.obj\"\n{RIGID_TABLES}"),
+    )
+    .unwrap();
+    let o = exploder(&["info", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("physics      rotation, mass ∝ area"), "{out}");
+    assert!(out.contains("gravity [0.0, -9.81, 0.0]"), "{out}");
+    assert!(
+        out.contains("ground       y = -1, restitution 0.3, friction 0.5"),
+        "{out}"
+    );
+    assert!(
+        out.contains("memory       116.1 bytes per fragment"),
+        "{out}"
+    );
+    let o = exploder(&["info", "assets/scenes/two_bombs.toml"]);
+    let out = stdout(&o);
+    assert!(out.contains("physics      paper mode"), "{out}");
+    assert!(out.contains("ground       none"), "{out}");
+    assert!(
+        out.contains("memory       60.1 bytes per fragment"),
+        "{out}"
+    );
+}

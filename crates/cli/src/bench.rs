@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use exploder_sim::Simulation;
-use exploder_sim::synthetic::bench_simulation;
+use exploder_sim::synthetic::{bench_rigid_physics, bench_simulation};
 
 use exploder_engine::{Engine, EngineKind, open_context};
 
@@ -29,6 +29,11 @@ pub struct BenchArgs {
     /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
     #[arg(long)]
     pub backend: Option<String>,
+    /// The physics of the synthetic scene: `paper` (SPEC §2–4) or `rigid` (SPEC §5:
+    /// rotation from torque, mass ∝ area, gravity −9.81 in y, drag and angular drag
+    /// 0.1 /s, a ground at y = −1 with restitution 0.3 and friction 0.5).
+    #[arg(long, value_enum, default_value_t = BenchPhysics::Paper)]
+    pub physics: BenchPhysics,
     /// Skip the CPU engine (for very large GPU runs).
     #[arg(long)]
     pub gpu_only: bool,
@@ -37,12 +42,33 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
+/// The physics `exploder bench` times.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchPhysics {
+    /// The paper's model (every SPEC §5 extension off).
+    Paper,
+    /// Rigid fragments: [`bench_rigid_physics`].
+    Rigid,
+}
+
+impl BenchPhysics {
+    fn name(self) -> &'static str {
+        match self {
+            BenchPhysics::Paper => "paper",
+            BenchPhysics::Rigid => "rigid",
+        }
+    }
+}
+
 /// Runs the benchmark and prints the figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if args.fragments == 0 || args.steps == 0 || args.repeat == 0 {
         return Err(UsageError("--fragments, --steps and --repeat must be ≥ 1".into()).into());
     }
-    let sim = bench_simulation(args.fragments, args.bombs);
+    let mut sim = bench_simulation(args.fragments, args.bombs);
+    if args.physics == BenchPhysics::Rigid {
+        sim.set_physics(bench_rigid_physics());
+    }
     // Each engine takes a warm-up step, then `repeat` runs; past the bombs' end the
     // steps would do less work and the figures would be wrong.
     let total = (args.steps as u128) * (args.repeat as u128) + 1;
@@ -60,8 +86,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let work = args.fragments as f64 * args.steps as f64;
 
     let mut cpu = (!args.gpu_only).then(|| {
-        let mut cpu = sim.clone();
-        cpu.step(); // warm the caches and the thread pool
+        let mut cpu = Engine::cpu_engine(sim.clone());
+        // Warm the caches and the thread pool (the CPU engine cannot fail).
+        let _ = cpu.run_steps(1);
         cpu
     });
     // Both engines are timed: the GPU one on any adapter, software ones too.
@@ -88,7 +115,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     for _ in 0..args.repeat {
         if let Some(cpu) = &mut cpu {
             let t = Instant::now();
-            cpu.run_steps(args.steps);
+            cpu.run_steps(args.steps)?;
             cpu_runs.push(work / t.elapsed().as_secs_f64());
         }
         if let Some(gpu) = &mut gpu {
@@ -109,6 +136,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let obj = serde_json::json!({
             "fragments": args.fragments,
             "bombs": args.bombs,
+            "physics": args.physics.name(),
             "steps": args.steps,
             "cpu_fragment_steps_per_second": cpu_rate,
             "gpu_fragment_steps_per_second": gpu_rate,
@@ -125,6 +153,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
         println!("fragments   {}", args.fragments);
         println!("bombs       {} (active throughout)", args.bombs);
+        println!("physics     {}", args.physics.name());
         println!(
             "steps       {} per run, median of {} runs",
             args.steps, args.repeat

@@ -2,8 +2,9 @@
 
 use std::path::PathBuf;
 
+use exploder_sim::fragments::bytes_per_fragment;
 use exploder_sim::subdivide::fragments_per_triangle;
-use exploder_sim::{LoadedScene, Mesh};
+use exploder_sim::{LoadedScene, Mass, Mesh, Physics};
 
 /// Arguments of `exploder info`.
 #[derive(clap::Args, Debug)]
@@ -54,6 +55,8 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             ),
             None => println!("ball         none"),
         }
+        let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
+        print_physics(&s.physics(), fragments);
     } else {
         let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
         print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
@@ -73,5 +76,40 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
     println!(
         "fragments    {} at n = {n}",
         report.triangles as u64 * fragments_per_triangle(n)
+    );
+}
+
+/// The §5 extensions of a scene, its ground and the memory its fragments take.
+fn print_physics(p: &Physics, fragments: u64) {
+    if p.is_paper() {
+        println!("physics      paper mode");
+    } else {
+        println!(
+            "physics      {}, {}, gravity {:?}, drag {} /s, angular drag {} /s",
+            if p.rotation {
+                "rotation"
+            } else {
+                "no rotation"
+            },
+            match p.mass {
+                Mass::Area => "mass ∝ area",
+                Mass::Uniform => "uniform mass",
+            },
+            p.gravity,
+            p.drag,
+            p.angular_drag
+        );
+    }
+    match &p.ground {
+        Some(g) => println!(
+            "ground       y = {}, restitution {}, friction {}",
+            g.height, g.restitution, g.friction
+        ),
+        None => println!("ground       none"),
+    }
+    let bytes = bytes_per_fragment(p);
+    println!(
+        "memory       {bytes:.1} bytes per fragment, {:.1} MiB for {fragments} fragments",
+        bytes * fragments as f64 / f64::from(1u32 << 20)
     );
 }

@@ -7,6 +7,7 @@ use glam::Vec3;
 
 use crate::bomb::Bomb;
 use crate::fragments::Fragments;
+use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
 
 /// A reproducible pseudo-random number in `[0, 1)` from a 64-bit state (SplitMix64).
@@ -49,6 +50,24 @@ pub fn bench_simulation(fragments: usize, bombs: usize) -> Simulation {
         })
         .collect();
     Simulation::new(Fragments::from_triangles(&tris), bombs, None, 1.0 / 240.0)
+}
+
+/// The rigid physics `exploder bench --physics rigid` times on [`bench_simulation`]:
+/// rotation, mass ∝ area, gravity −9.81 in y, drag and angular drag 0.1 /s and a ground
+/// at y = −1 (restitution 0.3, friction 0.5), just below the fragments' unit ball.
+pub fn bench_rigid_physics() -> Physics {
+    Physics {
+        rotation: true,
+        mass: Mass::Area,
+        gravity: [0.0, -9.81, 0.0],
+        drag: 0.1,
+        angular_drag: 0.1,
+        ground: Some(Ground {
+            height: -1.0,
+            restitution: 0.3,
+            friction: 0.5,
+        }),
+    }
 }
 
 /// The small equilateral fragment of the SPEC §3 oracles: centred at `(d, 0, 0)`,

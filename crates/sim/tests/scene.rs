@@ -174,3 +174,101 @@ fn memory_limit_says_how_much_is_needed() {
     assert!(e.contains("862.9 MiB"), "{e}");
     assert!(e.contains("512 MiB"), "{e}");
 }
+
+/// The rigid-fragment tables of SPEC §5 with every key set.
+const RIGID: &str = r#"
+[physics]
+rotation = true
+mass = "area"
+gravity = [0.0, -9.81, 0.0]
+drag = 0.1
+angular_drag = 0.2
+
+[ground]
+height = -1.0
+restitution = 0.3
+friction = 0.5
+"#;
+
+#[test]
+fn physics_and_ground_tables_parse_into_physics_and_round_trip() {
+    let s = parse(&format!("{BASE}{RIGID}")).unwrap();
+    let p = s.physics();
+    assert!(p.rotation && p.mass == exploder_sim::Mass::Area);
+    assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
+    assert_eq!((p.drag, p.angular_drag), (0.1, 0.2));
+    let g = p.ground.unwrap();
+    assert_eq!((g.height, g.restitution, g.friction), (-1.0, 0.3, 0.5));
+    assert_eq!(parse(&s.to_toml_string()).unwrap(), s);
+    // Absent tables, and tables with every key at its default, are paper mode.
+    assert!(parse(BASE).unwrap().physics().is_paper());
+    let defaults = "\n[physics]\nrotation = false\nmass = \"uniform\"\ndrag = 0.0\n";
+    assert!(
+        parse(&format!("{BASE}{defaults}"))
+            .unwrap()
+            .physics()
+            .is_paper()
+    );
+}
+
+/// Each bad §5 value of SPEC §6: (line of [`RIGID`], its replacement, what the error
+/// must name).
+pub const BAD_RIGID: &[(&str, &str, &str)] = &[
+    (
+        "restitution = 0.3",
+        "restitution = 1.5",
+        "ground.restitution",
+    ),
+    (
+        "restitution = 0.3",
+        "restitution = -0.1",
+        "ground.restitution",
+    ),
+    (
+        "restitution = 0.3",
+        "restitution = nan",
+        "ground.restitution",
+    ),
+    ("friction = 0.5", "friction = -0.5", "ground.friction"),
+    ("friction = 0.5", "friction = inf", "ground.friction"),
+    ("height = -1.0", "height = nan", "ground.height"),
+    ("drag = 0.1", "drag = -0.1", "physics.drag"),
+    (
+        "angular_drag = 0.2",
+        "angular_drag = -2.0",
+        "physics.angular_drag",
+    ),
+    (
+        "gravity = [0.0, -9.81, 0.0]",
+        "gravity = [0.0, nan, 0.0]",
+        "physics.gravity",
+    ),
+    (
+        "gravity = [0.0, -9.81, 0.0]",
+        "gravity = [-inf, 0.0, 0.0]",
+        "physics.gravity",
+    ),
+    ("mass = \"area\"", "mass = \"heavy\"", "mass"),
+    ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
+    ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
+];
+
+#[test]
+fn every_bad_physics_or_ground_value_is_rejected_by_name() {
+    for (from, to, key) in BAD_RIGID {
+        assert!(RIGID.contains(from), "{from}");
+        let text = format!("{BASE}{}", RIGID.replacen(from, to, 1));
+        let e = parse(&text).unwrap_err();
+        assert!(e.starts_with("scenes/test.toml: "), "{to}: {e}");
+        assert!(e.contains(key), "{to}: error should name {key}: {e}");
+    }
+    let e = parse(&format!(
+        "{BASE}{}",
+        RIGID.replacen("mass = \"area\"", "mass = \"heavy\"", 1)
+    ))
+    .unwrap_err();
+    assert!(
+        e.contains("uniform") && e.contains("area"),
+        "names the choices: {e}"
+    );
+}
