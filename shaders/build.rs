@@ -4,7 +4,13 @@
 use wesl::{ManglerKind, Wesl};
 
 /// Every WESL feature the modules test: each artifact sets all of them.
-const FEATURES: [&str; 5] = ["window", "subgroup_sums", "four_lanes", "render", "rotation"];
+const FEATURES: [&str; 5] = [
+    "window",
+    "subgroup_sums",
+    "four_lanes",
+    "render",
+    "rotation",
+];
 
 /// Links `root` (a module path such as `package::sim::rk4_step`) into `artifact` with
 /// the features in `on` enabled and the others disabled.
@@ -59,9 +65,21 @@ fn main() {
         } else {
             &["window"]
         };
-        link("package::sim::rigid_step", &format!("rigid_step{suffix}"), on);
-        link("package::sim::rigid_window", &format!("rigid_window{suffix}"), window);
-        link("package::sim::ground_contact", &format!("ground_contact{suffix}"), on);
+        link(
+            "package::sim::rigid_step",
+            &format!("rigid_step{suffix}"),
+            on,
+        );
+        link(
+            "package::sim::rigid_window",
+            &format!("rigid_window{suffix}"),
+            window,
+        );
+        link(
+            "package::sim::ground_contact",
+            &format!("ground_contact{suffix}"),
+            on,
+        );
     }
     link(
         "package::sim::ball_contact_count",

@@ -12,7 +12,7 @@ use exploder_sim::synthetic::{
 };
 use exploder_sim::{Bomb, Ground, Mass, Physics, Simulation};
 use exploder_tests::gpu::{GpuLock, bounding_radius, gpu, with_state};
-use exploder_tests::random_scene::{Rng, random_scene};
+use exploder_tests::random_scene::random_scene;
 use glam::{DVec3, Vec3};
 
 fn rotation_only() -> Physics {
@@ -39,57 +39,93 @@ fn one_step() -> GpuOptions {
     }
 }
 
-/// Triangles in general position around a bomb at `o`, at distances 0.4–1.4.
-fn lone_bomb_scene(o: Vec3, expansion: f32) -> Simulation {
-    let mut rng = Rng::new(7);
+/// The generator of crates/sim/tests/common (the CPU's twin of this check).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
+    }
+
+    fn v(&mut self, s: f32) -> Vec3 {
+        Vec3::new(self.next() - 0.5, self.next() - 0.5, self.next() - 0.5) * s
+    }
+}
+
+/// The scene of the CPU's check (crates/sim/tests/rigid.rs): 40 triangles of size
+/// about 0.2 in a unit cube beside one bomb with front speed `expansion`.
+fn lone_bomb_scene(expansion: f32, physics: Physics) -> Simulation {
+    let mut rng = Lcg(5);
+    let centre = Vec3::new(0.5, 0.2, -0.1);
     let tris: Vec<[Vec3; 3]> = (0..40)
         .map(|_| {
-            let c = o + rng.dir() * rng.range(0.4, 1.4);
-            let s = rng.range(0.05, 0.25);
-            [c + rng.cube(s), c + rng.cube(s), c + rng.cube(s)]
+            let c = centre + rng.v(1.0);
+            [c + rng.v(0.2), c + rng.v(0.2), c + rng.v(0.2)]
         })
         .collect();
     let bomb = Bomb {
-        origin: o.to_array(),
-        start: 0.05,
-        duration: 0.6,
-        a: 0.5,
-        b: 0.2,
-        c: 0.3,
+        origin: [0.1, -0.2, 0.05],
+        start: 0.0,
+        duration: 0.5,
+        a: 1.0,
+        b: 0.3,
+        c: 0.2,
         expansion,
     };
-    Simulation::new(Fragments::from_triangles(&tris), vec![bomb], None, 1.0 / 240.0)
+    Simulation::new(
+        Fragments::from_triangles(&tris),
+        vec![bomb],
+        None,
+        1.0 / 240.0,
+    )
+    .with_physics(physics)
+}
+
+/// The largest `|(c − o) × u + ℓ| / (|c − o|·|u|)` over `f`, and the largest `|ℓ|` on
+/// the same scale.
+fn angular_momentum_error(f: &Fragments, o: Vec3) -> (f64, f64) {
+    let (mut worst, mut spin) = (0.0f64, 0.0f64);
+    for i in 0..f.len() {
+        let arm = (f.centroid(i) - o).as_dvec3();
+        let u = f.velocity(i).as_dvec3();
+        let l = f.angular_momentum(i).as_dvec3();
+        let scale = arm.length() * u.length();
+        worst = worst.max((arm.cross(u) + l).length() / scale);
+        spin = spin.max(l.length() / scale);
+    }
+    (worst, spin)
 }
 
 #[test]
 fn angular_momentum_about_a_lone_bomb_is_conserved_on_gpu() {
     let Some(ctx) = gpu() else { return };
-    let o = Vec3::new(0.2, -0.1, 0.3);
     for expansion in [f32::INFINITY, 3.0] {
-        for mass in [Mass::Uniform, Mass::Area] {
+        for mass in [Mass::Area, Mass::Uniform] {
             let physics = Physics {
                 mass,
                 ..rotation_only()
             };
-            let sim = lone_bomb_scene(o, expansion).with_physics(physics);
+            let sim = lone_bomb_scene(expansion, physics);
+            let o = sim.bombs()[0].origin();
             for (name, opts) in [("fused", GpuOptions::default()), ("one-step", one_step())] {
-                let f = run(&ctx, &sim, 240, opts);
-                let mut worst = 0.0f64;
-                let mut moved = 0;
-                for i in 0..f.len() {
-                    let c = (f.centroid(i) - o).as_dvec3();
-                    let u = f.velocity(i).as_dvec3();
-                    let l = f.angular_momentum(i).as_dvec3();
-                    let orbital = c.cross(u);
-                    let scale = c.length() * u.length() + l.length();
-                    if u.length() > 0.01 {
-                        moved += 1;
-                    }
-                    worst = worst.max((orbital + l).length() / scale);
+                let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+                let mut f = sim.fragments.clone();
+                let (mut worst, mut spin) = (0.0f64, 0.0f64);
+                // Checked every 6 steps over 180 steps, as the CPU's every step.
+                for _ in 0..30 {
+                    g.run_steps(6).unwrap();
+                    g.read_fragments(&mut f).unwrap();
+                    let (err, s) = angular_momentum_error(&f, o);
+                    worst = worst.max(err);
+                    spin = spin.max(s);
                 }
-                eprintln!("p={expansion} {mass:?} {name}: worst relative |(c−o)×u + ℓ| = {worst:e}");
-                assert_eq!(moved, f.len(), "every fragment is pushed");
+                eprintln!("p={expansion} {mass:?} {name}: worst {worst:e}, largest ℓ {spin:e}");
                 assert!(worst <= 1e-6, "p={expansion} {mass:?} {name}: {worst:e}");
+                assert!(spin > 1e-3, "the bomb turns the fragments: {spin:e}");
             }
         }
     }
@@ -108,8 +144,14 @@ fn symmetric_fade_oracle_does_not_turn_on_gpu() {
         let (x_exact, u_exact) = oracle_fade_exact(steps as f64 * f64::from(h));
         let tol = oracle_fade_tolerance(steps);
         let (x, u) = (f.displacement(0), f.velocity(0));
-        assert!((f64::from(x.x) - x_exact).abs() < tol, "{steps}: x = {x}, want {x_exact}");
-        assert!((f64::from(u.x) - u_exact).abs() < tol, "{steps}: u = {u}, want {u_exact}");
+        assert!(
+            (f64::from(x.x) - x_exact).abs() < tol,
+            "{steps}: x = {x}, want {x_exact}"
+        );
+        assert!(
+            (f64::from(u.x) - u_exact).abs() < tol,
+            "{steps}: u = {u}, want {u_exact}"
+        );
         // Rotation on with zero torque is §2's result: the paper-mode run's vertices.
         let p = run(&ctx, &paper, steps, GpuOptions::default());
         for (a, b) in f.vertices(0).iter().zip(p.vertices(0)) {
@@ -132,15 +174,23 @@ fn gravity_alone_gives_half_g_t_squared_on_gpu() {
             gravity: g,
             ..Physics::default()
         };
-        let sim = Simulation::new(Fragments::from_triangles(&tris), Vec::new(), None, 1.0 / 120.0)
-            .with_physics(physics);
+        let sim = Simulation::new(
+            Fragments::from_triangles(&tris),
+            Vec::new(),
+            None,
+            1.0 / 120.0,
+        )
+        .with_physics(physics);
         for (name, opts) in [("fused", GpuOptions::default()), ("one-step", one_step())] {
             let f = run(&ctx, &sim, 120, opts);
             let t = 1.0f64;
             let want = DVec3::from_array(g.map(f64::from)) * (t * t / 2.0);
             for i in 0..f.len() {
                 let x = f.displacement(i).as_dvec3();
-                assert!((x - want).length() < 2e-5, "rotation {rotation} {name}: x = {x}, want {want}");
+                assert!(
+                    (x - want).length() < 2e-5,
+                    "rotation {rotation} {name}: x = {x}, want {want}"
+                );
                 assert_eq!(f.orientation(i).to_array(), [0.0, 0.0, 0.0, 1.0]);
             }
         }
@@ -171,8 +221,13 @@ fn flat_drop_bounces_to_e_squared_h_on_gpu() {
             }),
             ..Physics::default()
         };
-        let sim = Simulation::new(Fragments::from_triangles(&flat_square(height)), Vec::new(), None, 1.0 / 480.0)
-            .with_physics(physics);
+        let sim = Simulation::new(
+            Fragments::from_triangles(&flat_square(height)),
+            Vec::new(),
+            None,
+            1.0 / 480.0,
+        )
+        .with_physics(physics);
         let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
         let mut f = sim.fragments.clone();
         // Falls 0.45 s, bounces, rises 0.27 s: the peak after the bounce, every 4 steps.
@@ -191,8 +246,14 @@ fn flat_drop_bounces_to_e_squared_h_on_gpu() {
         let want = e * e * height;
         eprintln!("rotation {rotation}: bounce peak {peak}, e²H = {want}, lowest {lowest}");
         assert!(lowest >= -1e-6, "below the ground: {lowest}");
-        assert!((peak - want).abs() < 0.05 * want, "rotation {rotation}: peak {peak}, want about {want}");
-        assert!(f.angular_momentum(0).length() < 1e-6, "a flat landing does not spin");
+        assert!(
+            (peak - want).abs() < 0.05 * want,
+            "rotation {rotation}: peak {peak}, want about {want}"
+        );
+        assert!(
+            f.angular_momentum(0).length() < 1e-6,
+            "a flat landing does not spin"
+        );
     }
 }
 
@@ -226,7 +287,11 @@ fn no_vertex_ends_a_step_below_the_ground_on_gpu() {
                 let f = with_state(&sim.fragments, &state, &spin);
                 for i in 0..f.len() {
                     for v in f.vertices(i) {
-                        assert!(v.y >= ground.height - tol, "seed {seed} step {}: fragment {i} at {v}", g.steps());
+                        assert!(
+                            v.y >= ground.height - tol,
+                            "seed {seed} step {}: fragment {i} at {v}",
+                            g.steps()
+                        );
                         if v.y < ground.height + tol {
                             touching += 1;
                         }

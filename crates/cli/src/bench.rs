@@ -3,8 +3,8 @@
 
 use std::time::Instant;
 
-use exploder_sim::Simulation;
 use exploder_sim::synthetic::bench_simulation;
+use exploder_sim::{Mass, Physics, Simulation};
 
 use exploder_engine::{Engine, EngineKind, open_context};
 
@@ -35,6 +35,28 @@ pub struct BenchArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// `paper` (default) or `rigid`: rotation, mass ∝ area, gravity, drag and angular
+    /// drag on (SPEC §5; no ground, which the synthetic scene would not reach).
+    #[arg(long, default_value = "paper")]
+    pub physics: String,
+}
+
+/// The §5 extensions `exploder bench --physics` names.
+fn bench_physics(name: &str) -> Result<Physics, UsageError> {
+    match name {
+        "paper" => Ok(Physics::default()),
+        "rigid" => Ok(Physics {
+            rotation: true,
+            mass: Mass::Area,
+            gravity: [0.0, -9.81, 0.0],
+            drag: 0.1,
+            angular_drag: 0.1,
+            ground: None,
+        }),
+        other => Err(UsageError(format!(
+            "--physics: `paper` or `rigid`, got `{other}`"
+        ))),
+    }
 }
 
 /// Runs the benchmark and prints the figures.
@@ -42,7 +64,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if args.fragments == 0 || args.steps == 0 || args.repeat == 0 {
         return Err(UsageError("--fragments, --steps and --repeat must be ≥ 1".into()).into());
     }
-    let sim = bench_simulation(args.fragments, args.bombs);
+    let sim =
+        bench_simulation(args.fragments, args.bombs).with_physics(bench_physics(&args.physics)?);
     // Each engine takes a warm-up step, then `repeat` runs; past the bombs' end the
     // steps would do less work and the figures would be wrong.
     let total = (args.steps as u128) * (args.repeat as u128) + 1;
@@ -109,6 +132,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let obj = serde_json::json!({
             "fragments": args.fragments,
             "bombs": args.bombs,
+            "physics": args.physics,
             "steps": args.steps,
             "cpu_fragment_steps_per_second": cpu_rate,
             "gpu_fragment_steps_per_second": gpu_rate,
@@ -125,6 +149,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
         println!("fragments   {}", args.fragments);
         println!("bombs       {} (active throughout)", args.bombs);
+        println!("physics     {}", args.physics);
         println!(
             "steps       {} per run, median of {} runs",
             args.steps, args.repeat

@@ -243,8 +243,7 @@ impl GpuSimulation {
                     bytemuck::cast_slice(&frags.state[range.clone()]),
                 );
                 if let (Some(buf), Some(spin)) = (&c.spin, frags.spin.get(range.clone())) {
-                    self.queue
-                        .write_buffer(buf, 0, bytemuck::cast_slice(spin));
+                    self.queue.write_buffer(buf, 0, bytemuck::cast_slice(spin));
                 }
                 let hit: Vec<u32> = frags.hit[range].iter().map(|&h| u32::from(h)).collect();
                 self.queue

@@ -138,15 +138,24 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
                 "{name}"
             );
             // Keep in sync with exploder_sim::fragments: the block layouts.
-            assert_eq!(const_u32(&m, "LANES"), exploder_sim::fragments::LANES as u32);
+            assert_eq!(
+                const_u32(&m, "LANES"),
+                exploder_sim::fragments::LANES as u32
+            );
             assert_eq!(const_u32(&m, "REST_FLOATS"), floats(size_of::<RestBlock>()));
-            assert_eq!(const_u32(&m, "STATE_FLOATS"), floats(size_of::<StateBlock>()));
+            assert_eq!(
+                const_u32(&m, "STATE_FLOATS"),
+                floats(size_of::<StateBlock>())
+            );
             assert_eq!(const_u32(&m, "BODY_FLOATS"), floats(size_of::<BodyBlock>()));
             if rotation {
                 assert_eq!(const_u32(&m, "SPIN_FLOATS"), floats(size_of::<SpinBlock>()));
             }
             if name == "rigid_step" {
-                assert_eq!(struct_size(&m, "StepParams") as usize, size_of::<StepParams>());
+                assert_eq!(
+                    struct_size(&m, "StepParams") as usize,
+                    size_of::<StepParams>()
+                );
             }
         }
     }
@@ -158,7 +167,11 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
     );
     assert_eq!(const_u32(&m, "SPIN_FLOATS"), floats(size_of::<SpinBlock>()));
     // Paper mode's kernels know nothing of the rigid blocks.
-    for src in [sim::RK4_STEP, sim::BALL_CONTACT_COUNT, sim::BALL_CONTACT_SCATTER] {
+    for src in [
+        sim::RK4_STEP,
+        sim::BALL_CONTACT_COUNT,
+        sim::BALL_CONTACT_SCATTER,
+    ] {
         assert!(!src.contains("spin") && !src.contains("PhysicsParams"));
     }
 }

@@ -102,7 +102,11 @@ fn make_group<'b>(
 
 impl<'a> RigidChunk<'a> {
     /// The spin, body and physics entries of a rigid bind group.
-    fn tail(&self, r: &RigidShared<'a>, physics: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
+    fn tail(
+        &self,
+        r: &RigidShared<'a>,
+        physics: &'a wgpu::Buffer,
+    ) -> Vec<wgpu::BindGroupEntry<'a>> {
         let mut e = Vec::new();
         if r.kernels.rotation
             && let Some(spin) = self.spin

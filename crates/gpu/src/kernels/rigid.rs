@@ -122,11 +122,7 @@ impl RigidKernels {
                     storage(SPIN_BINDING, false),
                 ],
             });
-            let count = kernel(
-                &l,
-                "ball_contact_count",
-                sim::BALL_CONTACT_COUNT_ROTATION,
-            );
+            let count = kernel(&l, "ball_contact_count", sim::BALL_CONTACT_COUNT_ROTATION);
             let scatter = kernel(
                 &l,
                 "ball_contact_scatter",

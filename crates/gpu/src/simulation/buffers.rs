@@ -11,8 +11,8 @@ use super::window::WindowPlanner;
 use crate::chunk::{FragmentChunk, RigidShared, Shared, upload_chunks};
 use crate::kernels::Kernels;
 use crate::layout::{BOMB_BYTES, BallParams, Control, PhysicsParams, spawn_strengths};
-use exploder_sim::fragments::BodyBlock;
 use crate::plan::PLAN_BYTES;
+use exploder_sim::fragments::BodyBlock;
 
 /// `StepPlan` slots of the plan buffer: `rk4_window` dispatches per submission at most.
 pub(super) const PLAN_SLOTS: usize = 8;

@@ -3,8 +3,8 @@
 use super::GpuSimulation;
 use super::buffers::PLAN_SLOTS;
 use crate::chunk::dispatch_dims;
-use crate::layout::StepParams;
 use crate::kernels::RigidKernels;
+use crate::layout::StepParams;
 use crate::plan::StepPlan;
 
 /// One dispatch of a batch.
@@ -241,7 +241,11 @@ impl GpuSimulation {
         p: &StepParams,
         offset: u32,
     ) {
-        let chunks = self.buffers.chunks.iter().filter_map(|c| Some((c, c.rigid.as_ref()?)));
+        let chunks = self
+            .buffers
+            .chunks
+            .iter()
+            .filter_map(|c| Some((c, c.rigid.as_ref()?)));
         match &self.buffers.window_bind {
             Some(window) if p.step_index != u32::MAX => {
                 pass.set_pipeline(&self.kernels.window_plan);
@@ -271,7 +275,9 @@ impl GpuSimulation {
         }
         if p.ball_on != 0 {
             match &rigid.contact {
-                Some((_, count, scatter)) => self.record_rotated_contact(pass, count, scatter, offset),
+                Some((_, count, scatter)) => {
+                    self.record_rotated_contact(pass, count, scatter, offset)
+                }
                 None => self.record_contact(pass, offset),
             }
         }
