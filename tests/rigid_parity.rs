@@ -116,7 +116,10 @@ fn rigid_random_scenes_on_a_ground_match_cpu() {
         );
         let n = sim.fragments.len();
         let bad = (0..n)
-            .filter(|&i| !(vertex_error(&cpu.fragments, &view, i) <= tol))
+            .filter(|&i| {
+                let e = vertex_error(&cpu.fragments, &view, i);
+                e.is_nan() || e > tol
+            })
             .count();
         assert!(bad * 20 <= n, "seed {seed}: {bad} of {n} fragments off");
         (off, total, spawned) = (off + bad, total + n, spawned + bombs.len());
