@@ -4,7 +4,7 @@
 use wesl::{ManglerKind, Wesl};
 
 /// Every WESL feature the modules test: each artifact sets all of them.
-const FEATURES: [&str; 4] = ["window", "subgroup_sums", "four_lanes", "render"];
+const FEATURES: [&str; 5] = ["window", "subgroup_sums", "four_lanes", "render", "spin"];
 
 /// Links `root` (a module path such as `package::sim::rk4_step`) into `artifact` with
 /// the features in `on` enabled and the others disabled.
@@ -56,6 +56,12 @@ fn main() {
         "render_fragments",
         &["render"],
     );
+    link(
+        "package::render::fragments",
+        "render_fragments_spin",
+        &["render", "spin"],
+    );
+    link("package::render::ground", "render_ground", &["render"]);
     link("package::render::spheres", "render_spheres", &["render"]);
     link("package::render::grid", "render_grid", &["render"]);
 }

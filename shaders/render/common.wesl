@@ -19,6 +19,12 @@ struct Frame {
     grid_centre: vec4<f32>,
     // x: line spacing (informative: the lines are geometry); yzw: unused.
     grid_params: vec4<f32>,
+    // xyz: centre of the ground square (y = the ground height); w: its half side.
+    ground: vec4<f32>,
+    // rgb: ground colour (linear); a: its opacity at the centre.
+    ground_color: vec4<f32>,
+    // x: grid line spacing; y: line strength; z: line brightness relative to the ground.
+    ground_params: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

@@ -45,6 +45,11 @@ pub const ACCEL_PROBE: &str = linked!("accel_probe");
 pub mod render {
     /// `vs_fragments`, `fs_fragments`.
     pub const FRAGMENTS: &str = linked!("render_fragments");
+    /// `vs_fragments`, `fs_fragments` for rigid fragments (WESL feature `spin`): the
+    /// chunk's spin blocks bound too, fragments drawn rotated (SPEC §5.3).
+    pub const FRAGMENTS_SPIN: &str = linked!("render_fragments_spin");
+    /// `vs_ground`, `fs_ground`: the ground plane of SPEC §5.5.
+    pub const GROUND: &str = linked!("render_ground");
     /// `vs_spheres`, `fs_spheres`, `fs_spheres_hidden`.
     pub const SPHERES: &str = linked!("render_spheres");
     /// `vs_grid`, `fs_grid`.
@@ -77,6 +82,8 @@ pub fn all() -> Vec<Linked> {
         plain("spawn_scan", sim::SPAWN_SCAN),
         plain("accel_probe", ACCEL_PROBE),
         plain("render_fragments", render::FRAGMENTS),
+        plain("render_fragments_spin", render::FRAGMENTS_SPIN),
+        plain("render_ground", render::GROUND),
         plain("render_spheres", render::SPHERES),
         plain("render_grid", render::GRID),
     ];

@@ -294,6 +294,9 @@ impl Frames<'_> {
 fn gpu_bindings(ctx: &GpuContext, off: &Offscreen, g: &GpuSimulation) -> Vec<ChunkBinding> {
     g.chunks()
         .iter()
-        .map(|c| ChunkBinding::new(&ctx.device, &off.renderer, &c.rest, &c.state, c.fragments))
+        .map(|c| {
+            let spin = c.spin.as_ref();
+            ChunkBinding::with_spin(&ctx.device, &off.renderer, &c.rest, &c.state, spin, c.fragments)
+        })
         .collect()
 }

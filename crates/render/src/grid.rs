@@ -21,6 +21,20 @@ pub fn grid_placement(bounds: (Vec3, Vec3)) -> (Vec3, f32, f32) {
     )
 }
 
+/// Where the ground plane (SPEC §5.5, at `height`) is drawn for rest-mesh `bounds`:
+/// the centre of its square, the half side (wide enough for debris flung far) and the
+/// spacing of its grid lines. The square lies a hair under `height` so that fragments
+/// resting exactly on the plane are not lost to depth fighting.
+pub fn ground_placement(bounds: (Vec3, Vec3), height: f32) -> (Vec3, f32, f32) {
+    let radius = bounds_radius(bounds);
+    let centre = (bounds.0 + bounds.1) * 0.5;
+    (
+        Vec3::new(centre.x, height - radius * 2e-3, centre.z),
+        radius * 5.0,
+        grid_spacing(radius) * 2.5,
+    )
+}
+
 /// A round grid spacing (1, 2 or 5 times a power of ten) giving about 12 lines across
 /// the mesh's diameter.
 pub fn grid_spacing(radius: f32) -> f32 {

@@ -14,8 +14,14 @@ pub struct Pipelines {
     pub frame_layout: wgpu::BindGroupLayout,
     /// Group 1: rest and state storage buffers of one chunk.
     pub chunk_layout: wgpu::BindGroupLayout,
+    /// Group 1 for rigid fragments: rest, state and spin storage buffers of one chunk.
+    pub spin_chunk_layout: wgpu::BindGroupLayout,
     /// Fragments pulled from storage buffers.
     pub fragments: wgpu::RenderPipeline,
+    /// Rigid fragments (SPEC §5.3), drawn rotated by their spin blocks.
+    pub spin_fragments: wgpu::RenderPipeline,
+    /// The ground plane (SPEC §5.5).
+    pub ground: wgpu::RenderPipeline,
     /// Instanced spheres (markers, ball).
     pub spheres: wgpu::RenderPipeline,
     /// The parts of spheres hidden behind fragments, drawn faintly.
@@ -69,6 +75,8 @@ impl Pipelines {
             })
         };
         let fragment_module = module("render_fragments", render::FRAGMENTS);
+        let spin_module = module("render_fragments_spin", render::FRAGMENTS_SPIN);
+        let ground_module = module("render_ground", render::GROUND);
         let sphere_module = module("render_spheres", render::SPHERES);
         let grid_module = module("render_grid", render::GRID);
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -88,6 +96,10 @@ impl Pipelines {
             label: Some("exploder fragment chunk"),
             entries: &[storage_entry(0), storage_entry(1)],
         });
+        let spin_chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder rigid fragment chunk"),
+            entries: &[storage_entry(0), storage_entry(1), storage_entry(2)],
+        });
         let frame_only = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("exploder frame-only layout"),
             bind_group_layouts: &[Some(&frame_layout)],
@@ -96,6 +108,11 @@ impl Pipelines {
         let with_chunk = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("exploder fragments layout"),
             bind_group_layouts: &[Some(&frame_layout), Some(&chunk_layout)],
+            immediate_size: 0,
+        });
+        let with_spin_chunk = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("exploder rigid fragments layout"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&spin_chunk_layout)],
             immediate_size: 0,
         });
         let sphere_buffers = [
@@ -170,6 +187,30 @@ impl Pipelines {
             None,
             Raster::OPAQUE,
         );
+        let spin_fragments = make(
+            "exploder rigid fragments",
+            &with_spin_chunk,
+            &spin_module,
+            "vs_fragments",
+            "fs_fragments",
+            &[],
+            None,
+            Raster::OPAQUE,
+        );
+        // Drawn after the fragments, faded at its edge: blended, no depth write.
+        let ground = make(
+            "exploder ground",
+            &frame_only,
+            &ground_module,
+            "vs_ground",
+            "fs_ground",
+            &[],
+            Some(PREMULTIPLIED),
+            Raster {
+                write: false,
+                ..Raster::OPAQUE
+            },
+        );
         let spheres = make(
             "exploder spheres",
             &frame_only,
@@ -220,7 +261,10 @@ impl Pipelines {
         Pipelines {
             frame_layout,
             chunk_layout,
+            spin_chunk_layout,
             fragments,
+            spin_fragments,
+            ground,
             spheres,
             hidden_spheres,
             grid,

@@ -37,7 +37,7 @@ impl View {
     pub fn for_scene(scene: &exploder_sim::Scene, bounds: (Vec3, Vec3), aspect: f32) -> View {
         View {
             camera: Camera::for_scene(scene.camera.as_ref(), bounds, aspect),
-            style: Style::for_scene(scene.render.as_ref()),
+            style: Style::of_scene(scene),
             bounds,
         }
     }
@@ -68,6 +68,8 @@ pub struct Renderer {
     clear: wgpu::Color,
     /// Grid line vertices, for the bounds they were built for; `None` without a grid.
     grid: Option<((Vec3, Vec3), wgpu::Buffer, u32)>,
+    /// Draw the ground plane (its placement is in the uniforms).
+    ground: bool,
 }
 
 impl Renderer {
@@ -102,6 +104,7 @@ impl Renderer {
             sphere_coarse: SphereMesh::new(device, 8, 5),
             clear: wgpu::Color::BLACK,
             grid: None,
+            ground: false,
         }
     }
 
@@ -129,8 +132,12 @@ impl Renderer {
         RenderTarget::new(device, width, height, self.samples)
     }
 
-    pub(crate) fn chunk_layout(&self) -> &wgpu::BindGroupLayout {
-        &self.pipelines.chunk_layout
+    pub(crate) fn chunk_layout(&self, spin: bool) -> &wgpu::BindGroupLayout {
+        if spin {
+            &self.pipelines.spin_chunk_layout
+        } else {
+            &self.pipelines.chunk_layout
+        }
     }
 
     /// Writes the frame's uniforms and sphere instances (queue writes, so they apply to
@@ -152,8 +159,10 @@ impl Renderer {
             b: b as f64,
             a: 1.0,
         };
+        self.ground = view.style.ground.is_some();
+        // The ground plane carries its own grid lines.
         self.grid = match self.grid.take() {
-            _ if !view.style.grid => None,
+            _ if !view.style.grid || self.ground => None,
             Some(g) if g.0 == view.bounds => Some(g),
             _ => {
                 let lines = grid_lines(view.bounds);
@@ -210,8 +219,8 @@ impl Renderer {
     }
 
     /// Records the render pass: clear, fragments of every chunk (3 vertices each,
-    /// non-indexed), the grid, the hidden parts of spheres (faint), then the spheres;
-    /// resolves into `target`'s texture.
+    /// non-indexed), the ground or the grid, the hidden parts of spheres (faint), then
+    /// the spheres; resolves into `target`'s texture.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -245,10 +254,22 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.frame_bind, &[]);
-        pass.set_pipeline(&self.pipelines.fragments);
+        let mut spin = None;
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
+            if spin != Some(chunk.spin) {
+                spin = Some(chunk.spin);
+                pass.set_pipeline(if chunk.spin {
+                    &self.pipelines.spin_fragments
+                } else {
+                    &self.pipelines.fragments
+                });
+            }
             pass.set_bind_group(1, chunk.bind_group(), &[]);
             pass.draw(0..chunk.fragments() * 3, 0..1);
+        }
+        if self.ground {
+            pass.set_pipeline(&self.pipelines.ground);
+            pass.draw(0..6, 0..1);
         }
         if let Some((_, lines, count)) = &self.grid
             && *count > 0
@@ -272,13 +293,15 @@ impl Renderer {
     }
 }
 
-/// One chunk of fragments bound for drawing: its rest and state buffers hold blocks of
-/// [`LANES`](exploder_sim::fragments::LANES) fragments, starting with the chunk's first
-/// fragment.
+/// One chunk of fragments bound for drawing: its rest and state (and, for rigid
+/// fragments, spin) buffers hold blocks of [`LANES`](exploder_sim::fragments::LANES)
+/// fragments, starting with the chunk's first fragment.
 #[derive(Debug)]
 pub struct ChunkBinding {
     bind_group: wgpu::BindGroup,
     fragments: u32,
+    /// Drawn rotated by its spin blocks.
+    spin: bool,
 }
 
 impl ChunkBinding {
@@ -292,24 +315,51 @@ impl ChunkBinding {
         state: &wgpu::Buffer,
         fragments: u32,
     ) -> ChunkBinding {
+        ChunkBinding::with_spin(device, renderer, rest, state, None, fragments)
+    }
+
+    /// Like [`ChunkBinding::new`], and with `spin` (whole
+    /// [`SpinBlock`](exploder_sim::fragments::SpinBlock)s, rotation on) the fragments
+    /// are drawn rotated about their centroids and lit by their rotated normals.
+    pub fn with_spin(
+        device: &wgpu::Device,
+        renderer: &Renderer,
+        rest: &wgpu::Buffer,
+        state: &wgpu::Buffer,
+        spin: Option<&wgpu::Buffer>,
+        fragments: u32,
+    ) -> ChunkBinding {
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: rest.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: state.as_entire_binding(),
+            },
+        ];
+        if let Some(spin) = spin {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 2,
+                resource: spin.as_entire_binding(),
+            });
+        }
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("exploder fragment chunk"),
-            layout: renderer.chunk_layout(),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: rest.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: state.as_entire_binding(),
-                },
-            ],
+            layout: renderer.chunk_layout(spin.is_some()),
+            entries: &entries,
         });
         ChunkBinding {
             bind_group,
             fragments,
+            spin: spin.is_some(),
         }
+    }
+
+    /// Whether the chunk is drawn rotated by spin blocks.
+    pub fn rotates(&self) -> bool {
+        self.spin
     }
 
     /// Fragments in the chunk.

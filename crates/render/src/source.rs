@@ -3,7 +3,7 @@
 //! uploads of the CPU state ([`CpuFragments`]).
 
 use exploder_sim::Fragments;
-use exploder_sim::fragments::{LANES, RestBlock, StateBlock};
+use exploder_sim::fragments::{LANES, RestBlock, SpinBlock, StateBlock};
 use wgpu::util::DeviceExt;
 
 use crate::renderer::{ChunkBinding, Renderer};
@@ -17,7 +17,7 @@ pub fn max_blocks_per_chunk(device: &wgpu::Device) -> usize {
 }
 
 /// CPU fragments uploaded into buffers of the simulation's layout: rest once, state
-/// on every [`CpuFragments::upload_state`].
+/// (and, with rotation, spin) on every [`CpuFragments::upload_state`].
 #[derive(Debug)]
 pub struct CpuFragments {
     chunks: Vec<CpuChunk>,
@@ -29,6 +29,8 @@ struct CpuChunk {
     first_block: usize,
     blocks: usize,
     state: wgpu::Buffer,
+    /// Spin blocks, with rotation on.
+    spin: Option<wgpu::Buffer>,
 }
 
 impl CpuFragments {
@@ -50,27 +52,53 @@ impl CpuFragments {
             });
             let state = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("exploder state (cpu upload)"),
-                contents: bytemuck::cast_slice(&fragments.state[range]),
+                contents: bytemuck::cast_slice(&fragments.state[range.clone()]),
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             });
+            let spin = fragments.rotates().then(|| {
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("exploder spin (cpu upload)"),
+                    contents: bytemuck::cast_slice(&fragments.spin[range]),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                })
+            });
             let count = (fragments.len() - first_block * LANES).min(blocks * LANES) as u32;
-            bindings.push(ChunkBinding::new(device, renderer, &rest, &state, count));
+            bindings.push(ChunkBinding::with_spin(
+                device,
+                renderer,
+                &rest,
+                &state,
+                spin.as_ref(),
+                count,
+            ));
             chunks.push(CpuChunk {
                 first_block,
                 blocks,
                 state,
+                spin,
             });
             first_block += blocks;
         }
         CpuFragments { chunks, bindings }
     }
 
-    /// Copies the current state of `fragments` (the same fragments as at creation).
+    /// Copies the current state of `fragments` (the same fragments as at creation,
+    /// with the same physics: whether they rotate decides the buffers).
     pub fn upload_state(&self, queue: &wgpu::Queue, fragments: &Fragments) {
         for c in &self.chunks {
-            let blocks: &[StateBlock] = &fragments.state[c.first_block..c.first_block + c.blocks];
+            let range = c.first_block..c.first_block + c.blocks;
+            let blocks: &[StateBlock] = &fragments.state[range.clone()];
             queue.write_buffer(&c.state, 0, bytemuck::cast_slice(blocks));
+            if let (Some(buffer), Some(spin)) = (&c.spin, fragments.spin.get(range)) {
+                let spin: &[SpinBlock] = spin;
+                queue.write_buffer(buffer, 0, bytemuck::cast_slice(spin));
+            }
         }
+    }
+
+    /// Whether the upload has spin buffers (the fragments rotate).
+    pub fn rotates(&self) -> bool {
+        self.chunks.iter().any(|c| c.spin.is_some())
     }
 
     /// The chunks to pass to [`Renderer::encode`].

@@ -1,5 +1,6 @@
 //! What the picture looks like: colours from the scene's `[render]`, lights, marker sizes.
 
+use exploder_sim::Scene;
 use exploder_sim::scene::RenderSpec;
 
 /// Colours and sizes of everything drawn. Colours are linear RGB in 0–1.
@@ -13,6 +14,11 @@ pub struct Style {
     pub grid: bool,
     /// Colour of the grid lines.
     pub grid_color: [f32; 3],
+    /// Height of the scene's ground plane (`[ground]`, SPEC §5.5), drawn when present
+    /// (instead of the grid).
+    pub ground: Option<f32>,
+    /// Colour of the ground plane.
+    pub ground_color: [f32; 3],
     /// Colour of the ball.
     pub ball_color: [f32; 3],
     /// Colour of the markers of bombs spawned by the ball.
@@ -51,6 +57,8 @@ impl Style {
             fragment_color: spec.color,
             grid: spec.grid,
             grid_color: [0.55, 0.57, 0.62],
+            ground: None,
+            ground_color: [0.3, 0.31, 0.33],
             ball_color: [0.55, 0.58, 0.65],
             spawned_color: [1.0, 0.55, 0.1],
             show_spawned: true,
@@ -68,5 +76,13 @@ impl Style {
     /// The style of an optional `[render]` table.
     pub fn for_scene(spec: Option<&RenderSpec>) -> Style {
         spec.map(Style::from_spec).unwrap_or_default()
+    }
+
+    /// The style of `scene`: its `[render]` table and its ground plane.
+    pub fn of_scene(scene: &Scene) -> Style {
+        Style {
+            ground: scene.ground.as_ref().map(|g| g.height),
+            ..Style::for_scene(scene.render.as_ref())
+        }
     }
 }

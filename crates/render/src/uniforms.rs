@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::camera::Camera;
-use crate::grid::grid_placement;
+use crate::grid::{ground_placement, grid_placement};
 use crate::style::Style;
 
 /// Keep in sync with `struct Frame` in `shaders/render/common.wesl`.
@@ -29,6 +29,12 @@ pub struct FrameUniforms {
     pub grid_centre: [f32; 4],
     /// x: line spacing (informative; the lines are geometry).
     pub grid_params: [f32; 4],
+    /// xyz: centre of the ground square (y = ground height); w: half side (0: none).
+    pub ground: [f32; 4],
+    /// rgb: ground colour; a: its opacity at the centre.
+    pub ground_color: [f32; 4],
+    /// x: grid line spacing on the ground; y: line strength; z: line brightness.
+    pub ground_params: [f32; 4],
 }
 
 impl FrameUniforms {
@@ -47,6 +53,9 @@ impl FrameUniforms {
         let [r, g, b] = style.fragment_color;
         let [gr, gg, gb] = style.grid_color;
         let amb = style.ambient;
+        let ground = style.ground.map(|h| ground_placement(bounds, h));
+        let (g_centre, g_half, g_spacing) = ground.unwrap_or((Vec3::ZERO, 0.0, 1.0));
+        let [sr, sg, sb] = style.ground_color;
         FrameUniforms {
             view_proj: camera.view_projection(aspect).to_cols_array_2d(),
             eye: camera.eye.extend(1.0).to_array(),
@@ -57,6 +66,9 @@ impl FrameUniforms {
             grid_color: [gr, gg, gb, 0.45],
             grid_centre: [centre.x, centre.y, centre.z, half],
             grid_params: [spacing, 0.0, 0.0, 0.0],
+            ground: [g_centre.x, g_centre.y, g_centre.z, g_half],
+            ground_color: [sr, sg, sb, 1.0],
+            ground_params: [g_spacing, 0.6, 1.35, 0.0],
         }
     }
 }
@@ -68,6 +80,6 @@ mod tests {
     #[test]
     fn uniform_block_is_sixteen_byte_aligned() {
         assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 8 * 16);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 11 * 16);
     }
 }

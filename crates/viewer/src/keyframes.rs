@@ -134,6 +134,11 @@ impl Keyframes {
         self.interval
     }
 
+    /// The memory budget they were given.
+    pub fn budget(&self) -> usize {
+        self.budget
+    }
+
     /// How many are held.
     pub fn len(&self) -> usize {
         self.map.len()

@@ -12,7 +12,7 @@ use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
 use exploder_engine::{Engine, EngineKind};
-use exploder_sim::{Ball, Bomb, Fragments, Simulation};
+use exploder_sim::{Ball, Bomb, Fragments, Physics, Simulation};
 
 use crate::keyframes::{Keyframe, Keyframes, change_time};
 
@@ -155,8 +155,9 @@ impl Timeline {
             return Ok(self.frame);
         }
         let h = self.start.step_size();
+        let physics = *self.start.physics();
         let fragments = std::mem::take(&mut self.start.fragments);
-        self.start = Simulation::new(fragments, bombs.clone(), ball, h);
+        self.start = Simulation::new(fragments, bombs.clone(), ball, h).with_physics(physics);
         self.engine.set_dynamics(bombs, ball).map_err(text)?;
         let was = std::mem::replace(&mut self.frame, 0);
         self.spawned_frame = None;
@@ -164,6 +165,22 @@ impl Timeline {
         self.keyframes.invalidate_from(t, spf, h);
         self.restore_at_or_before(was)?;
         Ok(self.frame)
+    }
+
+    /// New SPEC §5 extensions. They act from time 0 and change what a keyframe holds
+    /// (spin only with rotation), so every keyframe goes and the working simulation
+    /// goes back to frame 0. Returns the frame it went back to.
+    pub fn set_physics(&mut self, physics: Physics) -> Result<u64, String> {
+        if *self.start.physics() == physics {
+            return Ok(self.frame);
+        }
+        self.start.set_physics(physics);
+        self.engine.set_physics(physics).map_err(text)?;
+        let budget = self.keyframes.budget();
+        self.keyframes = Keyframes::new(Keyframe::of(&self.start), self.frames, budget);
+        self.frame = 0;
+        self.spawned_frame = None;
+        Ok(0)
     }
 
     /// Puts the latest keyframe at or before `frame` into the working engine.

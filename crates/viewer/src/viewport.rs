@@ -422,7 +422,9 @@ impl Gpu {
                 version,
             }) => {
                 self.gpu = None;
-                if self.cpu.as_ref().is_none_or(|(k, _)| *k != key) {
+                // Turning rotation on or off changes the buffers, not only the key.
+                let stale = |c: &CpuFragments| c.rotates() != fragments.rotates();
+                if self.cpu.as_ref().is_none_or(|(k, c)| *k != key || stale(c)) {
                     self.cpu = Some((key, CpuFragments::new(device, &self.renderer, fragments)));
                     self.uploaded = Some((key, version));
                 } else if self.uploaded != Some((key, version))
@@ -444,11 +446,12 @@ impl Gpu {
                         .chunks()
                         .iter()
                         .map(|c| {
-                            ChunkBinding::new(
+                            ChunkBinding::with_spin(
                                 device,
                                 &self.renderer,
                                 &c.rest,
                                 &c.state,
+                                c.spin.as_ref(),
                                 c.fragments,
                             )
                         })

@@ -175,7 +175,10 @@ impl ExploderApp {
         let bounds = self.applied.bounds;
         let view = View {
             camera: self.viewport.camera.to_camera(bounds),
-            style: Style::from_spec(&render),
+            style: Style {
+                ground: scene.ground.as_ref().map(|g| g.height),
+                ..Style::from_spec(&render)
+            },
             bounds,
         };
         let mut start = self.engine.start().clone();
@@ -216,7 +219,7 @@ impl ExploderApp {
         let scene = &self.doc.scene;
         let view = View {
             camera: self.viewport.camera.to_camera(bounds),
-            style: Style::for_scene(scene.render.as_ref()),
+            style: Style::of_scene(scene),
             bounds,
         };
         let time = self.engine.frame() as f32 / scene.simulation.fps;

@@ -332,6 +332,12 @@ impl ExploderApp {
             .show(ui, |ui| {
                 crate::panels::ball::ui(ui, &mut self.doc.scene);
             });
+        // Open when the scene uses any of SPEC §5 (the paper's scenes keep it folded).
+        egui::CollapsingHeader::new("Physics")
+            .default_open(!self.applied.physics.is_paper())
+            .show(ui, |ui| {
+                crate::panels::physics::ui(ui, &mut self.doc.scene);
+            });
         egui::CollapsingHeader::new("Simulation")
             .default_open(true)
             .show(ui, |ui| {

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use exploder_engine::{EngineKind, decide};
 use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_sim::scene::{MeshSpec, SimulationSpec};
-use exploder_sim::{Ball, Bomb, LoadedScene, Scene, Simulation};
+use exploder_sim::{Ball, Bomb, LoadedScene, Physics, Scene, Simulation};
 use glam::Vec3;
 
 use super::ExploderApp;
@@ -32,6 +32,8 @@ pub struct Applied {
     pub simulation: SimulationSpec,
     /// Bombs and ball as simulated.
     pub dynamics: (Vec<Bomb>, Option<Ball>),
+    /// The SPEC §5 extensions as simulated.
+    pub physics: Physics,
 }
 
 impl Applied {
@@ -97,6 +99,7 @@ pub(super) fn build(
         bounds: built.mesh.bounds(),
         simulation: scene.simulation.clone(),
         dynamics: scene.dynamics(),
+        physics: scene.physics(),
     };
     let engine = make_engine(
         kind,
@@ -143,6 +146,7 @@ impl ExploderApp {
             self.applied.simulation = spec.clone();
             self.set_target_frame(self.target);
         }
+        self.sync_physics();
         let dynamics = self.doc.scene.dynamics();
         if dynamics != self.applied.dynamics {
             if let Err(e) = self.doc.scene.validate(&self.doc.path) {
@@ -160,6 +164,26 @@ impl ExploderApp {
         }
     }
 
+    /// Applies the Physics panel's edits: the extensions act from time 0, so the
+    /// timeline re-simulates from frame 0 (keyframes are dropped) toward the same frame.
+    fn sync_physics(&mut self) {
+        let physics = self.doc.scene.physics();
+        if physics == self.applied.physics {
+            return;
+        }
+        if let Err(e) = self.doc.scene.validate(&self.doc.path) {
+            self.error = Some(e.to_string());
+            return;
+        }
+        match self.engine.set_physics(physics) {
+            Ok(_) => {
+                self.applied.physics = physics;
+                self.epoch += 1;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
     /// A new engine of `kind` from the current fragments and the edited scene's timing
     /// and dynamics (no mesh reload).
     pub(super) fn rebuild_engine(&mut self, kind: EngineKind) {
@@ -167,7 +191,8 @@ impl ExploderApp {
         let (bombs, ball) = scene.dynamics();
         let mut fragments = self.engine.start().fragments.clone();
         fragments.reset_state();
-        let start = Simulation::new(fragments, bombs, ball, scene.step_size());
+        let start = Simulation::new(fragments, bombs, ball, scene.step_size())
+            .with_physics(self.applied.physics);
         let rs = self.viewport.render_state().cloned();
         match make_engine(
             kind,

@@ -9,6 +9,7 @@ pub mod ball;
 pub mod bombs;
 pub mod files;
 pub mod mesh;
+pub mod physics;
 pub mod simulation;
 pub mod stats;
 pub mod timeline_bar;

@@ -1,0 +1,108 @@
+//! The Physics panel (SPEC §5) driven through its widgets with `egui_kittest`: its
+//! edits land in the scene's `[physics]` and `[ground]` tables (and in a saved file),
+//! and the timeline re-simulates from time 0 with them, bit for bit a fresh run.
+//!
+//! Without any GPU adapter these tests are skipped, except under `CI=true`, where a
+//! missing adapter is a failure.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+mod support;
+
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use exploder_sim::{Ground, LoadedScene, Mass};
+use support::*;
+
+/// The two-bombs scene unsubdivided (3674 fragments: quick in a debug build).
+fn small_two_bombs() -> LoadedScene {
+    let mut loaded = two_bombs();
+    loaded.scene.mesh.subdivision = 1;
+    loaded
+}
+
+#[test]
+fn physics_edits_change_the_scene_and_resimulate() {
+    if !have_adapter() {
+        return;
+    }
+    let mut h = harness(small_two_bombs());
+    h.state_mut().set_target_frame(40);
+    settle(&mut h);
+    assert!(h.state().scene().physics().is_paper());
+    h.get_by_label("Physics").click();
+    h.run_steps(2);
+    h.get_by_label("rotation").click();
+    h.run_steps(2);
+    h.get_by_label("area").click();
+    h.run_steps(2);
+    h.get_by_label("Earth").click();
+    h.run_steps(2);
+    h.get_by_label("ground").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "restitution e")
+        .set_value_accesskit(0.6);
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    assert!(app.error().is_none(), "{:?}", app.error());
+    let p = app.scene().physics();
+    assert!(p.rotation);
+    assert_eq!(p.mass, Mass::Area);
+    assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
+    assert_eq!(
+        p.ground,
+        Some(Ground {
+            height: -1.0,
+            restitution: 0.6,
+            friction: 0.5
+        })
+    );
+    let tl = app.engine();
+    assert_eq!(*tl.start().physics(), p, "the simulation runs the panel's physics");
+    assert_eq!(tl.frame(), 40, "re-simulated back to the frame shown");
+    // Bit for bit a fresh run of the edited scene from time 0.
+    let mut fresh = app.loaded_scene().build().unwrap().simulation;
+    fresh.run_steps(40 * u64::from(app.scene().simulation.substeps));
+    let now = &tl.simulation().fragments;
+    assert!(now.rotates() && !now.body.is_empty());
+    assert_eq!(now.state, fresh.fragments.state);
+    assert_eq!(now.spin, fresh.fragments.spin);
+    assert_eq!(tl.simulation().steps(), fresh.steps());
+}
+
+#[test]
+fn saving_writes_the_physics_and_ground_tables() {
+    if !have_adapter() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness(small_two_bombs());
+    h.get_by_label("Physics").click();
+    h.run_steps(2);
+    h.get_by_label("rotation").click();
+    h.run_steps(2);
+    h.get_by_label("ground").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "friction μ")
+        .set_value_accesskit(1.25);
+    h.run_steps(2);
+    settle(&mut h);
+    let path = dir.path().join("rigid.toml");
+    enter_path(&mut h, "save to", &path, "Save");
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("[physics]") && text.contains("[ground]"), "{text}");
+    let saved = LoadedScene::load(&path).unwrap();
+    assert_eq!(saved.scene, *h.state().scene());
+    assert!(saved.scene.physics().rotation);
+    assert_eq!(saved.scene.ground.as_ref().map(|g| g.friction), Some(1.25));
+    // Turning everything off again goes back to paper mode: no tables.
+    h.get_by_label("rotation").click();
+    h.run_steps(2);
+    h.get_by_label("ground").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(h.state().scene().physics().is_paper());
+    assert!(h.state().scene().physics.is_none() && h.state().scene().ground.is_none());
+    assert!(!h.state().engine().simulation().fragments.rotates());
+}
