@@ -16,39 +16,34 @@ struct FragmentOut {
     @location(0) @interpolate(flat, either) color: vec3<f32>,
 };
 
-// Corner `j` of a fragment as drawn: its position, the fragment's centroid and normal.
-struct Corner {
-    p: vec3<f32>,
-    centroid: vec3<f32>,
-    n: vec3<f32>,
-};
-
-// The unit normal of the rest triangle (up for a degenerate one).
-fn rest_normal(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
+// Paper mode: fragments only translate, so the rest normal is the current one. (Kept
+// as it was before SPEC §5, so paper-mode pictures stay bit for bit.)
+// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i.
+@if(!spin)
+@vertex
+fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
+    let f = vi / 3u;
+    let j = vi % 3u;
+    let b = f / LANES;
+    let lane = f % LANES;
+    let r0 = rest_vertex(b, lane, 0u);
+    let r1 = rest_vertex(b, lane, 1u);
+    let r2 = rest_vertex(b, lane, 2u);
+    let x = state_rows(b, lane, 0u);
     let c = cross(r1 - r0, r2 - r0);
     let len = length(c);
-    return select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
-}
-
-fn pick(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, j: u32) -> vec3<f32> {
+    let n = select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
     var r = r0;
     if j == 1u {
         r = r1;
     } else if j == 2u {
         r = r2;
     }
-    return r;
-}
-
-// Paper mode: fragments only translate, so the rest normal is the current one.
-@if(!spin)
-fn corner(b: u32, lane: u32, j: u32) -> Corner {
-    let r0 = rest_vertex(b, lane, 0u);
-    let r1 = rest_vertex(b, lane, 1u);
-    let r2 = rest_vertex(b, lane, 2u);
-    let x = state_rows(b, lane, 0u);
+    var out: FragmentOut;
     let centroid = (r0 + r1 + r2) * (1.0 / 3.0) + x;
-    return Corner(pick(r0, r1, r2, j) + x, centroid, rest_normal(r0, r1, r2));
+    out.color = shade(frame.fragment_color.rgb, n, centroid, frame.fragment_color.a);
+    out.clip = frame.view_proj * vec4<f32>(r + x, 1.0);
+    return out;
 }
 
 // The chunk's spin blocks. Keep in sync with `exploder_sim::fragments::SpinBlock`: per
@@ -80,28 +75,34 @@ fn render_rotation(b: u32, l: u32) -> mat3x3<f32> {
     );
 }
 
-// Rigid fragments: c + R(q̂)(r_j − m), lit by the rotated normal R(q̂)·n_rest.
+// Rigid fragments: corner j at c + R(q̂)(r_j − m), lit by the rotated normal R(q̂)·n_rest.
 @if(spin)
-fn corner(b: u32, lane: u32, j: u32) -> Corner {
+@vertex
+fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
+    let f = vi / 3u;
+    let j = vi % 3u;
+    let b = f / LANES;
+    let lane = f % LANES;
     let r0 = rest_vertex(b, lane, 0u);
     let r1 = rest_vertex(b, lane, 1u);
     let r2 = rest_vertex(b, lane, 2u);
     let x = state_rows(b, lane, 0u);
+    let c = cross(r1 - r0, r2 - r0);
+    let len = length(c);
+    let n_rest = select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
+    var r = r0;
+    if j == 1u {
+        r = r1;
+    } else if j == 2u {
+        r = r2;
+    }
     let m = ((r0 + r1) + r2) * (1.0 / 3.0);
     let rot = render_rotation(b, lane);
-    let c = m + x;
-    let n = rot * rest_normal(r0, r1, r2);
-    return Corner(c + rot * (pick(r0, r1, r2, j) - m), c, normalize(n));
-}
-
-// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i.
-@vertex
-fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
-    let f = vi / 3u;
-    let k = corner(f / LANES, f % LANES, vi % 3u);
+    let centroid = m + x;
     var out: FragmentOut;
-    out.color = shade(frame.fragment_color.rgb, k.n, k.centroid, frame.fragment_color.a);
-    out.clip = frame.view_proj * vec4<f32>(k.p, 1.0);
+    let n = normalize(rot * n_rest);
+    out.color = shade(frame.fragment_color.rgb, n, centroid, frame.fragment_color.a);
+    out.clip = frame.view_proj * vec4<f32>(centroid + rot * (r - m), 1.0);
     return out;
 }
 
