@@ -26,9 +26,11 @@ const SAME: Tolerance = Tolerance {
 };
 
 /// The two-bombs scene's bunny, unsubdivided, with `physics` and `ground`.
-fn scene(physics: Option<PhysicsSpec>, ground: Option<GroundSpec>) -> (LoadedScene, Simulation, (Vec3, Vec3)) {
-    let mut loaded =
-        LoadedScene::load(&repo_root().join("assets/scenes/two_bombs.toml")).unwrap();
+fn scene(
+    physics: Option<PhysicsSpec>,
+    ground: Option<GroundSpec>,
+) -> (LoadedScene, Simulation, (Vec3, Vec3)) {
+    let mut loaded = LoadedScene::load(&repo_root().join("assets/scenes/two_bombs.toml")).unwrap();
     loaded.scene.mesh.subdivision = 1;
     loaded.scene.physics = physics;
     loaded.scene.ground = ground;
@@ -74,7 +76,10 @@ fn a_rotated_fragment_is_drawn_as_its_rotated_triangle() {
     // The same triangles as paper-mode fragments at rest.
     let reference = draw(ctx, &mut off, &Fragments::from_triangles(&turned));
     let d = diff(&rotated, &reference, SAME.threshold).unwrap();
-    assert!(SAME.accepts(&d), "rotated draw differs from its triangles: {d:?}");
+    assert!(
+        SAME.accepts(&d),
+        "rotated draw differs from its triangles: {d:?}"
+    );
     // And it is not the unrotated mesh (the spin buffer was used).
     let mut still = sim.fragments.clone();
     still.spin.fill(Default::default());

@@ -296,7 +296,14 @@ fn gpu_bindings(ctx: &GpuContext, off: &Offscreen, g: &GpuSimulation) -> Vec<Chu
         .iter()
         .map(|c| {
             let spin = c.spin.as_ref();
-            ChunkBinding::with_spin(&ctx.device, &off.renderer, &c.rest, &c.state, spin, c.fragments)
+            ChunkBinding::with_spin(
+                &ctx.device,
+                &off.renderer,
+                &c.rest,
+                &c.state,
+                spin,
+                c.fragments,
+            )
         })
         .collect()
 }

@@ -58,7 +58,7 @@ impl Style {
             grid: spec.grid,
             grid_color: [0.55, 0.57, 0.62],
             ground: None,
-            ground_color: [0.3, 0.31, 0.33],
+            ground_color: [0.2, 0.21, 0.23],
             ball_color: [0.55, 0.58, 0.65],
             spawned_color: [1.0, 0.55, 0.1],
             show_spawned: true,

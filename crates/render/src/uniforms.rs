@@ -4,7 +4,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::camera::Camera;
-use crate::grid::{ground_placement, grid_placement};
+use crate::grid::{grid_placement, ground_placement};
 use crate::style::Style;
 
 /// Keep in sync with `struct Frame` in `shaders/render/common.wesl`.
@@ -68,7 +68,7 @@ impl FrameUniforms {
             grid_params: [spacing, 0.0, 0.0, 0.0],
             ground: [g_centre.x, g_centre.y, g_centre.z, g_half],
             ground_color: [sr, sg, sb, 1.0],
-            ground_params: [g_spacing, 0.6, 1.35, 0.0],
+            ground_params: [g_spacing, 0.6, 1.6, 0.0],
         }
     }
 }

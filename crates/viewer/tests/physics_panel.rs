@@ -58,7 +58,11 @@ fn physics_edits_change_the_scene_and_resimulate() {
         })
     );
     let tl = app.engine();
-    assert_eq!(*tl.start().physics(), p, "the simulation runs the panel's physics");
+    assert_eq!(
+        *tl.start().physics(),
+        p,
+        "the simulation runs the panel's physics"
+    );
     assert_eq!(tl.frame(), 40, "re-simulated back to the frame shown");
     // Bit for bit a fresh run of the edited scene from time 0.
     let mut fresh = app.loaded_scene().build().unwrap().simulation;
@@ -91,7 +95,10 @@ fn saving_writes_the_physics_and_ground_tables() {
     enter_path(&mut h, "save to", &path, "Save");
     assert!(h.state().error().is_none(), "{:?}", h.state().error());
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains("[physics]") && text.contains("[ground]"), "{text}");
+    assert!(
+        text.contains("[physics]") && text.contains("[ground]"),
+        "{text}"
+    );
     let saved = LoadedScene::load(&path).unwrap();
     assert_eq!(saved.scene, *h.state().scene());
     assert!(saved.scene.physics().rotation);

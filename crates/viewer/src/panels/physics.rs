@@ -56,10 +56,14 @@ fn edit(ui: &mut egui::Ui, p: &mut Physics) -> bool {
             changed = true;
         }
     });
-    changed |= Param::log("drag k_d", "Air drag on velocity: u' gains −k_d·u", 0.0..=10.0)
-        .limits(0.0, 1e6)
-        .suffix(" /s")
-        .show(ui, &mut p.drag);
+    changed |= Param::log(
+        "drag k_d",
+        "Air drag on velocity: u' gains −k_d·u",
+        0.0..=10.0,
+    )
+    .limits(0.0, 1e6)
+    .suffix(" /s")
+    .show(ui, &mut p.drag);
     changed |= Param::log(
         "angular drag k_a",
         "Drag on spin: ℓ' gains −k_a·ℓ",
@@ -77,7 +81,9 @@ fn ground_edit(ui: &mut egui::Ui, p: &mut Physics) -> bool {
     let mut changed = false;
     if ui
         .checkbox(&mut on, "ground")
-        .on_hover_text("A floor at y = height that fragments land on, bounce off and slide to rest on")
+        .on_hover_text(
+            "A floor at y = height that fragments land on, bounce off and slide to rest on",
+        )
         .changed()
     {
         p.ground = on.then(|| GroundSpec::default().to_ground());
