@@ -1,5 +1,5 @@
 // The ground plane of SPEC §5.5 (`[ground]`, the plane y = height): one square of two
-// triangles around the mesh, lit like the fragments, with grid lines drawn per pixel
+// triangles around the mesh (wide: debris lands far away), lit like the fragments, with grid lines drawn per pixel
 // (anti-aliased by their screen-space width) and faded out toward the edge so the
 // square has no visible border. Premultiplied alpha.
 
@@ -34,10 +34,13 @@ fn fs_ground(in: GroundOut) -> @location(0) vec4<f32> {
     let lit = shade(frame.ground_color.rgb, vec3<f32>(0.0, 1.0, 0.0), in.world, 0.0);
     // Distance to the nearest grid line in units of its screen-space width.
     let cell = (in.world.xz - frame.ground.xz) / frame.ground_params.x;
-    let d = abs(fract(cell - vec2<f32>(0.5)) - vec2<f32>(0.5)) / max(fwidth(cell), vec2<f32>(1e-6));
-    let line = 1.0 - clamp(min(d.x, d.y), 0.0, 1.0);
+    let fw = max(fwidth(cell), vec2<f32>(1e-6));
+    let d = abs(fract(cell - vec2<f32>(0.5)) - vec2<f32>(0.5)) / fw;
+    // Lines fade out where a cell gets narrower than about two pixels (no moiré).
+    let lod = clamp(1.0 - 2.0 * max(fw.x, fw.y), 0.0, 1.0);
+    let line = (1.0 - clamp(min(d.x, d.y), 0.0, 1.0)) * lod;
     let rgb = mix(lit, lit * frame.ground_params.z, line * frame.ground_params.y);
     let r = length(in.world.xz - frame.ground.xz) / frame.ground.w;
-    let a = frame.ground_color.a * (1.0 - smoothstep(0.45, 1.0, r));
+    let a = frame.ground_color.a * (1.0 - smoothstep(0.25, 1.0, r));
     return vec4<f32>(rgb * a, a);
 }

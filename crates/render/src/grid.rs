@@ -30,7 +30,7 @@ pub fn ground_placement(bounds: (Vec3, Vec3), height: f32) -> (Vec3, f32, f32) {
     let centre = (bounds.0 + bounds.1) * 0.5;
     (
         Vec3::new(centre.x, height - radius * 2e-3, centre.z),
-        radius * 5.0,
+        radius * 30.0,
         grid_spacing(radius) * 2.5,
     )
 }

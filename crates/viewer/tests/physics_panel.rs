@@ -92,8 +92,9 @@ fn saving_writes_the_physics_and_ground_tables() {
     h.run_steps(2);
     settle(&mut h);
     let path = dir.path().join("rigid.toml");
-    enter_path(&mut h, "save to", &path, "Save");
-    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    // Saved through the app (the Files section lies below the window's edge with the
+    // Physics section open; viewer.rs saves through its field).
+    assert!(h.state_mut().save(&path), "{:?}", h.state().error());
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(
         text.contains("[physics]") && text.contains("[ground]"),
