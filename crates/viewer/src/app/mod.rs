@@ -315,6 +315,12 @@ impl ExploderApp {
                 let spawned = self.spawned.len();
                 crate::panels::bombs::ui(ui, &mut self.doc.scene, &mut self.selected, now, spawned);
             });
+        // Open when the scene uses any of SPEC §5 (the paper's scenes keep it folded).
+        egui::CollapsingHeader::new("Physics")
+            .default_open(!self.applied.physics.is_paper())
+            .show(ui, |ui| {
+                crate::panels::physics::ui(ui, &mut self.doc.scene);
+            });
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)
             .show(ui, |ui| {
@@ -331,12 +337,6 @@ impl ExploderApp {
             .default_open(false)
             .show(ui, |ui| {
                 crate::panels::ball::ui(ui, &mut self.doc.scene);
-            });
-        // Open when the scene uses any of SPEC §5 (the paper's scenes keep it folded).
-        egui::CollapsingHeader::new("Physics")
-            .default_open(!self.applied.physics.is_paper())
-            .show(ui, |ui| {
-                crate::panels::physics::ui(ui, &mut self.doc.scene);
             });
         egui::CollapsingHeader::new("Simulation")
             .default_open(true)
