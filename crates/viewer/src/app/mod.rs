@@ -98,6 +98,10 @@ pub struct ExploderApp {
     shown: (u64, u64, u64),
     /// Bombs the ball has spawned up to the state drawn.
     spawned: Vec<exploder_sim::Bomb>,
+    /// The Physics section comes right after Bombs, open (the opened scene uses SPEC
+    /// §5), or last and folded (paper scenes: the sections users need most stay in
+    /// view). Set when a scene is opened, so the section never jumps while edited.
+    physics_first: bool,
 }
 
 impl std::fmt::Debug for ExploderApp {
@@ -156,7 +160,9 @@ impl ExploderApp {
             epoch: 0,
             shown: (0, 0, 0),
             spawned: Vec::new(),
+            physics_first: false,
         };
+        app.physics_first = !app.applied.physics.is_paper();
         app.selected = (!app.doc.scene.bombs.is_empty()).then_some(0);
         Ok(app)
     }
@@ -315,12 +321,9 @@ impl ExploderApp {
                 let spawned = self.spawned.len();
                 crate::panels::bombs::ui(ui, &mut self.doc.scene, &mut self.selected, now, spawned);
             });
-        // Open when the scene uses any of SPEC §5 (the paper's scenes keep it folded).
-        egui::CollapsingHeader::new("Physics")
-            .default_open(!self.applied.physics.is_paper())
-            .show(ui, |ui| {
-                crate::panels::physics::ui(ui, &mut self.doc.scene);
-            });
+        if self.physics_first {
+            self.physics_section(ui);
+        }
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)
             .show(ui, |ui| {
@@ -362,6 +365,18 @@ impl ExploderApp {
             .default_open(true)
             .show(ui, |ui| {
                 crate::panels::stats::ui(ui, &self.stats());
+            });
+        if !self.physics_first {
+            self.physics_section(ui);
+        }
+    }
+
+    /// "Physics" (SPEC §5): open when the scene uses it.
+    fn physics_section(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Physics")
+            .default_open(self.physics_first)
+            .show(ui, |ui| {
+                crate::panels::physics::ui(ui, &mut self.doc.scene);
             });
     }
 

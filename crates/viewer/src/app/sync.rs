@@ -265,6 +265,7 @@ impl ExploderApp {
                 self.doc = candidate;
                 self.engine = b.engine;
                 self.applied = b.applied;
+                self.physics_first = !self.applied.physics.is_paper();
                 self.mesh_edit = self.applied.mesh_edit();
                 self.scene_key += 1;
                 self.selected = self.selected.filter(|&s| s < self.doc.scene.bombs.len());
