@@ -89,11 +89,11 @@ pub fn body_blocks(rest: &[RestBlock], len: usize, physics: &Physics) -> Vec<Bod
         areas.iter().sum::<f64>() / len as f64
     };
     let mut body = vec![BodyBlock::default(); rest.len()];
-    for i in 0..len {
+    for (i, &area) in areas.iter().enumerate() {
         let (b, l) = (i / LANES, i % LANES);
         let s = match physics.mass {
             Mass::Uniform => 1.0,
-            Mass::Area if areas[i] > 0.0 => (mean_area / areas[i]).min(MAX_MASS_SCALE),
+            Mass::Area if area > 0.0 => (mean_area / area).min(MAX_MASS_SCALE),
             Mass::Area => MAX_MASS_SCALE,
         };
         body[b].s[l] = s as f32;
@@ -138,7 +138,7 @@ pub fn inverse_inertia(v: &[[f64; 3]; 3]) -> [f64; 6] {
         }
     }
     let tr = j[0][0] + j[1][1] + j[2][2];
-    if !(tr > 0.0) {
+    if tr.is_nan() || tr <= 0.0 {
         return [0.0; 6];
     }
     for (a, row) in j.iter_mut().enumerate() {
@@ -171,6 +171,10 @@ fn invert3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 }
 
 #[cfg(test)]
+#[allow(
+    clippy::needless_range_loop,
+    reason = "matrix indices read like the math"
+)]
 mod tests {
     use super::*;
 
