@@ -36,8 +36,9 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 6 kernels, the probe, 3 render modules, rk4_window in 4 variants.
-    assert_eq!(all.len(), 13);
+    // 6 kernels, the probe, 5 render modules (fragments, rigid fragments, spheres, grid,
+    // ground), rk4_window in 4 variants.
+    assert_eq!(all.len(), 15);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
