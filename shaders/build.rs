@@ -97,6 +97,12 @@ fn main() {
         "render_fragments",
         &["render"],
     );
+    link(
+        "package::render::fragments",
+        "render_fragments_spin",
+        &["render", "rotation"],
+    );
+    link("package::render::ground", "render_ground", &["render"]);
     link("package::render::spheres", "render_spheres", &["render"]);
     link("package::render::grid", "render_grid", &["render"]);
 }
