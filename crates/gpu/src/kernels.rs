@@ -84,6 +84,52 @@ pub struct Kernels {
     rigid: [OnceLock<RigidKernels>; 2],
 }
 
+/// The bindings of the contact kernels: chunk, hit flags, bombs, masks, groups, step,
+/// chunk info and ball (0–8), then `last`: the spawn strengths in paper mode, the spin
+/// blocks with rotation.
+fn contact_entries(last: BindGroupLayoutEntry) -> [BindGroupLayoutEntry; 10] {
+    [
+        storage(0, true),
+        storage(1, false),
+        storage(2, false),
+        storage(3, false),
+        storage(4, false),
+        storage(5, false),
+        uniform(6, STEP_SLOT),
+        uniform(7, None),
+        uniform(8, None),
+        last,
+    ]
+}
+
+/// One windowed kernel's pipelines, one per unrolled bomb count (`BOMBS`) and one for
+/// any count (`DYNAMIC_COUNT`), each compiled the first time it is asked for.
+struct WindowPipelines<'a> {
+    cache: &'a [OnceLock<wgpu::ComputePipeline>; UNROLLED_MAX + 2],
+    layout: &'a wgpu::BindGroupLayout,
+    module: &'a wgpu::ShaderModule,
+    entry: &'a str,
+}
+
+impl<'a> WindowPipelines<'a> {
+    fn get(&self, device: &wgpu::Device, unrolled: Option<usize>) -> &'a wgpu::ComputePipeline {
+        let slot = unrolled.map_or(UNROLLED_MAX + 1, |n| n.min(UNROLLED_MAX));
+        self.cache[slot].get_or_init(|| {
+            let (count, dynamic) = match unrolled {
+                Some(n) => (n.min(UNROLLED_MAX) as f64, 0.0),
+                None => (0.0, 1.0),
+            };
+            pipeline_with(
+                device,
+                self.layout,
+                self.module,
+                self.entry,
+                &[("BOMBS", count), ("DYNAMIC_COUNT", dynamic)],
+            )
+        })
+    }
+}
+
 fn pipeline(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
@@ -155,18 +201,7 @@ impl Kernels {
         });
         let contact_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ball_contact"),
-            entries: &[
-                storage(0, true),
-                storage(1, false),
-                storage(2, false),
-                storage(3, false),
-                storage(4, false),
-                storage(5, false),
-                uniform(6, STEP_SLOT),
-                uniform(7, None),
-                uniform(8, None),
-                storage(9, true),
-            ],
+            entries: &contact_entries(storage(9, true)),
         });
         let scan_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("spawn_scan"),
@@ -214,19 +249,12 @@ impl Kernels {
         device: &wgpu::Device,
         unrolled: Option<usize>,
     ) -> &wgpu::ComputePipeline {
-        let slot = unrolled.map_or(UNROLLED_MAX + 1, |n| n.min(UNROLLED_MAX));
-        self.windows[slot].get_or_init(|| {
-            let (count, dynamic) = match unrolled {
-                Some(n) => (n.min(UNROLLED_MAX) as f64, 0.0),
-                None => (0.0, 1.0),
-            };
-            pipeline_with(
-                device,
-                &self.window_layout,
-                &self.window_module,
-                "rk4_window",
-                &[("BOMBS", count), ("DYNAMIC_COUNT", dynamic)],
-            )
-        })
+        let w = WindowPipelines {
+            cache: &self.windows,
+            layout: &self.window_layout,
+            module: &self.window_module,
+            entry: "rk4_window",
+        };
+        w.get(device, unrolled)
     }
 }

@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 
 use wgpu::BindGroupLayoutEntry;
 
-use super::{STEP_SLOT, module, pipeline, pipeline_with, storage, uniform};
+use super::{STEP_SLOT, WindowPipelines, contact_entries, module, pipeline, storage, uniform};
 use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use exploder_shaders::sim;
 
@@ -109,18 +109,7 @@ impl RigidKernels {
         let contact = rotation.then(|| {
             let l = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("ball_contact rotated"),
-                entries: &[
-                    storage(0, true),
-                    storage(1, false),
-                    storage(2, false),
-                    storage(3, false),
-                    storage(4, false),
-                    storage(5, false),
-                    uniform(6, STEP_SLOT),
-                    uniform(7, None),
-                    uniform(8, None),
-                    storage(SPIN_BINDING, false),
-                ],
+                entries: &contact_entries(storage(SPIN_BINDING, false)),
             });
             let count = kernel(&l, "ball_contact_count", sim::BALL_CONTACT_COUNT_ROTATION);
             let scatter = kernel(
@@ -150,19 +139,12 @@ impl RigidKernels {
     /// The `rigid_window` pipeline for a window of `unrolled` bombs (`None`: any
     /// count), compiled the first time it is asked for, as `Kernels::rk4_window`.
     pub fn window(&self, device: &wgpu::Device, unrolled: Option<usize>) -> &wgpu::ComputePipeline {
-        let slot = unrolled.map_or(UNROLLED_MAX + 1, |n| n.min(UNROLLED_MAX));
-        self.windows[slot].get_or_init(|| {
-            let (count, dynamic) = match unrolled {
-                Some(n) => (n.min(UNROLLED_MAX) as f64, 0.0),
-                None => (0.0, 1.0),
-            };
-            pipeline_with(
-                device,
-                &self.window_layout,
-                &self.window_module,
-                "rigid_window",
-                &[("BOMBS", count), ("DYNAMIC_COUNT", dynamic)],
-            )
-        })
+        let w = WindowPipelines {
+            cache: &self.windows,
+            layout: &self.window_layout,
+            module: &self.window_module,
+            entry: "rigid_window",
+        };
+        w.get(device, unrolled)
     }
 }
