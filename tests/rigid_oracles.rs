@@ -7,6 +7,7 @@
 
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
+use exploder_sim::physics::kinetic_energy;
 use exploder_sim::synthetic::{
     oracle_bomb, oracle_fade_exact, oracle_fade_tolerance, oracle_simulation,
 };
@@ -301,4 +302,36 @@ fn no_vertex_ends_a_step_below_the_ground_on_gpu() {
             assert!(touching > 0, "seed {seed}: the scene reaches the ground");
         }
     }
+}
+
+/// SPEC §5.5 with the resting contact of ARCHITECTURE.md: the shipped debris scene
+/// (`e < 1`, `μ > 0`) comes to rest on the GPU, kinetic energy below 1e-6 of its peak
+/// within its 5 s (the CPU's twin is in crates/sim/tests/debris_scene.rs).
+#[test]
+fn the_debris_scene_comes_to_rest_on_gpu() {
+    let Some(ctx) = gpu() else { return };
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/scenes/debris.toml");
+    let loaded = exploder_sim::LoadedScene::load(&path).unwrap();
+    let steps = loaded.scene.steps_until(loaded.scene.simulation.duration);
+    let sim = loaded.build().unwrap().simulation;
+    let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
+    let (mut peak, mut rest, mut f) = (0.0f64, None, sim.fragments.clone());
+    // Every 6 steps (40 a second): the peak is at least as high as sampled here.
+    while g.steps() < steps {
+        g.run_steps(6.min(steps - g.steps())).unwrap();
+        g.read_fragments(&mut f).unwrap();
+        let ke = kinetic_energy(&f);
+        peak = peak.max(ke);
+        if rest.is_none() && ke < 1e-6 * peak {
+            rest = Some(g.steps());
+        }
+    }
+    let end = kinetic_energy(&f);
+    assert!(peak > 1.0, "the bombs set the debris flying: {peak}");
+    assert!(
+        rest.is_some() && end < 1e-6 * peak,
+        "kinetic energy {end:.3e} after 5 s, {:.1e} of its peak {peak:.3e}",
+        end / peak
+    );
 }

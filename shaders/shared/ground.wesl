@@ -1,6 +1,6 @@
 // The ground contact of SPEC §5.5 for one fragment, after its RK4 step and the ball
 // contact: push out of the plane `y = y_g` (normal n = (0, 1, 0)), then an impulse at
-// the mean of the vertices below it, with restitution and Coulomb friction. WESL feature
+// the mean of the vertices touching it, with restitution and Coulomb friction. WESL feature
 // `rotation`: off, `W = 0` and the vertices are `r_j + x`. GPU twin of
 // crates/sim/src/ground_contact.rs.
 
@@ -47,33 +47,42 @@ fn inverse_mass(pl: Placed, b: Body, r: vec3<f32>, d: vec3<f32>) -> f32 {
     return 1.0 + dot3(d, cross3(w_times(pl, b, cross3(r, d)), r));
 }
 
-// Vertex `p` below the plane: adds it to the contact sum and the depth.
-struct Below {
+// The deepest penetration below the plane `yg` of the three vertices (0 when none is).
+fn depth_below(pl: Placed, yg: f32) -> f32 {
+    return max(max(max(yg - pl.p0.y, yg - pl.p1.y), yg - pl.p2.y), 0.0);
+}
+
+// Vertex `p` touches the plane `yg` after the push-out `d`: it was below, or it is within
+// `touch` above; adds it to the contact sum.
+struct Touching {
     n: u32,
     sum: vec3<f32>,
-    depth: f32,
 }
 
-fn below(acc: Below, p: vec3<f32>, yg: f32) -> Below {
-    if (!(p.y < yg)) {
+fn touching(acc: Touching, p: vec3<f32>, yg: f32, d: f32, touch: f32) -> Touching {
+    if (!(p.y < yg) && !(p.y + d < yg + touch)) {
         return acc;
     }
-    return Below(acc.n + 1u, acc.sum + p, max(acc.depth, yg - p.y));
+    return Touching(acc.n + 1u, acc.sum + p);
 }
 
-// `y` after the ground contact of SPEC §5.5 with the constants `ph`.
+// `y` after the ground contact of SPEC §5.5 with the constants `ph`, with the resting
+// contact of ARCHITECTURE.md (touching vertices in the contact point, the resting rule).
 fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
     let yg = ph.ground_height;
     let pl = placed(b, y);
-    var acc = Below(0u, vec3<f32>(0.0), 0.0);
-    acc = below(acc, pl.p0, yg);
-    acc = below(acc, pl.p1, yg);
-    acc = below(acc, pl.p2, yg);
-    if (acc.n == 0u) {
+    if (!(pl.p0.y < yg) && !(pl.p1.y < yg) && !(pl.p2.y < yg)) {
         return y;
     }
+    let bounce = 2.0 * ph.gravity.w * ph.h;
+    let touch = 2.0 * bounce * ph.h;
+    let d = depth_below(pl, yg);
+    var acc = Touching(0u, vec3<f32>(0.0));
+    acc = touching(acc, pl.p0, yg, d, touch);
+    acc = touching(acc, pl.p1, yg, d, touch);
+    acc = touching(acc, pl.p2, yg, d, touch);
     var out = y;
-    out.x.y += acc.depth;
+    out.x.y += d;
     let r = acc.sum / f32(acc.n) - pl.c;
     let vp = y.u + cross3(w_times(pl, b, y.l), r);
     let vn = vp.y;
@@ -81,19 +90,42 @@ fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
         return out;
     }
     let n = vec3<f32>(0.0, 1.0, 0.0);
-    let e = select(0.0, ph.restitution, -vn > 2.0 * ph.gravity.w * ph.h);
+    let bounces = -vn > bounce;
+    let e = select(0.0, ph.restitution, bounces);
     let jn = -(1.0 + e) * vn / inverse_mass(pl, b, r, n);
     let vt = vp - n * vn;
     let vt_len = sqrt(dot3(vt, vt));
     var delta = n * jn;
+    var held = true;
     if (vt_len > 1e-12) {
         let t = vt / vt_len;
-        let jt = min(ph.friction * jn, vt_len / inverse_mass(pl, b, r, t));
-        delta = n * jn - t * jt;
+        let stick = vt_len / inverse_mass(pl, b, r, t);
+        let limit = ph.friction * jn;
+        delta = n * jn - t * min(limit, stick);
+        held = stick <= limit;
     }
     out.u = y.u + delta;
     out.l = add_spin(y.l, r, delta);
+    if (!bounces && held && rests(pl, b, out, bounce, touch)) {
+        out.u = vec3<f32>(0.0);
+        out.l = vec3<f32>(0.0);
+    }
     return out;
+}
+
+// The resting rule: the fragment lies flat (its vertices' heights within `touch`) and
+// every vertex moves slower than `bounce`.
+fn rests(pl: Placed, b: Body, y: Rigid, bounce: f32, touch: f32) -> bool {
+    let high = max(max(pl.p0.y, pl.p1.y), pl.p2.y);
+    let low = min(min(pl.p0.y, pl.p1.y), pl.p2.y);
+    let omega = w_times(pl, b, y.l);
+    return high - low <= touch && slow(y.u, omega, pl.p0 - pl.c, bounce)
+        && slow(y.u, omega, pl.p1 - pl.c, bounce) && slow(y.u, omega, pl.p2 - pl.c, bounce);
+}
+
+fn slow(u: vec3<f32>, omega: vec3<f32>, r: vec3<f32>, bounce: f32) -> bool {
+    let v = u + cross3(omega, r);
+    return sqrt(dot3(v, v)) <= bounce;
 }
 
 // `ℓ + r × Δ` with rotation; `ℓ` unchanged without.

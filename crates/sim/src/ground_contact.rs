@@ -31,6 +31,9 @@ pub struct GroundStep {
     pub friction: f32,
     /// `(2·|g|)·h`.
     pub bounce_speed: f32,
+    /// `τ = 2·((2·|g|)·h)·h`: a vertex this close above the plane touches it, and a
+    /// fragment whose vertices' heights are this close lies flat (resting contact).
+    pub touch: f32,
 }
 
 impl GroundStep {
@@ -41,11 +44,15 @@ impl GroundStep {
                  height,
                  restitution,
                  friction,
-             }| Self {
-                height,
-                restitution,
-                friction,
-                bounce_speed: 2.0 * physics.gravity_magnitude() * h,
+             }| {
+                let bounce_speed = 2.0 * physics.gravity_magnitude() * h;
+                Self {
+                    height,
+                    restitution,
+                    friction,
+                    bounce_speed,
+                    touch: 2.0 * bounce_speed * h,
+                }
             },
         )
     }
@@ -73,18 +80,24 @@ pub fn ground_fragment(
     u: &mut Vec3,
     l: &mut Vec3,
 ) -> bool {
-    let (mut depth, mut sum, mut count) = (0.0f32, Vec3::ZERO, 0u32);
+    let below = |q: &Vec3| q.y < gs.height;
+    if !p.iter().any(below) {
+        return false;
+    }
+    let depth = p
+        .iter()
+        .filter(|q| below(q))
+        .fold(0.0f32, |d, q| d.max(gs.height - q.y));
+    x.y += depth;
+    // The contact point is the mean of every vertex that touches the plane after the
+    // push-out, not only of those that were below it.
+    let (mut sum, mut count) = (Vec3::ZERO, 0u32);
     for q in p {
-        if q.y < gs.height {
-            depth = depth.max(gs.height - q.y);
+        if below(q) || q.y + depth < gs.height + gs.touch {
             sum += *q;
             count += 1;
         }
     }
-    if count == 0 {
-        return false;
-    }
-    x.y += depth;
     let r = sum / count as f32 - c;
     let w = |v: Vec3| match turning {
         Some(t) => vec3(world_inverse_inertia(t.rot, t.jinv, LaneVec3(v.to_array()))),
@@ -94,28 +107,45 @@ pub fn ground_fragment(
     let vp = *u + w(*l).cross(r);
     let vn = vp.dot(n);
     if vn < 0.0 {
-        let e = if -vn > gs.bounce_speed {
-            gs.restitution
-        } else {
-            0.0
-        };
+        let bounces = -vn > gs.bounce_speed;
+        let e = if bounces { gs.restitution } else { 0.0 };
         let jn = -(1.0 + e) * vn / (1.0 + n.dot(w(r.cross(n)).cross(r)));
         let vt = vp - n * vn;
         let speed = vt.length();
-        let (jt, t) = if speed <= TANGENT_EPSILON {
-            (0.0, Vec3::ZERO)
+        let (jt, t, held) = if speed <= TANGENT_EPSILON {
+            (0.0, Vec3::ZERO, true)
         } else {
             let t = vt / speed;
             let stick = speed / (1.0 + t.dot(w(r.cross(t)).cross(r)));
-            ((gs.friction * jn).min(stick), t)
+            let limit = gs.friction * jn;
+            (limit.min(stick), t, stick <= limit)
         };
         let delta = n * jn - t * jt;
         *u += delta;
         if turning.is_some() {
             *l += r.cross(delta);
         }
+        if !bounces && held && rests(gs, p, c, *u, w(*l)) {
+            *u = Vec3::ZERO;
+            *l = Vec3::ZERO;
+        }
     }
     true
+}
+
+/// The resting rule (beyond SPEC §5.5's formulas, see ARCHITECTURE.md): after a contact
+/// that neither bounced nor slid, a fragment that lies flat (its vertices' heights
+/// within `touch`) and whose every vertex moves slower than `bounce_speed` stops.
+/// Without it, and without touching vertices in the contact point, a fragment rocks
+/// on alternating vertices for ever, the push-out feeding it about `g·d` a step.
+fn rests(gs: &GroundStep, p: &[Vec3; 3], c: Vec3, u: Vec3, omega: Vec3) -> bool {
+    let (low, high) = p
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q.y), hi.max(q.y))
+        });
+    let slow = |q: &Vec3| (u + omega.cross(*q - c)).length() <= gs.bounce_speed;
+    high - low <= gs.touch && p.iter().all(slow)
 }
 
 /// [`ground_fragment`] for lane `lane` of a block, reading and writing the block's

@@ -5,7 +5,9 @@
 //! With every extension off ([`Physics::is_paper`]) the simulation is the paper's,
 //! bit for bit: no extra memory, the §2–4 code paths unchanged.
 
-use crate::fragments::{BodyBlock, LANES, RestBlock};
+use glam::{DMat3, DQuat, DVec3};
+
+use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock};
 
 /// The largest mass scale `s_i = min(Ā / A_i, 100)` (SPEC §5.2): slivers are not shot
 /// off faster than a hundred times the mean fragment.
@@ -168,6 +170,35 @@ fn invert3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
         }
     }
     inv
+}
+
+/// The kinetic energy `Σ A_i (½|u_i|² + ½ ℓ_i·ω_i)` of the fragments, in f64, weighing
+/// each by its rest area (as `mass = "area"` does) with `ω = R J⁻¹ Rᵀ ℓ` (`ℓ` is per
+/// unit mass; 0 without rotation). SPEC §5.5's "comes to rest" is measured with it.
+pub fn kinetic_energy(f: &Fragments) -> f64 {
+    (0..f.len())
+        .map(|i| {
+            let [a, b, c] = f.rest_vertices(i).map(|v| v.as_dvec3());
+            let mass = 0.5 * (b - a).cross(c - a).length();
+            let u = f.velocity(i).as_dvec3();
+            let spin = if f.spin.is_empty() || f.body.is_empty() {
+                0.0
+            } else {
+                let l = f.angular_momentum(i).as_dvec3();
+                let j = &f.body[i / LANES].jinv;
+                let e = |k: usize| f64::from(j[k][i % LANES]);
+                let jinv = DMat3::from_cols(
+                    DVec3::new(e(0), e(3), e(4)),
+                    DVec3::new(e(3), e(1), e(5)),
+                    DVec3::new(e(4), e(5), e(2)),
+                );
+                let q = f.orientation(i).to_array().map(f64::from);
+                let rot = DMat3::from_quat(DQuat::from_array(q).normalize());
+                l.dot(rot * (jinv * (rot.transpose() * l)))
+            };
+            mass * 0.5 * (u.length_squared() + spin)
+        })
+        .sum()
 }
 
 #[cfg(test)]

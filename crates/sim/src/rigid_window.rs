@@ -111,7 +111,11 @@ impl LaneKernel for SpinBlocks<'_> {
             s.u = y.u.to_rows();
             sp.q = [q[0].to_row(), q[1].to_row(), q[2].to_row(), q[3].to_row()];
             sp.l = y.l.to_rows();
-            if let Some(gs) = &step.ground {
+            if let Some(gs) = step
+                .ground
+                .as_ref()
+                .filter(|gs| near(&fb, y.x, gs.height) != 0)
+            {
                 let p = Pose::new(&fb, y.x, q).vertices();
                 let below = p[0].0[1].below_mask(gs.height)
                     | p[1].0[1].below_mask(gs.height)
@@ -122,6 +126,17 @@ impl LaneKernel for SpinBlocks<'_> {
             }
         }
     }
+}
+
+/// The lanes whose fragment may have a vertex below `height`, cheaper than posing
+/// the vertices: its centroid is no higher above the plane than `|R ρ_j| = |ρ_j| ≤
+/// √Σ|ρ_j|²` (+1 % and an absolute margin far above the rounding of `c + R ρ`).
+#[inline(always)]
+fn near<L: Lanes>(fb: &Body<L>, x: LaneVec3<L>, height: f32) -> u8 {
+    let reach2 = fb.rho.iter().fold(L::splat(0.0), |a, r| a + r.dot(*r));
+    let margin = 1e-5 * height.abs().max(1.0);
+    let above = (fb.m.0[1] + x.0[1]) - L::splat(height + margin);
+    above.below_mask(0.0) | (above * above - reach2 * L::splat(1.01)).below_mask(0.0)
 }
 
 /// `y' = f(t, y)` of the rotating fragments of one block.

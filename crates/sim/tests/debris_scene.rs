@@ -2,47 +2,19 @@
 //! extension, no vertex ever ends a step below the ground, and within its 5 s every
 //! fragment lands and the debris settles.
 //!
-//! "Settles" is checked at 1e-3 of the peak kinetic energy: with the contact of SPEC §5.5
-//! as pinned, fragments resting on one vertex rock in a limit cycle near 3e-4 of the
-//! peak (the push-out lifts them by their penetration each step; found by the CPU
-//! engine's `debris_comes_to_rest_on_a_ground_with_friction` too). SPEC §5.5's 1e-6 is
-//! the ignored test below, to run when the contact model changes.
+//! "Settles" is SPEC §5.5's check: kinetic energy below 1e-6 of its peak within the 5 s.
+//! It needs the resting contact of ARCHITECTURE.md; with SPEC §5.5's formulas alone the
+//! fragments rock on alternating vertices near 3e-4 of the peak for ever.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::path::Path;
 
+use exploder_sim::physics::kinetic_energy;
 use exploder_sim::{LoadedScene, Mass, Simulation};
-use glam::{DMat3, DQuat, DVec3};
 
 fn debris() -> LoadedScene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/debris.toml");
     LoadedScene::load(&path).unwrap()
-}
-
-/// Kinetic energy `Σ m_i (½|u|² + ½ ℓ·ω)` with `m_i` ∝ area (mass = "area") and
-/// `ω = R J⁻¹ Rᵀ ℓ` (`ℓ` is per unit mass), in f64.
-fn kinetic_energy(sim: &Simulation) -> f64 {
-    let f = &sim.fragments;
-    (0..f.len())
-        .map(|i| {
-            let [a, b, c] = f.rest_vertices(i).map(|v| v.as_dvec3());
-            let mass = 0.5 * (b - a).cross(c - a).length();
-            let u = f.velocity(i).as_dvec3();
-            let l = f.angular_momentum(i).as_dvec3();
-            let j = &f.body[i / 8].jinv;
-            let e = |k: usize| f64::from(j[k][i % 8]);
-            let jinv = DMat3::from_cols(
-                DVec3::new(e(0), e(3), e(4)),
-                DVec3::new(e(3), e(1), e(5)),
-                DVec3::new(e(4), e(5), e(2)),
-            );
-            let rot = DMat3::from_quat(
-                DQuat::from_array(f.orientation(i).to_array().map(f64::from)).normalize(),
-            );
-            let w = rot * (jinv * (rot.transpose() * l));
-            mass * 0.5 * (u.length_squared() + l.dot(w))
-        })
-        .sum()
 }
 
 /// What a run of the whole scene saw.
@@ -86,7 +58,7 @@ fn run() -> Run {
             low >= ground.height - 1e-6,
             "step {step}: a vertex at y = {low} below the ground"
         );
-        let ke = kinetic_energy(&sim);
+        let ke = kinetic_energy(&sim.fragments);
         peak = peak.max(ke);
         if rest.is_none() && ke < 1e-6 * peak {
             rest = Some(sim.time());
@@ -119,15 +91,13 @@ fn the_debris_scene_lands_and_settles() {
     let last = &run.energy[run.energy.len() - 240..];
     let worst = last.iter().copied().fold(0.0, f64::max);
     assert!(
-        worst < 1e-3 * peak,
+        worst < 1e-6 * peak,
         "kinetic energy up to {worst:.3e} in the last second, {:.1e} of its peak {peak:.3e}",
         worst / peak
     );
 }
 
 #[test]
-#[ignore = "SPEC §5.5's 1e-6: the pinned contact leaves a rocking limit cycle near 3e-4 \
-            of the peak (see the module comment)"]
 fn the_debris_scene_comes_to_rest_as_spec_5_5_says() {
     let run = run();
     let peak = run.energy.iter().copied().fold(0.0, f64::max);

@@ -7,7 +7,7 @@ mod common;
 
 use common::Lcg;
 use exploder_sim::fragments::Fragments;
-use exploder_sim::physics::{Ground, Mass, Physics};
+use exploder_sim::physics::{Ground, Mass, Physics, kinetic_energy};
 use exploder_sim::synthetic::{
     ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact, oracle_fade_tolerance,
     oracle_simulation,
@@ -351,42 +351,7 @@ fn no_vertex_ends_a_step_below_the_ground() {
     assert!(touching > 100, "debris lies on the ground: {touching}");
 }
 
-/// Kinetic energy `Σ A_i (½|u|² + ½ ℓ·ω)` (mass ∝ area, per unit mass ℓ·ω).
-fn kinetic_energy(sim: &Simulation) -> f64 {
-    let f = &sim.fragments;
-    (0..f.len())
-        .map(|i| {
-            let [a, b, c] = f.rest_vertices(i).map(d);
-            let area = 0.5 * (b - a).cross(c - a).length();
-            let u = d(f.velocity(i));
-            let l = d(f.angular_momentum(i));
-            let q = f.orientation(i).normalize();
-            let body = exploder_sim::rigid_step::Body::new(
-                &f.rest_vertices(i).map(exploder_sim::rigid_step::v3),
-                1.0,
-                jinv(f, i),
-            );
-            let rot = exploder_sim::rigid_step::rotation(q.to_array());
-            let w = d(exploder_sim::rigid_step::vec3(
-                exploder_sim::rigid_step::world_inverse_inertia(
-                    &rot,
-                    &body.jinv,
-                    exploder_sim::rigid_step::v3(l.as_vec3()),
-                ),
-            ));
-            area * 0.5 * (u.length_squared() + l.dot(w))
-        })
-        .sum()
-}
-
-fn jinv(f: &Fragments, i: usize) -> [f32; 6] {
-    let b = &f.body[i / 8];
-    std::array::from_fn(|k| b.jinv[k][i % 8])
-}
-
 #[test]
-#[ignore = "SPEC §5.5 as written does not settle: the push-out lifts a rocking fragment \
-            by its penetration each step, a limit cycle near 1e-3 of peak (reported)"]
 fn debris_comes_to_rest_on_a_ground_with_friction() {
     let ground = Ground {
         height: -0.8,
@@ -398,14 +363,14 @@ fn debris_comes_to_rest_on_a_ground_with_friction() {
     let mut at_rest = None;
     for step in 0..(5 * 240) {
         sim.step();
-        let ke = kinetic_energy(&sim);
+        let ke = kinetic_energy(&sim.fragments);
         peak = peak.max(ke);
         if ke < 1e-6 * peak {
             at_rest = Some(step);
             break;
         }
     }
-    let ke = kinetic_energy(&sim);
+    let ke = kinetic_energy(&sim.fragments);
     assert!(peak > 1.0e-3, "the bombs set the debris moving: {peak}");
     assert!(
         at_rest.is_some(),
