@@ -75,6 +75,15 @@ fn main() {
             &format!("rigid_window{suffix}"),
             window,
         );
+        // The software variant: subgroup window sums and the ground contact skipped
+        // where no fragment of a subgroup is near the plane.
+        let mut subgroups = window.to_vec();
+        subgroups.push("subgroup_sums");
+        link(
+            "package::sim::rigid_window",
+            &format!("rigid_window{suffix}_subgroup_sums"),
+            &subgroups,
+        );
         link(
             "package::sim::ground_contact",
             &format!("ground_contact{suffix}"),

@@ -6,10 +6,11 @@
 //! it) and the one-step path (`rigid_step`, contact passes, `ground_contact`) are run.
 #![allow(clippy::unwrap_used, missing_docs)]
 
+use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::{Ground, Mass, Physics};
 use exploder_tests::gpu::{
-    bounding_radius, check_parity_with, compare, gpu, vertex_error, with_state,
+    bounding_radius, check_parity_with, compare, gpu, in_ci, vertex_error, with_state,
 };
 use exploder_tests::random_scene::random_scene;
 
@@ -156,5 +157,69 @@ fn translation_with_gravity_drag_and_area_mass_matches_cpu() {
             ..rigid_ground()
         },
         1,
+    );
+}
+
+/// `rigid_window`'s software variant (crates/gpu/src/variant.rs: subgroup sums, the
+/// ground contact skipped where no fragment of a subgroup is near the plane) against
+/// the plain kernel: the same bits, on scenes that reach the ground, with a ball in
+/// half of them.
+#[test]
+fn rigid_window_variants_agree_bit_for_bit() {
+    let Some(ctx) = gpu() else { return };
+    if !ctx.subgroup_window() {
+        let wide_lavapipe = ctx.summary.is_software()
+            && ctx.summary.backend == "Vulkan"
+            && ctx.adapter.get_info().subgroup_min_size >= 8;
+        assert!(
+            !(in_ci() && wide_lavapipe),
+            "lavapipe on Vulkan should run the software variant"
+        );
+        eprintln!("no software variant on {}", ctx.summary);
+        return;
+    }
+    // A ground that the fragments reach early and stay on (no bounce).
+    let height = -1.0;
+    let physics = Physics {
+        ground: Some(Ground {
+            height,
+            restitution: 0.0,
+            friction: 0.5,
+        }),
+        ..rigid()
+    };
+    let (mut landed, mut total) = (0, 0);
+    for seed in 100..108u64 {
+        let (sim, steps) = random_scene(seed);
+        let sim = sim.with_physics(physics);
+        let run = |subgroup_window: bool| {
+            let opts = GpuOptions {
+                subgroup_window,
+                ..GpuOptions::default()
+            };
+            let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+            let want = if subgroup_window {
+                RK4Variant::Subgroup
+            } else {
+                RK4Variant::Plain
+            };
+            assert_eq!(g.rk4_variant(), want);
+            g.run_steps(steps).unwrap();
+            let (state, bombs) = g.download().unwrap();
+            (state, bombs, g.download_spin().unwrap())
+        };
+        let plain = run(false);
+        assert!(run(true) == plain, "seed {seed}: the variants differ");
+        let view = with_state(&sim.fragments, &plain.0, &plain.2);
+        let n = sim.fragments.len();
+        landed += (0..n)
+            .filter(|&i| view.vertices(i).iter().any(|v| v.y < height + 0.01))
+            .count();
+        total += n;
+    }
+    eprintln!("variants agree; {landed} of {total} fragments on the ground");
+    assert!(
+        landed * 2 >= total,
+        "too few fragments reached the ground ({landed} of {total})"
     );
 }

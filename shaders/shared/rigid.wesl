@@ -6,7 +6,7 @@
 
 import package::shared::forces::{ONE_THIRD, Stage, vertex_sums};
 import package::shared::fragments::{BodyConsts, Lane, Spin, load_spin, store_spin, store_state};
-import package::shared::pose::{Pose, pose_of, pose_vertices, rest_centroid, unit_quat, world_inverse};
+import package::shared::pose::{Pose, Vertices, pose_of, pose_vertices, rest_centroid, unit_quat, world_inverse};
 import package::shared::vec3::{cross3, dot3};
 
 // The state of a rigid fragment, or its derivative. Without rotation `q` and `l` stay
@@ -55,7 +55,12 @@ fn centroid_rate(a: vec3<f32>, u: vec3<f32>, s: f32, w: Whole) -> vec3<f32> {
 
 @if(rotation)
 fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
-    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
+    return rigid_rates_at(st, b, w, y, place(b, y).pose);
+}
+
+// The derivative at `y` whose pose `p` is `place(b, y).pose`.
+@if(rotation)
+fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
     let v = pose_vertices(p);
     let g = vertex_sums(st, v.p0, v.p1, v.p2);
     let torque = mean3(cross3(p.d0, g.g0), cross3(p.d1, g.g1), cross3(p.d2, g.g2));
@@ -70,6 +75,31 @@ fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
 fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
     let g = vertex_sums(st, b.r0 + y.x, b.r1 + y.x, b.r2 + y.x);
     return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(0.0), vec3<f32>(0.0));
+}
+
+// Rotation off, the pose is not used: the vertices are `r_j + x`.
+@if(!rotation)
+fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
+    return rigid_rates(st, b, w, y);
+}
+
+// Where fragment `b` in state `y` is: its pose (with rotation) and its current vertices,
+// each computed as the derivative and the ground contact compute them.
+struct Placement {
+    pose: Pose,
+    v: Vertices,
+}
+
+@if(rotation)
+fn place(b: Body, y: Rigid) -> Placement {
+    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
+    return Placement(p, pose_vertices(p));
+}
+
+@if(!rotation)
+fn place(b: Body, y: Rigid) -> Placement {
+    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
+    return Placement(p, Vertices(b.r0 + y.x, b.r1 + y.x, b.r2 + y.x));
 }
 
 // `y + k·h` on every number.
@@ -99,7 +129,13 @@ fn rigid_normalised(y: Rigid) -> Rigid {
 // One RK4 step (SPEC §3's stages) of fragment `b` in state `y`; `s0`, `sh`, `s1` are the
 // bombs at t0, t0 + h/2 (stages 2 and 3) and t0 + h.
 fn rigid_stages(b: Body, w: Whole, y: Rigid, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
-    let k1 = rigid_rates(s0, b, w, y);
+    return rigid_stages_at(b, w, y, place(b, y).pose, h, hh, h6, s0, sh, s1);
+}
+
+// `rigid_stages` with stage 1's pose `p1 = place(b, y).pose` given (shared with a
+// ground test at the end of the step before).
+fn rigid_stages_at(b: Body, w: Whole, y: Rigid, p1: Pose, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
+    let k1 = rigid_rates_at(s0, b, w, y, p1);
     let k2 = rigid_rates(sh, b, w, rigid_axpy(y, k1, hh));
     let k3 = rigid_rates(sh, b, w, rigid_axpy(y, k2, hh));
     let k4 = rigid_rates(s1, b, w, rigid_axpy(y, k3, h));

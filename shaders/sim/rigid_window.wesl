@@ -7,7 +7,7 @@ import package::shared::bombs_window::{Stage, stage_fade, window_lane};
 import package::shared::fragments::{LANES, load_body, load_lane};
 import package::shared::ground::touch_ground;
 import package::shared::physics::{PhysicsParams, physics};
-import package::shared::rigid::{Body, Rigid, Whole, body_of, load_rigid, rigid_stages, store_rigid};
+import package::shared::rigid::{Body, Rigid, Whole, body_of, load_rigid, Placement, place, rigid_stages, rigid_stages_at, store_rigid};
 import package::shared::step::{ChunkInfo, WORKGROUP, thread_index};
 import package::shared::window::{BOMBS, DYNAMIC_COUNT, Window, load_window, plan};
 
@@ -29,6 +29,7 @@ struct Run {
 }
 
 // `run.steps` steps of one fragment, stage times as in `rk4_window`.
+@if(!subgroup_sums)
 fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
     var y = start;
     var t0 = f32(run.first) * run.h;
@@ -49,6 +50,57 @@ fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
         f0 = f1;
     }
     return y;
+}
+
+// Software variant (`subgroup_sums`, crates/gpu/src/variant.rs): the same steps, the
+// ground contact only after a step where a vertex of some fragment in the subgroup may
+// be below the plane. CPU drivers run both sides of every branch under a mask and jump
+// only at the end of a loop, so the contact runs outside the inner loop, which the
+// whole subgroup leaves together (`subgroupAny`). Stage 1 reuses the pose of the test.
+// Same bits as the plain kernel: a skipped contact would have returned `y` unchanged.
+@if(subgroup_sums)
+fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
+    var y = start;
+    var p = place(b, y);
+    var t0 = f32(run.first) * run.h;
+    var f0 = stage_fade(w, t0);
+    var s = 0u;
+    loop {
+        if (s >= run.steps) {
+            break;
+        }
+        loop {
+            let t_half = t0 + run.hh;
+            let t1 = f32(run.first + s + 1u) * run.h;
+            let fh = stage_fade(w, t_half);
+            let f1 = stage_fade(w, t1);
+            let s0 = Stage(w, run.n, t0, f0, run.lane);
+            let sh = Stage(w, run.n, t_half, fh, run.lane);
+            let s1 = Stage(w, run.n, t1, f1, run.lane);
+            y = rigid_stages_at(b, run.whole, y, p.pose, run.h, run.hh, run.h6, s0, sh, s1);
+            p = place(b, y);
+            t0 = t1;
+            f0 = f1;
+            s++;
+            let near = run.ground && near_ground(p, run.ph.ground_height);
+            if (subgroupAny(near) || s >= run.steps) {
+                break;
+            }
+        }
+        if (run.ground) {
+            y = touch_ground(b, y, run.ph);
+            p = place(b, y);
+        }
+    }
+    return y;
+}
+
+// Whether a vertex of placement `p` may be below `yg`: a margin far above the rounding
+// of the vertex heights, so that `touch_ground` is called wherever it would act.
+@if(subgroup_sums)
+fn near_ground(p: Placement, yg: f32) -> bool {
+    let lim = yg + (abs(yg) + abs(p.v.p0.y) + 1.0) * 1e-4;
+    return p.v.p0.y < lim || p.v.p1.y < lim || p.v.p2.y < lim;
 }
 
 @compute @workgroup_size(WORKGROUP)

@@ -34,12 +34,13 @@ pub mod sim {
     }
 
     /// `rigid_window`: up to 64 rigid steps per dispatch with the ground contact after
-    /// each, with rotation or without.
-    pub fn rigid_window(rotation: bool) -> &'static str {
-        if rotation {
-            linked!("rigid_window_rotation")
-        } else {
-            linked!("rigid_window")
+    /// each, with rotation or without, plain or in the software variant (`subgroup_sums`).
+    pub fn rigid_window(rotation: bool, subgroup_sums: bool) -> &'static str {
+        match (rotation, subgroup_sums) {
+            (false, false) => linked!("rigid_window"),
+            (true, false) => linked!("rigid_window_rotation"),
+            (false, true) => linked!("rigid_window_subgroup_sums"),
+            (true, true) => linked!("rigid_window_rotation_subgroup_sums"),
         }
     }
 
@@ -122,7 +123,13 @@ pub fn all() -> Vec<Linked> {
     ];
     for rotation in [false, true] {
         out.push(plain("rigid_step", sim::rigid_step(rotation)));
-        out.push(plain("rigid_window", sim::rigid_window(rotation)));
+        for subgroup_sums in [false, true] {
+            out.push(Linked {
+                name: "rigid_window",
+                source: sim::rigid_window(rotation, subgroup_sums),
+                subgroups: subgroup_sums,
+            });
+        }
         out.push(plain("ground_contact", sim::ground_contact(rotation)));
     }
     out.push(plain(

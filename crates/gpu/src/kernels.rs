@@ -238,7 +238,8 @@ impl Kernels {
     /// The rigid kernels with rotation on or off, compiled the first time they are
     /// asked for. Errors surface through the caller's error scope.
     pub fn rigid(&self, device: &wgpu::Device, rotation: bool) -> &RigidKernels {
-        self.rigid[usize::from(rotation)].get_or_init(|| RigidKernels::new(device, rotation))
+        self.rigid[usize::from(rotation)]
+            .get_or_init(|| RigidKernels::new(device, rotation, self.variant))
     }
 
     /// The `rk4_window` pipeline for a window of `unrolled` bombs (`None`: any count),

@@ -11,14 +11,21 @@
 //!   `shaders/software/four_lanes.wesl`): a block row is one vec4 load for four
 //!   fragments, since every load is a loop over the SIMD lanes whatever its width.
 //!
-//! Both variants give the same bits as the plain kernels (tests/fused_steps.rs).
+//! The subgroup variant also links `rigid_window` with `subgroup_sums`
+//! (shaders/sim/rigid_window.wesl): subgroup sums, and the ground contact run only after
+//! steps where some fragment of a subgroup may be near the ground, since such drivers
+//! execute both sides of every branch and jump only at the end of a loop.
+//!
+//! The variants give the same bits as the plain kernels (tests/fused_steps.rs,
+//! tests/rigid_parity.rs).
 
 /// How `rk4_window` sums a dynamic window (a plan whose bomb count is read at run time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RK4Variant {
     /// One uniform read per bomb field: one load for all lanes on a GPU.
     Plain,
-    /// Subgroup broadcasts from the lane that read each bomb (software adapters).
+    /// Subgroup broadcasts from the lane that read each bomb (software adapters); in
+    /// `rigid_window` also the ground contact skipped per subgroup.
     Subgroup,
 }
 
@@ -62,6 +69,12 @@ impl KernelVariant {
     /// The linked WGSL of `rk4_window` in this variant.
     pub fn rk4_window_source(self) -> &'static str {
         exploder_shaders::sim::rk4_window(self.sums == RK4Variant::Subgroup, self.four_lanes)
+    }
+
+    /// The linked WGSL of `rigid_window` in this variant, with rotation or without (one
+    /// fragment lane per thread in every variant).
+    pub fn rigid_window_source(self, rotation: bool) -> &'static str {
+        exploder_shaders::sim::rigid_window(rotation, self.sums == RK4Variant::Subgroup)
     }
 }
 
@@ -120,6 +133,11 @@ mod tests {
                 );
                 assert_eq!(src.contains("fn load_quad"), four_lanes);
                 assert!(src.contains("fn rk4_window("));
+                for rotation in [false, true] {
+                    let rigid = KernelVariant { sums, four_lanes }.rigid_window_source(rotation);
+                    assert_eq!(rigid.contains("subgroupAny"), sums == RK4Variant::Subgroup);
+                    assert!(rigid.contains("fn rigid_window("));
+                }
             }
         }
     }

@@ -38,8 +38,9 @@ fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
     // 6 kernels, the probe, 5 render modules (fragments, rigid fragments, spheres, grid,
     // ground), rk4_window in 4 variants; the 3 rigid kernels with and without rotation,
-    // the 2 contact kernels with rotation.
-    assert_eq!(all.len(), 23);
+    // rigid_window's software variant with and without rotation, the 2 contact kernels
+    // with rotation.
+    assert_eq!(all.len(), 25);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
@@ -127,12 +128,17 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
     use exploder_sim::fragments::{BodyBlock, RestBlock, SpinBlock, StateBlock};
     let floats = |bytes: usize| (bytes / 4) as u32;
     for rotation in [false, true] {
-        for (name, source) in [
-            ("rigid_step", sim::rigid_step(rotation)),
-            ("rigid_window", sim::rigid_window(rotation)),
-            ("ground_contact", sim::ground_contact(rotation)),
+        let (none, subgroup) = (
+            naga::valid::Capabilities::empty(),
+            naga::valid::Capabilities::SUBGROUP,
+        );
+        for (name, source, caps) in [
+            ("rigid_step", sim::rigid_step(rotation), none),
+            ("rigid_window", sim::rigid_window(rotation, false), none),
+            ("rigid_window", sim::rigid_window(rotation, true), subgroup),
+            ("ground_contact", sim::ground_contact(rotation), none),
         ] {
-            let m = validate_with(name, source, naga::valid::Capabilities::empty());
+            let m = validate_with(name, source, caps);
             assert_eq!(
                 struct_size(&m, "PhysicsParams") as usize,
                 size_of::<PhysicsParams>(),

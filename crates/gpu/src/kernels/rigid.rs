@@ -8,6 +8,7 @@ use wgpu::BindGroupLayoutEntry;
 
 use super::{STEP_SLOT, WindowPipelines, contact_entries, module, pipeline, storage, uniform};
 use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
+use crate::variant::KernelVariant;
 use exploder_shaders::sim;
 
 /// Bindings of the rigid blocks (shaders/shared/fragments.wesl) and constants
@@ -70,9 +71,10 @@ fn layout(
 }
 
 impl RigidKernels {
-    /// Compiles the rigid kernels (`rigid_window` per window size on first use).
-    /// Errors surface through the caller's error scope.
-    pub fn new(device: &wgpu::Device, rotation: bool) -> Self {
+    /// Compiles the rigid kernels (`rigid_window` per window size on first use, as
+    /// `variant` links it: [`crate::variant`]). Errors surface through the caller's
+    /// error scope.
+    pub fn new(device: &wgpu::Device, rotation: bool, variant: KernelVariant) -> Self {
         let step_layout = layout(
             device,
             "rigid_step",
@@ -127,7 +129,11 @@ impl RigidKernels {
                 "ground_contact",
                 sim::ground_contact(rotation),
             ),
-            window_module: module(device, "rigid_window", sim::rigid_window(rotation)),
+            window_module: module(
+                device,
+                "rigid_window",
+                variant.rigid_window_source(rotation),
+            ),
             windows: Default::default(),
             step_layout,
             window_layout,

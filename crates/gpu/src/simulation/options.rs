@@ -24,9 +24,10 @@ pub struct GpuOptions {
     /// Steps one `rk4_window` dispatch may take while the host knows every bomb (at most
     /// [`PLAN_MAX_STEPS`]); 0 runs every step with the one-step kernel `rk4_step`.
     pub max_fused_steps: u32,
-    /// Sums dynamic windows with subgroup broadcasts where
-    /// [`crate::GpuContext::subgroup_window`] says so ([`crate::variant::RK4Variant::Subgroup`]);
-    /// `false` always uses [`crate::variant::RK4Variant::Plain`] (tests compare the two).
+    /// Sums dynamic windows with subgroup broadcasts (and skips `rigid_window`'s ground
+    /// contact per subgroup) where [`crate::GpuContext::subgroup_window`] says so
+    /// ([`crate::variant::RK4Variant::Subgroup`]); `false` always uses
+    /// [`crate::variant::RK4Variant::Plain`] (tests compare the two).
     pub subgroup_window: bool,
     /// Whether `rk4_window` takes four fragment lanes per thread (one vec4 load per
     /// block row for four fragments) or one. `None`: four on software adapters, where
