@@ -10,7 +10,9 @@ use exploder_gpu::plan::{PLAN_MAX_BOMBS, StepPlan, UNROLLED_MAX};
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Bomb, LoadedScene, Simulation};
-use exploder_tests::gpu::{bounding_radius, check_parity_with, compare, gpu, in_ci, repo_root};
+use exploder_tests::gpu::{
+    bounding_radius, check_parity_with, compare, gpu, in_ci, repo_root, wide_lavapipe,
+};
 use exploder_tests::random_scene::{Rng, random_bomb, random_mesh, random_scene};
 
 const REL_TOL: f32 = 1e-4;
@@ -223,11 +225,8 @@ fn kernel_variants_agree_bit_for_bit() {
     if !subgroups {
         // GL has no subgroups, GPUs use the plain sums, and lavapipe on a CPU without
         // 256-bit vectors has subgroups of 4: only the lane counts to compare.
-        let wide_lavapipe = ctx.summary.is_software()
-            && ctx.summary.backend == "Vulkan"
-            && ctx.adapter.get_info().subgroup_min_size >= 8;
         assert!(
-            !(in_ci() && wide_lavapipe),
+            !(in_ci() && wide_lavapipe(&ctx)),
             "lavapipe on Vulkan should sum dynamic windows with subgroups"
         );
         eprintln!("no subgroup window on {}", ctx.summary);

@@ -10,7 +10,8 @@ use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::{Ground, Mass, Physics};
 use exploder_tests::gpu::{
-    bounding_radius, check_parity_with, compare, gpu, in_ci, vertex_error, with_state,
+    bounding_radius, check_parity_with, compare, gpu, in_ci, vertex_error, wide_lavapipe,
+    with_state,
 };
 use exploder_tests::random_scene::random_scene;
 
@@ -168,11 +169,8 @@ fn translation_with_gravity_drag_and_area_mass_matches_cpu() {
 fn rigid_window_variants_agree_bit_for_bit() {
     let Some(ctx) = gpu() else { return };
     if !ctx.subgroup_window() {
-        let wide_lavapipe = ctx.summary.is_software()
-            && ctx.summary.backend == "Vulkan"
-            && ctx.adapter.get_info().subgroup_min_size >= 8;
         assert!(
-            !(in_ci() && wide_lavapipe),
+            !(in_ci() && wide_lavapipe(&ctx)),
             "lavapipe on Vulkan should run the software variant"
         );
         eprintln!("no software variant on {}", ctx.summary);

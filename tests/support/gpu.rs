@@ -16,6 +16,15 @@ pub fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0")
 }
 
+/// Whether `ctx` is lavapipe on Vulkan with subgroups of at least 8 lanes: where CI
+/// expects the software kernel variant with subgroups (GL has none, and lavapipe on a
+/// CPU without 256-bit vectors has subgroups of 4).
+pub fn wide_lavapipe(ctx: &GpuContext) -> bool {
+    ctx.summary.is_software()
+        && ctx.summary.backend == "Vulkan"
+        && ctx.adapter.get_info().subgroup_min_size >= 8
+}
+
 /// The device of this test binary, held by one test at a time: software drivers share
 /// the 2 CPU cores with the CPU reference, and wgpu's GL backend panics a thread kept
 /// waiting for its context lock over 6 s.
