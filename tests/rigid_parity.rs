@@ -196,11 +196,7 @@ fn rigid_window_variants_agree_bit_for_bit() {
                 ..GpuOptions::default()
             };
             let mut g = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
-            let want = if subgroup_window {
-                RK4Variant::Subgroup
-            } else {
-                RK4Variant::Plain
-            };
+            let want = [RK4Variant::Plain, RK4Variant::Subgroup][usize::from(subgroup_window)];
             assert_eq!(g.rk4_variant(), want);
             g.run_steps(steps).unwrap();
             let (state, bombs) = g.download().unwrap();
