@@ -96,7 +96,8 @@ fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
 }
 
 // Whether a vertex of placement `p` may be below `yg`: a margin far above the rounding
-// of the vertex heights, so that `touch_ground` is called wherever it would act.
+// of the vertex heights, so that `touch_ground` is called wherever it would act. Keep
+// it a superset of the test in `touch_ground` (shared/ground.wesl).
 @if(subgroup_sums)
 fn near_ground(p: Placement, yg: f32) -> bool {
     let lim = yg + (abs(yg) + abs(p.v.p0.y) + 1.0) * 1e-4;
