@@ -1,5 +1,5 @@
-//! `exploder bench`: CPU and GPU fragment-steps per second on a synthetic scene, in the
-//! same process.
+//! `exploder bench`: CPU and GPU fragment-steps per second on a synthetic scene (or on
+//! a scene file, [`crate::bench_scene`]), in the same process.
 
 use std::time::Instant;
 
@@ -13,19 +13,28 @@ use crate::usage::{UsageError, backend_choice};
 /// Arguments of `exploder bench`.
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
+    /// Time whole runs of this scene file (from time 0, `--steps` steps, default its
+    /// duration; `--repeat` default 1) instead of the synthetic scene, and count the
+    /// bomb terms a fragment-step sums.
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<std::path::PathBuf>,
+    /// Sum every active bomb for every fragment, as before culling (the same bits;
+    /// for comparing).
+    #[arg(long)]
+    pub no_cull: bool,
     /// Number of fragments.
     #[arg(long, default_value_t = 1_000_000)]
     pub fragments: usize,
     /// Number of bombs, all active for the whole run.
     #[arg(long, default_value_t = 2)]
     pub bombs: usize,
-    /// RK4 steps to time on each engine.
-    #[arg(long, default_value_t = 20)]
-    pub steps: u64,
+    /// RK4 steps to time on each engine (default 20).
+    #[arg(long)]
+    pub steps: Option<u64>,
     /// Timed runs of `--steps` steps per engine, CPU and GPU taking turns; the figures
-    /// are the medians (a shared machine's noise hits both engines alike).
-    #[arg(long, default_value_t = 5)]
-    pub repeat: usize,
+    /// are the medians (a shared machine's noise hits both engines alike; default 5).
+    #[arg(long)]
+    pub repeat: Option<usize>,
     /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
     #[arg(long)]
     pub backend: Option<String>,
@@ -35,11 +44,17 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = BenchPhysics::Paper)]
     pub physics: BenchPhysics,
     /// Skip the CPU engine (for very large GPU runs).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "cpu_only")]
     pub gpu_only: bool,
+    /// Skip the GPU engine.
+    #[arg(long)]
+    pub cpu_only: bool,
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// How meshes are read (`--allow-outside-paths`, with `--scene`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
 }
 
 /// The physics `exploder bench` times.
@@ -62,28 +77,33 @@ impl BenchPhysics {
 
 /// Runs the benchmark and prints the figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    if args.fragments == 0 || args.steps == 0 || args.repeat == 0 {
+    if args.fragments == 0 || args.steps == Some(0) || args.repeat == Some(0) {
         return Err(UsageError("--fragments, --steps and --repeat must be ≥ 1".into()).into());
     }
+    if let Some(scene) = &args.scene {
+        return crate::bench_scene::run(args, scene);
+    }
+    let (steps, repeat) = (args.steps.unwrap_or(20), args.repeat.unwrap_or(5));
     let mut sim = bench_simulation(args.fragments, args.bombs);
+    sim.set_cull(!args.no_cull);
     if args.physics == BenchPhysics::Rigid {
         sim.set_physics(bench_rigid_physics());
     }
     // Each engine takes a warm-up step, then `repeat` runs; past the bombs' end the
     // steps would do less work and the figures would be wrong.
-    let total = (args.steps as u128) * (args.repeat as u128) + 1;
+    let total = (steps as u128) * (repeat as u128) + 1;
     let active = active_steps(&sim);
     if total > u128::from(active) {
         return Err(UsageError(format!(
             "--steps × --repeat: at most {} steps in all (the synthetic bombs stay active \
              for {active} steps), got {} × {}",
             active.saturating_sub(1),
-            args.steps,
-            args.repeat
+            steps,
+            repeat
         ))
         .into());
     }
-    let work = args.fragments as f64 * args.steps as f64;
+    let work = args.fragments as f64 * steps as f64;
 
     let mut cpu = (!args.gpu_only).then(|| {
         let mut cpu = Engine::cpu_engine(sim.clone());
@@ -93,7 +113,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     });
     // Both engines are timed: the GPU one on any adapter, software ones too.
     let choice = backend_choice(args.backend.as_deref())?;
-    let ctx = match open_context(EngineKind::Gpu, choice) {
+    let ctx = match open_context(gpu_kind(args), choice) {
         Ok(ctx) => ctx,
         Err(e) => {
             eprintln!("note: timing the CPU engine only: {e}");
@@ -112,15 +132,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     };
     // Every bomb of the synthetic scene stays active, so each run does the same work.
     let (mut cpu_runs, mut gpu_runs) = (Vec::new(), Vec::new());
-    for _ in 0..args.repeat {
+    for _ in 0..repeat {
         if let Some(cpu) = &mut cpu {
             let t = Instant::now();
-            cpu.run_steps(args.steps)?;
+            cpu.run_steps(steps)?;
             cpu_runs.push(work / t.elapsed().as_secs_f64());
         }
         if let Some(gpu) = &mut gpu {
             let t = Instant::now();
-            gpu.run_steps(args.steps)?;
+            gpu.run_steps(steps)?;
             gpu.finish()?;
             gpu_runs.push(work / t.elapsed().as_secs_f64());
         }
@@ -137,14 +157,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "fragments": args.fragments,
             "bombs": args.bombs,
             "physics": args.physics.name(),
-            "steps": args.steps,
+            "steps": steps,
             "cpu_fragment_steps_per_second": cpu_rate,
             "gpu_fragment_steps_per_second": gpu_rate,
             "ratio": ratio,
             "adapter": adapter.as_ref().map(|a| a.name.clone()),
             "backend": adapter.as_ref().map(|a| a.backend.clone()),
             "cpu_threads": rayon::current_num_threads(),
-            "repeat": args.repeat,
+            "repeat": repeat,
             "cpu_runs": cpu_runs,
             "gpu_runs": gpu_runs,
         });
@@ -154,10 +174,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("fragments   {}", args.fragments);
         println!("bombs       {} (active throughout)", args.bombs);
         println!("physics     {}", args.physics.name());
-        println!(
-            "steps       {} per run, median of {} runs",
-            args.steps, args.repeat
-        );
+        println!("steps       {} per run, median of {} runs", steps, repeat);
         println!(
             "cpu         {} fragment-steps/s ({} threads)",
             m(cpu_rate),
@@ -175,6 +192,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The engine kind whose context the GPU side opens: none with `--cpu-only`.
+pub(crate) fn gpu_kind(args: &BenchArgs) -> EngineKind {
+    if args.cpu_only {
+        EngineKind::Cpu
+    } else {
+        EngineKind::Gpu
+    }
+}
+
 /// How many whole steps every bomb of `sim` is active for, at all stage times (all of
 /// them start at 0 in the synthetic scene).
 fn active_steps(sim: &Simulation) -> u64 {
@@ -188,7 +214,7 @@ fn active_steps(sim: &Simulation) -> u64 {
 }
 
 /// The median of `runs` (the mean of the middle two for an even count); `None` if empty.
-fn median(runs: &[f64]) -> Option<f64> {
+pub(crate) fn median(runs: &[f64]) -> Option<f64> {
     let mut v = runs.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();

@@ -8,6 +8,7 @@
 //! or SIGTERM exits with 130 or 143.
 
 pub mod bench;
+pub mod bench_scene;
 pub mod info;
 pub mod load_args;
 pub mod obj_dump;

@@ -101,12 +101,17 @@ pub fn fragment_acceleration_block<L: Lanes>(
     x: &LaneVec3<L>,
     bombs: &[ActiveBomb],
 ) -> LaneVec3<L> {
-    let q = [
+    vertex_mean(bomb_sums_block(bombs, &block_vertices(rest, x)))
+}
+
+/// The vertices `r_ij + x_i` of the fragments of one block (paper mode).
+#[inline(always)]
+pub fn block_vertices<L: Lanes>(rest: &RestBlock, x: &LaneVec3<L>) -> [LaneVec3<L>; 3] {
+    [
         rest_vertex(rest, 0) + *x,
         rest_vertex(rest, 1) + *x,
         rest_vertex(rest, 2) + *x,
-    ];
-    vertex_mean(bomb_sums_block(bombs, &q))
+    ]
 }
 
 /// Rest vertex `j` of the fragments of a block, as lanes.

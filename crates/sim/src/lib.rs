@@ -22,6 +22,7 @@ pub mod ground_contact;
 pub mod lanes;
 pub mod mesh;
 pub mod physics;
+pub mod reach_grid;
 pub mod rigid_step;
 pub mod rigid_window;
 pub mod rk4_step;
@@ -30,6 +31,7 @@ pub mod scene;
 pub mod simulation;
 pub mod subdivide;
 pub mod synthetic;
+pub mod term_counts;
 pub mod window_plan;
 
 pub use ball_contact::Ball;

@@ -11,10 +11,11 @@
 
 use rayon::prelude::*;
 
-use crate::forces::{bomb_sums_block, fragment_acceleration_block};
+use crate::forces::{block_vertices, bomb_sums_block, vertex_mean};
 use crate::fragments::{BodyBlock, Fragments, RestBlock, SpinBlock, StateBlock};
 use crate::ground_contact::{GroundStep, ground_block};
 use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
+use crate::reach_grid::NearScratch;
 use crate::rigid_step::{Body, Pose, Rigid, WholeForces, centroid_rate, rigid_rates, unit};
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
 use crate::window_plan::{Stage, StageBombs, StageTimes};
@@ -81,6 +82,7 @@ impl LaneKernel for SpinBlocks<'_> {
             spin,
             step,
         } = self;
+        let mut scratch = NearScratch::default();
         for (((r, b), s), sp) in rest
             .iter()
             .zip(body)
@@ -104,6 +106,7 @@ impl LaneKernel for SpinBlocks<'_> {
                 body: &fb,
                 forces: &step.forces,
                 bombs: step.bombs,
+                scratch: &mut scratch,
             };
             let y = rk4_stages(y, step.h, &mut f);
             let q = unit(y.q);
@@ -129,13 +132,15 @@ struct SpinRates<'a, L> {
     body: &'a Body<L>,
     forces: &'a WholeForces,
     bombs: &'a StageBombs,
+    scratch: &'a mut NearScratch,
 }
 
 impl<L: Lanes> Derivative<Rigid<L>> for SpinRates<'_, L> {
     #[inline(always)]
     fn at(&mut self, stage: Stage, y: Rigid<L>) -> Rigid<L> {
         let pose = Pose::new(self.body, y.x, y.q);
-        let g = bomb_sums_block(self.bombs.at(stage), &pose.vertices());
+        let q = pose.vertices();
+        let g = bomb_sums_block(self.bombs.near(stage, &q, self.scratch), &q);
         rigid_rates(self.body, self.forces, &y, &pose, g)
     }
 }
@@ -164,6 +169,7 @@ impl LaneKernel for MovingBlocks<'_> {
             state,
             step,
         } = self;
+        let mut scratch = NearScratch::default();
         for (i, (r, s)) in rest.iter().zip(state.iter_mut()).enumerate() {
             let b = body.get(i);
             let mass = match b {
@@ -179,6 +185,7 @@ impl LaneKernel for MovingBlocks<'_> {
                 s: mass,
                 forces: &step.forces,
                 bombs: step.bombs,
+                scratch: &mut scratch,
             };
             let y = rk4_stages(y, step.h, &mut f);
             s.x = y.x.to_rows();
@@ -203,12 +210,17 @@ struct MovingRates<'a, L> {
     s: L,
     forces: &'a WholeForces,
     bombs: &'a StageBombs,
+    scratch: &'a mut NearScratch,
 }
 
 impl<L: Lanes> Derivative<Motion<LaneVec3<L>>> for MovingRates<'_, L> {
     #[inline(always)]
     fn at(&mut self, stage: Stage, y: Motion<LaneVec3<L>>) -> Motion<LaneVec3<L>> {
-        let a = fragment_acceleration_block(self.rest, &y.x, self.bombs.at(stage));
+        let q = block_vertices(self.rest, &y.x);
+        let a = vertex_mean(bomb_sums_block(
+            self.bombs.near(stage, &q, self.scratch),
+            &q,
+        ));
         Motion {
             x: y.u,
             u: centroid_rate(a, y.u, self.s, self.forces),

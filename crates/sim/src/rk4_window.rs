@@ -11,9 +11,10 @@
 
 use rayon::prelude::*;
 
-use crate::forces::fragment_acceleration_block;
+use crate::forces::{block_vertices, bomb_sums_block, vertex_mean};
 use crate::fragments::{Fragments, RestBlock, StateBlock};
 use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
+use crate::reach_grid::NearScratch;
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
 use crate::window_plan::{Stage, StageBombs, StageTimes};
 
@@ -40,12 +41,18 @@ impl LaneKernel for Rk4Blocks<'_> {
             bombs,
             h,
         } = self;
+        let mut scratch = NearScratch::default();
         for (r, s) in rest.iter().zip(state.iter_mut()) {
             let y = Motion {
                 x: LaneVec3::<L>::from_rows(&s.x),
                 u: LaneVec3::<L>::from_rows(&s.u),
             };
-            let y = rk4_stages(y, h, &mut BlockMotion { rest: r, bombs });
+            let mut f = BlockMotion {
+                rest: r,
+                bombs,
+                scratch: &mut scratch,
+            };
+            let y = rk4_stages(y, h, &mut f);
             s.x = y.x.to_rows();
             s.u = y.u.to_rows();
         }
@@ -56,14 +63,17 @@ impl LaneKernel for Rk4Blocks<'_> {
 struct BlockMotion<'a> {
     rest: &'a RestBlock,
     bombs: &'a StageBombs,
+    scratch: &'a mut NearScratch,
 }
 
 impl<L: Lanes> Derivative<Motion<LaneVec3<L>>> for BlockMotion<'_> {
     #[inline(always)]
     fn at(&mut self, stage: Stage, y: Motion<LaneVec3<L>>) -> Motion<LaneVec3<L>> {
+        let q = block_vertices(self.rest, &y.x);
+        let bombs = self.bombs.near(stage, &q, self.scratch);
         Motion {
             x: y.u,
-            u: fragment_acceleration_block(self.rest, &y.x, self.bombs.at(stage)),
+            u: vertex_mean(bomb_sums_block(bombs, &q)),
         }
     }
 }

@@ -25,6 +25,8 @@ pub struct Simulation {
     stage: StageBombs,
     /// The §5 extensions; paper mode unless set ([`Simulation::set_physics`]).
     physics: Physics,
+    /// Whether blocks sum only the bombs that can reach them ([`Simulation::set_cull`]).
+    cull: bool,
 }
 
 impl Simulation {
@@ -39,7 +41,20 @@ impl Simulation {
             steps: 0,
             stage: StageBombs::default(),
             physics: Physics::default(),
+            cull: true,
         }
+    }
+
+    /// Whether each block of fragments sums only the bombs whose reach can contain one
+    /// of its vertices (on by default; the same bits either way, [`crate::reach_grid`]).
+    /// Off is kept for the tests that prove it.
+    pub fn set_cull(&mut self, cull: bool) {
+        self.cull = cull;
+    }
+
+    /// Whether bombs are culled per block ([`Simulation::set_cull`]).
+    pub fn cull(&self) -> bool {
+        self.cull
     }
 
     /// This simulation with the extensions `physics` (SPEC §5), back at time 0.
@@ -101,7 +116,7 @@ impl Simulation {
     /// step. Paper mode takes the §3–4 path unchanged.
     pub fn step(&mut self) -> usize {
         let st = StageTimes::of_step(self.steps, self.step_size);
-        self.stage.prepare(&self.bombs, &st);
+        self.stage.prepare_culled(&self.bombs, &st, self.cull);
         let ground = GroundStep::of(&self.physics, st.h);
         if self.physics.is_paper() {
             rk4_window(&mut self.fragments, &self.stage, &st);

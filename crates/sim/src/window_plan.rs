@@ -7,6 +7,8 @@
 //! per-bomb branches.
 
 use crate::bomb::Bomb;
+use crate::lanes::{LaneVec3, Lanes};
+use crate::reach_grid::{CULL_MIN_BOMBS, NearScratch, ReachGrid};
 
 /// One of the three times at which an RK4 step evaluates the acceleration (SPEC §3):
 /// stage 1 at `t`, stages 2 and 3 at `t + h/2`, stage 4 at `t + h`.
@@ -98,6 +100,9 @@ pub struct StageBombs {
     pub t_half: Vec<ActiveBomb>,
     /// Active at `t + h`.
     pub t1: Vec<ActiveBomb>,
+    /// The reach spheres of the step's bombs, when [`StageBombs::near`] culls.
+    grid: ReachGrid,
+    culled: bool,
 }
 
 impl StageBombs {
@@ -106,6 +111,33 @@ impl StageBombs {
         active_bombs(bombs, st.t0, &mut self.t0);
         active_bombs(bombs, st.t_half, &mut self.t_half);
         active_bombs(bombs, st.t1, &mut self.t1);
+        self.culled = false;
+    }
+
+    /// [`StageBombs::prepare`], and with `cull` the index [`StageBombs::near`] culls with.
+    pub fn prepare_culled(&mut self, bombs: &[Bomb], st: &StageTimes, cull: bool) {
+        self.prepare(bombs, st);
+        if cull && self.t0.len().max(self.t_half.len()).max(self.t1.len()) >= CULL_MIN_BOMBS {
+            self.grid.build(bombs, st);
+            self.culled = true;
+        }
+    }
+
+    /// The bombs of `stage` that can reach one of the vertices `q` (all lanes), in
+    /// bomb order: the others add exactly `+0` to the sums ([`crate::reach_grid`]).
+    /// Every active bomb unless prepared with culling.
+    #[inline(always)]
+    pub fn near<'a, L: Lanes>(
+        &'a self,
+        stage: Stage,
+        q: &[LaneVec3<L>; 3],
+        scratch: &'a mut NearScratch,
+    ) -> &'a [ActiveBomb] {
+        let all = self.at(stage);
+        if !self.culled {
+            return all;
+        }
+        self.grid.near(stage, q, all, scratch)
     }
 
     /// The bombs active at `stage`.
