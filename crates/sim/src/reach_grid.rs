@@ -24,6 +24,10 @@ pub(crate) const CULL_MIN_BOMBS: usize = 8;
 /// A sphere this many cells wide or more is summed by every block, not gridded.
 const WIDE_SPHERE_CELLS: f32 = 8.0;
 
+/// A block whose box meets at most this many cells reads them all; a larger one reads
+/// only the cells its fragments' own boxes meet.
+const FEW_CELLS: usize = 8;
+
 /// Cells per gridded bomb at most (plus a floor), so memory stays linear in bombs.
 const CELLS_PER_BOMB: usize = 8;
 const CELLS_FLOOR: usize = 4096;
@@ -181,15 +185,19 @@ impl ReachGrid {
 
     /// The cells (inclusive ranges per axis) that a box `[lo, hi]` meets, clamped to the
     /// grid. Monotone in each bound, so overlapping boxes give overlapping ranges.
+    #[inline]
     fn cell_range(&self, lo: [f32; 3], hi: [f32; 3]) -> [[usize; 2]; 3] {
-        [0, 1, 2].map(|a| {
+        let mut r = [[0; 2]; 3];
+        for a in 0..3 {
+            // Truncation is floor for the clamped, non-negative offsets; `as` saturates
+            // (boxes are finite, so no NaN reaches here).
             let at = |v: f32| {
-                let c = ((v - self.corner[a]) * self.inv_cell).floor();
-                // `as` saturates; NaN never reaches here (boxes are finite).
-                (c.max(0.0) as usize).min(self.dims[a] - 1)
+                let c = ((v - self.corner[a]) * self.inv_cell).max(0.0) as usize;
+                c.min(self.dims[a] - 1)
             };
-            [at(lo[a]), at(hi[a])]
-        })
+            r[a] = [at(lo[a]), at(hi[a])];
+        }
+        r
     }
 
     /// The bombs of `stage` whose reach sphere meets the box of one lane's three
@@ -234,13 +242,20 @@ impl ReachGrid {
         }
         if self.dims[0] > 0 {
             cells.clear();
-            for (lo, hi) in boxes.lanes.iter() {
-                for_each_cell(self.dims, self.cell_range(*lo, *hi), |c| {
-                    cells.push(c as u32)
-                });
+            let whole = self.cell_range(boxes.all.0, boxes.all.1);
+            let span: usize = whole.iter().map(|a| a[1] - a[0] + 1).product();
+            if span <= FEW_CELLS {
+                for_each_cell(self.dims, whole, |c| cells.push(c as u32));
+            } else {
+                // A spread-out block: only the cells near its fragments.
+                for (lo, hi) in boxes.lanes.iter() {
+                    for_each_cell(self.dims, self.cell_range(*lo, *hi), |c| {
+                        cells.push(c as u32)
+                    });
+                }
+                cells.sort_unstable();
+                cells.dedup();
             }
-            cells.sort_unstable();
-            cells.dedup();
             for &c in cells.iter() {
                 let c = c as usize;
                 for &i in &self.entries[self.starts[c] as usize..self.starts[c + 1] as usize] {
