@@ -2,4 +2,5 @@
 
 pub mod files;
 pub mod gpu;
+pub mod js;
 pub mod random_scene;

@@ -8,6 +8,8 @@
 //! or SIGTERM exits with 130 or 143.
 
 pub mod bench;
+pub mod export;
+pub mod frames;
 pub mod info;
 pub mod load_args;
 pub mod obj_dump;
@@ -34,6 +36,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Render a scene headless to PNG frames (and a GIF).
     Render(render_cmd::RenderArgs),
+    /// Export the animation as glTF 2.0 (.glb, or .gltf plus .bin) for Blender,
+    /// three.js and game engines.
+    Export(export::ExportArgs),
     /// Open the interactive viewer.
     View(ViewArgs),
     /// Measure CPU and GPU fragment-steps per second on a synthetic scene.
@@ -84,6 +89,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Render(a) => render_cmd::run(a),
+        Command::Export(a) => export::run(a),
         Command::View(a) => exploder_viewer::run(exploder_viewer::ViewOptions {
             scene: a.scene.clone(),
             exit_after_frames: a.exit_after_frames,
@@ -99,6 +105,13 @@ pub fn main() -> ExitCode {
             if let Some(i) = e.downcast_ref::<render_cmd::Interrupted>() {
                 eprintln!("exploder: {i}");
                 return ExitCode::from(i.exit_code());
+            }
+            if let Some(code) = e
+                .downcast_ref::<export::ExportError>()
+                .and_then(|x| x.signal_exit_code())
+            {
+                eprintln!("exploder: {e}");
+                return ExitCode::from(code);
             }
             eprintln!("error: {}", error_chain(&e));
             if is_user_error(&e) {
@@ -129,5 +142,9 @@ fn is_user_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.downcast_ref::<exploder_sim::SimError>().is_some()
             || c.downcast_ref::<usage::UsageError>().is_some()
+            || matches!(
+                c.downcast_ref::<export::ExportError>(),
+                Some(export::ExportError::TooLarge { .. })
+            )
     })
 }

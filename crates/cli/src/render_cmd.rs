@@ -164,7 +164,7 @@ fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
 }
 
 /// The frame loop's error, with the overwrite refusal as a usage error (exit code 2).
-fn loop_error(e: FrameLoopError) -> anyhow::Error {
+pub(crate) fn loop_error(e: FrameLoopError) -> anyhow::Error {
     match e {
         FrameLoopError::Exists { .. } => {
             UsageError(format!("{e}; pass --overwrite to replace it")).into()

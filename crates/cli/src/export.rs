@@ -1,0 +1,271 @@
+//! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per
+//! fragment with its triangle in its rest frame and LINEAR translation (and, with
+//! SPEC §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
+//! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
+//!
+//! The document is built and its size checked against `--max-size` before anything
+//! is simulated; the outputs are opened under temporary names first (an unwritable
+//! path fails at once) and renamed into place when complete.
+
+pub mod bin;
+pub mod document;
+pub mod files;
+pub mod layout;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use exploder_engine::{Engine, EngineKind};
+use exploder_gpu::GpuError;
+use exploder_render::frame_loop::{DEFAULT_MAX_FRAMES, Existing, Interrupt, check_frame_count};
+use exploder_sim::LoadedScene;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::frames::{FrameRangeArgs, fps, frame_count};
+use crate::usage::{UsageError, backend_choice};
+use bin::Bin;
+use document::Geometry;
+use files::{Outputs, Pending};
+use layout::{Layout, Shape, glb_len};
+
+/// The largest export written unless `--max-size` allows more, in MiB: the whole
+/// buffer is held in memory, a GLB cannot exceed 4 GiB (32-bit lengths), and
+/// three.js reads a file into one `ArrayBuffer`.
+pub const DEFAULT_MAX_SIZE_MIB: u64 = 2048;
+
+/// Arguments of `exploder export`.
+#[derive(clap::Args, Debug)]
+pub struct ExportArgs {
+    /// Scene file (.toml).
+    pub scene: PathBuf,
+    /// Output file: .glb (default out/<scene file stem>.glb), or .gltf with --gltf.
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write JSON (FILE.gltf) plus its buffer (FILE.bin) instead of one .glb.
+    #[arg(long)]
+    pub gltf: bool,
+    /// Number of frames in the run (frame k at time k / fps).
+    #[arg(long, value_name = "N", conflicts_with = "duration")]
+    pub frames: Option<u64>,
+    /// Seconds of the run: frames 0 ..= duration · fps (default: the scene's duration).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f32>,
+    /// Keys per second (default: the scene's fps; the simulation keeps its step).
+    #[arg(long, value_name = "F")]
+    pub fps: Option<f32>,
+    /// Which frames of the run to export (their times stay k / fps).
+    #[command(flatten)]
+    pub range: FrameRangeArgs,
+    /// Which engine runs the simulation.
+    #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
+    pub engine: EngineKind,
+    /// Replace the output files if they exist.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Refuse an export larger than this many MiB.
+    #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_SIZE_MIB)]
+    pub max_size: u64,
+    /// Refuse to start a run of more frames than this.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
+    pub max_frames: u64,
+    /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
+    #[arg(long)]
+    pub backend: Option<String>,
+    /// How meshes are read (`--allow-outside-paths`).
+    #[command(flatten)]
+    pub load: crate::load_args::LoadArgs,
+}
+
+/// Why an export failed (besides bad input, which is a [`UsageError`] or the
+/// scene's `SimError`).
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// The export would be larger than the limit.
+    #[error(
+        "the export would be {} MiB ({fragments} fragments × {frames} frames), more than \
+         --max-size {limit_mib} MiB; pass --max-size {} (or more), or export fewer frames \
+         (--frames, --fps, --start-frame/--end-frame)",
+        bytes.div_ceil(1 << 20), bytes.div_ceil(1 << 20)
+    )]
+    TooLarge {
+        /// Bytes the export would have.
+        bytes: u64,
+        /// The limit in MiB.
+        limit_mib: u64,
+        /// Fragments.
+        fragments: u64,
+        /// Frames.
+        frames: u64,
+    },
+    /// An output cannot be written.
+    #[error("{}: cannot write: {reason}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+    /// The glTF JSON could not be serialised.
+    #[error("cannot serialise the glTF document: {0}")]
+    Json(String),
+    /// The simulation failed.
+    #[error(transparent)]
+    Engine(#[from] GpuError),
+    /// Stopped by SIGINT or SIGTERM before anything was written.
+    #[error("stopped by {}: nothing written", Interrupt::name(*.0))]
+    Stopped(i32),
+}
+
+impl ExportError {
+    /// The exit code of a stopped export (130, 143), else `None`.
+    pub fn signal_exit_code(&self) -> Option<u8> {
+        match self {
+            ExportError::Stopped(s) => Some(Interrupt::exit_code(*s)),
+            _ => None,
+        }
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
+    let loaded = LoadedScene::load(&args.scene)?;
+    let fps = fps(args.fps, &loaded.scene)?;
+    let total = frame_count(args.frames, args.duration, fps, &loaded.scene)?;
+    check_frame_count(total, args.max_frames).map_err(|e| {
+        UsageError(format!(
+            "{e}; pass --max-frames {total} (or more) to export them"
+        ))
+    })?;
+    let range = args.range.resolve(total)?;
+    let outputs = Outputs::new(args.out.as_deref(), &args.scene, args.gltf)?;
+    let existing = match args.overwrite {
+        true => Existing::Replace,
+        false => Existing::Refuse,
+    };
+    outputs
+        .check(existing)
+        .map_err(crate::render_cmd::loop_error)?;
+    let built = loaded.build_with(&args.load.options())?;
+    let frags = &built.simulation.fragments;
+    let geometry = Geometry::of(frags);
+    let shape = Shape {
+        fragments: frags.len() as u64,
+        frames: range.end - range.start,
+        rotation: frags.rotates(),
+        corners: geometry.kinds(),
+    };
+    let times: Vec<f32> = range.clone().map(|k| k as f32 / fps).collect();
+    let layout = Layout::new(shape).ok_or_else(|| too_large(u64::MAX, args, shape))?;
+    let root = document::build(&geometry, &layout, &times, outputs.bin_uri());
+    let json = root
+        .to_vec()
+        .map_err(|e| ExportError::Json(e.to_string()))?;
+    let bytes = match args.gltf {
+        true => json.len() as u64 + layout.len,
+        false => glb_len(json.len() as u64, layout.len),
+    };
+    if bytes > args.max_size.saturating_mul(1 << 20) {
+        return Err(too_large(bytes, args, shape).into());
+    }
+    let pending: Vec<Pending> = outputs
+        .all()
+        .map(Pending::create)
+        .collect::<Result<_, _>>()?;
+    let mut engine = Engine::new(
+        args.engine,
+        backend_choice(args.backend.as_deref())?,
+        &built.simulation,
+    )?;
+    let mut bin = Bin::new(layout, &geometry, &times);
+    let bar = progress_bar(range.end);
+    for k in 0..range.end {
+        if let Some(s) = interrupt.signal() {
+            bar.finish_and_clear();
+            return Err(ExportError::Stopped(s).into());
+        }
+        engine
+            .advance_to_step(loaded.scene.steps_until(k as f32 / fps))
+            .map_err(ExportError::from)?;
+        if range.contains(&k) {
+            let sim = engine.download().map_err(ExportError::from)?;
+            bin.record(k - range.start, &sim.fragments);
+        }
+        bar.set_position(k + 1);
+    }
+    bar.finish_and_clear();
+    write(pending, &json, &bin.bytes)?;
+    println!(
+        "exported    {} fragments × {} frames (frames {}..={}, t = {} … {} s) to {}{}",
+        shape.fragments,
+        shape.frames,
+        range.start,
+        range.end - 1,
+        times[0],
+        times[times.len() - 1],
+        outputs.main.display(),
+        outputs
+            .bin
+            .as_ref()
+            .map_or(String::new(), |b| format!(" and {}", b.display())),
+    );
+    println!(
+        "size        {:.1} MiB{}",
+        bytes as f64 / (1u64 << 20) as f64,
+        if shape.rotation {
+            " (translation and rotation keys)"
+        } else {
+            " (translation keys)"
+        }
+    );
+    println!("engine      {}", engine.name());
+    println!("wall time   {:.2} s", start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+fn too_large(bytes: u64, args: &ExportArgs, shape: Shape) -> ExportError {
+    ExportError::TooLarge {
+        bytes,
+        limit_mib: args.max_size,
+        fragments: shape.fragments,
+        frames: shape.frames,
+    }
+}
+
+/// Writes the files: a GLB (`pending` is one file), or the `.gltf` and its `.bin`.
+fn write(pending: Vec<Pending>, json: &[u8], bin: &[u8]) -> Result<(), ExportError> {
+    let mut files = pending.into_iter();
+    let (Some(main), bin_file) = (files.next(), files.next()) else {
+        return Ok(());
+    };
+    match bin_file {
+        Some(b) => {
+            b.commit(|w| std::io::Write::write_all(w, bin).map_err(|e| e.to_string()))?;
+            main.commit(|w| std::io::Write::write_all(w, json).map_err(|e| e.to_string()))
+        }
+        None => main.commit(|w| {
+            let glb = gltf::binary::Glb {
+                header: gltf::binary::Header {
+                    magic: *b"glTF",
+                    version: 2,
+                    length: glb_len(json.len() as u64, bin.len() as u64) as u32,
+                },
+                json: json.into(),
+                bin: Some(bin.into()),
+            };
+            glb.to_writer(w).map_err(|e| e.to_string())
+        }),
+    }
+}
+
+fn progress_bar(frames: u64) -> ProgressBar {
+    let bar = ProgressBar::new(frames);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:40.cyan/blue} {pos}/{len} frames simulated  {per_sec}  ETA {eta}  {elapsed_precise}",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}

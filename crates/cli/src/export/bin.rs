@@ -1,0 +1,82 @@
+//! The binary buffer itself, filled in place: the key times and the rest geometry at
+//! once, then each sampled frame's poses into every fragment's tracks.
+
+use exploder_sim::Fragments;
+use rayon::prelude::*;
+
+use super::document::Geometry;
+use super::layout::Layout;
+
+/// The buffer of an export, `layout.len` bytes, little-endian f32.
+pub struct Bin {
+    /// The bytes, laid out as [`Bin::layout`].
+    pub bytes: Vec<u8>,
+    /// Where each region is.
+    pub layout: Layout,
+}
+
+/// Writes `values` as little-endian f32 from `at`.
+fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
+    for (j, v) in values.iter().enumerate() {
+        bytes[at + 4 * j..at + 4 * j + 4].copy_from_slice(&v.to_le_bytes());
+    }
+}
+
+impl Bin {
+    /// The buffer with its times and geometry written and every pose zero.
+    /// `layout.len` must fit in memory (the size limit is checked before).
+    pub fn new(layout: Layout, geometry: &Geometry, times: &[f32]) -> Bin {
+        let mut bytes = vec![0u8; layout.len as usize];
+        put(&mut bytes, layout.times.start as usize, times);
+        // Fragment `i`'s `n` floats of a per-corner region.
+        let corners = |start: u64, i: usize, n: usize| start as usize + 4 * n * i;
+        for (i, c) in geometry.corners.iter().enumerate() {
+            let at = corners(layout.positions.start, i, 9);
+            put(&mut bytes, at, &c.map(|v| v.to_array()).concat());
+        }
+        if let (Some(r), Some(normals)) = (&layout.normals, &geometry.attributes.normals) {
+            for (i, c) in normals.iter().enumerate() {
+                put(
+                    &mut bytes,
+                    corners(r.start, i, 9),
+                    &c.map(|v| v.to_array()).concat(),
+                );
+            }
+        }
+        if let (Some(r), Some(uvs)) = (&layout.texcoords, &geometry.attributes.texcoords) {
+            for (i, c) in uvs.iter().enumerate() {
+                put(
+                    &mut bytes,
+                    corners(r.start, i, 6),
+                    &c.map(|v| v.to_array()).concat(),
+                );
+            }
+        }
+        Bin { bytes, layout }
+    }
+
+    /// Records the poses of `frags` as key `k`: the centroid `c_i = m_i + x_i` and,
+    /// with rotation, `q̂_i = q_i·(1/|q_i|)` as (x, y, z, w).
+    pub fn record(&mut self, k: u64, frags: &Fragments) {
+        let l = &self.layout;
+        let (k, n) = (k as usize, l.shape.fragments as usize);
+        let rest = &mut self.bytes[l.translations.start as usize..];
+        let (translations, rotations) =
+            rest.split_at_mut((l.translations.end - l.translations.start) as usize);
+        translations
+            .par_chunks_mut(l.translation_track() as usize)
+            .take(n)
+            .enumerate()
+            .for_each(|(i, track)| put(track, 12 * k, &frags.centroid(i).to_array()));
+        if l.rotations.is_some() {
+            rotations
+                .par_chunks_mut(l.rotation_track() as usize)
+                .take(n)
+                .enumerate()
+                .for_each(|(i, track)| {
+                    let q = frags.orientation(i);
+                    put(track, 16 * k, &(q * (1.0 / q.length())).to_array());
+                });
+        }
+    }
+}

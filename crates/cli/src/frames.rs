@@ -1,0 +1,108 @@
+//! Which frames a run covers, shared by `render` and `export`: the whole run's frame
+//! count (`--frames N | --duration S` at `--fps`) and the frames of it this call
+//! produces (`--start-frame A --end-frame B`, inclusive, numbered as in the file names).
+
+use std::ops::Range;
+
+use exploder_sim::Scene;
+
+use crate::usage::UsageError;
+
+/// The frame rate of the output: `--fps`, else the scene's.
+pub fn fps(arg: Option<f32>, scene: &Scene) -> Result<f32, UsageError> {
+    let fps = arg.unwrap_or(scene.simulation.fps);
+    if !fps.is_finite() || fps <= 0.0 {
+        return Err(UsageError(format!(
+            "--fps: must be a positive number, got {fps}"
+        )));
+    }
+    Ok(fps)
+}
+
+/// Frames of the whole run: `--frames N`, else `duration · fps + 1` (frame 0 at t = 0
+/// and the last at `duration`), the duration being `--duration` or the scene's.
+pub fn frame_count(
+    frames: Option<u64>,
+    duration: Option<f32>,
+    fps: f32,
+    scene: &Scene,
+) -> Result<u64, UsageError> {
+    match (frames, duration) {
+        (Some(0), _) => Err(UsageError("--frames: must be at least 1".into())),
+        (Some(n), _) => Ok(n),
+        (None, Some(d)) if !d.is_finite() || d < 0.0 => Err(UsageError(format!(
+            "--duration: must be a time ≥ 0 in seconds, got {d}"
+        ))),
+        (None, d) => {
+            Ok((d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1)
+        }
+    }
+}
+
+/// `--start-frame` and `--end-frame` (flattened into `render` and `export`).
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct FrameRangeArgs {
+    /// First frame to produce (default 0). The frames before it are simulated, not
+    /// drawn, so a chunk is byte for byte those frames of one whole run.
+    #[arg(long, value_name = "A")]
+    pub start_frame: Option<u64>,
+    /// Last frame to produce, inclusive (default: the run's last frame).
+    #[arg(long, value_name = "B")]
+    pub end_frame: Option<u64>,
+}
+
+impl FrameRangeArgs {
+    /// True when either flag was given.
+    pub fn is_set(&self) -> bool {
+        self.start_frame.is_some() || self.end_frame.is_some()
+    }
+
+    /// The frames to produce out of a run of `total` frames (`0..total` by default).
+    pub fn resolve(&self, total: u64) -> Result<Range<u64>, UsageError> {
+        let last = total.saturating_sub(1);
+        let start = self.start_frame.unwrap_or(0);
+        let end = self.end_frame.unwrap_or(last);
+        if end > last {
+            return Err(UsageError(format!(
+                "--end-frame: the run has frames 0 to {last} (--frames, --duration, --fps), got {end}"
+            )));
+        }
+        if start > end {
+            return Err(UsageError(format!(
+                "--start-frame: must be at most the end frame {end}, got {start}"
+            )));
+        }
+        Ok(start..end + 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    fn range(a: Option<u64>, b: Option<u64>) -> FrameRangeArgs {
+        FrameRangeArgs {
+            start_frame: a,
+            end_frame: b,
+        }
+    }
+
+    #[test]
+    fn ranges_are_inclusive_and_checked_against_the_run() {
+        assert_eq!(range(None, None).resolve(20).unwrap(), 0..20);
+        assert_eq!(range(Some(10), None).resolve(20).unwrap(), 10..20);
+        assert_eq!(range(None, Some(9)).resolve(20).unwrap(), 0..10);
+        assert_eq!(range(Some(19), Some(19)).resolve(20).unwrap(), 19..20);
+        let e = range(None, Some(20)).resolve(20).unwrap_err().to_string();
+        assert!(e.contains("frames 0 to 19") && e.contains("got 20"), "{e}");
+        let e = range(Some(5), Some(4)).resolve(20).unwrap_err().to_string();
+        assert!(
+            e.starts_with("--start-frame") && e.contains("end frame 4"),
+            "{e}"
+        );
+        let e = range(Some(20), None).resolve(20).unwrap_err().to_string();
+        assert!(e.starts_with("--start-frame"), "{e}");
+    }
+}

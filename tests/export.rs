@@ -1,0 +1,312 @@
+//! `exploder export` end to end, checked by real glTF clients: the Khronos validator
+//! (0 errors, 0 warnings) and three.js (GLTFLoader + AnimationMixer under node), whose
+//! world-space vertices must equal `exploder simulate --until t --dump-obj` within
+//! 1e-5 × the mesh's radius at frame times and, between frames, the LINEAR
+//! interpolation of the two frames' dumps. Both engines; node and its packages missing
+//! is a failure (see `exploder_tests::js`). Also the refusals: too large, unwritable,
+//! existing, wrong extension, bad frame range.
+#![allow(clippy::unwrap_used, missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use exploder_tests::files::listing;
+use exploder_tests::gpu::{gpu, repo_root};
+use exploder_tests::js::node;
+
+fn exploder(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(args)
+        .current_dir(repo_root())
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// Rigid debris (rotation, mass ∝ area, gravity, ground): 3674 fragments.
+fn debris() -> String {
+    repo_root()
+        .join("assets/scenes/debris.toml")
+        .display()
+        .to_string()
+}
+
+/// A paper-mode scene (translation only): the bunny's 3674 triangles, two bombs
+/// that go off within the first frames.
+fn paper_scene(dir: &Path) -> String {
+    let bunny = repo_root().join("assets/bunny.obj");
+    let path = dir.join("paper.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "[mesh]\npath = {:?}\nsubdivision = 1\n\n[simulation]\nfps = 60.0\nsubsteps = 4\n\
+             duration = 1.0\n\n[[bomb]]\nposition = [0.55, 0.1, -0.1]\nstart = 0.05\n\
+             duration = 0.3\na = 0.12\nb = 0.0\nc = 0.04\nexpansion = 3.0\n\n[[bomb]]\n\
+             position = [-0.45, -0.1, 0.2]\nstart = 0.1\nduration = 0.3\na = 0.12\nb = 0.0\n\
+             c = 0.04\nexpansion = 3.0\n",
+            bunny.display().to_string()
+        ),
+    )
+    .unwrap();
+    path.display().to_string()
+}
+
+fn export(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
+    let out = out.display().to_string();
+    let mut args = vec!["export", scene, "-o", &out, "--engine", engine];
+    args.extend_from_slice(extra);
+    exploder(&args)
+}
+
+fn exported(scene: &str, out: &Path, engine: &str, extra: &[&str]) {
+    let o = export(scene, out, engine, extra);
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+/// Frame `k`'s time, as the exporter and `simulate --until` compute it (60 fps).
+fn frame_time(k: u32) -> f32 {
+    k as f32 / 60.0
+}
+
+/// `simulate --until t --dump-obj` into `dir`; the dump's path.
+fn dump(scene: &str, engine: &str, t: f32, dir: &Path) -> PathBuf {
+    let path = dir.join(format!("{engine}-{t}.obj"));
+    let p = path.display().to_string();
+    let o = exploder(&[
+        "simulate",
+        scene,
+        "--engine",
+        engine,
+        "--until",
+        &t.to_string(),
+        "--dump-obj",
+        &p,
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    path
+}
+
+/// Runs three_check.mjs on `glb` with `checks` (JSON values); its output and status.
+fn three_check(glb: &Path, rest: &Path, checks: Vec<serde_json::Value>, dir: &Path) -> Output {
+    let spec = dir.join("checks.json");
+    let json = serde_json::json!({
+        "rest": rest.display().to_string(),
+        "tolerance": 1e-5,
+        "checks": checks,
+    });
+    std::fs::write(&spec, json.to_string()).unwrap();
+    node("three_check.mjs", &[glb, &spec])
+}
+
+fn at_frame(t: f32, obj: &Path) -> serde_json::Value {
+    serde_json::json!({"t": t as f64, "obj": obj.display().to_string()})
+}
+
+fn between(k: u32, alpha: f64, a: &Path, b: &Path) -> serde_json::Value {
+    let (t0, t1) = (frame_time(k) as f64, frame_time(k + 1) as f64);
+    serde_json::json!({
+        "t": t0 + alpha * (t1 - t0),
+        "alpha": alpha,
+        "between": [a.display().to_string(), b.display().to_string()],
+    })
+}
+
+/// Exports 40 frames of `scene` on `engine` and has three.js play them: at frames 0,
+/// 20, 21 and 39, between 20 and 21, and past the end (clamped at the last frame).
+fn three_js_matches_the_simulation(scene: &str, engine: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("x.glb");
+    exported(scene, &glb, engine, &["--frames", "40"]);
+    let obj = |k| dump(scene, engine, frame_time(k), tmp.path());
+    let (f0, f20, f21, f39) = (obj(0), obj(20), obj(21), obj(39));
+    let checks = vec![
+        at_frame(0.0, &f0),
+        at_frame(frame_time(20), &f20),
+        between(20, 0.25, &f20, &f21),
+        between(20, 0.7, &f20, &f21),
+        at_frame(frame_time(21), &f21),
+        at_frame(frame_time(39), &f39),
+        at_frame(10.0, &f39),
+    ];
+    let o = three_check(&glb, &f0, checks, tmp.path());
+    assert!(o.status.success(), "{engine}: {}", text(&o));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["fragments"], 3674, "{report}");
+    // The check can fail: between frames the state is not frame 20's.
+    let o = three_check(
+        &glb,
+        &f0,
+        vec![serde_json::json!({
+            "t": (frame_time(20) as f64 + frame_time(21) as f64) / 2.0,
+            "obj": f20.display().to_string()
+        })],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+}
+
+#[test]
+fn three_js_plays_the_rigid_debris_as_the_cpu_engine_simulates_it() {
+    three_js_matches_the_simulation(&debris(), "cpu");
+}
+
+#[test]
+fn three_js_plays_a_paper_mode_scene_as_the_cpu_engine_simulates_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    three_js_matches_the_simulation(&paper_scene(tmp.path()), "cpu");
+}
+
+#[test]
+fn three_js_plays_the_rigid_debris_as_the_gpu_engine_simulates_it() {
+    let Some(_gpu) = gpu() else { return };
+    three_js_matches_the_simulation(&debris(), "gpu");
+}
+
+#[test]
+fn exports_of_both_engines_pass_the_khronos_validator() {
+    let tmp = tempfile::tempdir().unwrap();
+    let paper = paper_scene(tmp.path());
+    let mut files = vec![
+        tmp.path().join("debris-cpu.glb"),
+        tmp.path().join("paper-cpu.gltf"),
+    ];
+    exported(&debris(), &files[0], "cpu", &["--frames", "12"]);
+    exported(&paper, &files[1], "cpu", &["--frames", "12", "--gltf"]);
+    let gpu = gpu();
+    if gpu.is_some() {
+        files.push(tmp.path().join("debris-gpu.glb"));
+        files.push(tmp.path().join("paper-gpu.gltf"));
+        exported(&debris(), &files[2], "gpu", &["--frames", "12"]);
+        exported(&paper, &files[3], "gpu", &["--frames", "12", "--gltf"]);
+    }
+    drop(gpu);
+    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let o = node("validate.mjs", &paths);
+    assert!(o.status.success(), "{}", text(&o));
+    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(reports.len(), files.len(), "{}", text(&o));
+    for r in &reports {
+        assert_eq!(
+            (&r["errors"], &r["warnings"]),
+            (&0.into(), &0.into()),
+            "{r}"
+        );
+    }
+    // The .gltf names its buffer beside it; nothing else is left in the folder.
+    let names = listing(tmp.path());
+    assert!(names.contains(&"paper-cpu.bin".to_string()), "{names:?}");
+    assert!(!names.iter().any(|n| n.contains(".tmp-")), "{names:?}");
+}
+
+#[test]
+fn a_chunk_of_frames_keeps_its_times_and_the_whole_runs_states() {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("chunk.glb");
+    let o = export(
+        &debris(),
+        &glb,
+        "cpu",
+        &["--frames", "30", "--start-frame", "20", "--end-frame", "29"],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("× 10 frames (frames 20..=29"),
+        "{}",
+        text(&o)
+    );
+    let rest = dump(&debris(), "cpu", 0.0, tmp.path());
+    let f20 = dump(&debris(), "cpu", frame_time(20), tmp.path());
+    let f25 = dump(&debris(), "cpu", frame_time(25), tmp.path());
+    let checks = vec![
+        at_frame(frame_time(20), &f20),
+        at_frame(frame_time(25), &f25),
+    ];
+    let o = three_check(&glb, &rest, checks, tmp.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let o = node("validate.mjs", &[&glb]);
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+fn assert_user_error(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", text(o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with("error: ") && err.contains(needle),
+        "{}",
+        text(o)
+    );
+}
+
+#[test]
+fn exports_that_cannot_or_must_not_be_written_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("x.glb");
+    // 3674 fragments × 60 frames × 28 bytes ≈ 5.9 MiB of keys, plus the document.
+    let o = export(
+        &debris(),
+        &glb,
+        "cpu",
+        &["--frames", "60", "--max-size", "1"],
+    );
+    assert_user_error(&o, "more than --max-size 1 MiB; pass --max-size");
+    assert_eq!(listing(tmp.path()), Vec::<String>::new());
+    // An output whose folder is a file cannot be written: a write error (exit 1),
+    // reported before anything is simulated, naming the file.
+    std::fs::write(tmp.path().join("file"), b"not a folder").unwrap();
+    let bad = tmp.path().join("file/x.glb");
+    let o = export(&debris(), &bad, "cpu", &["--frames", "2"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with(&format!("error: {}: cannot write", bad.display())),
+        "{}",
+        text(&o)
+    );
+    assert_eq!(listing(tmp.path()), ["file"]);
+    // An existing output is kept unless --overwrite.
+    std::fs::write(&glb, b"mine").unwrap();
+    let o = export(&debris(), &glb, "cpu", &["--frames", "2"]);
+    assert_user_error(&o, "x.glb: already exists; pass --overwrite to replace it");
+    assert_eq!(std::fs::read(&glb).unwrap(), b"mine");
+    exported(&debris(), &glb, "cpu", &["--frames", "2", "--overwrite"]);
+    assert_eq!(&std::fs::read(&glb).unwrap()[..4], b"glTF");
+    assert_eq!(listing(tmp.path()), ["file", "x.glb"]);
+    let gltf = tmp.path().join("x.gltf").display().to_string();
+    let cases: [(&[&str], &str); 4] = [
+        (&["-o", &gltf], "must end in .glb (pass --gltf"),
+        (
+            &["--frames", "10", "--end-frame", "10"],
+            "--end-frame: the run has frames 0 to 9",
+        ),
+        (
+            &["--start-frame", "5", "--end-frame", "4"],
+            "--start-frame: must be at most",
+        ),
+        (&["--fps", "0"], "--fps: must be a positive number"),
+    ];
+    let never = tmp.path().join("never.glb").display().to_string();
+    for (args, needle) in cases {
+        let mut a = vec!["export", debris_str(), "--engine", "cpu"];
+        a.extend_from_slice(args);
+        if !args.contains(&"-o") {
+            a.extend_from_slice(&["-o", &never]);
+        }
+        assert_user_error(&exploder(&a), needle);
+    }
+}
+
+fn debris_str() -> &'static str {
+    static S: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    S.get_or_init(debris)
+}

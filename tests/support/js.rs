@@ -1,0 +1,39 @@
+//! The JavaScript clients of the export tests (`tests/js/`: the Khronos glTF validator
+//! and three.js under node). Missing node or packages fail the test, never skip it:
+//! CI installs them (`.ci/run`), and locally `npm ci` in `tests/js` does.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use crate::gpu::repo_root;
+
+/// `tests/js`, after checking that node and its packages are there (panics with how
+/// to install them otherwise).
+pub fn js_dir() -> PathBuf {
+    let dir = repo_root().join("tests/js");
+    let node = Command::new("node").arg("--version").output();
+    assert!(
+        node.as_ref().is_ok_and(|o| o.status.success()),
+        "node is missing ({node:?}): install nodejs and npm (Debian: apt-get install nodejs npm), \
+         then run `npm ci` in tests/js"
+    );
+    for package in ["three", "gltf-validator"] {
+        assert!(
+            dir.join("node_modules").join(package).is_dir(),
+            "the npm package {package} is missing: run `npm ci` in {}",
+            dir.display()
+        );
+    }
+    dir
+}
+
+/// Runs `node SCRIPT ARGS…` in `tests/js`.
+pub fn node(script: &str, args: &[&Path]) -> Output {
+    let dir = js_dir();
+    Command::new("node")
+        .arg(dir.join(script))
+        .args(args)
+        .current_dir(&dir)
+        .output()
+        .expect("node runs")
+}
