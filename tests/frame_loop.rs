@@ -44,6 +44,7 @@ fn setup(dir: &Path, frames: u64) -> (Engine, FrameJob) {
     let job = FrameJob {
         dir: dir.to_owned(),
         frames,
+        first: 0,
         fps: 20.0,
         view: View::for_scene(&loaded.scene, built.mesh.bounds(), 1.5),
         scene: loaded.scene,

@@ -64,9 +64,13 @@ pub struct RenderArgs {
     /// them. The result is the same bytes as one uninterrupted run.
     #[arg(long)]
     pub resume: bool,
-    /// Refuse to start a run of more frames than this.
+    /// Refuse to start a run of more frames than this (the whole run's, also when
+    /// rendering a chunk of it).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
     pub max_frames: u64,
+    /// Which frames of the run to render (a render farm's chunk; no --gif).
+    #[command(flatten)]
+    pub range: crate::frames::FrameRangeArgs,
     /// Print where the time went: simulate, render, readback, encode.
     #[arg(long)]
     pub profile: bool,
@@ -108,36 +112,38 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), UsageError> {
 /// What to render: resolved from the arguments and the scene.
 struct Plan {
     dir: PathBuf,
-    frames: u64,
+    /// The frames this call renders (of a run of `--frames`/`--duration`).
+    range: std::ops::Range<u64>,
     fps: f32,
     width: u32,
     height: u32,
 }
 
+impl Plan {
+    /// Frames this call renders.
+    fn count(&self) -> u64 {
+        self.range.end - self.range.start
+    }
+}
+
 fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
     let scene = &loaded.scene;
-    let fps = args.fps.unwrap_or(scene.simulation.fps);
-    if !fps.is_finite() || fps <= 0.0 {
-        return Err(UsageError(format!("--fps: must be a positive number, got {fps}")).into());
-    }
-    let frames = match (args.frames, args.duration) {
-        (Some(0), _) => return Err(UsageError("--frames: must be at least 1".into()).into()),
-        (Some(n), _) => n,
-        (None, Some(d)) if !d.is_finite() || d < 0.0 => {
-            return Err(UsageError(format!(
-                "--duration: must be a time ≥ 0 in seconds, got {d}"
-            ))
-            .into());
-        }
-        (None, d) => {
-            (d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1
-        }
-    };
+    let fps = crate::frames::fps(args.fps, scene)?;
+    let frames = crate::frames::frame_count(args.frames, args.duration, fps, scene)?;
     check_frame_count(frames, args.max_frames).map_err(|e| {
         UsageError(format!(
             "{e}; pass --max-frames {frames} (or more) to render them"
         ))
     })?;
+    let range = args.range.resolve(frames)?;
+    if args.range.is_set() && args.gif.is_some() {
+        return Err(UsageError(
+            "--gif: a GIF needs the whole run, not a chunk of frames (--start-frame, \
+             --end-frame); make it from the whole run's frames"
+                .into(),
+        )
+        .into());
+    }
     let render = scene.render.clone().unwrap_or_default();
     let (width, height) = match &args.size {
         Some(s) => parse_size(s)?,
@@ -156,7 +162,7 @@ fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
     };
     Ok(Plan {
         dir,
-        frames,
+        range,
         fps,
         width,
         height,
@@ -246,20 +252,26 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let loaded = LoadedScene::load(&args.scene)?;
     let plan = plan(args, &loaded)?;
     // Refused before the mesh is built (the frame loop checks again before it renders).
-    check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), existing(args))
-        .map_err(loop_error)?;
+    check_outputs(
+        &plan.dir,
+        plan.range.clone(),
+        args.gif.as_deref(),
+        existing(args),
+    )
+    .map_err(loop_error)?;
     let built = loaded.build_with(&args.load.options())?;
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,
     );
     let mut engine = Engine::with_context(select_context(args.engine, &ctx), &built.simulation)?;
-    if let Some(i) = stopped(0, 0, plan.frames, &plan.dir) {
+    if let Some(i) = stopped(0, 0, plan.count(), &plan.dir) {
         return Err(i.into());
     }
     let job = FrameJob {
         dir: plan.dir.clone(),
-        frames: plan.frames,
+        frames: plan.range.end,
+        first: plan.range.start,
         fps: plan.fps,
         scene: loaded.scene.clone(),
         size: (plan.width, plan.height),
@@ -277,12 +289,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         max_frames: args.max_frames,
         profile: args.profile,
     };
-    let mut bar = Bar(progress_bar(plan.frames), interrupt.clone());
+    let mut bar = Bar(progress_bar(plan.count()), interrupt.clone());
     let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
     bar.0.finish_and_clear();
     let rendered = rendered.map_err(loop_error)?;
     if rendered.cancelled
-        && let Some(i) = stopped(rendered.frames, rendered.kept, plan.frames, &plan.dir)
+        && let Some(i) = stopped(rendered.frames, rendered.kept, plan.count(), &plan.dir)
     {
         // Leave now: dropping the device would first wait for the frames still
         // rendering on it, which nobody will read. The files are all closed.
@@ -337,11 +349,11 @@ fn print_summary(
     );
     println!(
         "wall time   {secs:.2} s ({:.1} frames/s; setup {:.2} s before)",
-        plan.frames as f64 / secs.max(1e-9),
+        plan.count() as f64 / secs.max(1e-9),
         setup.as_secs_f64()
     );
     if args.profile {
-        print_profile(r, plan.frames);
+        print_profile(r, plan.count());
     }
 }
 

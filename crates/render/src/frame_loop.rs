@@ -38,8 +38,12 @@ const READBACK_SLOTS: usize = 3;
 pub struct FrameJob {
     /// Folder of the frames (created if missing).
     pub dir: PathBuf,
-    /// Frames to render; frame `k` is at time `k / fps`.
+    /// Frames of the run: `first..frames` are rendered; frame `k` is at time `k / fps`.
     pub frames: u64,
+    /// The first frame rendered (0 for a whole run). The frames before it are simulated
+    /// exactly as in a whole run, not drawn, so a chunk is byte for byte the frames of
+    /// one whole run. A GIF needs the whole run (`first = 0`).
+    pub first: u64,
     /// Frames per second of the output (the simulation keeps the scene's step).
     pub fps: f32,
     /// The scene: its step count at a time, its bomb colours.
@@ -130,7 +134,7 @@ pub fn render_frames(
     check_frame_count(job.frames, job.max_frames)?;
     check_outputs(
         &job.dir,
-        job.frames,
+        job.first..job.frames,
         job.gif.as_ref().map(|g| g.path.as_path()),
         job.existing,
     )?;
@@ -239,10 +243,16 @@ impl Frames<'_> {
         sink: &mut FrameSink,
     ) -> Result<bool, FrameLoopError> {
         let mut in_flight = InFlight::new();
+        let total = self.job.frames - self.job.first.min(self.job.frames);
         self.simulate(engine, 0)?;
         for k in 0..self.job.frames {
             if self.progress.cancelled() {
                 return Ok(true);
+            }
+            if k < self.job.first {
+                // Before the chunk: simulated through, frame by frame as a whole run.
+                self.simulate(engine, k + 1)?;
+                continue;
             }
             match self.kept_frame(k) {
                 Some(image) => {
@@ -253,7 +263,7 @@ impl Frames<'_> {
                     }
                     self.kept += 1;
                     self.done += 1;
-                    self.progress.frame_done(self.done, self.job.frames);
+                    self.progress.frame_done(self.done, total);
                 }
                 None => {
                     let pending = self.submit(engine, off, source, sink, &mut in_flight)?;
@@ -356,7 +366,8 @@ impl Frames<'_> {
         self.prof.readback += t.elapsed();
         sink.push(j, self.job.dir.join(frame_file_name(j)), image)?;
         self.done += 1;
-        self.progress.frame_done(self.done, self.job.frames);
+        let total = self.job.frames - self.job.first.min(self.job.frames);
+        self.progress.frame_done(self.done, total);
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! so rendering runs ahead by a few frames at most) and, optionally, a GIF assembled
 //! on its own thread. Every file is written atomically (see [`crate::output`]).
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, SyncSender};
@@ -19,8 +20,8 @@ pub fn frame_file_name(k: u64) -> String {
 }
 
 /// The frames (and GIF) of a run that already exist: what `--overwrite` would replace.
-pub fn existing_outputs(dir: &Path, frames: u64, gif: Option<&Path>) -> Vec<PathBuf> {
-    let mut out: Vec<PathBuf> = (0..frames)
+pub fn existing_outputs(dir: &Path, frames: Range<u64>, gif: Option<&Path>) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = frames
         .map(|k| dir.join(frame_file_name(k)))
         .filter(|p| p.symlink_metadata().is_ok())
         .collect();

@@ -231,6 +231,7 @@ fn export(
     let job = FrameJob {
         dir: spec.dir,
         frames: spec.frames,
+        first: 0,
         fps: spec.scene.simulation.fps,
         scene: spec.scene,
         size: (spec.size[0], spec.size[1]),

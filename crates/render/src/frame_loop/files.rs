@@ -4,6 +4,7 @@
 //! any of its outputs that already exist unless told to ([`Existing`]), and to start
 //! more than [`DEFAULT_MAX_FRAMES`] frames unless allowed, before anything renders.
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use exploder_gpu::GpuError;
@@ -84,10 +85,10 @@ pub fn check_frame_count(frames: u64, max: u64) -> Result<(), FrameLoopError> {
 }
 
 /// The overwrite rule: with [`Existing::Refuse`], an error naming the first of the
-/// `frames` frames in `dir` (and the GIF) that already exists.
+/// frames numbered `frames` in `dir` (and the GIF) that already exists.
 pub fn check_outputs(
     dir: &Path,
-    frames: u64,
+    frames: Range<u64>,
     gif: Option<&Path>,
     existing: Existing,
 ) -> Result<(), FrameLoopError> {
@@ -169,14 +170,14 @@ mod tests {
     fn existing_frames_are_refused_unless_overwriting() {
         let dir = tempdir("overwrite");
         assert!(
-            check_outputs(&dir, 3, None, Existing::Refuse).is_ok(),
+            check_outputs(&dir, 0..3, None, Existing::Refuse).is_ok(),
             "empty folder"
         );
         std::fs::write(dir.join("frame_00002.png"), b"x").unwrap();
         std::fs::write(dir.join("frame_00001.png"), b"x").unwrap();
         std::fs::write(dir.join("frame_00009.png"), b"x").unwrap();
         std::fs::write(dir.join("notes.txt"), b"x").unwrap();
-        let e = check_outputs(&dir, 3, None, Existing::Refuse).unwrap_err();
+        let e = check_outputs(&dir, 0..3, None, Existing::Refuse).unwrap_err();
         match &e {
             FrameLoopError::Exists { first, more } => {
                 assert_eq!(first, &dir.join("frame_00001.png"));
@@ -189,15 +190,25 @@ mod tests {
             text.contains("frame_00001.png: already exists (and 1 more"),
             "{text}"
         );
-        assert!(check_outputs(&dir, 3, None, Existing::Replace).is_ok());
-        assert!(check_outputs(&dir, 3, None, Existing::Resume).is_ok());
         assert!(
-            check_outputs(&dir, 1, None, Existing::Refuse).is_ok(),
+            check_outputs(&dir, 3..5, None, Existing::Refuse).is_ok(),
+            "a chunk of frames 3 and 4"
+        );
+        match check_outputs(&dir, 2..3, None, Existing::Refuse).unwrap_err() {
+            FrameLoopError::Exists { first, more } => {
+                assert_eq!((first, more), (dir.join("frame_00002.png"), 0));
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(check_outputs(&dir, 0..3, None, Existing::Replace).is_ok());
+        assert!(check_outputs(&dir, 0..3, None, Existing::Resume).is_ok());
+        assert!(
+            check_outputs(&dir, 0..1, None, Existing::Refuse).is_ok(),
             "only frame 0"
         );
         let gif = dir.join("a.gif");
         std::fs::write(&gif, b"x").unwrap();
-        let e = check_outputs(&dir, 1, Some(&gif), Existing::Refuse).unwrap_err();
+        let e = check_outputs(&dir, 0..1, Some(&gif), Existing::Refuse).unwrap_err();
         assert!(e.to_string().starts_with(&gif.display().to_string()), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
