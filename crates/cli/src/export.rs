@@ -180,25 +180,15 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         &built.simulation,
     )?;
     let mut bin = Bin::new(layout, &geometry, &times);
-    let bar = progress_bar(range.end);
-    for k in 0..range.end {
-        if let Some(s) = interrupt.signal() {
-            bar.finish_and_clear();
-            return Err(ExportError::Stopped(s).into());
-        }
-        engine
-            .advance_to_step(loaded.scene.steps_until(k as f32 / fps))
-            .map_err(ExportError::from)?;
-        if range.contains(&k) {
-            let sim = engine.download().map_err(ExportError::from)?;
-            bin.record(k - range.start, &sim.fragments);
-        }
-        bar.set_position(k + 1);
-    }
-    bar.finish_and_clear();
+    let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
+    simulate(&mut engine, &mut bin, range.clone(), steps, &interrupt)?;
     write(pending, &json, &bin.bytes)?;
+    let extra = outputs
+        .bin
+        .as_ref()
+        .map_or(String::new(), |b| format!(" and {}", b.display()));
     println!(
-        "exported    {} fragments × {} frames (frames {}..={}, t = {} … {} s) to {}{}",
+        "exported    {} fragments × {} frames (frames {}..={}, t = {} … {} s) to {}{extra}",
         shape.fragments,
         shape.frames,
         range.start,
@@ -206,22 +196,42 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         times[0],
         times[times.len() - 1],
         outputs.main.display(),
-        outputs
-            .bin
-            .as_ref()
-            .map_or(String::new(), |b| format!(" and {}", b.display())),
     );
+    let keys = match shape.rotation {
+        true => "translation and rotation keys",
+        false => "translation keys",
+    };
     println!(
-        "size        {:.1} MiB{}",
-        bytes as f64 / (1u64 << 20) as f64,
-        if shape.rotation {
-            " (translation and rotation keys)"
-        } else {
-            " (translation keys)"
-        }
+        "size        {:.1} MiB ({keys})",
+        bytes as f64 / (1u64 << 20) as f64
     );
     println!("engine      {}", engine.name());
     println!("wall time   {:.2} s", start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// Advances `engine` frame by frame (frame `k` at step `steps(k)`, as `render` does)
+/// up to the end of `range`, recording the frames in `range` into `bin`.
+fn simulate(
+    engine: &mut Engine,
+    bin: &mut Bin,
+    range: std::ops::Range<u64>,
+    steps: impl Fn(u64) -> u64,
+    interrupt: &Interrupt,
+) -> Result<(), ExportError> {
+    let bar = progress_bar(range.end);
+    for k in 0..range.end {
+        if let Some(s) = interrupt.signal() {
+            bar.finish_and_clear();
+            return Err(ExportError::Stopped(s));
+        }
+        engine.advance_to_step(steps(k))?;
+        if range.contains(&k) {
+            bin.record(k - range.start, &engine.download()?.fragments);
+        }
+        bar.set_position(k + 1);
+    }
+    bar.finish_and_clear();
     Ok(())
 }
 
