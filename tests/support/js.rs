@@ -1,9 +1,12 @@
 //! The JavaScript clients of the export tests (`tests/js/`: the Khronos glTF validator
 //! and three.js under node). Missing node or packages fail the test, never skip it:
-//! CI installs them (`.ci/run`), and locally `npm ci` in `tests/js` does.
+//! CI installs them (`.ci/run`); when only the packages are missing the tests run
+//! `npm ci` in `tests/js` once themselves, so `cargo test --workspace` needs just node
+//! and npm.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 use crate::gpu::repo_root;
 
@@ -17,6 +20,20 @@ pub fn js_dir() -> PathBuf {
         "node is missing ({node:?}): install nodejs and npm (Debian: apt-get install nodejs npm), \
          then run `npm ci` in tests/js"
     );
+    static INSTALLED: OnceLock<()> = OnceLock::new();
+    INSTALLED.get_or_init(|| {
+        if !dir.join("node_modules").is_dir() {
+            let npm = Command::new("npm")
+                .args(["ci", "--no-audit", "--no-fund"])
+                .current_dir(&dir)
+                .output();
+            assert!(
+                npm.as_ref().is_ok_and(|o| o.status.success()),
+                "`npm ci` in {} failed: {npm:?}",
+                dir.display()
+            );
+        }
+    });
     for package in ["three", "gltf-validator"] {
         assert!(
             dir.join("node_modules").join(package).is_dir(),
