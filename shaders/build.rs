@@ -102,6 +102,12 @@ fn main() {
         "render_fragments_spin",
         &["render", "rotation"],
     );
+    link("package::render::textured", "render_textured", &["render"]);
+    link(
+        "package::render::textured",
+        "render_textured_spin",
+        &["render", "rotation"],
+    );
     link("package::render::ground", "render_ground", &["render"]);
     link("package::render::spheres", "render_spheres", &["render"]);
     link("package::render::grid", "render_grid", &["render"]);

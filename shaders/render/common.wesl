@@ -37,6 +37,12 @@ fn shade(base: vec3<f32>, normal: vec3<f32>, world: vec3<f32>, specular: f32) ->
     if dot(n, v) < 0.0 {
         n = -n;
     }
+    return light(base, n, v, specular);
+}
+
+// The lighting of `shade` for a unit normal `n` already on the camera's side; `v` is the
+// unit direction toward the camera.
+fn light(base: vec3<f32>, n: vec3<f32>, v: vec3<f32>, specular: f32) -> vec3<f32> {
     let key_dot = dot(n, frame.key_light.xyz);
     let key = max(key_dot, 0.0) * frame.key_light.w;
     let fill = max(dot(n, frame.fill_light.xyz), 0.0) * frame.fill_light.w;

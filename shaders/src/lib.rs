@@ -81,6 +81,11 @@ pub mod render {
     /// `vs_fragments`, `fs_fragments` for rigid fragments (WESL feature `spin`): the
     /// chunk's spin blocks bound too, fragments drawn rotated (SPEC §5.3).
     pub const FRAGMENTS_SPIN: &str = linked!("render_fragments_spin");
+    /// `vs_textured`, `fs_textured`: fragments with the source's look (texture
+    /// coordinates, normals, materials of `exploder_sim::subdivide::Look`).
+    pub const TEXTURED: &str = linked!("render_textured");
+    /// `vs_textured`, `fs_textured` for rigid fragments (spin blocks bound, rotated).
+    pub const TEXTURED_SPIN: &str = linked!("render_textured_spin");
     /// `vs_ground`, `fs_ground`: the ground plane of SPEC §5.5.
     pub const GROUND: &str = linked!("render_ground");
     /// `vs_spheres`, `fs_spheres`, `fs_spheres_hidden`.
@@ -116,6 +121,8 @@ pub fn all() -> Vec<Linked> {
         plain("accel_probe", ACCEL_PROBE),
         plain("render_fragments", render::FRAGMENTS),
         plain("render_fragments_spin", render::FRAGMENTS_SPIN),
+        plain("render_textured", render::TEXTURED),
+        plain("render_textured_spin", render::TEXTURED_SPIN),
         plain("render_ground", render::GROUND),
         plain("render_spheres", render::SPHERES),
         plain("render_grid", render::GRID),

@@ -11,6 +11,13 @@ pub struct LoadArgs {
     pub allow_outside_paths: bool,
 }
 
+/// Prints what of the mesh's look could not be loaded, one `warning:` line each.
+pub fn print_warnings(report: &exploder_sim::LoadReport) {
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
 impl LoadArgs {
     /// The load options these flags ask for.
     pub fn options(&self) -> LoadOptions {

@@ -249,6 +249,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     check_outputs(&plan.dir, plan.frames, args.gif.as_deref(), existing(args))
         .map_err(loop_error)?;
     let built = loaded.build_with(&args.load.options())?;
+    crate::load_args::print_warnings(&built.report);
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,
@@ -268,7 +269,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             &loaded.scene,
             built.mesh.bounds(),
             plan.width as f32 / plan.height as f32,
-        ),
+        )
+        .with_look(built.look.clone()),
         gif: args
             .gif
             .as_ref()

@@ -45,6 +45,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .into());
     }
     let built = loaded.build_with(&args.load.options())?;
+    crate::load_args::print_warnings(&built.report);
     let steps = loaded.scene.steps_until(until);
     let mut engine = Engine::new(
         args.engine,

@@ -148,7 +148,7 @@ pub fn render_frames(
         job.view.clone(),
         READBACK_SLOTS,
     )?;
-    let source = match engine.gpu() {
+    let mut source = match engine.gpu() {
         Some((_, g)) => Source::Gpu(gpu_bindings(ctx, &off, g)),
         None => Source::Cpu(CpuFragments::new(
             &ctx.device,
@@ -156,6 +156,13 @@ pub fn render_frames(
             &engine.cpu().fragments,
         )),
     };
+    if let Some(look) = &job.view.look {
+        let (device, queue, look) = (&ctx.device, &ctx.queue, &look.0);
+        match &mut source {
+            Source::Gpu(b) => off.renderer.attach_look(device, queue, b, look),
+            Source::Cpu(c) => c.attach_look(device, queue, &off.renderer, look),
+        }
+    }
     let threads = std::thread::available_parallelism()
         .map_or(2, |n| n.get())
         .clamp(1, 8);

@@ -18,6 +18,7 @@
 //! | [`frame`] | markers and ball as spheres at a time |
 //! | [`grid`] | the ground grid's lines |
 //! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
+//! | [`look`] | the source's look: corner attributes and materials on the GPU |
 //! | [`renderer`] | pipelines' per-frame use, the render pass |
 //! | [`target`] | the offscreen target |
 //! | [`readback`] | padded texture readback, pipelined |
@@ -35,6 +36,7 @@ pub mod frame;
 pub mod frame_loop;
 pub mod grid;
 pub mod headless;
+pub mod look;
 pub mod output;
 mod pipelines;
 pub mod readback;

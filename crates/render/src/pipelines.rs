@@ -1,4 +1,5 @@
-//! Shader module, bind group layouts and the three render pipelines.
+//! Shader module, bind group layouts and the render pipelines; the textured ones
+//! ([`TexturedPipelines`]) are built on first use, for scenes with a look.
 
 use crate::target::{DEPTH_FORMAT, TARGET_FORMAT};
 
@@ -28,6 +29,132 @@ pub struct Pipelines {
     pub hidden_spheres: wgpu::RenderPipeline,
     /// The ground grid.
     pub grid: wgpu::RenderPipeline,
+}
+
+/// The pipelines of fragments with the source's look (`render_textured`), paper and
+/// rigid, and their extra bind group layouts.
+#[derive(Debug)]
+pub struct TexturedPipelines {
+    /// Group 2: texture coordinates and normals of one chunk's corners.
+    pub attributes_layout: wgpu::BindGroupLayout,
+    /// Group 3: one material (uniform, base colour texture, sampler).
+    pub material_layout: wgpu::BindGroupLayout,
+    /// Fragments that only translate.
+    pub fragments: wgpu::RenderPipeline,
+    /// Rigid fragments, rotated by their spin blocks.
+    pub spin_fragments: wgpu::RenderPipeline,
+}
+
+impl TexturedPipelines {
+    /// Builds them for `samples` samples per pixel, sharing `base`'s layouts of groups 0
+    /// and 1.
+    pub fn new(device: &wgpu::Device, samples: u32, base: &Pipelines) -> TexturedPipelines {
+        let attributes_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder corner attributes"),
+            entries: &[storage_entry(0), storage_entry(1)],
+        });
+        let fragment_entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder material"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ..fragment_entry(
+                        0,
+                        wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Uniform,
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
+                    )
+                },
+                fragment_entry(
+                    1,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+                fragment_entry(
+                    2,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+            ],
+        });
+        let make = |label, chunk: &wgpu::BindGroupLayout, source: &'static str| {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[
+                    Some(&base.frame_layout),
+                    Some(chunk),
+                    Some(&attributes_layout),
+                    Some(&material_layout),
+                ],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_textured"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                // Two-sided, like the flat fragments.
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_textured"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: TARGET_FORMAT,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let fragments = make(
+            "exploder textured fragments",
+            &base.chunk_layout,
+            render::TEXTURED,
+        );
+        let spin_fragments = make(
+            "exploder textured rigid fragments",
+            &base.spin_chunk_layout,
+            render::TEXTURED_SPIN,
+        );
+        TexturedPipelines {
+            attributes_layout,
+            material_layout,
+            fragments,
+            spin_fragments,
+        }
+    }
 }
 
 fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {

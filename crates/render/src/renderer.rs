@@ -10,7 +10,8 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Camera, bounds_radius};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
-use crate::pipelines::{Pipelines, SPHERE_INSTANCE_BYTES};
+use crate::look::{ChunkLook, LookRef};
+use crate::pipelines::{Pipelines, SPHERE_INSTANCE_BYTES, TexturedPipelines};
 use crate::sphere_mesh::SphereMesh;
 use crate::style::Style;
 use crate::target::RenderTarget;
@@ -29,6 +30,9 @@ pub struct View {
     pub style: Style,
     /// Bounds (min, max) of the rest mesh.
     pub bounds: (Vec3, Vec3),
+    /// The source's look (texture coordinates, normals, materials), when it has one;
+    /// chunks are given it with [`Renderer::attach_look`].
+    pub look: Option<LookRef>,
 }
 
 impl View {
@@ -39,6 +43,16 @@ impl View {
             camera: Camera::for_scene(scene.camera.as_ref(), bounds, aspect),
             style: Style::of_scene(scene),
             bounds,
+            look: None,
+        }
+    }
+
+    /// This view with the source's look of a built scene
+    /// ([`exploder_sim::scene::BuiltScene::look`]).
+    pub fn with_look(self, look: Option<std::sync::Arc<exploder_sim::subdivide::Look>>) -> View {
+        View {
+            look: look.map(LookRef),
+            ..self
         }
     }
 
@@ -54,6 +68,8 @@ impl View {
 pub struct Renderer {
     samples: u32,
     pipelines: Pipelines,
+    /// Built by the first [`Renderer::attach_look`].
+    textured: std::sync::OnceLock<TexturedPipelines>,
     uniforms: wgpu::Buffer,
     frame_bind: wgpu::BindGroup,
     /// For the ball and the scene's bombs.
@@ -98,6 +114,7 @@ impl Renderer {
             instance_capacity,
             instance_groups: [0; 3],
             pipelines,
+            textured: std::sync::OnceLock::new(),
             uniforms,
             frame_bind,
             sphere_fine: SphereMesh::new(device, 24, 14),
@@ -130,6 +147,11 @@ impl Renderer {
         height: u32,
     ) -> Result<RenderTarget, crate::RenderError> {
         RenderTarget::new(device, width, height, self.samples)
+    }
+
+    pub(crate) fn textured_pipelines(&self, device: &wgpu::Device) -> &TexturedPipelines {
+        self.textured
+            .get_or_init(|| TexturedPipelines::new(device, self.samples, &self.pipelines))
     }
 
     pub(crate) fn chunk_layout(&self, spin: bool) -> &wgpu::BindGroupLayout {
@@ -254,18 +276,30 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.frame_bind, &[]);
-        let mut spin = None;
+        let mut pipeline = None;
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
-            if spin != Some(chunk.spin) {
-                spin = Some(chunk.spin);
-                pass.set_pipeline(if chunk.spin {
-                    &self.pipelines.spin_fragments
-                } else {
-                    &self.pipelines.fragments
+            let key = (chunk.spin, chunk.look.is_some());
+            if pipeline != Some(key) {
+                pipeline = Some(key);
+                let textured = self.textured.get().filter(|_| key.1);
+                pass.set_pipeline(match (textured, chunk.spin) {
+                    (Some(t), true) => &t.spin_fragments,
+                    (Some(t), false) => &t.fragments,
+                    (None, true) => &self.pipelines.spin_fragments,
+                    (None, false) => &self.pipelines.fragments,
                 });
             }
             pass.set_bind_group(1, chunk.bind_group(), &[]);
-            pass.draw(0..chunk.fragments() * 3, 0..1);
+            match &chunk.look {
+                Some(look) if self.textured.get().is_some() => {
+                    pass.set_bind_group(2, &look.attributes, &[]);
+                    for (fragments, material) in &look.runs {
+                        pass.set_bind_group(3, material, &[]);
+                        pass.draw(fragments.start * 3..fragments.end * 3, 0..1);
+                    }
+                }
+                _ => pass.draw(0..chunk.fragments() * 3, 0..1),
+            }
         }
         if self.ground {
             pass.set_pipeline(&self.pipelines.ground);
@@ -302,6 +336,8 @@ pub struct ChunkBinding {
     fragments: u32,
     /// Drawn rotated by its spin blocks.
     spin: bool,
+    /// The source's look, given by [`Renderer::attach_look`].
+    look: Option<ChunkLook>,
 }
 
 impl ChunkBinding {
@@ -354,7 +390,17 @@ impl ChunkBinding {
             bind_group,
             fragments,
             spin: spin.is_some(),
+            look: None,
         }
+    }
+
+    pub(crate) fn set_look(&mut self, look: ChunkLook) {
+        self.look = Some(look);
+    }
+
+    /// Whether the chunk is drawn with the source's look.
+    pub fn has_look(&self) -> bool {
+        self.look.is_some()
     }
 
     /// Whether the chunk is drawn rotated by spin blocks.

@@ -96,6 +96,22 @@ impl CpuFragments {
         }
     }
 
+    /// Gives the chunks the source's look (see [`Renderer::attach_look`]).
+    pub fn attach_look(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &Renderer,
+        look: &exploder_sim::subdivide::Look,
+    ) {
+        renderer.attach_look(device, queue, &mut self.bindings, look);
+    }
+
+    /// Whether the chunks were given a look.
+    pub fn has_look(&self) -> bool {
+        self.bindings.iter().any(ChunkBinding::has_look)
+    }
+
     /// Whether the upload has spin buffers (the fragments rotate).
     pub fn rotates(&self) -> bool {
         self.chunks.iter().any(|c| c.spin.is_some())

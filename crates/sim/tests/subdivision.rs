@@ -19,6 +19,7 @@ fn n_squared_fragments_areas_sum_winding_kept() {
             Vec3::new(0.7, 0.8, 1.1),
         ],
         triangles: vec![[0, 1, 2], [1, 3, 2]],
+        ..Mesh::default()
     };
     for n in 1..=8u32 {
         let frags = subdivide(&mesh, n);
@@ -59,6 +60,7 @@ fn first_level_is_the_triangle_itself() {
     let mesh = Mesh {
         positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
         triangles: vec![[0, 1, 2]],
+        ..Mesh::default()
     };
     let f = subdivide(&mesh, 1);
     // P(0,0) = C, P(1,0) = A, P(0,1) = B: the same triangle, rotated, same winding.

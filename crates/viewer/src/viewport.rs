@@ -7,6 +7,7 @@
 
 use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
+use exploder_render::look::LookRef;
 use exploder_render::{ChunkBinding, CpuFragments, RenderTarget, Renderer, Sphere, View};
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
@@ -78,6 +79,8 @@ struct Gpu {
     cpu: Option<(u64, CpuFragments)>,
     gpu: Option<(u64, Vec<ChunkBinding>)>,
     uploaded: Option<(u64, u64)>,
+    /// The look the draw buffers were given.
+    look: Option<LookRef>,
     last: Option<(View, Vec<Sphere>, [u32; 2], u64)>,
 }
 
@@ -135,6 +138,7 @@ impl Viewport {
                 cpu: None,
                 gpu: None,
                 uploaded: None,
+                look: None,
                 last: None,
             })
         });
@@ -346,7 +350,7 @@ impl Gpu {
     ) -> Result<bool, String> {
         let device = self.state.device.clone();
         let queue = self.state.queue.clone();
-        let version = self.sync_source(&device, &queue, source);
+        let version = self.sync_source(&device, &queue, source, view.look.as_ref());
         let key = (view.clone(), spheres.to_vec(), px, version);
         if self.last.as_ref() == Some(&key) {
             return Ok(false);
@@ -409,7 +413,10 @@ impl Gpu {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         source: Option<DrawSource<'_>>,
+        look: Option<&LookRef>,
     ) -> u64 {
+        let new_look = self.look.as_ref() != look;
+        self.look = look.cloned();
         match source {
             None => {
                 self.cpu = None;
@@ -424,8 +431,12 @@ impl Gpu {
                 self.gpu = None;
                 // Turning rotation on or off changes the buffers, not only the key.
                 let stale = |c: &CpuFragments| c.rotates() != fragments.rotates();
-                if self.cpu.as_ref().is_none_or(|(k, c)| *k != key || stale(c)) {
-                    self.cpu = Some((key, CpuFragments::new(device, &self.renderer, fragments)));
+                if new_look || self.cpu.as_ref().is_none_or(|(k, c)| *k != key || stale(c)) {
+                    let mut c = CpuFragments::new(device, &self.renderer, fragments);
+                    if let Some(look) = look {
+                        c.attach_look(device, queue, &self.renderer, &look.0);
+                    }
+                    self.cpu = Some((key, c));
                     self.uploaded = Some((key, version));
                 } else if self.uploaded != Some((key, version))
                     && let Some((_, c)) = &self.cpu
@@ -441,8 +452,8 @@ impl Gpu {
                 version,
             }) => {
                 self.cpu = None;
-                if self.gpu.as_ref().is_none_or(|(g, _)| *g != generation) {
-                    let bindings = sim
+                if new_look || self.gpu.as_ref().is_none_or(|(g, _)| *g != generation) {
+                    let mut bindings: Vec<ChunkBinding> = sim
                         .chunks()
                         .iter()
                         .map(|c| {
@@ -456,6 +467,10 @@ impl Gpu {
                             )
                         })
                         .collect();
+                    if let Some(look) = look {
+                        self.renderer
+                            .attach_look(device, queue, &mut bindings, &look.0);
+                    }
                     self.gpu = Some((generation, bindings));
                 }
                 (generation << 32 ^ version) | GPU_BIT

@@ -15,6 +15,7 @@ use gltf::mesh::Mode;
 
 use super::Mesh;
 use super::files::{FileRef, LoadOptions};
+use super::gltf_look::GltfLook;
 use crate::error::{Result, SimError};
 
 /// Size of the GLB file header: magic, version, length.
@@ -23,7 +24,8 @@ const GLB_HEADER: usize = 12;
 /// Node instances visited at most, against exponential blow-up in (invalid) node DAGs.
 const MAX_NODE_VISITS: usize = 1 << 20;
 
-/// Reads the files a glTF names (its external buffers), already checked by the folder rule.
+/// Reads the files a glTF names (its external buffers and images), already checked by the
+/// folder rule.
 pub(super) type ReadFile<'a> = dyn FnMut(&FileRef) -> Result<Vec<u8>> + 'a;
 
 /// Loads every triangle primitive of every mesh reachable from the default scene (or the
@@ -35,7 +37,7 @@ pub(super) fn parse(
     model: &Path,
     options: &LoadOptions,
     read: &mut ReadFile<'_>,
-) -> Result<(Mesh, usize)> {
+) -> Result<super::Parsed> {
     let err = |reason: String| SimError::mesh(model, reason);
 
     check_glb_header(bytes).map_err(err)?;
@@ -46,10 +48,10 @@ pub(super) fn parse(
     let document =
         gltf::Document::from_json(document.into_json()).map_err(|e| err(format!("{e}")))?;
 
-    // Images are never read, but a model naming a file outside its folder is refused all
-    // the same, so a later reader of textures cannot start leaking files. Other schemes and
-    // undecodable names stay as harmless as before: nothing fetches them. The JSON is read
-    // directly: `gltf::Image::source` panics on an image with neither URI nor MIME type.
+    // A model naming a file outside its folder is refused even for images no material
+    // uses (those are never read). Other schemes and undecodable names stay harmless
+    // unless a material uses them. The JSON is read directly: `gltf::Image::source`
+    // panics on an image with neither URI nor MIME type.
     for (i, image) in document.as_json().images.iter().enumerate() {
         if let Some(uri) = &image.uri
             && let Err(e @ SimError::OutsideFolder { .. }) =
@@ -73,8 +75,10 @@ pub(super) fn parse(
     }
 
     let roots = roots(&document);
+    let mut look = GltfLook::new(&document, &buffers, model, options, read);
     let mut walk = Walk {
         buffers: &buffers,
+        look: &mut look,
         mesh: Mesh::default(),
         objects: 0,
         on_path: vec![false; document.nodes().len()],
@@ -86,7 +90,14 @@ pub(super) fn parse(
     for node in roots {
         walk.node(&node, Mat4::IDENTITY)?;
     }
-    Ok((walk.mesh, walk.objects))
+    let (mut mesh, objects) = (walk.mesh, walk.objects);
+    let (surface, warnings) = look.surface.finish();
+    mesh.surface = surface;
+    Ok(super::Parsed {
+        mesh,
+        objects,
+        warnings,
+    })
 }
 
 /// The nodes to start from: the default scene's, or the first scene's, or else every node
@@ -142,7 +153,7 @@ fn buffer_data(
 
 /// The file a URI names, resolved by the folder rule; `None` for a `data:` URI. Relative
 /// URIs are percent-decoded (as `gltf` does), `file:` URIs too.
-fn external(
+pub(super) fn external(
     model: &Path,
     what: String,
     uri: &str,
@@ -248,8 +259,10 @@ fn percent_decode(uri: &str) -> Option<String> {
 }
 
 /// Depth-first traversal state.
-struct Walk<'b> {
+struct Walk<'b, 'l, 'r> {
     buffers: &'b [Vec<u8>],
+    /// Texture coordinates, normals and materials, triangle by triangle.
+    look: &'b mut GltfLook<'l, 'r>,
     mesh: Mesh,
     objects: usize,
     on_path: Vec<bool>,
@@ -260,7 +273,7 @@ struct Walk<'b> {
     model: &'b Path,
 }
 
-impl Walk<'_> {
+impl Walk<'_, '_, '_> {
     fn node(&mut self, node: &gltf::Node<'_>, parent: Mat4) -> Result<()> {
         let err = |reason: String| SimError::mesh(self.model, reason);
         let idx = node.index();
@@ -279,8 +292,7 @@ impl Walk<'_> {
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
                 self.count_triangles(&prim)?;
-                self.primitive(&mesh, &prim, world)
-                    .map_err(|reason| SimError::mesh(self.model, reason))?;
+                self.primitive(&mesh, &prim, world)?;
             }
         }
         if let Some(flag) = self.on_path.get_mut(idx) {
@@ -320,7 +332,42 @@ impl Walk<'_> {
         mesh: &gltf::Mesh<'_>,
         prim: &gltf::Primitive<'_>,
         world: Mat4,
-    ) -> std::result::Result<(), String> {
+    ) -> Result<()> {
+        let (what, positions, indices) = self
+            .geometry(mesh, prim, world)
+            .map_err(|reason| SimError::mesh(self.model, reason))?;
+        if indices.is_empty() {
+            return Ok(());
+        }
+        let n = positions.len();
+        let attributes = self.look.attributes(&what, prim, world, n)?;
+        let offset = u32::try_from(self.mesh.positions.len())
+            .ok()
+            .filter(|o| o.checked_add(n as u32).is_some() && n <= u32::MAX as usize)
+            .ok_or_else(|| SimError::mesh(self.model, "the scene has more than 2^32 vertices"))?;
+        let flip = world.determinant() < 0.0;
+        self.mesh.positions.extend(positions);
+        for t in indices.chunks_exact(3) {
+            let t = if flip {
+                [t[0], t[2], t[1]]
+            } else {
+                [t[0], t[1], t[2]]
+            };
+            self.mesh.triangles.push(t.map(|i| offset + i));
+            self.look.push(&attributes, t);
+        }
+        self.objects += 1;
+        Ok(())
+    }
+
+    /// The primitive's name in messages, its positions in world space and its vertex
+    /// indices (checked: in range, a multiple of 3).
+    fn geometry(
+        &mut self,
+        mesh: &gltf::Mesh<'_>,
+        prim: &gltf::Primitive<'_>,
+        world: Mat4,
+    ) -> std::result::Result<(String, Vec<Vec3>, Vec<u32>), String> {
         let what = match mesh.name() {
             Some(name) => format!("mesh '{name}' primitive {}", prim.index()),
             None => format!("mesh {} primitive {}", mesh.index(), prim.index()),
@@ -391,28 +438,13 @@ impl Walk<'_> {
                 indices.len()
             ));
         }
-        if indices.is_empty() {
-            return Ok(());
-        }
-
-        let offset = u32::try_from(self.mesh.positions.len())
-            .ok()
-            .filter(|o| o.checked_add(n as u32).is_some() && n <= u32::MAX as usize)
-            .ok_or_else(|| "the scene has more than 2^32 vertices".to_string())?;
-        let flip = world.determinant() < 0.0;
-        self.mesh.positions.extend(positions);
-        self.mesh.triangles.extend(indices.chunks_exact(3).map(|t| {
-            let [a, b, c] = [t[0], t[1], t[2]].map(|i| offset + i);
-            if flip { [a, c, b] } else { [a, b, c] }
-        }));
-        self.objects += 1;
-        Ok(())
+        Ok((what, positions, indices))
     }
 }
 
 /// The bytes of each element of a (non-sparse) accessor whose elements are `size` bytes,
 /// with every range checked against its buffer view and buffer.
-fn elements<'b>(
+pub(super) fn elements<'b>(
     acc: &gltf::Accessor<'_>,
     size: usize,
     buffers: &'b [Vec<u8>],

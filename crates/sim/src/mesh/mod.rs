@@ -2,13 +2,18 @@
 
 pub(crate) mod files;
 mod gltf_loader;
+mod gltf_look;
 mod obj_loader;
+mod obj_mtl;
+pub mod surface;
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
 use crate::error::{Result, SimError};
+
+pub use surface::{Material, NO_MATERIAL, Surface, Texture};
 
 pub use files::{
     DEFAULT_MAX_FILE_BYTES, FileRef, LoadOptions, lexically_inside, read_capped, read_ref,
@@ -46,11 +51,11 @@ impl Format {
 }
 
 /// Loads OBJ text from memory (named [`IN_MEMORY`] in errors), as [`Mesh::load`] does.
-/// `mtllib` names are checked by the folder rule of `options` and never read.
+/// `mtllib` names are checked by the folder rule of `options` and never read (no
+/// materials).
 pub fn load_obj_bytes(bytes: &[u8], options: &LoadOptions) -> Result<(Mesh, LoadReport)> {
     let path = Path::new(IN_MEMORY);
-    let (mesh, objects) = obj_loader::parse(bytes, path, options)?;
-    mesh.validated(path, objects)
+    obj_loader::parse(bytes, path, options, false)?.validated(path)
 }
 
 /// Loads a `.gltf` or `.glb` from memory (named [`IN_MEMORY`] in errors), as
@@ -69,8 +74,7 @@ pub fn load_gltf_bytes(
             source: std::io::ErrorKind::NotFound.into(),
         })
     };
-    let (mesh, objects) = gltf_loader::parse(bytes, path, options, &mut read)?;
-    mesh.validated(path, objects)
+    gltf_loader::parse(bytes, path, options, &mut read)?.validated(path)
 }
 
 /// An indexed triangle mesh in world space.
@@ -80,6 +84,8 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// Triangles as indices into `positions`, counter-clockwise seen from the front.
     pub triangles: Vec<[u32; 3]>,
+    /// Texture coordinates, normals and materials per triangle, when the source has them.
+    pub surface: Surface,
 }
 
 /// What loading a mesh found.
@@ -93,6 +99,25 @@ pub struct LoadReport {
     pub objects: usize,
     /// Bounds of the kept positions before normalisation: (min, max).
     pub bounds: (Vec3, Vec3),
+    /// What of the source's look could not be loaded (a missing or undecodable `.mtl` or
+    /// texture, each naming the file); the mesh loads without it.
+    pub warnings: Vec<String>,
+}
+
+/// What a loader read, before validation.
+pub(crate) struct Parsed {
+    pub(crate) mesh: Mesh,
+    /// Objects (OBJ models, glTF primitive instances) that contributed triangles.
+    pub(crate) objects: usize,
+    pub(crate) warnings: Vec<String>,
+}
+
+impl Parsed {
+    fn validated(self, path: &Path) -> Result<(Mesh, LoadReport)> {
+        let (mesh, mut report) = self.mesh.validated(path, self.objects)?;
+        report.warnings = self.warnings;
+        Ok((mesh, report))
+    }
 }
 
 impl Mesh {
@@ -108,14 +133,14 @@ impl Mesh {
     pub fn load_with(path: &Path, options: &LoadOptions) -> Result<(Mesh, LoadReport)> {
         let format = Format::of(path)?;
         let bytes = read_capped(path, options.max_file_bytes)?;
-        let (mesh, objects) = match format {
-            Format::Obj => obj_loader::parse(&bytes, path, options)?,
+        let parsed = match format {
+            Format::Obj => obj_loader::parse(&bytes, path, options, true)?,
             Format::Gltf => {
                 let mut read = |file: &FileRef| read_ref(path, file, options);
                 gltf_loader::parse(&bytes, path, options, &mut read)?
             }
         };
-        mesh.validated(path, objects)
+        parsed.validated(path)
     }
 
     /// Checks indices and positions (SPEC §1) and drops zero-area triangles.
@@ -146,10 +171,18 @@ impl Mesh {
         }
         let before = self.triangles.len();
         let positions = &self.positions;
-        self.triangles.retain(|t| {
-            let [a, b, c] = t.map(|i| positions[i as usize]);
-            (b - a).cross(c - a).length_squared() > 0.0
-        });
+        let keep: Vec<bool> = self
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| positions[i as usize]);
+                (b - a).cross(c - a).length_squared() > 0.0
+            })
+            .collect();
+        let mut k = keep.iter();
+        self.triangles
+            .retain(|_| k.next().copied().unwrap_or(false));
+        self.surface.retain(&keep);
         if self.triangles.is_empty() {
             return Err(SimError::mesh(
                 path,
@@ -161,6 +194,7 @@ impl Mesh {
             degenerate_dropped: before - self.triangles.len(),
             objects,
             bounds: self.bounds(),
+            warnings: Vec::new(),
         };
         Ok((self, report))
     }

@@ -5,24 +5,27 @@
 //! skips unparsable vertex colours and unknown statements, and can overflow (a panic in debug
 //! builds) on far out-of-range relative texture-coordinate indices. So the file is first
 //! checked here, line by line, and `tobj` is then fed a clean copy that holds only positions
-//! (`v x y z`, with any `w` already applied, all first), faces as absolute position indices, and the
-//! `o`/`g` statements that split the file into models. `tobj` triangulates (quads and
-//! polygons as fans from the first vertex, keeping the winding) and splits models; every model
-//! is used.
+//! (`v x y z`, with any `w` already applied), texture coordinates and normals (all first),
+//! faces as absolute indices (every face in one form: a corner without `vt` or `vn` in a
+//! file that has them refers to an added `vt 0 1` or `vn 0 0 0`), the `o`/`g` statements
+//! that split the file into models, `usemtl`, and `mtllib` by number (the `.mtl` files are
+//! read here, see `obj_mtl`). `tobj` triangulates (quads and polygons as fans from the
+//! first vertex, keeping the winding) and splits models; every model is used.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::Mesh;
 use super::files::{FileRef, LoadOptions};
+use super::obj_mtl;
+use super::surface::SurfaceBuilder;
 use crate::error::{Result, SimError};
 
 /// Statements of the OBJ format that carry nothing a triangle mesh needs; they are skipped.
 const IGNORED_STATEMENTS: &[&str] = &[
     "s",
-    "usemtl",
     "vp",
     "l",
     "p",
@@ -54,13 +57,19 @@ const IGNORED_STATEMENTS: &[&str] = &[
     "csh",
 ];
 
-/// Statements that name other files (material and texture libraries). They are never
-/// read, but must stay inside the model's folder all the same.
+/// Statements that name other files (material and texture libraries). They must stay
+/// inside the model's folder; `mtllib` files are read for models on disk.
 const FILE_STATEMENTS: &[&str] = &["mtllib", "maplib"];
 
-/// Loads every model of the OBJ text `bytes` of the file `path` into one mesh. Returns the
-/// mesh and how many models (split by `o`/`g` statements) contributed triangles.
-pub(super) fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<(Mesh, usize)> {
+/// Loads every model of the OBJ text `bytes` of the file `path` into one mesh, reading its
+/// `.mtl` files (and their textures) when it is `on_disk`. Returns the mesh and how many
+/// models (split by `o`/`g` statements) contributed triangles.
+pub(super) fn parse(
+    bytes: &[u8],
+    path: &Path,
+    options: &LoadOptions,
+    on_disk: bool,
+) -> Result<super::Parsed> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         SimError::mesh(
             path,
@@ -79,66 +88,114 @@ pub(super) fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<
         });
     }
     let (clean, files) = sanitize(text, total).map_err(|reason| SimError::mesh(path, reason))?;
+    let mut mtllibs = Vec::new();
     for (lineno, keyword, name) in files {
         let what = format!("line {lineno}: {keyword}");
-        FileRef::resolve(path, what, name, name, options)?;
+        let file = FileRef::resolve(path, what, name, name, options)?;
+        if keyword == "mtllib" {
+            mtllibs.push((lineno, file));
+        }
+    }
+    let mut surface = SurfaceBuilder::default();
+    let mut libraries: Vec<obj_mtl::Library> = Vec::new();
+    if on_disk {
+        for (lineno, file) in &mtllibs {
+            let lib = obj_mtl::read_library(path, *lineno, file, options, &mut surface.warnings)?;
+            libraries.push(Ok(lib));
+        }
     }
 
-    let options = tobj::LoadOptions {
+    let tobj_options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, _materials) = tobj::load_obj_buf(&mut clean.as_bytes(), &options, |_| {
-        Ok((Vec::new(), Default::default()))
+    // `mtllib k` in the clean copy is the k-th `mtllib` name of the file.
+    let (models, found) = tobj::load_obj_buf(&mut clean.as_bytes(), &tobj_options, |lib| {
+        let k = lib.to_str().and_then(|k| k.parse::<usize>().ok());
+        k.and_then(|k| libraries.get(k).cloned())
+            .unwrap_or_else(|| Ok(Default::default()))
     })
     .map_err(|e| SimError::mesh(path, format!("OBJ parse error: {e}")))?;
+    let found = found.map_err(|e| SimError::mesh(path, format!("MTL error: {e}")))?;
+    for m in obj_mtl::materials(path, &mtllibs, &found, options, &mut surface.warnings)? {
+        surface.add_material(m);
+    }
 
     let mut mesh = Mesh::default();
     let mut objects = 0;
+    let has = (total.vt > 0, total.vn > 0);
     for model in &models {
-        let m = &model.mesh;
-        if m.indices.len() < 3 {
-            continue;
+        if add_model(&mut mesh, &mut surface, model, has, found.len())
+            .map_err(|reason| SimError::mesh(path, format!("OBJ parse error: {reason}")))?
+        {
+            objects += 1;
         }
-        if m.positions.len() % 3 != 0 || m.indices.len() % 3 != 0 {
-            return Err(SimError::mesh(
-                path,
-                format!(
-                    "OBJ parse error: object '{}' is not a triangle list",
-                    model.name
-                ),
-            ));
-        }
-        let offset = u32::try_from(mesh.positions.len())
-            .map_err(|_| SimError::mesh(path, "more than 2^32 vertices"))?;
-        let local = m.positions.len() / 3;
-        mesh.positions.extend(
-            m.positions
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2])),
-        );
-        for t in m.indices.chunks_exact(3) {
-            let mut tri = [0u32; 3];
-            for (out, &i) in tri.iter_mut().zip(t) {
-                if i as usize >= local {
-                    return Err(SimError::mesh(
-                        path,
-                        format!(
-                            "OBJ parse error: object '{}' refers to vertex {} of {local}",
-                            model.name,
-                            i as u64 + 1
-                        ),
-                    ));
-                }
-                *out = offset + i;
-            }
-            mesh.triangles.push(tri);
-        }
-        objects += 1;
     }
-    Ok((mesh, objects))
+    let (surface, warnings) = surface.finish();
+    mesh.surface = surface;
+    Ok(super::Parsed {
+        mesh,
+        objects,
+        warnings,
+    })
+}
+
+/// Adds the triangles of one `tobj` model (and, for files with `vt` / `vn` as `has` says,
+/// their texture coordinates and normals, and their material); false when it has none.
+fn add_model(
+    mesh: &mut Mesh,
+    surface: &mut SurfaceBuilder,
+    model: &tobj::Model,
+    (has_uv, has_normal): (bool, bool),
+    materials: usize,
+) -> std::result::Result<bool, String> {
+    let m = &model.mesh;
+    let name = &model.name;
+    if m.indices.len() < 3 {
+        return Ok(false);
+    }
+    if m.positions.len() % 3 != 0 || m.indices.len() % 3 != 0 {
+        return Err(format!("object '{name}' is not a triangle list"));
+    }
+    let offset = u32::try_from(mesh.positions.len()).map_err(|_| "more than 2^32 vertices")?;
+    let local = m.positions.len() / 3;
+    mesh.positions.extend(
+        m.positions
+            .chunks_exact(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2])),
+    );
+    // OBJ `v` points up from the image's bottom; the surface keeps glTF's convention.
+    let uv_at = |k: usize| {
+        let i = *m.texcoord_indices.get(k)? as usize;
+        let c = m.texcoords.get(2 * i..2 * i + 2)?;
+        Some(Vec2::new(c[0], 1.0 - c[1]))
+    };
+    let normal_at = |k: usize| {
+        let i = *m.normal_indices.get(k)? as usize;
+        let c = m.normals.get(3 * i..3 * i + 3)?;
+        Some(Vec3::new(c[0], c[1], c[2]).normalize_or_zero())
+    };
+    let material = m.material_id.filter(|&i| i < materials).map(|i| i as u32);
+    for (t, corners) in m.indices.chunks_exact(3).enumerate() {
+        let mut tri = [0u32; 3];
+        for (out, &i) in tri.iter_mut().zip(corners) {
+            if i as usize >= local {
+                return Err(format!(
+                    "object '{name}' refers to vertex {} of {local}",
+                    i as u64 + 1
+                ));
+            }
+            *out = offset + i;
+        }
+        mesh.triangles.push(tri);
+        let k = [3 * t, 3 * t + 1, 3 * t + 2];
+        let uv = has_uv.then(|| k.map(|k| uv_at(k).unwrap_or_default()));
+        let normal = has_normal.then(|| k.map(|k| normal_at(k).unwrap_or_default()));
+        surface.push(uv, normal, material);
+    }
+    Ok(true)
 }
 
 /// Counts of the indexable elements of an OBJ file.
@@ -177,11 +234,13 @@ fn sanitize(
     text: &str,
     total: Counts,
 ) -> std::result::Result<(String, Vec<NamedFile<'_>>), String> {
-    let mut files = Vec::new();
+    let mut files: Vec<NamedFile<'_>> = Vec::new();
     let mut seen = Counts::default();
-    // All positions go first: `tobj` keeps one position list for the whole file, and faces
-    // are rewritten with absolute indices, so this keeps forward references working.
+    // All positions, texture coordinates and normals go first: `tobj` keeps one list of
+    // each for the whole file, and faces are rewritten with absolute indices, so this
+    // keeps forward references working.
     let mut positions = String::with_capacity(text.len() / 2);
+    let mut attributes = String::new();
     let mut out = String::with_capacity(text.len() / 2);
     for (n, line) in text.lines().enumerate() {
         let lineno = n + 1;
@@ -213,9 +272,20 @@ fn sanitize(
                         args.len()
                     )));
                 }
-                if let Some(bad) = args.iter().find(|a| a.parse::<f32>().is_err()) {
-                    return Err(at(format!("{name} has {bad:?}, which is not a number")));
+                let mut nums = [0.0f32; 3];
+                for (k, a) in args.iter().enumerate() {
+                    let x = a
+                        .parse::<f32>()
+                        .map_err(|_| at(format!("{name} has {a:?}, which is not a number")))?;
+                    if let Some(slot) = nums.get_mut(k) {
+                        *slot = if x.is_finite() { x } else { 0.0 };
+                    }
                 }
+                let [x, y, z] = nums;
+                let _ = match keyword {
+                    "vt" => writeln!(attributes, "vt {x} {y}"),
+                    _ => writeln!(attributes, "vn {x} {y} {z}"),
+                };
             }
             "f" => {
                 if args.len() < 3 {
@@ -226,8 +296,21 @@ fn sanitize(
                 }
                 out.push('f');
                 for word in &args {
-                    let v = parse_face_vertex(word, seen, total).map_err(at)?;
-                    let _ = write!(out, " {v}");
+                    let [v, vt, vn] = parse_face_vertex(word, seen, total).map_err(at)?;
+                    let _ = write!(out, " {}", v.unwrap_or_default());
+                    // A corner without them refers to the stand-ins added after the lists.
+                    match (total.vt > 0, total.vn > 0) {
+                        (false, false) => Ok(()),
+                        (true, false) => write!(out, "/{}", vt.unwrap_or(total.vt + 1)),
+                        (false, true) => write!(out, "//{}", vn.unwrap_or(total.vn + 1)),
+                        (true, true) => write!(
+                            out,
+                            "/{}/{}",
+                            vt.unwrap_or(total.vt + 1),
+                            vn.unwrap_or(total.vn + 1)
+                        ),
+                    }
+                    .ok();
                 }
                 out.push('\n');
             }
@@ -235,8 +318,19 @@ fn sanitize(
                 out.push_str(line.trim_start());
                 out.push('\n');
             }
+            "usemtl" => {
+                if let Some(name) = line.trim().split_once(char::is_whitespace) {
+                    let _ = writeln!(out, "usemtl {}", name.1.trim());
+                }
+            }
             k if FILE_STATEMENTS.contains(&k) => {
-                files.extend(args.iter().map(|name| (lineno, k, *name)));
+                for name in &args {
+                    if k == "mtllib" {
+                        let number = files.iter().filter(|f| f.1 == "mtllib").count();
+                        let _ = writeln!(out, "mtllib {number}");
+                    }
+                    files.push((lineno, k, *name));
+                }
             }
             k if IGNORED_STATEMENTS.contains(&k) => {}
             other => {
@@ -246,6 +340,13 @@ fn sanitize(
             }
         }
     }
+    if total.vt > 0 {
+        attributes.push_str("vt 0 1\n");
+    }
+    if total.vn > 0 {
+        attributes.push_str("vn 0 0 0\n");
+    }
+    positions.push_str(&attributes);
     positions.push_str(&out);
     Ok((positions, files))
 }
@@ -282,12 +383,12 @@ fn parse_vertex(args: &[&str], number: usize) -> std::result::Result<Vec3, Strin
 }
 
 /// Parses one `v`, `v/vt`, `v//vn` or `v/vt/vn` word of a face, checks all its indices and
-/// returns the absolute, 1-based position index.
+/// returns the absolute, 1-based position, texture coordinate and normal indices.
 fn parse_face_vertex(
     word: &str,
     seen: Counts,
     total: Counts,
-) -> std::result::Result<usize, String> {
+) -> std::result::Result<[Option<usize>; 3], String> {
     let parts: Vec<&str> = word.split('/').collect();
     if parts.len() > 3 {
         return Err(format!(
@@ -304,7 +405,7 @@ fn parse_face_vertex(
         ),
         ("normal", "normals", seen.vn, total.vn),
     ];
-    let mut position = 0;
+    let mut found = [None; 3];
     for (k, (part, (one, many, so_far, all))) in parts.iter().zip(kinds).enumerate() {
         if part.is_empty() {
             if k == 0 {
@@ -331,9 +432,7 @@ fn parse_face_vertex(
                 "face refers to {one} {absolute} but the file has {all} {many}"
             ));
         }
-        if k == 0 {
-            position = absolute as usize;
-        }
+        found[k] = Some(absolute as usize);
     }
-    Ok(position)
+    Ok(found)
 }

@@ -1,6 +1,7 @@
 //! From a scene file to a simulation at time 0.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use glam::Vec3;
 
@@ -12,7 +13,8 @@ use crate::fragments::bytes_per_fragment;
 use crate::mesh::{LoadOptions, LoadReport, Mesh};
 use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
-use crate::subdivide::{fragments_per_triangle, subdivide};
+use crate::subdivide::look::look_bytes_per_fragment;
+use crate::subdivide::{Look, fragments_per_triangle, subdivide, subdivide_look};
 
 /// The default of `simulation.memory_limit_mib`: 4 GiB of fragment state
 /// (about 70 million fragments).
@@ -29,14 +31,18 @@ pub struct BuiltScene {
     pub mesh_path: PathBuf,
     /// The simulation at time 0.
     pub simulation: Simulation,
+    /// The source's look per fragment corner (texture coordinates, normals, materials)
+    /// for renderers and exporters; `None` when the mesh has none of them.
+    pub look: Option<Arc<Look>>,
 }
 
 pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<BuiltScene> {
     let scene = &loaded.scene;
     let mesh_path = loaded.mesh_path();
-    let budget = MemoryBudget {
+    let mut budget = MemoryBudget {
         scene: loaded,
         per_triangle: fragments_per_triangle(scene.mesh.subdivision),
+        look_per_fragment: 0.0,
     };
     let triangles = budget.max_triangles();
     let options = LoadOptions {
@@ -49,6 +55,9 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         }
         r => r?,
     };
+    let surface = &mesh.surface;
+    budget.look_per_fragment =
+        look_bytes_per_fragment(surface.uv.is_some(), surface.normal.is_some()) as f64;
     if !budget.fits(report.triangles as u64) {
         return Err(budget.error(report.triangles as u64));
     }
@@ -56,6 +65,7 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         mesh.normalize();
     }
     let frags = subdivide(&mesh, scene.mesh.subdivision);
+    let look = subdivide_look(&mesh, scene.mesh.subdivision).map(Arc::new);
     let (bombs, ball) = scene.dynamics();
     Ok(BuiltScene {
         mesh,
@@ -63,6 +73,7 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         mesh_path,
         simulation: Simulation::new(frags, bombs, ball, scene.step_size())
             .with_physics(scene.physics()),
+        look,
     })
 }
 
@@ -72,11 +83,13 @@ struct MemoryBudget<'a> {
     scene: &'a LoadedScene,
     /// Fragments per triangle, `n²`.
     per_triangle: u64,
+    /// Host bytes per fragment of the look (known once the mesh is loaded).
+    look_per_fragment: f64,
 }
 
 impl MemoryBudget<'_> {
     fn per_fragment(&self) -> f64 {
-        bytes_per_fragment(&self.scene.scene.physics())
+        bytes_per_fragment(&self.scene.scene.physics()) + self.look_per_fragment
     }
 
     fn limit_bytes(&self) -> f64 {

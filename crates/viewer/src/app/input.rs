@@ -180,6 +180,7 @@ impl ExploderApp {
                 ..Style::from_spec(&render)
             },
             bounds,
+            look: self.applied.look.clone(),
         };
         let mut start = self.engine.start().clone();
         start.reset();
@@ -221,6 +222,7 @@ impl ExploderApp {
             camera: self.viewport.camera.to_camera(bounds),
             style: Style::of_scene(scene),
             bounds,
+            look: self.applied.look.clone(),
         };
         let time = self.engine.frame() as f32 / scene.simulation.fps;
         let (given, ball) = &self.applied.dynamics;

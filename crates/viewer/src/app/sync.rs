@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use exploder_engine::{EngineKind, decide};
 use exploder_gpu::{AdapterSummary, GpuContext};
+use exploder_render::look::LookRef;
 use exploder_sim::scene::{MeshSpec, SimulationSpec};
 use exploder_sim::{Ball, Bomb, LoadedScene, Physics, Scene, Simulation};
 use glam::Vec3;
@@ -34,6 +35,8 @@ pub struct Applied {
     pub dynamics: (Vec<Bomb>, Option<Ball>),
     /// The SPEC §5 extensions as simulated.
     pub physics: Physics,
+    /// The mesh's look (texture coordinates, normals, materials), when it has one.
+    pub look: Option<LookRef>,
 }
 
 impl Applied {
@@ -100,6 +103,7 @@ pub(super) fn build(
         simulation: scene.simulation.clone(),
         dynamics: scene.dynamics(),
         physics: scene.physics(),
+        look: built.look.clone().map(LookRef),
     };
     let engine = make_engine(
         kind,
