@@ -77,6 +77,21 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
         "fragments    {} at n = {n}",
         report.triangles as u64 * fragments_per_triangle(n)
     );
+    let s = &mesh.surface;
+    if !s.is_empty() {
+        let textured = s
+            .materials
+            .iter()
+            .filter(|m| m.base_color_texture.is_some())
+            .count();
+        println!(
+            "look         uv {}, normals {}, {} material(s), {textured} textured",
+            if s.uv.is_some() { "yes" } else { "no" },
+            if s.normal.is_some() { "yes" } else { "no" },
+            s.materials.len()
+        );
+    }
+    crate::load_args::print_warnings(report);
 }
 
 /// The §5 extensions of a scene, its ground and the memory its fragments take.

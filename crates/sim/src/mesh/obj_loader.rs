@@ -156,7 +156,7 @@ fn add_model(
     if m.indices.len() < 3 {
         return Ok(false);
     }
-    if m.positions.len() % 3 != 0 || m.indices.len() % 3 != 0 {
+    if !m.positions.len().is_multiple_of(3) || !m.indices.len().is_multiple_of(3) {
         return Err(format!("object '{name}' is not a triangle list"));
     }
     let offset = u32::try_from(mesh.positions.len()).map_err(|_| "more than 2^32 vertices")?;
