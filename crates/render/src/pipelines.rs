@@ -113,17 +113,8 @@ impl TexturedPipelines {
                 },
                 // Two-sided, like the flat fragments.
                 primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: samples,
-                    ..Default::default()
-                },
+                depth_stencil: Some(depth_state(true, wgpu::CompareFunction::LessEqual)),
+                multisample: multisample(samples),
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some("fs_textured"),
@@ -154,6 +145,23 @@ impl TexturedPipelines {
             fragments,
             spin_fragments,
         }
+    }
+}
+
+fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
+fn multisample(samples: u32) -> wgpu::MultisampleState {
+    wgpu::MultisampleState {
+        count: samples,
+        ..Default::default()
     }
 }
 
@@ -278,17 +286,8 @@ impl Pipelines {
                     cull_mode: depth.cull,
                     ..Default::default()
                 },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth.write),
-                    depth_compare: Some(depth.compare),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: samples,
-                    ..Default::default()
-                },
+                depth_stencil: Some(depth_state(depth.write, depth.compare)),
+                multisample: multisample(samples),
                 fragment: Some(wgpu::FragmentState {
                     module,
                     entry_point: Some(fs),
