@@ -36,10 +36,10 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 6 kernels, the probe, 5 render modules (fragments, rigid fragments, spheres, grid,
-    // ground), rk4_window in 4 variants; the 3 rigid kernels with and without rotation,
-    // the 2 contact kernels with rotation.
-    assert_eq!(all.len(), 23);
+    // 6 kernels, the probe, 7 render modules (fragments and textured fragments, each
+    // also rigid, spheres, grid, ground), rk4_window in 4 variants; the 3 rigid kernels
+    // with and without rotation, the 2 contact kernels with rotation.
+    assert_eq!(all.len(), 25);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {

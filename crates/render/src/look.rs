@@ -273,3 +273,30 @@ fn halve((w, h, px): &(u32, u32, Vec<u8>)) -> (u32, u32, Vec<u8>) {
     }
     (nw, nh, out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MaterialUniform;
+
+    /// `MaterialUniform` has the size of the shader's `Material` (naga's layout).
+    #[test]
+    fn material_uniform_matches_the_shader() {
+        for source in [
+            exploder_shaders::render::TEXTURED,
+            exploder_shaders::render::TEXTURED_SPIN,
+        ] {
+            let module = naga::front::wgsl::parse_str(source).expect("textured shader parses");
+            let mut layouter = naga::proc::Layouter::default();
+            layouter.update(module.to_ctx()).expect("layout");
+            let (handle, _) = module
+                .types
+                .iter()
+                .find(|(_, t)| t.name.as_deref() == Some("Material"))
+                .expect("struct Material");
+            assert_eq!(
+                layouter[handle].size as usize,
+                std::mem::size_of::<MaterialUniform>()
+            );
+        }
+    }
+}

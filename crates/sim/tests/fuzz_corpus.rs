@@ -74,6 +74,7 @@ fn obj_corpus() {
             ("quads_pentagon.obj", 5),
             ("faces_forms.obj", 3),
             ("mtllib_inside.obj", 1),
+            ("look_mixed.obj", 2),
         ],
     );
     for (name, uri) in [
@@ -97,7 +98,14 @@ fn gltf_corpus() {
             ("triangle.glb", 2),
             ("external_buffer.gltf", 1),
             ("external_inside_dotdot.gltf", 1),
+            // The texture does not decode: a warning, and the triangle loads.
+            ("material_broken_texture.gltf", 1),
         ],
+    );
+    let e = error_of(&results, "texcoord_count.gltf").to_string();
+    assert!(
+        e.contains("TEXCOORD_0 accessor 2 has 2 elements but POSITION has 3"),
+        "{e}"
     );
     for (name, what, uri) in [
         (
