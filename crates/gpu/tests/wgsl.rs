@@ -41,7 +41,6 @@ fn every_linked_module_and_variant_validates() {
     // with and without rotation, rigid_window's software variant with and without
     // rotation, the 2 contact kernels with rotation.
     assert_eq!(all.len(), 27);
-    assert_eq!(all.len(), 25);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
