@@ -260,6 +260,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     )
     .map_err(loop_error)?;
     let built = loaded.build_with(&args.load.options())?;
+    crate::load_args::print_warnings(&built.report);
     let ctx = Arc::new(
         GpuContext::new(backend_choice(args.backend.as_deref())?)
             .context("the renderer needs a GPU adapter")?,
@@ -280,7 +281,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             &loaded.scene,
             built.mesh.bounds(),
             plan.width as f32 / plan.height as f32,
-        ),
+        )
+        .with_look(built.look.clone()),
         gif: args
             .gif
             .as_ref()
