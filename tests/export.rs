@@ -3,8 +3,10 @@
 //! world-space vertices must equal `exploder simulate --until t --dump-obj` within
 //! 1e-5 × the mesh's radius at frame times and, between frames, the LINEAR
 //! interpolation of the two frames' dumps. Both engines; node and its packages missing
-//! is a failure (see `exploder_tests::js`). Also the refusals: too large, unwritable,
-//! existing, wrong extension, bad frame range.
+//! is a failure (see `exploder_tests::js`). The textured scene's look (normals, UVs,
+//! material, embedded texture) is checked by the validator and in the JSON; three.js
+//! is not run on it (under node GLTFLoader has no DOM image decoder for the texture).
+//! Also the refusals: too large, unwritable, existing, wrong extension, bad frame range.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::path::{Path, PathBuf};
@@ -170,6 +172,25 @@ fn three_js_plays_the_rigid_debris_as_the_gpu_engine_simulates_it() {
     three_js_matches_the_simulation(&debris(), "gpu");
 }
 
+/// The Khronos validator reports 0 errors and 0 warnings on each of `files`.
+fn validates_cleanly(files: &[PathBuf]) {
+    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let o = node("validate.mjs", &paths);
+    assert!(o.status.success(), "{}", text(&o));
+    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(reports.len(), files.len(), "{}", text(&o));
+    for r in &reports {
+        assert_eq!(
+            (&r["errors"], &r["warnings"]),
+            (&0.into(), &0.into()),
+            "{r}"
+        );
+    }
+}
+
 #[test]
 fn exports_of_both_engines_pass_the_khronos_validator() {
     let tmp = tempfile::tempdir().unwrap();
@@ -188,21 +209,7 @@ fn exports_of_both_engines_pass_the_khronos_validator() {
         exported(&paper, &files[3], "gpu", &["--frames", "12", "--gltf"]);
     }
     drop(gpu);
-    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    let o = node("validate.mjs", &paths);
-    assert!(o.status.success(), "{}", text(&o));
-    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    assert_eq!(reports.len(), files.len(), "{}", text(&o));
-    for r in &reports {
-        assert_eq!(
-            (&r["errors"], &r["warnings"]),
-            (&0.into(), &0.into()),
-            "{r}"
-        );
-    }
+    validates_cleanly(&files);
     // The .gltf names its buffer beside it; nothing else is left in the folder.
     let names = listing(tmp.path());
     assert!(names.contains(&"paper-cpu.bin".to_string()), "{names:?}");
@@ -236,6 +243,82 @@ fn a_chunk_of_frames_keeps_its_times_and_the_whole_runs_states() {
     assert!(o.status.success(), "{}", text(&o));
     let o = node("validate.mjs", &[&glb]);
     assert!(o.status.success(), "{}", text(&o));
+}
+
+/// The textured scene: a checker sphere, 19 872 rigid fragments.
+fn textured() -> String {
+    repo_root()
+        .join("assets/scenes/textured.toml")
+        .display()
+        .to_string()
+}
+
+/// The JSON and binary chunks of a GLB.
+fn glb_chunks(glb: &[u8]) -> (serde_json::Value, Vec<u8>) {
+    assert_eq!(&glb[..4], b"glTF");
+    let chunk = |at: usize| {
+        let len = u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
+        (&glb[at + 8..at + 8 + len], at + 8 + len)
+    };
+    let (json, next) = chunk(12);
+    let (bin, _) = chunk(next);
+    (serde_json::from_slice(json).unwrap(), bin.to_vec())
+}
+
+/// Checks `doc` (with its buffer `bin`) carries the textured scene's look: every
+/// fragment's primitive has NORMAL and TEXCOORD_0 and the checker material, whose
+/// base colour texture is the source's PNG, byte for byte, in a buffer view.
+fn assert_textured_look(doc: &serde_json::Value, bin: &[u8]) {
+    let checker = std::fs::read(repo_root().join("assets/textured/checker.png")).unwrap();
+    let meshes = doc["meshes"].as_array().unwrap();
+    assert_eq!(meshes.len(), 19872);
+    for m in meshes {
+        let p = &m["primitives"][0];
+        assert_eq!(p["material"], 0, "{p}");
+        let attr = &p["attributes"];
+        for (semantic, type_) in [("NORMAL", "VEC3"), ("TEXCOORD_0", "VEC2")] {
+            let a = &doc["accessors"][attr[semantic].as_u64().unwrap() as usize];
+            assert_eq!(a["type"], type_, "{semantic}: {a}");
+        }
+    }
+    let pbr = &doc["materials"][0]["pbrMetallicRoughness"];
+    assert_eq!(pbr["metallicFactor"], 0.0, "{pbr}");
+    let texture = &doc["textures"][pbr["baseColorTexture"]["index"].as_u64().unwrap() as usize];
+    let sampler = &doc["samplers"][texture["sampler"].as_u64().unwrap() as usize];
+    assert_eq!(
+        (&sampler["wrapS"], &sampler["wrapT"]),
+        (&10497.into(), &10497.into())
+    );
+    let image = &doc["images"][texture["source"].as_u64().unwrap() as usize];
+    assert_eq!(image["mimeType"], "image/png", "{image}");
+    let view = &doc["bufferViews"][image["bufferView"].as_u64().unwrap() as usize];
+    let start = view["byteOffset"].as_u64().unwrap() as usize;
+    let len = view["byteLength"].as_u64().unwrap() as usize;
+    assert!(bin[start..start + len] == checker[..], "{view}");
+}
+
+#[test]
+fn the_textured_scenes_look_is_exported_and_passes_the_khronos_validator() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut engines = vec!["cpu"];
+    let gpu = gpu();
+    if gpu.is_some() {
+        engines.push("gpu");
+    }
+    let mut files = Vec::new();
+    for engine in engines {
+        let glb = tmp.path().join(format!("textured-{engine}.glb"));
+        let gltf = tmp.path().join(format!("textured-{engine}.gltf"));
+        exported(&textured(), &glb, engine, &["--frames", "3"]);
+        exported(&textured(), &gltf, engine, &["--frames", "3", "--gltf"]);
+        let (doc, bin) = glb_chunks(&std::fs::read(&glb).unwrap());
+        assert_textured_look(&doc, &bin);
+        let doc = serde_json::from_slice(&std::fs::read(&gltf).unwrap()).unwrap();
+        assert_textured_look(&doc, &std::fs::read(gltf.with_extension("bin")).unwrap());
+        files.extend([glb, gltf]);
+    }
+    drop(gpu);
+    validates_cleanly(&files);
 }
 
 fn assert_user_error(o: &Output, needle: &str) {

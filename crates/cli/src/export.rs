@@ -11,6 +11,7 @@ pub mod bin;
 pub mod document;
 pub mod files;
 pub mod layout;
+pub mod look;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -150,7 +151,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         .map_err(crate::render_cmd::loop_error)?;
     let built = loaded.build_with(&args.load.options())?;
     let frags = &built.simulation.fragments;
-    let geometry = Geometry::of(frags);
+    let geometry = Geometry::of(frags, built.look.as_deref());
     let shape = Shape {
         fragments: frags.len() as u64,
         frames: range.end - range.start,
@@ -158,7 +159,8 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         corners: geometry.kinds(),
     };
     let times: Vec<f32> = range.clone().map(|k| k as f32 / fps).collect();
-    let layout = Layout::new(shape).ok_or_else(|| too_large(u64::MAX, args, shape))?;
+    let layout = Layout::new(shape, &geometry.materials.image_lens())
+        .ok_or_else(|| too_large(u64::MAX, args, shape))?;
     let root = document::build(&geometry, &layout, &times, outputs.bin_uri());
     let json = root
         .to_vec()

@@ -1,5 +1,6 @@
 //! The binary buffer itself, filled in place: the key times and the rest geometry at
-//! once, then each sampled frame's poses into every fragment's tracks.
+//! once (and the embedded images), then each sampled frame's poses into every
+//! fragment's tracks.
 
 use exploder_sim::Fragments;
 use rayon::prelude::*;
@@ -51,6 +52,9 @@ impl Bin {
                     &c.map(|v| v.to_array()).concat(),
                 );
             }
+        }
+        for (r, t) in layout.images.iter().zip(&geometry.materials.images) {
+            bytes[r.start as usize..r.end as usize].copy_from_slice(&t.encoded);
         }
         Bin { bytes, layout }
     }

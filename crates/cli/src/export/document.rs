@@ -11,6 +11,7 @@
 use std::collections::BTreeMap;
 
 use exploder_sim::Fragments;
+use exploder_sim::subdivide::Look;
 use glam::{Vec2, Vec3};
 use gltf::json;
 use json::accessor::{ComponentType, GenericComponentType, Type};
@@ -20,6 +21,7 @@ use json::validation::USize64;
 use json::{Index, Root};
 
 use super::layout::{CornerKinds, Layout};
+use super::look::Materials;
 
 /// The rest geometry of the exported fragments, in fragment order.
 #[derive(Clone, Debug, Default)]
@@ -28,12 +30,13 @@ pub struct Geometry {
     pub centroids: Vec<Vec3>,
     /// Corners relative to the centroid, `ρ_ij = r_ij − m_i`.
     pub corners: Vec<[Vec3; 3]>,
-    /// Per-corner attributes besides the position (none yet).
+    /// Per-corner attributes besides the position (from the source's look).
     pub attributes: CornerAttributes,
+    /// The materials and each fragment's (empty without a look).
+    pub materials: Materials,
 }
 
-/// Optional per-corner attributes, in the fragment's rest frame: the seam for
-/// materials. Each one that is `Some` gets a buffer region ([`CornerKinds`]) and an
+/// Optional per-corner attributes, in the fragment's rest frame. Each one that is `Some` gets a buffer region ([`CornerKinds`]) and an
 /// accessor per fragment (`NORMAL`, `TEXCOORD_0`).
 #[derive(Clone, Debug, Default)]
 pub struct CornerAttributes {
@@ -44,18 +47,25 @@ pub struct CornerAttributes {
 }
 
 impl Geometry {
-    /// The rest geometry of `frags`: corners about the centroid the engines compute.
-    pub fn of(frags: &Fragments) -> Geometry {
+    /// The rest geometry of `frags`: corners about the centroid the engines compute,
+    /// with `look`'s normals, texture coordinates and materials.
+    pub fn of(frags: &Fragments, look: Option<&Look>) -> Geometry {
         let (centroids, corners) = (0..frags.len())
             .map(|i| {
                 let m = frags.rest_centroid(i);
                 (m, frags.rest_vertices(i).map(|r| r - m))
             })
             .unzip();
+        let n = frags.len();
+        let attributes = look.map_or_else(CornerAttributes::default, |l| {
+            super::look::corner_attributes(l, n)
+        });
+        let uv = attributes.texcoords.is_some();
         Geometry {
             centroids,
             corners,
-            attributes: CornerAttributes::default(),
+            materials: look.map_or_else(Materials::default, |l| Materials::of(l, n, uv)),
+            attributes,
         }
     }
 
@@ -199,9 +209,10 @@ pub fn build(geometry: &Geometry, layout: &Layout, times: &[f32], bin_uri: Optio
 }
 
 /// One mesh per fragment: its triangle (and per-corner attributes) at its offset in
-/// the regions of `layout`. A material, when the materials land, is pushed once here
-/// and set on every primitive.
+/// the regions of `layout`, with its material (pushed once here, with its texture).
 fn meshes(root: &mut Root, geometry: &Geometry, layout: &Layout) -> Vec<Index<json::Mesh>> {
+    let materials = super::look::push(root, &geometry.materials, layout);
+    let of = &geometry.materials.of_fragment;
     let positions = view(root, &layout.positions, Some(12));
     let normals = layout.normals.as_ref().map(|r| view(root, r, Some(12)));
     let texcoords = layout.texcoords.as_ref().map(|r| view(root, r, Some(8)));
@@ -220,19 +231,21 @@ fn meshes(root: &mut Root, geometry: &Geometry, layout: &Layout) -> Vec<Index<js
             let a = root.push(accessor(v, i * 24, 3, Type::Vec2, None));
             attributes.insert(Valid(json::mesh::Semantic::TexCoords(0)), a);
         }
+        let material = of.get(i as usize).copied().flatten();
+        let primitive = json::mesh::Primitive {
+            attributes,
+            extensions: None,
+            extras: Default::default(),
+            indices: None,
+            material: material.and_then(|m| materials.get(m).copied()),
+            mode: Valid(json::mesh::Mode::Triangles),
+            targets: None,
+        };
         out.push(root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
             name: None,
-            primitives: vec![json::mesh::Primitive {
-                attributes,
-                extensions: None,
-                extras: Default::default(),
-                indices: None,
-                material: None,
-                mode: Valid(json::mesh::Mode::Triangles),
-                targets: None,
-            }],
+            primitives: vec![primitive],
             weights: None,
         }));
     }

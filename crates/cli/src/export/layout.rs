@@ -1,8 +1,9 @@
 //! The binary buffer of an export, laid out before anything is simulated so that its
 //! size is known (and refused when too large) up front: key times, then per fragment
 //! its three rest-frame corners (and any per-corner attributes), then per fragment its
-//! translations over all frames, then per fragment its rotations. Animation outputs
-//! are fragment-major because a glTF sampler's output accessor must be tightly packed.
+//! translations over all frames, then per fragment its rotations, then the encoded
+//! texture images (each from a multiple of 4 bytes). Animation outputs are
+//! fragment-major because a glTF sampler's output accessor must be tightly packed.
 
 use std::ops::Range;
 
@@ -49,13 +50,16 @@ pub struct Layout {
     pub translations: Range<u64>,
     /// Per fragment `frames` × vec4 (x, y, z, w), with rotation.
     pub rotations: Option<Range<u64>>,
+    /// The encoded bytes of each embedded image, as they were read.
+    pub images: Vec<Range<u64>>,
     /// Total bytes.
     pub len: u64,
 }
 
 impl Layout {
-    /// Lays `shape` out; `None` when the size overflows 64 bits.
-    pub fn new(shape: Shape) -> Option<Layout> {
+    /// Lays `shape` and images of `image_lens` bytes out; `None` when the size
+    /// overflows 64 bits.
+    pub fn new(shape: Shape, image_lens: &[u64]) -> Option<Layout> {
         let Shape {
             fragments: n,
             frames: f,
@@ -82,6 +86,13 @@ impl Layout {
             true => Some(region(n.checked_mul(f)?.checked_mul(4 * F32))?),
             false => None,
         };
+        let mut images = Vec::with_capacity(image_lens.len());
+        for &bytes in image_lens {
+            at = at.checked_next_multiple_of(F32)?;
+            let start = at;
+            at = at.checked_add(bytes)?;
+            images.push(start..at);
+        }
         Some(Layout {
             shape,
             times,
@@ -90,6 +101,7 @@ impl Layout {
             texcoords,
             translations,
             rotations,
+            images,
             len: at,
         })
     }
@@ -125,26 +137,32 @@ mod tests {
             rotation: true,
             corners: CornerKinds::default(),
         };
-        let l = Layout::new(shape).unwrap();
+        let l = Layout::new(shape, &[]).unwrap();
         assert_eq!(l.times, 0..28);
         assert_eq!(l.positions, 28..28 + 360);
         assert_eq!(l.translations.start, l.positions.end);
         assert_eq!(l.rotations.clone().unwrap().start, l.translations.end);
         // Per fragment and frame: 12 bytes of translation + 16 of rotation.
         assert_eq!(l.len, 28 + 360 + 10 * 7 * 28);
-        let paper = Layout::new(Shape {
-            rotation: false,
-            ..shape
-        })
+        let paper = Layout::new(
+            Shape {
+                rotation: false,
+                ..shape
+            },
+            &[],
+        )
         .unwrap();
         assert_eq!(paper.len, 28 + 360 + 10 * 7 * 12);
-        let both = Layout::new(Shape {
-            corners: CornerKinds {
-                normals: true,
-                texcoords: true,
+        let both = Layout::new(
+            Shape {
+                corners: CornerKinds {
+                    normals: true,
+                    texcoords: true,
+                },
+                ..shape
             },
-            ..shape
-        })
+            &[],
+        )
         .unwrap();
         assert_eq!(both.len, l.len + 360 + 240);
         assert_eq!(both.texcoords.unwrap().end, both.translations.start);
@@ -152,7 +170,12 @@ mod tests {
             fragments: u64::MAX / 2,
             ..shape
         };
-        assert_eq!(Layout::new(huge), None);
+        assert_eq!(Layout::new(huge, &[]), None);
+        // Images follow the keys, each from a multiple of 4 bytes, exactly their size.
+        let img = Layout::new(shape, &[5, 3]).unwrap();
+        assert_eq!(img.images, [l.len..l.len + 5, l.len + 8..l.len + 11]);
+        assert_eq!(img.len, l.len + 11);
+        assert_eq!(Layout::new(shape, &[u64::MAX]), None);
         assert_eq!(glb_len(5, 6), 12 + 8 + 8 + 8 + 8);
     }
 }
