@@ -10,27 +10,15 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
+use exploder_tests::cli::{run_in_root, text};
 use exploder_tests::files::listing;
 use exploder_tests::gpu::{gpu, repo_root};
 use exploder_tests::js::node;
 
 fn exploder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
-        .args(args)
-        .current_dir(repo_root())
-        .output()
-        .unwrap()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
+    run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
 }
 
 /// Rigid debris (rotation, mass ∝ area, gravity, ground): 3674 fragments.

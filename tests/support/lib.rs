@@ -1,5 +1,6 @@
 //! test support
 
+pub mod cli;
 pub mod files;
 pub mod gpu;
 pub mod js;
