@@ -7,6 +7,7 @@ use exploder_sim::Simulation;
 use exploder_sim::synthetic::{bench_rigid_physics, bench_simulation};
 
 use exploder_engine::{Engine, EngineKind, open_context};
+use exploder_gpu::AdapterSummary;
 
 use crate::usage::{UsageError, backend_choice};
 
@@ -184,10 +185,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         if let Some(r) = ratio {
             println!("gpu / cpu   {r:.2}×");
         }
-        match &adapter {
-            Some(a) => println!("adapter     {} ({}, {})", a.name, a.backend, a.device_type),
-            None => println!("adapter     none"),
-        }
+        print_adapter(adapter.as_ref());
     }
     Ok(())
 }
@@ -203,6 +201,14 @@ pub(crate) fn gpu_kind(args: &BenchArgs) -> EngineKind {
 
 /// How many whole steps every bomb of `sim` is active for, at all stage times (all of
 /// them start at 0 in the synthetic scene).
+/// The `adapter` line of both benches' text report.
+pub fn print_adapter(adapter: Option<&AdapterSummary>) {
+    match adapter {
+        Some(a) => println!("adapter     {} ({}, {})", a.name, a.backend, a.device_type),
+        None => println!("adapter     none"),
+    }
+}
+
 fn active_steps(sim: &Simulation) -> u64 {
     let end = sim
         .bombs()

@@ -9,7 +9,7 @@ use exploder_engine::{Engine, open_context};
 use exploder_sim::term_counts::TermCounts;
 use exploder_sim::{LoadedScene, Simulation};
 
-use crate::bench::{BenchArgs, gpu_kind, median};
+use crate::bench::{BenchArgs, gpu_kind, median, print_adapter};
 use crate::usage::backend_choice;
 
 /// Runs the scene benchmark and prints the figures.
@@ -126,10 +126,7 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
         counts.nonzero_per_fragment_step(),
         if args.no_cull { " (culling off)" } else { "" }
     );
-    match &adapter {
-        Some(a) => println!("adapter     {} ({}, {})", a.name, a.backend, a.device_type),
-        None => println!("adapter     none"),
-    }
+    print_adapter(adapter.as_ref());
     Ok(())
 }
 
