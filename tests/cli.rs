@@ -136,6 +136,43 @@ fn info_reports_the_mesh_and_the_scene() {
     assert!(out.contains("bombs        2"), "{out}");
 }
 
+/// `exploder info scene | head -1`: the reader is gone before the first line. The
+/// program must end as `cat` would (killed by SIGPIPE), not panic.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(["info", "assets/scenes/debris.toml"])
+        .current_dir(root())
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.signal(), Some(13), "{:?}\n{err}", o.status);
+}
+
+/// A full disk is reported as an error on stdout with exit code 1.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_failing_stdout_is_an_error() {
+    let full = std::fs::File::options()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(["info", "assets/bunny.obj"])
+        .current_dir(root())
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).starts_with("error: stdout: "), "{}", stderr(&o));
+}
+
 fn assert_user_error(o: &Output, file: &str, what: &str) {
     let err = stderr(o);
     assert_eq!(

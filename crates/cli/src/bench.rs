@@ -169,21 +169,21 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "cpu_runs": cpu_runs,
             "gpu_runs": gpu_runs,
         });
-        println!("{obj}");
+        outln!("{obj}");
     } else {
         let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
-        println!("fragments   {}", args.fragments);
-        println!("bombs       {} (active throughout)", args.bombs);
-        println!("physics     {}", args.physics.name());
-        println!("steps       {} per run, median of {} runs", steps, repeat);
-        println!(
+        outln!("fragments   {}", args.fragments);
+        outln!("bombs       {} (active throughout)", args.bombs);
+        outln!("physics     {}", args.physics.name());
+        outln!("steps       {} per run, median of {} runs", steps, repeat);
+        outln!(
             "cpu         {} fragment-steps/s ({} threads)",
             m(cpu_rate),
             rayon::current_num_threads()
         );
-        println!("gpu         {} fragment-steps/s", m(gpu_rate));
+        outln!("gpu         {} fragment-steps/s", m(gpu_rate));
         if let Some(r) = ratio {
-            println!("gpu / cpu   {r:.2}×");
+            outln!("gpu / cpu   {r:.2}×");
         }
         print_adapter(adapter.as_ref());
     }
@@ -204,8 +204,8 @@ pub(crate) fn gpu_kind(args: &BenchArgs) -> EngineKind {
 /// The `adapter` line of both benches' text report.
 pub fn print_adapter(adapter: Option<&AdapterSummary>) {
     match adapter {
-        Some(a) => println!("adapter     {} ({}, {})", a.name, a.backend, a.device_type),
-        None => println!("adapter     none"),
+        Some(a) => outln!("adapter     {} ({}, {})", a.name, a.backend, a.device_type),
+        None => outln!("adapter     none"),
     }
 }
 

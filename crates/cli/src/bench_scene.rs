@@ -95,7 +95,7 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
             "bombs_summed_per_fragment_step": counts.summed_per_fragment_step(),
             "bombs_nonzero_per_fragment_step": counts.nonzero_per_fragment_step(),
         });
-        println!("{obj}");
+        outln!("{obj}");
         return Ok(());
     }
     let s = |w: Option<f64>| {
@@ -103,24 +103,24 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
             format!("{w:.2} s ({:.2} M fragment-steps/s)", work / w / 1e6)
         })
     };
-    println!("scene       {}", scene.display());
-    println!("fragments   {fragments}");
-    println!(
+    outln!("scene       {}", scene.display());
+    outln!("fragments   {fragments}");
+    outln!(
         "bombs       {} given, {spawned} spawned",
         loaded.scene.bombs.len()
     );
-    println!("physics     {physics}");
-    println!("steps       {steps} per run, median of {repeat} runs");
-    println!(
+    outln!("physics     {physics}");
+    outln!("steps       {steps} per run, median of {repeat} runs");
+    outln!(
         "cpu         {} ({} threads)",
         s(cpu_wall),
         rayon::current_num_threads()
     );
-    println!("gpu         {}", s(gpu_wall));
+    outln!("gpu         {}", s(gpu_wall));
     if let Some(r) = ratio {
-        println!("gpu / cpu   {r:.2}×");
+        outln!("gpu / cpu   {r:.2}×");
     }
-    println!(
+    outln!(
         "bomb terms  {:.1} summed, {:.1} non-zero per fragment-step{}",
         counts.summed_per_fragment_step(),
         counts.nonzero_per_fragment_step(),

@@ -189,7 +189,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         .bin
         .as_ref()
         .map_or(String::new(), |b| format!(" and {}", b.display()));
-    println!(
+    outln!(
         "exported    {} fragments × {} frames (frames {}..={}, t = {} … {} s) to {}{extra}",
         shape.fragments,
         shape.frames,
@@ -203,12 +203,12 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         true => "translation and rotation keys",
         false => "translation keys",
     };
-    println!(
+    outln!(
         "size        {:.1} MiB ({keys})",
         bytes as f64 / (1u64 << 20) as f64
     );
-    println!("engine      {}", engine.name());
-    println!("wall time   {:.2} s", start.elapsed().as_secs_f64());
+    outln!("engine      {}", engine.name());
+    outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
     Ok(())
 }
 

@@ -30,10 +30,10 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         let s = &loaded.scene;
         let mesh_path = loaded.mesh_path();
         let (mesh, report) = Mesh::load_with(&mesh_path, &args.load.options())?;
-        println!("scene        {}", args.file.display());
+        outln!("scene        {}", args.file.display());
         print_mesh(&mesh_path, &mesh, &report, s.mesh.subdivision);
-        println!("normalize    {}", s.mesh.normalize);
-        println!(
+        outln!("normalize    {}", s.mesh.normalize);
+        outln!(
             "simulation   {} fps × {} substeps, {} s ({} steps, {} frames)",
             s.simulation.fps,
             s.simulation.substeps,
@@ -41,19 +41,30 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             s.steps_until(s.simulation.duration),
             s.frame_count()
         );
-        println!("bombs        {}", s.bombs.len());
+        outln!("bombs        {}", s.bombs.len());
         for (i, b) in s.bombs.iter().enumerate() {
-            println!(
+            outln!(
                 "  bomb[{i}]    at {:?}, t = {}, ε = {}, a = {}, b = {}, c = {}, p = {}",
-                b.position, b.start, b.duration, b.a, b.b, b.c, b.expansion
+                b.position,
+                b.start,
+                b.duration,
+                b.a,
+                b.b,
+                b.c,
+                b.expansion
             );
         }
         match &s.ball {
-            Some(b) => println!(
+            Some(b) => outln!(
                 "ball         R = {} from {:?} at {:?}/s, t₀ = {}, k = {}, ε_c = {}",
-                b.radius, b.position, b.velocity, b.start, b.k, b.duration
+                b.radius,
+                b.position,
+                b.velocity,
+                b.start,
+                b.k,
+                b.duration
             ),
-            None => println!("ball         none"),
+            None => outln!("ball         none"),
         }
         let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
         print_physics(&s.physics(), fragments);
@@ -66,14 +77,14 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
 
 fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadReport, n: u32) {
     let (lo, hi) = report.bounds;
-    println!("mesh         {}", path.display());
-    println!("objects      {}", report.objects);
-    println!("vertices     {}", mesh.positions.len());
-    println!("triangles    {}", report.triangles);
-    println!("degenerate   {} dropped", report.degenerate_dropped);
-    println!("bounds       min {lo} max {hi}");
-    println!("radius       {}", mesh.bounding_radius());
-    println!(
+    outln!("mesh         {}", path.display());
+    outln!("objects      {}", report.objects);
+    outln!("vertices     {}", mesh.positions.len());
+    outln!("triangles    {}", report.triangles);
+    outln!("degenerate   {} dropped", report.degenerate_dropped);
+    outln!("bounds       min {lo} max {hi}");
+    outln!("radius       {}", mesh.bounding_radius());
+    outln!(
         "fragments    {} at n = {n}",
         report.triangles as u64 * fragments_per_triangle(n)
     );
@@ -84,7 +95,7 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
             .iter()
             .filter(|m| m.base_color_texture.is_some())
             .count();
-        println!(
+        outln!(
             "look         uv {}, normals {}, {} material(s), {textured} textured",
             if s.uv.is_some() { "yes" } else { "no" },
             if s.normal.is_some() { "yes" } else { "no" },
@@ -97,9 +108,9 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
 /// The §5 extensions of a scene, its ground and the memory its fragments take.
 fn print_physics(p: &Physics, fragments: u64) {
     if p.is_paper() {
-        println!("physics      paper mode");
+        outln!("physics      paper mode");
     } else {
-        println!(
+        outln!(
             "physics      {}, {}, gravity {:?}, drag {} /s, angular drag {} /s",
             if p.rotation {
                 "rotation"
@@ -116,14 +127,16 @@ fn print_physics(p: &Physics, fragments: u64) {
         );
     }
     match &p.ground {
-        Some(g) => println!(
+        Some(g) => outln!(
             "ground       y = {}, restitution {}, friction {}",
-            g.height, g.restitution, g.friction
+            g.height,
+            g.restitution,
+            g.friction
         ),
-        None => println!("ground       none"),
+        None => outln!("ground       none"),
     }
     let bytes = bytes_per_fragment(p);
-    println!(
+    outln!(
         "memory       {bytes:.1} bytes per fragment, {:.1} MiB for {fragments} fragments",
         bytes * fragments as f64 / f64::from(1u32 << 20)
     );

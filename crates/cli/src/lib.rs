@@ -7,6 +7,8 @@
 //! (no GPU, a device lost, a write error) exit with code 1; a render stopped by SIGINT
 //! or SIGTERM exits with 130 or 143.
 
+#[macro_use]
+pub mod out;
 pub mod bench;
 pub mod bench_scene;
 pub mod export;

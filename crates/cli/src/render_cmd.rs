@@ -328,7 +328,7 @@ fn print_summary(
 ) {
     let adapter = &ctx.summary;
     let secs = r.wall.as_secs_f64();
-    println!(
+    outln!(
         "rendered    {} frames of {}×{} ({}× MSAA) to {}{}",
         r.frames,
         plan.width,
@@ -341,15 +341,17 @@ fn print_summary(
         }
     );
     if let Some(g) = &args.gif {
-        println!("gif         {}", g.display());
+        outln!("gif         {}", g.display());
     }
-    println!("fragments   {}", sim.fragments.len());
-    println!("engine      {}", engine.name());
-    println!(
+    outln!("fragments   {}", sim.fragments.len());
+    outln!("engine      {}", engine.name());
+    outln!(
         "adapter     {} ({}, {})",
-        adapter.name, adapter.backend, adapter.device_type
+        adapter.name,
+        adapter.backend,
+        adapter.device_type
     );
-    println!(
+    outln!(
         "wall time   {secs:.2} s ({:.1} frames/s; setup {:.2} s before)",
         plan.count() as f64 / secs.max(1e-9),
         setup.as_secs_f64()
@@ -373,28 +375,28 @@ fn print_profile(r: &Rendered, frames: u64) {
     let (p, s, wall) = (&r.profile, &r.sink, r.wall);
     let per = |d: Duration| d.as_secs_f64() * 1000.0 / frames.max(1) as f64;
     let share = |d: Duration| 100.0 * d.as_secs_f64() / wall.as_secs_f64().max(1e-9);
-    println!("profile     (ms per frame, share of wall time)");
-    println!(
+    outln!("profile     (ms per frame, share of wall time)");
+    outln!(
         "  simulate  {:7.2} ms  {:5.1} %  (while the previous frame renders; GPU engine waited for)",
         per(p.simulate),
         share(p.simulate)
     );
-    println!(
+    outln!(
         "  render    {:7.2} ms  {:5.1} %  (upload, encode, submit: the driver may wait for the previous frame)",
         per(p.render),
         share(p.render)
     );
-    println!(
+    outln!(
         "  readback  {:7.2} ms  {:5.1} %  (waiting for the GPU, unpadding)",
         per(p.readback),
         share(p.readback)
     );
-    println!(
+    outln!(
         "  queue     {:7.2} ms  {:5.1} %  (waiting for a free encoder)",
         per(s.blocked),
         share(s.blocked)
     );
-    println!(
+    outln!(
         "  encode    {:7.2} ms  on {} threads in parallel (PNG{})",
         per(s.encode),
         s.threads,

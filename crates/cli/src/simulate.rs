@@ -93,30 +93,32 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             obj["adapter"] = a.name.clone().into();
             obj["backend"] = a.backend.clone().into();
         }
-        println!("{obj}");
+        outln!("{obj}");
     } else {
-        println!("scene       {}", args.scene.display());
+        outln!("scene       {}", args.scene.display());
         match engine.adapter() {
-            Some(a) => println!(
+            Some(a) => outln!(
                 "engine      gpu ({} via {}, {})",
-                a.name, a.backend, a.device_type
+                a.name,
+                a.backend,
+                a.device_type
             ),
-            None => println!("engine      cpu ({} threads)", rayon::current_num_threads()),
+            None => outln!("engine      cpu ({} threads)", rayon::current_num_threads()),
         }
-        println!("fragments   {fragments}");
-        println!(
+        outln!("fragments   {fragments}");
+        outln!(
             "bombs       {} given, {spawned} spawned",
             built.simulation.given_bombs().len()
         );
-        println!(
+        outln!(
             "steps       {steps} (h = 1/{} s)",
             loaded.scene.simulation.fps * loaded.scene.simulation.substeps as f32
         );
-        println!("sim time    {sim_time:.3} s");
-        println!("wall time   {wall:.3} s");
-        println!("speed       {:.1} M fragment-steps/s", rate / 1e6);
+        outln!("sim time    {sim_time:.3} s");
+        outln!("wall time   {wall:.3} s");
+        outln!("speed       {:.1} M fragment-steps/s", rate / 1e6);
         if let Some(p) = &args.dump_obj {
-            println!("obj         {}", p.display());
+            outln!("obj         {}", p.display());
         }
     }
     Ok(())
