@@ -169,6 +169,38 @@ fn save_then_open_gives_an_equal_scene() {
 }
 
 #[test]
+fn a_missing_texture_opens_the_mesh_with_a_warning() {
+    if !have_adapter() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("quad.mtl"),
+        "newmtl skin\nKd 0.8 0.2 0.2\nmap_Kd skin.png\n",
+    )
+    .unwrap();
+    let obj = dir.path().join("quad.obj");
+    std::fs::write(
+        &obj,
+        "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+         usemtl skin\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n",
+    )
+    .unwrap();
+    let mut h = harness(two_bombs());
+    assert_eq!(h.state().warning(), None);
+    enter_path(&mut h, "open", &obj, "Open");
+    assert_eq!(h.state().error(), None);
+    // Opening a mesh keeps the scene's subdivision: 2 triangles at n = 4.
+    assert_eq!(h.state().engine().fragment_count(), 2 * 16, "the mesh is open");
+    let warning = h.state().warning().map(str::to_owned);
+    assert!(
+        warning.as_deref().is_some_and(|w| w.contains("skin.png")),
+        "the warning names the texture: {warning:?}"
+    );
+    h.get_by_label_contains("loaded without");
+}
+
+#[test]
 fn a_broken_mesh_shows_an_error_and_keeps_the_scene() {
     if !have_adapter() {
         return;

@@ -84,6 +84,8 @@ pub struct ExploderApp {
     files: FileFields,
     error: Option<String>,
     info: Option<String>,
+    /// What the last load could not read (a texture, a material library).
+    warning: Option<String>,
     export: Option<ExportJob>,
     timing: Timing,
     frames_drawn: u64,
@@ -151,6 +153,7 @@ impl ExploderApp {
             mesh_edit,
             error: None,
             info: None,
+            warning: sync::load_warning(&built.warnings),
             export: None,
             timing: Timing::default(),
             frames_drawn: 0,
@@ -214,6 +217,11 @@ impl ExploderApp {
     /// The last success message shown, if any.
     pub fn info(&self) -> Option<&str> {
         self.info.as_deref()
+    }
+
+    /// What the last load of a mesh could not read, shown as a warning.
+    pub fn warning(&self) -> Option<&str> {
+        self.warning.as_deref()
     }
 
     /// The 3D view.
@@ -386,6 +394,14 @@ impl ExploderApp {
                 ui.label(RichText::new(format!("⚠ {e}")).color(ui.visuals().error_fg_color));
                 if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
                     self.error = None;
+                }
+            });
+        }
+        if let Some(w) = self.warning.clone() {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(RichText::new(format!("⚠ {w}")).color(ui.visuals().warn_fg_color));
+                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
+                    self.warning = None;
                 }
             });
         }

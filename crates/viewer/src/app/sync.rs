@@ -50,6 +50,8 @@ impl Applied {
 pub(super) struct Built {
     pub engine: Timeline,
     pub applied: Applied,
+    /// What of the source's look could not be loaded (`LoadReport::warnings`).
+    pub warnings: Vec<String>,
 }
 
 /// Makes the timeline on the engine `kind` resolves to on the window's adapter
@@ -113,7 +115,11 @@ pub(super) fn build(
         render_state,
         budget,
     )?;
-    Ok(Built { engine, applied })
+    Ok(Built {
+        engine,
+        applied,
+        warnings: built.report.warnings.clone(),
+    })
 }
 
 /// The camera a scene starts with: its `[camera]`, else framed on the mesh.
@@ -123,6 +129,11 @@ pub(super) fn initial_camera(scene: &Scene, bounds: (Vec3, Vec3), aspect: f32) -
         bounds,
         aspect,
     ))
+}
+
+/// The load warnings as one message, `None` when there are none.
+pub(super) fn load_warning(warnings: &[String]) -> Option<String> {
+    (!warnings.is_empty()).then(|| format!("loaded without: {}", warnings.join("; ")))
 }
 
 /// How often a long re-simulation shows its intermediate state.
@@ -276,6 +287,7 @@ impl ExploderApp {
                 self.set_target_frame(if new_camera { 0 } else { self.target });
                 self.error = None;
                 self.info = Some(format!("Opened {what}"));
+                self.warning = load_warning(&b.warnings);
                 true
             }
             Err(e) => {
