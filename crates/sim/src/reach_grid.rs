@@ -214,19 +214,28 @@ impl ReachGrid {
         if all.len() < CULL_MIN_BOMBS {
             return all;
         }
-        match lane_boxes(q) {
-            Some(boxes) => self.near_boxes(stage_slot(stage), &boxes, scratch),
-            None => all,
+        let Some(boxes) = lane_boxes(q) else {
+            return all;
+        };
+        self.near_boxes(stage_slot(stage), &boxes, scratch);
+        // Of the bombs whose sphere meets a lane's box, keep those that push one of the
+        // lanes' vertices, tested as the lane body tests it: the same bits, fewer terms.
+        let bombs = &mut scratch.bombs;
+        let mut kept = 0;
+        for k in 0..bombs.len() {
+            let b = bombs[k];
+            if pushes_a_vertex(q, &b) {
+                bombs[kept] = b;
+                kept += 1;
+            }
         }
+        bombs.truncate(kept);
+        bombs
     }
 
-    /// [`ReachGrid::near`] for the lanes' boxes (finite).
-    fn near_boxes<'a>(
-        &'a self,
-        slot: usize,
-        boxes: &LaneBoxes,
-        scratch: &'a mut NearScratch,
-    ) -> &'a [ActiveBomb] {
+    /// Fills `scratch.bombs` with the bombs of stage `slot` whose sphere meets one of
+    /// the lanes' boxes (finite), in bomb order.
+    fn near_boxes(&self, slot: usize, boxes: &LaneBoxes, scratch: &mut NearScratch) {
         let NearScratch {
             cells,
             marks,
@@ -274,7 +283,6 @@ impl ReachGrid {
                 }
             }
         }
-        bombs
     }
 
     /// The bombs of the step, as indexed.
@@ -318,6 +326,24 @@ fn box_distance(o: [f32; 3], lo: [f32; 3], hi: [f32; 3]) -> f32 {
     };
     let (gx, gy, gz) = (gap(0), gap(1), gap(2));
     (gx * gx + gy * gy + gz * gz).sqrt()
+}
+
+/// Whether `b` pushes some vertex of some lane: `0 < d ≤ reach` with `d` computed by
+/// the lane body's own operations (`bomb_sums_block`), so a bomb left out adds `+0.0`
+/// in every lane.
+#[inline(always)]
+fn pushes_a_vertex<L: Lanes>(q: &[LaneVec3<L>; 3], b: &ActiveBomb) -> bool {
+    let [ox, oy, oz] = b.origin;
+    let mut pushed = 0;
+    for v in q {
+        let [qx, qy, qz] = v.0;
+        let (dx, dy, dz) = (qx - L::splat(ox), qy - L::splat(oy), qz - L::splat(oz));
+        let d = (dx * dx + dy * dy + dz * dz).sqrt();
+        pushed |= L::splat(-1.0)
+            .keep_where_in(d, 0.0, b.reach)
+            .below_mask(0.0);
+    }
+    pushed != 0
 }
 
 /// The box of each lane's three vertices, and of all of them.

@@ -191,7 +191,11 @@ fn a_missing_texture_opens_the_mesh_with_a_warning() {
     enter_path(&mut h, "open", &obj, "Open");
     assert_eq!(h.state().error(), None);
     // Opening a mesh keeps the scene's subdivision: 2 triangles at n = 4.
-    assert_eq!(h.state().engine().fragment_count(), 2 * 16, "the mesh is open");
+    assert_eq!(
+        h.state().engine().fragment_count(),
+        2 * 16,
+        "the mesh is open"
+    );
     let warning = h.state().warning().map(str::to_owned);
     assert!(
         warning.as_deref().is_some_and(|w| w.contains("skin.png")),
