@@ -42,6 +42,9 @@ pub struct ReachGrid {
     always: Vec<u32>,
     /// Grid corner, `1 / cell size` and cells per axis.
     corner: [f32; 3],
+    /// The far corner of the gridded spheres' bounds: a box beyond it, or short of
+    /// `corner`, meets none of them (the clamped cell range would say otherwise).
+    far: [f32; 3],
     inv_cell: f32,
     dims: [usize; 3],
     /// Compressed cell lists: cell `c` holds `entries[starts[c]..starts[c + 1]]`,
@@ -146,6 +149,7 @@ impl ReachGrid {
             dims = cells_of(cell);
         }
         self.corner = lo;
+        self.far = hi;
         self.inv_cell = 1.0 / cell;
         self.dims = dims;
         self.fill(&origins, radius, grown);
@@ -249,7 +253,7 @@ impl ReachGrid {
         for &i in &self.always {
             marks[i as usize / 64] |= 1 << (i % 64);
         }
-        if self.dims[0] > 0 {
+        if self.dims[0] > 0 && self.meets_bounds(&boxes.all) {
             cells.clear();
             let whole = self.cell_range(boxes.all.0, boxes.all.1);
             let span: usize = whole.iter().map(|a| a[1] - a[0] + 1).product();
@@ -257,7 +261,7 @@ impl ReachGrid {
                 for_each_cell(self.dims, whole, |c| cells.push(c as u32));
             } else {
                 // A spread-out block: only the cells near its fragments.
-                for (lo, hi) in boxes.lanes.iter() {
+                for (lo, hi) in boxes.lanes.iter().filter(|b| self.meets_bounds(b)) {
                     for_each_cell(self.dims, self.cell_range(*lo, *hi), |c| {
                         cells.push(c as u32)
                     });
@@ -283,6 +287,12 @@ impl ReachGrid {
                 }
             }
         }
+    }
+
+    /// Whether the box `[lo, hi]` meets the bounds of the gridded spheres.
+    #[inline]
+    fn meets_bounds(&self, (lo, hi): &([f32; 3], [f32; 3])) -> bool {
+        (0..3).all(|a| lo[a] <= self.far[a] && hi[a] >= self.corner[a])
     }
 
     /// The bombs of the step, as indexed.
