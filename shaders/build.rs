@@ -4,8 +4,9 @@
 use wesl::{ManglerKind, Wesl};
 
 /// Every WESL feature the modules test: each artifact sets all of them.
-const FEATURES: [&str; 5] = [
+const FEATURES: [&str; 6] = [
     "window",
+    "culled",
     "subgroup_sums",
     "four_lanes",
     "render",
@@ -45,6 +46,13 @@ fn main() {
         link("package::sim::rk4_window", &name, &on);
     }
     link("package::sim::window_plan", "window_plan", &[]);
+    link("package::sim::cull_grid", "cull_grid", &[]);
+    link("package::sim::cull_sort", "cull_sort", &[]);
+    link(
+        "package::sim::rk4_step_culled",
+        "rk4_step_culled",
+        &["culled"],
+    );
     link(
         "package::sim::ball_contact_count",
         "ball_contact_count",

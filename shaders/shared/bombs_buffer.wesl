@@ -21,18 +21,23 @@ fn buffer_bombs(count: u32) -> u32 {
 fn bomb_sums(stage: Stage, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> VertexSums {
     var s = VertexSums(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     for (var k = 0u; k < stage.n; k++) {
-        let bomb = bombs[k];
-        let delta = stage.t - bomb.start;
-        // Uniform across the dispatch: every thread skips the same bombs.
-        if (delta < 0.0 || delta >= bomb.duration) {
-            continue;
-        }
-        if (!is_inf(bomb.expansion) && delta * bomb.expansion == 0.0) {
-            continue;
-        }
-        let fade = 1.0 - delta / bomb.duration;
-        let o = vec3<f32>(bomb.ox, bomb.oy, bomb.oz);
-        s = add_bomb(s, q0, q1, q2, o, bomb.a, bomb.b, bomb.c, fade, reach_limit(delta, bomb.expansion));
+        s = add_if_active(s, stage.t, bombs[k], q0, q1, q2);
     }
     return s;
+}
+
+// `s` plus the terms of `bomb` at time `t`, when it pushes then (also the culled
+// source's, `bombs_culled.wesl`).
+fn add_if_active(s: VertexSums, t: f32, bomb: Bomb, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> VertexSums {
+    let delta = t - bomb.start;
+    // Uniform across the dispatch in `bomb_sums`: every thread skips the same bombs.
+    if (delta < 0.0 || delta >= bomb.duration) {
+        return s;
+    }
+    if (!is_inf(bomb.expansion) && delta * bomb.expansion == 0.0) {
+        return s;
+    }
+    let fade = 1.0 - delta / bomb.duration;
+    let o = vec3<f32>(bomb.ox, bomb.oy, bomb.oz);
+    return add_bomb(s, q0, q1, q2, o, bomb.a, bomb.b, bomb.c, fade, reach_limit(delta, bomb.expansion));
 }

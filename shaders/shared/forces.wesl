@@ -2,11 +2,13 @@
 // the acceleration the integrators compose from them. GPU twin of the CPU force seam
 // (crates/sim/src/forces.rs). Each kernel links its own bomb source behind the same `Stage` and
 // `bomb_sums`: WESL feature `window` picks the planned window of `rk4_window`,
-// otherwise the bomb buffer of `rk4_step` and `accel_probe`.
+// `culled` the reach grid of `rk4_step_culled`, otherwise the bomb buffer of
+// `rk4_step` and `accel_probe`.
 
 import package::shared::bomb::VertexSums;
 @publish @if(window) import package::shared::bombs_window::{Stage, bomb_sums};
-@publish @if(!window) import package::shared::bombs_buffer::{Stage, bomb_sums};
+@publish @if(culled) import package::shared::bombs_culled::{Stage, bomb_sums};
+@publish @if(!window && !culled) import package::shared::bombs_buffer::{Stage, bomb_sums};
 
 // The f32 nearest 1/3, as the CPU's `1.0 / 3.0`.
 const ONE_THIRD: f32 = 0.333333343267;

@@ -17,6 +17,12 @@ pub mod sim {
     pub const RK4_STEP: &str = linked!("rk4_step");
     /// `window_plan`: the GPU's plan of one step for `rk4_window`.
     pub const WINDOW_PLAN: &str = linked!("window_plan");
+    /// `cull_grid`: fills the reach grid that `window_plan` laid out (issue 12).
+    pub const CULL_GRID: &str = linked!("cull_grid");
+    /// `cull_sort`: puts each cell of the filled reach grid in bomb order.
+    pub const CULL_SORT: &str = linked!("cull_sort");
+    /// `rk4_step_culled`: `rk4_step` over the bombs the reach grid says can push.
+    pub const RK4_STEP_CULLED: &str = linked!("rk4_step_culled");
     /// `ball_contact_count`: step 1 of a contact pass.
     pub const BALL_CONTACT_COUNT: &str = linked!("ball_contact_count");
     /// `ball_contact_scatter`: step 3 of a contact pass.
@@ -116,6 +122,9 @@ pub fn all() -> Vec<Linked> {
     let mut out = vec![
         plain("rk4_step", sim::RK4_STEP),
         plain("window_plan", sim::WINDOW_PLAN),
+        plain("cull_grid", sim::CULL_GRID),
+        plain("cull_sort", sim::CULL_SORT),
+        plain("rk4_step_culled", sim::RK4_STEP_CULLED),
         plain("ball_contact_count", sim::BALL_CONTACT_COUNT),
         plain("ball_contact_scatter", sim::BALL_CONTACT_SCATTER),
         plain("spawn_scan", sim::SPAWN_SCAN),

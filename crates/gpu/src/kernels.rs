@@ -7,9 +7,11 @@ use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use exploder_shaders::sim;
 use std::sync::OnceLock;
 
+mod cull;
 mod rigid;
 
 pub use crate::variant::{KernelVariant, RK4Variant};
+pub use cull::CullKernels;
 pub use rigid::{BODY_BINDING, PHYSICS_BINDING, RigidKernels, SPIN_BINDING};
 
 /// A shader module of linked WGSL (`exploder_shaders`), labelled with its kernel.
@@ -76,10 +78,13 @@ pub struct Kernels {
     pub scan_layout: wgpu::BindGroupLayout,
     /// `spawn_scan`.
     pub scan: wgpu::ComputePipeline,
-    /// Layout of `window_plan`: bombs, control, step, plan, args, dims.
+    /// Layout of `window_plan`: bombs, control, step, plan, args, dims, cull params,
+    /// cull lists.
     pub plan_layout: wgpu::BindGroupLayout,
     /// `window_plan`.
     pub window_plan: wgpu::ComputePipeline,
+    /// The culled ball step (issue 12), compiled on first use.
+    cull: OnceLock<CullKernels>,
     /// The rigid kernels (SPEC §5) without and with rotation, compiled on first use.
     rigid: [OnceLock<RigidKernels>; 2],
 }
@@ -177,6 +182,8 @@ impl Kernels {
                 storage(3, false),
                 storage(4, false),
                 storage(5, true),
+                uniform(6, None),
+                storage(7, false),
             ],
         });
         let rk4_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -228,6 +235,7 @@ impl Kernels {
             scan: kernel(&scan_layout, "spawn_scan", sim::SPAWN_SCAN),
             window_plan: kernel(&plan_layout, "window_plan", sim::WINDOW_PLAN),
             rigid: Default::default(),
+            cull: OnceLock::new(),
             plan_layout,
             rk4_layout,
             contact_layout,
@@ -240,6 +248,12 @@ impl Kernels {
     pub fn rigid(&self, device: &wgpu::Device, rotation: bool) -> &RigidKernels {
         self.rigid[usize::from(rotation)]
             .get_or_init(|| RigidKernels::new(device, rotation, self.variant))
+    }
+
+    /// `cull_grid` and `rk4_step_culled`, compiled the first time they are asked for.
+    /// Errors surface through the caller's error scope.
+    pub fn cull(&self, device: &wgpu::Device) -> &CullKernels {
+        self.cull.get_or_init(|| CullKernels::new(device))
     }
 
     /// The `rk4_window` pipeline for a window of `unrolled` bombs (`None`: any count),

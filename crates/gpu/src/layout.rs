@@ -67,6 +67,97 @@ pub struct Control {
     pub pad: [u32; 3],
 }
 
+/// The header of the reach grid's lists (issue 12), which `window_plan` writes and
+/// `cull_grid` and `rk4_step_culled` read. Keep in sync with `struct CullLists` in
+/// shaders/shared/cull.wesl (its fields before `items`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct CullHeader {
+    /// The grid's lowest corner.
+    pub corner: [f32; 3],
+    /// `1 / cell size`.
+    pub inv_cell: f32,
+    /// Cells per axis.
+    pub dims: [u32; 3],
+    /// `CULL_OFF`, `CULL_ALL` or `CULL_GRID` (shaders/shared/cull.wesl).
+    pub mode: u32,
+    /// Bombs that push at some stage of the step.
+    pub pushing: u32,
+    /// Of those, the ones every fragment sums.
+    pub global: u32,
+    /// Of those, the ones in the grid.
+    pub gridded: u32,
+    /// `dims` multiplied.
+    pub cells: u32,
+    /// [`CullParams::margin`].
+    pub margin: f32,
+    /// [`CullParams::capacity`].
+    pub capacity: u32,
+    /// Padding to 64 bytes.
+    pub pad: [u32; 2],
+}
+
+/// [`CullHeader::mode`]: the last planned step was not culled, summed every pushing
+/// bomb (the grid would not fit), or read the grid. Keep in sync with
+/// shaders/shared/cull.wesl.
+pub const CULL_OFF: u32 = 0;
+/// See [`CULL_OFF`].
+pub const CULL_ALL: u32 = 1;
+/// See [`CULL_OFF`].
+pub const CULL_GRID: u32 = 2;
+
+/// The host's choices for the reach grid. Keep in sync with `struct CullParams` in
+/// shaders/shared/cull.wesl.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[repr(C)]
+pub struct CullParams {
+    /// `M`: a fragment whose other vertices lie within `M` of its first (per axis)
+    /// reads one grid cell.
+    pub margin: f32,
+    /// Ball steps with fewer pushing bombs are not culled; `u32::MAX`: none is.
+    pub min_bombs: u32,
+    /// Grid cells at most.
+    pub max_cells: u32,
+    /// Cell entries at most.
+    pub max_entries: u32,
+    /// Bombs the lists hold at most (the bomb buffer's capacity).
+    pub capacity: u32,
+    /// Padding to 32 bytes.
+    pub pad: [u32; 3],
+}
+
+impl CullParams {
+    /// Words of the lists buffer (`struct CullLists`): the header, then four regions
+    /// of `capacity` words (pushing, global, gridded, and the spheres' four each).
+    pub fn list_words(&self) -> u64 {
+        (size_of::<CullHeader>() / 4) as u64 + 7 * u64::from(self.capacity)
+    }
+}
+
+/// The margin `M` for `frags`: a fragment whose box of vertices is at most `M` wide
+/// per axis reads one grid cell; the others sum every pushing bomb, with the same bits. `M` is a little over the 95th percentile of the
+/// rest boxes' widths (a larger `M` enters every bomb in more cells). Paper fragments
+/// only translate; rigid ones turn (the rigid kernels do not cull yet).
+pub fn cull_margin(frags: &exploder_sim::Fragments) -> f32 {
+    let mut widths: Vec<f32> = (0..frags.len())
+        .map(|i| {
+            let (mut lo, mut hi) = (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN));
+            for v in frags.rest_vertices(i) {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            (hi - lo).max_element()
+        })
+        .filter(|w| w.is_finite())
+        .collect();
+    if widths.is_empty() {
+        return 0.0;
+    }
+    let at = (widths.len() - 1) * 95 / 100;
+    let (_, w, _) = widths.select_nth_unstable_by(at, f32::total_cmp);
+    *w * 1.0625
+}
+
 /// Static size of one chunk. Keep in sync with `struct ChunkInfo`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 #[repr(C)]
@@ -218,6 +309,10 @@ pub const WORKGROUP: u32 = 64;
 
 const _: () = {
     assert!(size_of::<StepParams>() == 48);
+    assert!(size_of::<CullHeader>() == 64);
+    assert!(size_of::<CullParams>() == 32);
+    assert!(std::mem::offset_of!(CullHeader, mode) == 28);
+    assert!(std::mem::offset_of!(CullHeader, capacity) == 52);
     assert!(size_of::<BallParams>() == 64);
     assert!(size_of::<PhysicsParams>() == 48);
     assert!(size_of::<exploder_sim::fragments::SpinBlock>() as u64 == SPIN_BLOCK_BYTES);

@@ -18,6 +18,7 @@ use crate::layout::{Control, LANES};
 use crate::variant::{KernelVariant, RK4Variant};
 
 mod buffers;
+mod cull;
 mod download;
 mod limits;
 mod options;
@@ -25,7 +26,7 @@ mod submit;
 mod window;
 
 pub use limits::{STORAGE_BUFFERS_NEEDED, SceneSize, SimLimits, device_bytes_per_fragment};
-pub use options::{FUSED_STEP_COST, GpuOptions};
+pub use options::{CULL_MIN_BOMBS, FUSED_STEP_COST, GpuOptions};
 
 use buffers::SimBuffers;
 use submit::Dispatch;
@@ -88,7 +89,7 @@ impl GpuSimulation {
         let limits = SimLimits::new(&device.limits(), flags, &opts, SceneSize::of(sim))?;
         let kernels = kernels_for(ctx, &opts)?;
         let buffers = scoped(&device, &ctx.errors, || {
-            SimBuffers::new(&device, &ctx.queue, &kernels, &limits, sim)
+            SimBuffers::new(&device, &ctx.queue, &kernels, &limits, sim, &opts)
         })?;
         Ok(Self {
             device,

@@ -36,11 +36,11 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 6 kernels, the probe, 7 render modules (fragments and textured fragments, each
+    // 9 kernels (with the reach grid's three), the probe, 7 render modules (fragments and textured fragments, each
     // also rigid, spheres, grid, ground), rk4_window in 4 variants; the 3 rigid kernels
     // with and without rotation, rigid_window's software variant with and without
     // rotation, the 2 contact kernels with rotation.
-    assert_eq!(all.len(), 27);
+    assert_eq!(all.len(), 30);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
@@ -107,6 +107,49 @@ fn kernels_structs_match_the_host() {
         struct_size(&window, "Window") as usize,
         size_of::<WindowBomb>() * UNROLLED_MAX
     );
+}
+
+/// The byte offset of member `member` of struct `name` in `module`.
+fn member_offset(module: &naga::Module, name: &str, member: &str) -> u32 {
+    let (_, t) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no struct {name}"));
+    match &t.inner {
+        naga::TypeInner::Struct { members, .. } => {
+            members
+                .iter()
+                .find(|m| m.name.as_deref() == Some(member))
+                .unwrap_or_else(|| panic!("no member {name}.{member}"))
+                .offset
+        }
+        other => panic!("{name} is {other:?}"),
+    }
+}
+
+#[test]
+fn cull_structs_match_the_host() {
+    use exploder_gpu::layout::{CULL_ALL, CULL_GRID, CULL_OFF, CullHeader, CullParams};
+    let plan = naga::front::wgsl::parse_str(sim::WINDOW_PLAN).unwrap();
+    let step = naga::front::wgsl::parse_str(sim::RK4_STEP_CULLED).unwrap();
+    let grid = naga::front::wgsl::parse_str(sim::CULL_GRID).unwrap();
+    for m in [&plan, &step, &grid] {
+        assert_eq!(
+            member_offset(m, "CullLists", "items") as usize,
+            size_of::<CullHeader>()
+        );
+        assert_eq!(member_offset(m, "CullLists", "mode"), 28);
+        assert_eq!(member_offset(m, "CullLists", "capacity"), 52);
+    }
+    assert_eq!(
+        struct_size(&plan, "CullParams") as usize,
+        size_of::<CullParams>()
+    );
+    assert_eq!(const_u32(&plan, "CULL_OFF"), CULL_OFF);
+    assert_eq!(const_u32(&plan, "CULL_ALL"), CULL_ALL);
+    assert_eq!(const_u32(&plan, "CULL_GRID"), CULL_GRID);
+    assert_eq!(const_u32(&step, "CULL_GRID"), CULL_GRID);
 }
 
 /// The value of the `u32` constant `name` of `module`.

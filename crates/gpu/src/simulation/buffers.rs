@@ -6,11 +6,13 @@ use wgpu::util::DeviceExt;
 
 use exploder_sim::Simulation;
 
+use super::cull::{CullBuffers, CullInputs, cull_params};
 use super::limits::SimLimits;
+use super::options::GpuOptions;
 use super::window::WindowPlanner;
 use crate::chunk::{FragmentChunk, RigidShared, Shared, upload_chunks};
 use crate::kernels::Kernels;
-use crate::layout::{BOMB_BYTES, BallParams, Control, PhysicsParams, spawn_strengths};
+use crate::layout::{BOMB_BYTES, BallParams, Control, PhysicsParams, cull_margin, spawn_strengths};
 use crate::plan::PLAN_BYTES;
 use exploder_sim::fragments::BodyBlock;
 
@@ -34,8 +36,11 @@ pub(super) struct SimBuffers {
     /// [`SimLimits::gpu_plans`]: then the steps whose bombs only the GPU knows get a
     /// GPU-made plan too.
     pub window_bind: Option<wgpu::BindGroup>,
-    /// Indirect arguments that `window_plan` writes: per chunk, `rk4_window` then `rk4_step`.
+    /// Indirect arguments that `window_plan` writes: per chunk, `rk4_window`,
+    /// `rk4_step`, then `rk4_step_culled`.
     pub window_args: wgpu::Buffer,
+    /// The reach grid of culled ball steps (issue 12).
+    pub cull: CullBuffers,
 }
 
 /// The buffers every chunk binds, before the chunks exist.
@@ -60,6 +65,7 @@ impl SimBuffers {
         kernels: &Kernels,
         limits: &SimLimits,
         sim: &Simulation,
+        opts: &GpuOptions,
     ) -> SimBuffers {
         let common = Common::new(device, queue, limits, sim);
         let frags = &sim.fragments;
@@ -88,6 +94,26 @@ impl SimBuffers {
             rigid: rigid_shared,
         };
         let chunks = upload_chunks(device, &shared, frags, &limits.chunks);
+        // Culling needs the GPU's plans; the rigid kernels do not cull yet.
+        let cull_on = opts.cull && sim.cull() && limits.gpu_plans && rigid.is_none();
+        let min_bombs = if cull_on {
+            opts.cull_min_bombs.max(1)
+        } else {
+            u32::MAX
+        };
+        let binding = device.limits().max_storage_buffer_binding_size;
+        let margin = cull_margin(frags);
+        let params = cull_params(limits.bomb_capacity, binding, margin, min_bombs);
+        let cull = CullBuffers::new(
+            &CullInputs {
+                device,
+                kernels,
+                bombs: &common.bombs,
+                params: &common.params,
+                chunks: &chunks,
+            },
+            params,
+        );
         let planner = WindowPlanner {
             device,
             kernels,
@@ -95,6 +121,7 @@ impl SimBuffers {
             control: &common.control,
             params: &common.params,
             gpu_plan: &common.gpu_plan,
+            cull: &cull,
         };
         // The rigid kernels take one fragment lane per thread.
         let four_lanes = kernels.variant.four_lanes && rigid.is_none();
@@ -116,6 +143,7 @@ impl SimBuffers {
             plans,
             window_bind,
             window_args,
+            cull,
         }
     }
 }

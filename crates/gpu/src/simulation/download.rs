@@ -6,7 +6,7 @@ use exploder_sim::{Bomb, Simulation};
 
 use super::GpuSimulation;
 use crate::error::GpuError;
-use crate::layout::Control;
+use crate::layout::{Control, CullHeader};
 use crate::readback::read_pod;
 
 impl GpuSimulation {
@@ -32,6 +32,20 @@ impl GpuSimulation {
             1,
         )?;
         Ok(c.first().map_or(0, |c| u64::from(c.bomb_count)))
+    }
+
+    /// The reach grid's header as the last GPU-planned ball step left it (waits for
+    /// the GPU; tests and benchmarks): its `mode` says whether that step was culled.
+    pub fn download_cull_header(&self) -> Result<CullHeader, GpuError> {
+        let h: Vec<CullHeader> = read_pod(
+            &self.device,
+            &self.queue,
+            &self.errors,
+            &self.buffers.cull.lists,
+            0,
+            1,
+        )?;
+        Ok(h.first().copied().unwrap_or_default())
     }
 
     /// Bombs spawned so far (waits for the GPU). An error if more were spawned than

@@ -34,6 +34,13 @@ pub struct GpuOptions {
     /// every load is a loop over the SIMD lanes, one on GPUs, where it keeps fewer
     /// registers live.
     pub four_lanes: Option<bool>,
+    /// Whether ball steps sum only the bombs whose reach can touch a fragment (issue
+    /// 12: the same bits); also off when the uploaded [`exploder_sim::Simulation`]
+    /// has culling off ([`exploder_sim::Simulation::set_cull`]). Paper mode only.
+    pub cull: bool,
+    /// Ball steps with fewer pushing bombs than this take `rk4_window` (or `rk4_step`)
+    /// rather than the culled kernel; tests set 1 to cull every step.
+    pub cull_min_bombs: u32,
 }
 
 impl Default for GpuOptions {
@@ -47,9 +54,15 @@ impl Default for GpuOptions {
             max_fused_steps: PLAN_MAX_STEPS,
             subgroup_window: true,
             four_lanes: None,
+            cull: true,
+            cull_min_bombs: CULL_MIN_BOMBS,
         }
     }
 }
+
+/// Pushing bombs from which a ball step takes the culled kernel by default: below,
+/// the one-step window sums them all for less (docs/performance.md).
+pub const CULL_MIN_BOMBS: u32 = 64;
 
 /// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): state traffic dominates the one-step kernel on software

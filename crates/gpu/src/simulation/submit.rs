@@ -2,10 +2,15 @@
 
 use super::GpuSimulation;
 use super::buffers::PLAN_SLOTS;
+use super::window::ARGS_PER_CHUNK;
+
 use crate::chunk::dispatch_dims;
 use crate::kernels::RigidKernels;
 use crate::layout::StepParams;
 use crate::plan::StepPlan;
+
+/// Workgroups of `cull_sort` (256 threads each, a cell per thread in turn).
+const CULL_SORT_GROUPS: u32 = 4;
 
 /// One dispatch of a batch.
 pub(super) enum Dispatch {
@@ -185,9 +190,23 @@ impl GpuSimulation {
                 pass.set_pipeline(&self.kernels.window_plan);
                 pass.set_bind_group(0, window, &[offset]);
                 pass.dispatch_workgroups(1, 1, 1);
+                let culled = self.buffers.cull.binds.as_ref().map(|(grid, steps)| {
+                    let kernels = self.kernels.cull(&self.device);
+                    pass.set_pipeline(&kernels.grid);
+                    pass.set_bind_group(0, grid, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                    pass.set_pipeline(&kernels.sort);
+                    pass.dispatch_workgroups(CULL_SORT_GROUPS, 1, 1);
+                    (&kernels.step, steps)
+                });
                 let fused = self.kernels.rk4_window(&self.device, None);
                 for (i, c) in self.buffers.chunks.iter().enumerate() {
-                    let args = 24 * i as u64;
+                    let args = ARGS_PER_CHUNK * i as u64;
+                    if let Some((step, binds)) = culled {
+                        pass.set_pipeline(step);
+                        pass.set_bind_group(0, &binds[i], &[offset]);
+                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 24);
+                    }
                     if let Some((_, gpu_plan)) = &c.steps_bind {
                         pass.set_pipeline(fused);
                         pass.set_bind_group(0, gpu_plan, &[0]);
@@ -253,7 +272,7 @@ impl GpuSimulation {
                 pass.dispatch_workgroups(1, 1, 1);
                 let fused = rigid.window(&self.device, None);
                 for (i, (_, binds)) in chunks.enumerate() {
-                    let args = 24 * i as u64;
+                    let args = ARGS_PER_CHUNK * i as u64;
                     if let Some((_, gpu_plan)) = &binds.windows {
                         pass.set_pipeline(fused);
                         pass.set_bind_group(0, gpu_plan, &[0]);

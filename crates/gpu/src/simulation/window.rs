@@ -3,6 +3,7 @@
 
 use wgpu::util::DeviceExt;
 
+use super::cull::CullBuffers;
 use crate::chunk::{FragmentChunk, dispatch_dims, entire, first_bytes};
 use crate::kernels::Kernels;
 use crate::layout::StepParams;
@@ -15,10 +16,15 @@ pub(super) struct WindowPlanner<'a> {
     pub control: &'a wgpu::Buffer,
     pub params: &'a wgpu::Buffer,
     pub gpu_plan: &'a wgpu::Buffer,
+    pub cull: &'a CullBuffers,
 }
 
+/// Bytes of indirect arguments per chunk: `rk4_window`, `rk4_step`, `rk4_step_culled`
+/// (three `u32` each). Keep in sync with `args` in shaders/sim/window_plan.wesl.
+pub(super) const ARGS_PER_CHUNK: u64 = 36;
+
 impl WindowPlanner<'_> {
-    /// The indirect-argument buffer (24 bytes per chunk: `rk4_window`, then `rk4_step`)
+    /// The indirect-argument buffer ([`ARGS_PER_CHUNK`] bytes per chunk)
     /// and, when `enabled`, the bind group of `window_plan` that fills it.
     /// `four_lanes`: whether the fused kernel takes four fragment lanes per thread.
     pub fn build(
@@ -45,7 +51,7 @@ impl WindowPlanner<'_> {
         });
         let window_args = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("rk4 indirect arguments"),
-            size: 24 * chunks.len().max(1) as u64,
+            size: ARGS_PER_CHUNK * chunks.len().max(1) as u64,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
             mapped_at_creation: false,
         });
@@ -60,6 +66,8 @@ impl WindowPlanner<'_> {
                     entire(3, self.gpu_plan),
                     entire(4, &window_args),
                     entire(5, &dims),
+                    entire(6, &self.cull.params),
+                    entire(7, &self.cull.lists),
                 ],
             })
         });
