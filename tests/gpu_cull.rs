@@ -74,6 +74,7 @@ fn run(ctx: &GpuContext, sim: &Simulation, steps: u64, every: u64, opts: GpuOpti
 
 fn culled(min_bombs: u32) -> GpuOptions {
     GpuOptions {
+        cull: true,
         cull_min_bombs: min_bombs,
         ..GpuOptions::default()
     }
@@ -135,7 +136,8 @@ fn shipped_ball_scene_culled_equals_unculled() {
     // Past 0.5 s, where a step first grids more than 256 bombs.
     let steps = loaded.scene.steps_until(0.75);
     let sim = loaded.build().unwrap().simulation;
-    let opts = [GpuOptions::default(), culled(1)];
+    // The default culls only steps that no window holds (none at n = 1).
+    let opts = [culled(64), culled(1)];
     for (r, o) in same_bits(&ctx, "ball_collision", &sim, steps, 8, &opts)
         .iter()
         .zip(opts)
@@ -152,11 +154,6 @@ fn shipped_ball_scene_culled_equals_unculled() {
             r.max_gridded
         );
     }
-    // `Simulation::set_cull(false)` turns the GPU's culling off too.
-    let mut off = sim.clone();
-    off.set_cull(false);
-    let r = run(&ctx, &off, 16, 8, culled(1));
-    assert_eq!(r.culled_steps, 0, "set_cull(false) did not reach the GPU");
 }
 
 /// A random ball scene with 3–10 given bombs, at least one of them `p = ∞` and active
@@ -273,6 +270,11 @@ fn bombs_starting_expiring_and_spawned_within_a_step_culled_equal_unculled() {
         r.grid_steps
     );
     assert!(r.max_global > 0, "no culled step had a global (p = ∞) bomb");
+    // `Simulation::set_cull(false)` turns the GPU's culling off too.
+    let mut off = sim.clone();
+    off.set_cull(false);
+    let r = run(&ctx, &off, 24, 1, culled(1));
+    assert_eq!(r.culled_steps, 0, "set_cull(false) did not reach the GPU");
     // And the culled GPU follows the CPU.
     check_parity_with(&ctx, "short bombs culled", &sim, steps, 1e-4, culled(1))
         .unwrap_or_else(|e| panic!("{e}"));

@@ -1,6 +1,6 @@
 //! The knobs of [`super::GpuSimulation::with_options`].
 
-use crate::plan::PLAN_MAX_STEPS;
+use crate::plan::{PLAN_MAX_BOMBS, PLAN_MAX_STEPS};
 
 /// Knobs of [`super::GpuSimulation::with_options`]; the defaults suit every scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,6 +37,7 @@ pub struct GpuOptions {
     /// Whether ball steps sum only the bombs whose reach can touch a fragment (issue
     /// 12: the same bits); also off when the uploaded [`exploder_sim::Simulation`]
     /// has culling off ([`exploder_sim::Simulation::set_cull`]). Paper mode only.
+    /// On by default, from [`CULL_MIN_BOMBS`] pushing bombs.
     pub cull: bool,
     /// Ball steps with fewer pushing bombs than this take `rk4_window` (or `rk4_step`)
     /// rather than the culled kernel; tests set 1 to cull every step.
@@ -60,9 +61,11 @@ impl Default for GpuOptions {
     }
 }
 
-/// Pushing bombs from which a ball step takes the culled kernel by default: below,
-/// the one-step window sums them all for less (docs/performance.md).
-pub const CULL_MIN_BOMBS: u32 = 64;
+/// Pushing bombs from which a ball step takes the culled kernel by default: those
+/// that no window holds. On lavapipe a window of up to 1024 bombs beat the culled
+/// kernel (ball scene, `n = 1`), and `rk4_step`, which reads every bomb, lost to it by
+/// far (docs/performance.md).
+pub const CULL_MIN_BOMBS: u32 = PLAN_MAX_BOMBS as u32 + 1;
 
 /// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): state traffic dominates the one-step kernel on software
