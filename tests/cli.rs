@@ -144,15 +144,21 @@ fn a_closed_pipe_ends_the_output_quietly() {
     use std::os::unix::process::ExitStatusExt;
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
-    let o = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
-        .args(["info", "assets/scenes/debris.toml"])
-        .current_dir(root())
-        .stdout(writer)
-        .output()
-        .unwrap();
+    let o = info_into(writer, "assets/scenes/debris.toml");
     let err = stderr(&o);
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(o.status.signal(), Some(13), "{:?}\n{err}", o.status);
+}
+
+/// `exploder info FILE` with its stdout sent to `out`.
+#[cfg(unix)]
+fn info_into(out: impl Into<std::process::Stdio>, file: &str) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(["info", file])
+        .current_dir(root())
+        .stdout(out)
+        .output()
+        .unwrap()
 }
 
 /// A full disk is reported as an error on stdout with exit code 1.
@@ -163,12 +169,7 @@ fn a_failing_stdout_is_an_error() {
         .write(true)
         .open("/dev/full")
         .unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
-        .args(["info", "assets/bunny.obj"])
-        .current_dir(root())
-        .stdout(full)
-        .output()
-        .unwrap();
+    let o = info_into(full, "assets/bunny.obj");
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).starts_with("error: stdout: "), "{}", stderr(&o));
 }

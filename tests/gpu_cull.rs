@@ -10,7 +10,7 @@ use exploder_gpu::{GpuContext, GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Ball, Bomb, LoadedScene, Simulation};
 use exploder_tests::gpu::{check_parity_with, gpu, repo_root};
-use exploder_tests::random_scene::{Rng, random_ball, random_bomb, random_mesh};
+use exploder_tests::random_scene::{Rng, random_ball, random_bomb, random_mesh, tilted_grid_cells};
 use glam::Vec3;
 
 /// What one GPU run left, as bits, and what its sampled reach-grid headers showed.
@@ -209,21 +209,10 @@ fn random_ball_scenes_with_infinite_bombs_culled_equal_unculled() {
 /// a quarter step after a step begins and last half a step: each pushes only at the
 /// middle stage of its step (started after `t0`, expired before `t1`).
 fn short_bombs_scene() -> (Simulation, u64) {
-    let mut tris = Vec::new();
-    let n = 24;
-    for i in 0..n {
-        for j in 0..n {
-            let p = |a: u32, b: u32| {
-                let (x, z) = (
-                    a as f32 / n as f32 * 2.0 - 1.0,
-                    b as f32 / n as f32 * 2.0 - 1.0,
-                );
-                Vec3::new(x, 0.1 * x + 0.05 * z, z)
-            };
-            tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
-            tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
-        }
-    }
+    let tris: Vec<[Vec3; 3]> = tilted_grid_cells(24, Vec3::new(0.1, 0.0, 0.05))
+        .into_iter()
+        .flat_map(|[a, b, c, d]| [[a, b, c], [a, c, d]])
+        .collect();
     let h = 1.0f32 / 120.0;
     let mut rng = Rng::new(7);
     let bombs = (0..40)

@@ -101,24 +101,33 @@ fn soup(rng: &mut Rng) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
+/// The corners `a, b, c, d` of each cell of an `n`×`n` grid over `[-1, 1]²` in `x, z`,
+/// lifted to `y = tilt.x·x + tilt.z·z`, row by row: split as `[a, b, c]`, `[a, c, d]`.
+pub fn tilted_grid_cells(n: u32, tilt: Vec3) -> Vec<[Vec3; 4]> {
+    let p = |a: u32, b: u32| {
+        let (x, z) = (
+            a as f32 / n as f32 * 2.0 - 1.0,
+            b as f32 / n as f32 * 2.0 - 1.0,
+        );
+        Vec3::new(x, tilt.x * x + tilt.z * z, z)
+    };
+    let mut cells = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            cells.push([p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)]);
+        }
+    }
+    cells
+}
+
 fn grid(rng: &mut Rng) -> Vec<[Vec3; 3]> {
     let n = 4 + rng.below(5);
     let level = 1 + rng.below(3);
     let tilt = rng.dir() * 0.3;
     let mut tris = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            let p = |a: u32, b: u32| {
-                let (x, z) = (
-                    a as f32 / n as f32 * 2.0 - 1.0,
-                    b as f32 / n as f32 * 2.0 - 1.0,
-                );
-                Vec3::new(x, tilt.x * x + tilt.z * z, z)
-            };
-            let (a, b, c, d) = (p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1));
-            subdivide_triangle(&[a, b, c], level, |t| tris.push(t));
-            subdivide_triangle(&[a, c, d], level, |t| tris.push(t));
-        }
+    for [a, b, c, d] in tilted_grid_cells(n, tilt) {
+        subdivide_triangle(&[a, b, c], level, |t| tris.push(t));
+        subdivide_triangle(&[a, c, d], level, |t| tris.push(t));
     }
     tris
 }
