@@ -37,7 +37,9 @@ pub struct FragmentChunk {
     pub fragments: u32,
     /// Blocks in the chunk (padding included).
     pub blocks: u32,
-    // The bind groups keep the chunk's other buffers (masks, groups, info, strength) alive.
+    /// [`ChunkInfo`] (uniform), also bound by kernels made later (`rk4_step_culled`).
+    pub(crate) info: wgpu::Buffer,
+    // The bind groups keep the chunk's other buffers (masks, groups, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,
     /// `rk4_window` over the host's plans, and over the plan that `window_plan` writes
     /// on the GPU; `None` when the device's uniform bindings cannot hold a plan.
@@ -361,6 +363,7 @@ impl FragmentChunk {
             first_fragment,
             fragments,
             blocks,
+            info: b.info,
             rk4_bind,
             steps_bind,
             contact_bind,

@@ -5,7 +5,7 @@ use wgpu::util::DeviceExt;
 
 use crate::chunk::{FragmentChunk, entire, first_bytes};
 use crate::kernels::Kernels;
-use crate::layout::{ChunkInfo, CullHeader, CullParams, StepParams, WORKGROUP};
+use crate::layout::{CullHeader, CullParams, StepParams};
 
 /// Grid cells per bomb the buffers hold (plus a floor), and the most cells, so memory
 /// stays linear in the bomb capacity.
@@ -88,15 +88,6 @@ impl CullBuffers {
                 .chunks
                 .iter()
                 .map(|c| {
-                    let info = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("chunk info (culled)"),
-                        contents: bytemuck::bytes_of(&ChunkInfo {
-                            blocks: c.blocks,
-                            groups: c.blocks.div_ceil(WORKGROUP),
-                            pad: [0; 2],
-                        }),
-                        usage: wgpu::BufferUsages::UNIFORM,
-                    });
                     device.create_bind_group(&wgpu::BindGroupDescriptor {
                         label: Some("rk4_step_culled"),
                         layout: &kernels.step_layout,
@@ -105,7 +96,7 @@ impl CullBuffers {
                             entire(1, &c.state),
                             entire(2, input.bombs),
                             first_bytes(4, input.params, size_of::<StepParams>() as u64),
-                            entire(5, &info),
+                            entire(5, &c.info),
                             entire(6, &lists),
                             entire(7, &starts),
                             entire(8, &entries),
