@@ -46,7 +46,9 @@ fn main() {
         link("package::sim::rk4_window", &name, &on);
     }
     link("package::sim::window_plan", "window_plan", &[]);
-    link("package::sim::cull_grid", "cull_grid", &[]);
+    for pass in ["cull_clear", "cull_count", "cull_scan", "cull_scatter"] {
+        link(&format!("package::sim::{pass}"), pass, &[]);
+    }
     link("package::sim::cull_sort", "cull_sort", &[]);
     link(
         "package::sim::rk4_step_culled",

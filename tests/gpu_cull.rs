@@ -5,7 +5,7 @@
 //! between steps) and that the unculled run never culled.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::layout::{CULL_GRID, CULL_OFF};
+use exploder_gpu::layout::{CULL_GRID, CULL_OFF, CullHeader};
 use exploder_gpu::{GpuContext, GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::{Ball, Bomb, LoadedScene, Simulation};
@@ -267,4 +267,113 @@ fn bombs_starting_expiring_and_spawned_within_a_step_culled_equal_unculled() {
     // And the culled GPU follows the CPU.
     check_parity_with(&ctx, "short bombs culled", &sim, steps, 1e-4, culled(1))
         .unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// Whether `b` pushes a vertex of `v` at time `t` (`0 < d ≤ δ·p`, finite fronts).
+fn pushes_at(b: &Bomb, t: f32, v: &[Vec3; 3]) -> bool {
+    let age = t - b.start;
+    if !(age >= 0.0 && age < b.duration) {
+        return false;
+    }
+    let o = Vec3::from(b.origin);
+    v.iter().any(|q| {
+        let d = (*q - o).length();
+        d > 0.0 && d <= age * b.expansion
+    })
+}
+
+/// The reach grid itself, on the shipped ball scene at `n = 2` with wide spheres
+/// gridded: at each step from 176 to 190 every cell list is strictly ascending, and
+/// each bomb that pushes a vertex of a (one-cell) fragment at the step's start is in
+/// that fragment's cell. The grid build of one workgroup that looped over bombs
+/// between barriers lost whole SIMD groups' entries on lavapipe at step 182 here,
+/// leaving stale duplicates.
+#[test]
+fn reach_grid_cells_are_ascending_and_complete_at_n2() {
+    let Some(ctx) = gpu() else { return };
+    let mut loaded =
+        LoadedScene::load(&repo_root().join("assets/scenes/ball_collision.toml")).unwrap();
+    loaded.scene.mesh.subdivision = 2;
+    let mut sim = loaded.build().unwrap().simulation;
+    let given = sim.bombs().len();
+    // The grid as it was when the bug showed: spheres up to 16 times the mean `R + M`
+    // gridded, `M` just over the 95th percentile of the rest boxes' widths.
+    let mut widths: Vec<f32> = (0..sim.fragments.len())
+        .map(|i| {
+            let v = sim.fragments.rest_vertices(i);
+            (v[0].max(v[1]).max(v[2]) - v[0].min(v[1]).min(v[2])).max_element()
+        })
+        .collect();
+    widths.sort_by(f32::total_cmp);
+    let opts = GpuOptions {
+        cull_wide: 16,
+        cull_margin: Some(widths[(widths.len() - 1) * 95 / 100] * 1.0625),
+        ..GpuOptions::default()
+    };
+    let mut gpu = GpuSimulation::with_options(&ctx, &sim, opts).unwrap();
+    let (mut done, mut grids, mut pairs) = (175u64, 0, 0usize);
+    let (mut checked, mut skipped) = (0usize, 0usize);
+    gpu.run_steps(done).unwrap();
+    while done < 190 {
+        let (state, bombs) = gpu.download().unwrap();
+        sim.overwrite(&state, &[], None, &bombs[given..], done);
+        gpu.run_steps(1).unwrap();
+        let h = gpu.download_cull_header().unwrap();
+        let cells = gpu.download_cull_cells().unwrap();
+        if h.mode == CULL_GRID {
+            grids += 1;
+            let c = check_grid_step(&sim, &h, &cells, done + 1);
+            (pairs, checked, skipped) = (pairs + c.0, checked + c.1, skipped + c.2);
+        }
+        done += 1;
+    }
+    assert_eq!(grids, 15, "only {grids} of 15 steps read the grid");
+    assert!(pairs > 10_000, "only {pairs} pushing pairs checked");
+    assert!(
+        skipped * 10 < checked,
+        "{skipped} of {checked} fragments wider than M"
+    );
+}
+
+/// The checks of [`reach_grid_cells_are_ascending_and_complete_at_n2`] on one step's
+/// grid `cells` (header `h`), `sim` holding the state the step started from. Returns
+/// the pushing pairs found, and the fragments checked and skipped (wider than `M`).
+fn check_grid_step(
+    sim: &Simulation,
+    h: &CullHeader,
+    cells: &[Vec<u32>],
+    step: u64,
+) -> (usize, usize, usize) {
+    for (c, list) in cells.iter().enumerate() {
+        assert!(
+            list.windows(2).all(|w| w[0] < w[1]),
+            "step {step}: cell {c} is not strictly ascending: {list:?}"
+        );
+    }
+    let corner = Vec3::from(h.corner);
+    let dims = glam::UVec3::from(h.dims);
+    let (mut pairs, mut checked, mut skipped) = (0, 0, 0);
+    for i in (0..sim.fragments.len()).step_by(5) {
+        let v = sim.fragments.vertices(i);
+        let lo = v[0].min(v[1]).min(v[2]);
+        let w = v[0].max(v[1]).max(v[2]) - lo;
+        checked += 1;
+        if w.max_element() > h.margin {
+            skipped += 1;
+            continue;
+        }
+        let k = ((lo - corner) * h.inv_cell).floor();
+        let k = k.clamp(Vec3::ZERO, (dims - 1).as_vec3()).as_uvec3();
+        let list = &cells[((k.z * dims.y + k.y) * dims.x + k.x) as usize];
+        for (b, bomb) in sim.bombs().iter().enumerate() {
+            if pushes_at(bomb, sim.time(), &v) {
+                pairs += 1;
+                assert!(
+                    list.binary_search(&(b as u32)).is_ok(),
+                    "step {step}: bomb {b} pushes fragment {i} but is not in its cell"
+                );
+            }
+        }
+    }
+    (pairs, checked, skipped)
 }

@@ -1,6 +1,6 @@
 // The reach grid of one ball step on the GPU (issue 12): which bombs can push a
 // fragment. `window_plan` lists the step's pushing bombs and their reach spheres and
-// sizes the grid, `cull_grid` fills the cells, `rk4_step_culled` (`bombs_culled.wesl`)
+// sizes the grid, the fill passes (`cull_fill.wesl`) fill the cells, `rk4_step_culled` (`bombs_culled.wesl`)
 // reads one cell per fragment and stage. GPU twin of crates/sim/src/reach_grid.rs.
 //
 // Box rule: a gridded bomb with reach `R` (the largest of its stage reaches in the
@@ -11,7 +11,7 @@
 // the box, and the cell index is monotone in the coordinate (`cell_coord`: one
 // subtraction and one product, both correctly rounded).
 
-// `mode`: the step is not culled (`cull_grid` does nothing); the fragments sum every
+// `mode`: the step is not culled (the fill passes do nothing); the fragments sum every
 // pushing bomb (the grid would not fit); or they read the grid. Keep in sync with
 // `CULL_OFF`, `CULL_ALL`, `CULL_GRID` in crates/gpu/src/layout.rs.
 const CULL_OFF: u32 = 0u;
@@ -52,9 +52,10 @@ struct CullParams {
     max_entries: u32,
     // Bombs the lists hold at most (the bomb buffer's capacity).
     capacity: u32,
+    // Spheres whose box reaches `wide` times the mean `R + M` or more are global.
+    wide: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 // Where the regions of `items` start.

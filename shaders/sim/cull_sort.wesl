@@ -1,12 +1,13 @@
-// Sorts each cell of the reach grid that `cull_grid` filled into bomb order
+// Sorts each cell of the reach grid that `cull_scatter` filled into bomb order
 // (shaders/shared/cull.wesl): the scatter's atomics ran in any order. A dispatch of
-// its own after `cull_grid`, spread over several workgroups.
+// its own after `cull_scatter`, spread over several workgroups.
 
 import package::shared::cull::{CULL_GRID, CullLists};
 
 const THREADS: u32 = 256u;
 
-// The bindings of `cull_grid` (one layout for both; `fill`, binding 3, unused here).
+// The bindings of the fill passes (shaders/shared/cull_fill.wesl: one layout for all;
+// `fill`, binding 3, unused here).
 @group(0) @binding(0) var<storage, read> lists: CullLists;
 @group(0) @binding(2) var<storage, read_write> starts: array<u32>;
 @group(0) @binding(4) var<storage, read_write> entries: array<u32>;

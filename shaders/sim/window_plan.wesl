@@ -9,7 +9,7 @@
 // workgroups. So a ball scene's step costs its active bombs, not all the bombs spawned
 // so far, without a round trip to the CPU. From `cull.min_bombs` pushing bombs on, it
 // picks `rk4_step_culled` instead and lays out the step's reach grid (`plan_cull`),
-// which `cull_grid` then fills.
+// which the fill passes (`cull_fill.wesl`) then fill.
 
 import package::shared::bomb::{Bomb, is_inf, reach_limit};
 import package::shared::cull::{CULL_ALL, CULL_GRID, CULL_OFF, CullLists, CullParams, bounded3, cell_of, global_at, gridded_at, sphere_ext, spheres_at};
@@ -144,7 +144,8 @@ fn plan_cull(count: u32) {
     }
     let mean = sum / f32(max(finite, 1u)) + m;
     var cell = mean * CELL_SCALE;
-    // Spheres 4 times the mean `R + M` or more (and unbounded ones) go to the global list.
+    // Spheres `cull.wide` times the mean `R + M` or more (and unbounded ones) go to the
+    // global list.
     var global = 0u;
     var gridded = 0u;
     var lo = vec3<f32>(3.0e38);
@@ -153,7 +154,7 @@ fn plan_cull(count: u32) {
     for (var p = 0u; p < count; p++) {
         let s = sphere(p);
         let ext = sphere_ext(s.xyz, s.w, m);
-        let keep = bounded3(s.xyz) && bounded3(vec3<f32>(ext)) && ext < mean * 4.0;
+        let keep = bounded3(s.xyz) && bounded3(vec3<f32>(ext)) && ext < mean * cull.wide;
         if (keep) {
             lists.items[gridded_at(capacity) + gridded] = p;
             lo = min(lo, s.xyz - ext);

@@ -17,8 +17,15 @@ pub mod sim {
     pub const RK4_STEP: &str = linked!("rk4_step");
     /// `window_plan`: the GPU's plan of one step for `rk4_window`.
     pub const WINDOW_PLAN: &str = linked!("window_plan");
-    /// `cull_grid`: fills the reach grid that `window_plan` laid out (issue 12).
-    pub const CULL_GRID: &str = linked!("cull_grid");
+    /// `cull_clear`, `cull_count`, `cull_scan`, `cull_scatter`: fill the reach grid
+    /// that `window_plan` laid out, in that order (issue 12).
+    pub const CULL_CLEAR: &str = linked!("cull_clear");
+    /// See [`CULL_CLEAR`].
+    pub const CULL_COUNT: &str = linked!("cull_count");
+    /// See [`CULL_CLEAR`].
+    pub const CULL_SCAN: &str = linked!("cull_scan");
+    /// See [`CULL_CLEAR`].
+    pub const CULL_SCATTER: &str = linked!("cull_scatter");
     /// `cull_sort`: puts each cell of the filled reach grid in bomb order.
     pub const CULL_SORT: &str = linked!("cull_sort");
     /// `rk4_step_culled`: `rk4_step` over the bombs the reach grid says can push.
@@ -122,7 +129,10 @@ pub fn all() -> Vec<Linked> {
     let mut out = vec![
         plain("rk4_step", sim::RK4_STEP),
         plain("window_plan", sim::WINDOW_PLAN),
-        plain("cull_grid", sim::CULL_GRID),
+        plain("cull_clear", sim::CULL_CLEAR),
+        plain("cull_count", sim::CULL_COUNT),
+        plain("cull_scan", sim::CULL_SCAN),
+        plain("cull_scatter", sim::CULL_SCATTER),
         plain("cull_sort", sim::CULL_SORT),
         plain("rk4_step_culled", sim::RK4_STEP_CULLED),
         plain("ball_contact_count", sim::BALL_CONTACT_COUNT),

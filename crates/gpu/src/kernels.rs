@@ -250,7 +250,7 @@ impl Kernels {
             .get_or_init(|| RigidKernels::new(device, rotation, self.variant))
     }
 
-    /// `cull_grid` and `rk4_step_culled`, compiled the first time they are asked for.
+    /// The reach grid's passes and `rk4_step_culled`, compiled the first time they are asked for.
     /// Errors surface through the caller's error scope.
     pub fn cull(&self, device: &wgpu::Device) -> &CullKernels {
         self.cull.get_or_init(|| CullKernels::new(device))

@@ -68,7 +68,7 @@ pub struct Control {
 }
 
 /// The header of the reach grid's lists (issue 12), which `window_plan` writes and
-/// `cull_grid` and `rk4_step_culled` read. Keep in sync with `struct CullLists` in
+/// the grid's fill passes and `rk4_step_culled` read. Keep in sync with `struct CullLists` in
 /// shaders/shared/cull.wesl (its fields before `items`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
@@ -122,8 +122,11 @@ pub struct CullParams {
     pub max_entries: u32,
     /// Bombs the lists hold at most (the bomb buffer's capacity).
     pub capacity: u32,
+    /// A sphere whose box reaches this many times the mean `R + M` from its centre,
+    /// or more, is summed by every fragment instead of gridded.
+    pub wide: f32,
     /// Padding to 32 bytes.
-    pub pad: [u32; 3],
+    pub pad: [u32; 2],
 }
 
 impl CullParams {
@@ -135,9 +138,12 @@ impl CullParams {
 }
 
 /// The margin `M` for `frags`: a fragment whose box of vertices is at most `M` wide
-/// per axis reads one grid cell; the others sum every pushing bomb, with the same bits. `M` is a little over the 95th percentile of the
-/// rest boxes' widths (a larger `M` enters every bomb in more cells). Paper fragments
-/// only translate; rigid ones turn (the rigid kernels do not cull yet).
+/// per axis reads one grid cell; the others sum every pushing bomb, with the same
+/// bits. `M` is a little over the widest rest box, so every paper fragment reads one
+/// cell (one lane summing every bomb holds up its whole SIMD group), unless that is
+/// over 4 times the 95th percentile: then a few outliers would enter every bomb in
+/// far more cells, and `M` stays at 4 times it. Paper fragments only translate; rigid
+/// ones turn (the rigid kernels do not cull yet).
 pub fn cull_margin(frags: &exploder_sim::Fragments) -> f32 {
     let mut widths: Vec<f32> = (0..frags.len())
         .map(|i| {
@@ -154,8 +160,9 @@ pub fn cull_margin(frags: &exploder_sim::Fragments) -> f32 {
         return 0.0;
     }
     let at = (widths.len() - 1) * 95 / 100;
-    let (_, w, _) = widths.select_nth_unstable_by(at, f32::total_cmp);
-    *w * 1.0625
+    let (_, &mut p95, wider) = widths.select_nth_unstable_by(at, f32::total_cmp);
+    let widest = wider.iter().copied().fold(p95, f32::max);
+    widest.min(4.0 * p95) * 1.0625
 }
 
 /// Static size of one chunk. Keep in sync with `struct ChunkInfo`.

@@ -26,7 +26,7 @@ mod submit;
 mod window;
 
 pub use limits::{STORAGE_BUFFERS_NEEDED, SceneSize, SimLimits, device_bytes_per_fragment};
-pub use options::{CULL_MIN_BOMBS, FUSED_STEP_COST, GpuOptions};
+pub use options::{CULL_MIN_BOMBS, CULL_WIDE, FUSED_STEP_COST, GpuOptions};
 
 use buffers::SimBuffers;
 use submit::Dispatch;

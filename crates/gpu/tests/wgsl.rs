@@ -36,11 +36,11 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 9 kernels (with the reach grid's three), the probe, 7 render modules (fragments and textured fragments, each
+    // 12 kernels (with the reach grid's six), the probe, 7 render modules (fragments and textured fragments, each
     // also rigid, spheres, grid, ground), rk4_window in 4 variants; the 3 rigid kernels
     // with and without rotation, rigid_window's software variant with and without
     // rotation, the 2 contact kernels with rotation.
-    assert_eq!(all.len(), 30);
+    assert_eq!(all.len(), 33);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
@@ -133,8 +133,9 @@ fn cull_structs_match_the_host() {
     use exploder_gpu::layout::{CULL_ALL, CULL_GRID, CULL_OFF, CullHeader, CullParams};
     let plan = naga::front::wgsl::parse_str(sim::WINDOW_PLAN).unwrap();
     let step = naga::front::wgsl::parse_str(sim::RK4_STEP_CULLED).unwrap();
-    let grid = naga::front::wgsl::parse_str(sim::CULL_GRID).unwrap();
-    for m in [&plan, &step, &grid] {
+    let scan = naga::front::wgsl::parse_str(sim::CULL_SCAN).unwrap();
+    let count = naga::front::wgsl::parse_str(sim::CULL_COUNT).unwrap();
+    for m in [&plan, &step, &scan, &count] {
         assert_eq!(
             member_offset(m, "CullLists", "items") as usize,
             size_of::<CullHeader>()
@@ -145,6 +146,10 @@ fn cull_structs_match_the_host() {
     assert_eq!(
         struct_size(&plan, "CullParams") as usize,
         size_of::<CullParams>()
+    );
+    assert_eq!(
+        member_offset(&plan, "CullParams", "wide") as usize,
+        std::mem::offset_of!(CullParams, wide)
     );
     assert_eq!(const_u32(&plan, "CULL_OFF"), CULL_OFF);
     assert_eq!(const_u32(&plan, "CULL_ALL"), CULL_ALL);

@@ -1,17 +1,18 @@
-//! The culled ball step's pipelines (issue 12): `cull_grid`, `cull_sort` and
-//! `rk4_step_culled`.
+//! The culled ball step's pipelines (issue 12): the grid build (`cull_clear`,
+//! `cull_count`, `cull_scan`, `cull_scatter`, then `cull_sort`) and `rk4_step_culled`.
 
 use super::{STEP_SLOT, module, pipeline, storage, uniform};
 use exploder_shaders::sim;
 
-/// `cull_grid` and `rk4_step_culled` with their bind group layouts.
+/// The grid build's passes and `rk4_step_culled`, with their bind group layouts.
 #[derive(Debug)]
 pub struct CullKernels {
-    /// Layout of `cull_grid`: lists, starts, fill, entries.
+    /// Layout of the grid build: lists, starts, fill, entries.
     pub grid_layout: wgpu::BindGroupLayout,
-    /// `cull_grid` (one workgroup).
-    pub grid: wgpu::ComputePipeline,
-    /// `cull_sort` (same layout as `cull_grid`), dispatched after it.
+    /// `cull_clear`, `cull_count` (any number of workgroups), `cull_scan` (one),
+    /// `cull_scatter` (any number), in that order.
+    pub grid: [wgpu::ComputePipeline; 4],
+    /// `cull_sort` (same layout), dispatched after them.
     pub sort: wgpu::ComputePipeline,
     /// Layout of `rk4_step_culled`: rest, state, bombs, step, chunk, lists, starts,
     /// entries.
@@ -21,10 +22,10 @@ pub struct CullKernels {
 }
 
 impl CullKernels {
-    /// Compiles both. Errors surface through the caller's error scope.
+    /// Compiles them all. Errors surface through the caller's error scope.
     pub fn new(device: &wgpu::Device) -> Self {
         let grid_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("cull_grid"),
+            label: Some("cull fill"),
             entries: &[
                 storage(0, true),
                 storage(2, false),
@@ -45,8 +46,13 @@ impl CullKernels {
                 storage(8, true),
             ],
         });
-        let grid_module = module(device, "cull_grid", sim::CULL_GRID);
-        let grid = pipeline(device, &grid_layout, &grid_module, "cull_grid");
+        let grid = [
+            ("cull_clear", sim::CULL_CLEAR),
+            ("cull_count", sim::CULL_COUNT),
+            ("cull_scan", sim::CULL_SCAN),
+            ("cull_scatter", sim::CULL_SCATTER),
+        ]
+        .map(|(name, source)| pipeline(device, &grid_layout, &module(device, name, source), name));
         let sort_module = module(device, "cull_sort", sim::CULL_SORT);
         let sort = pipeline(device, &grid_layout, &sort_module, "cull_sort");
         let step = pipeline(

@@ -102,8 +102,14 @@ impl SimBuffers {
             u32::MAX
         };
         let binding = device.limits().max_storage_buffer_binding_size;
-        let margin = cull_margin(frags);
-        let params = cull_params(limits.bomb_capacity, binding, margin, min_bombs);
+        let margin = opts.cull_margin.unwrap_or_else(|| cull_margin(frags));
+        let params = cull_params(
+            limits.bomb_capacity,
+            binding,
+            margin,
+            min_bombs,
+            opts.cull_wide as f32,
+        );
         let cull = CullBuffers::new(
             &CullInputs {
                 device,

@@ -1,5 +1,6 @@
 //! The reach grid's buffers and bind groups (issue 12): what `window_plan` lists,
-//! `cull_grid` fills and `rk4_step_culled` reads (shaders/shared/cull.wesl).
+//! the fill passes (`cull_clear` … `cull_scatter`, `cull_sort`) fill and
+//! `rk4_step_culled` reads (shaders/shared/cull.wesl).
 
 use wgpu::util::DeviceExt;
 
@@ -16,7 +17,7 @@ const CELLS_MAX: u64 = 1 << 20;
 /// a step whose entries do not fit sums every pushing bomb instead).
 const ENTRIES_PER_BOMB: u64 = 128;
 
-/// The reach grid's device buffers, and the bind groups of `cull_grid` and of
+/// The reach grid's device buffers, and the bind groups of the fill passes and of
 /// `rk4_step_culled` per chunk when culling is on.
 #[derive(Debug)]
 pub(super) struct CullBuffers {
@@ -24,8 +25,12 @@ pub(super) struct CullBuffers {
     pub params: wgpu::Buffer,
     /// `struct CullLists`: [`CullHeader`], then the lists.
     pub lists: wgpu::Buffer,
-    /// `cull_grid`'s bind group and per chunk `rk4_step_culled`'s, when culling is on.
+    /// The fill passes' bind group and per chunk `rk4_step_culled`'s, when culling is on.
     pub binds: Option<(wgpu::BindGroup, Vec<wgpu::BindGroup>)>,
+    /// Bombs the lists hold at most ([`CullParams::capacity`]).
+    capacity: u64,
+    /// `starts` and `entries`, for readback by tests (`download_cull_cells`).
+    pub cells: Option<(wgpu::Buffer, wgpu::Buffer)>,
 }
 
 /// What the culled kernels bind that the simulation already has.
@@ -37,7 +42,18 @@ pub(super) struct CullInputs<'a> {
     pub chunks: &'a [FragmentChunk],
 }
 
+/// Workgroups of the grid build's strided passes at most (64 threads each, looping
+/// over their share): enough for the bombs of a ball step, few enough that the steps
+/// that read no grid do not pay for many empty workgroups.
+const STRIDE_GROUPS_MAX: u64 = 64;
+
 impl CullBuffers {
+    /// Workgroups of 64 threads for the grid build's strided passes: one thread per
+    /// bomb the lists hold, at most [`STRIDE_GROUPS_MAX`] workgroups.
+    pub fn stride_groups(&self) -> u32 {
+        self.capacity.div_ceil(64).clamp(1, STRIDE_GROUPS_MAX) as u32
+    }
+
     /// `params.min_bombs == u32::MAX` turns culling off: the buffers are then minimal
     /// (the planner still binds them) and nothing is bound to the culled kernels.
     pub fn new(input: &CullInputs<'_>, params: CullParams) -> CullBuffers {
@@ -48,11 +64,12 @@ impl CullBuffers {
         } else {
             (size_of::<CullHeader>() / 4 + 4) as u64
         };
+        // `starts` and `entries` are read back by tests (`download_cull_cells`).
         let storage = |label, bytes: u64| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
                 size: bytes.max(16),
-                usage: wgpu::BufferUsages::STORAGE,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             })
         };
@@ -68,14 +85,16 @@ impl CullBuffers {
             contents: bytemuck::bytes_of(&params),
             usage: wgpu::BufferUsages::UNIFORM,
         });
+        let mut cells_out = None;
         let binds = on.then(|| {
             let cells = u64::from(params.max_cells);
             let starts = storage("cull cell starts", (cells + 1) * 4);
             let fill = storage("cull cell fill", cells * 4);
             let entries = storage("cull cell entries", u64::from(params.max_entries) * 4);
+            cells_out = Some((starts.clone(), entries.clone()));
             let kernels = input.kernels.cull(device);
             let grid = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cull_grid"),
+                label: Some("cull fill"),
                 layout: &kernels.grid_layout,
                 entries: &[
                     entire(0, &lists),
@@ -110,17 +129,21 @@ impl CullBuffers {
             params: uniform,
             lists,
             binds,
+            cells: cells_out,
+            capacity: u64::from(params.capacity),
         }
     }
 }
 
 /// The grid's sizes for `capacity` bombs under a storage binding of `max_binding`
-/// bytes, culling from `min_bombs` pushing bombs with margin `margin`.
+/// bytes, culling from `min_bombs` pushing bombs with margin `margin`, gridding the
+/// spheres narrower than `wide` ([`CullParams::wide`]).
 pub(super) fn cull_params(
     capacity: u64,
     max_binding: u64,
     margin: f32,
     min_bombs: u32,
+    wide: f32,
 ) -> CullParams {
     let words = max_binding / 4;
     let cells = (capacity * CELLS_PER_BOMB)
@@ -133,6 +156,7 @@ pub(super) fn cull_params(
         max_cells: cells as u32,
         max_entries: entries.min(u64::from(u32::MAX)) as u32,
         capacity: capacity.min(u64::from(u32::MAX) / 8) as u32,
-        pad: [0; 3],
+        wide,
+        pad: [0; 2],
     }
 }

@@ -6,7 +6,7 @@ use exploder_sim::{Bomb, Simulation};
 
 use super::GpuSimulation;
 use crate::error::GpuError;
-use crate::layout::{Control, CullHeader};
+use crate::layout::{CULL_GRID, Control, CullHeader};
 use crate::readback::read_pod;
 
 impl GpuSimulation {
@@ -46,6 +46,31 @@ impl GpuSimulation {
             1,
         )?;
         Ok(h.first().copied().unwrap_or_default())
+    }
+
+    /// The reach grid of the last planned step (waits for the GPU): per cell its
+    /// list of bomb indices, as `rk4_step_culled` read them (tests check that they
+    /// are ascending and miss no bomb). Empty when culling is off or the step did not
+    /// read the grid.
+    pub fn download_cull_cells(&self) -> Result<Vec<Vec<u32>>, GpuError> {
+        let h = self.download_cull_header()?;
+        let Some((starts, entries)) = &self.buffers.cull.cells else {
+            return Ok(Vec::new());
+        };
+        if h.mode != CULL_GRID {
+            return Ok(Vec::new());
+        }
+        let cells = h.cells as usize;
+        let read = |buf, n| read_pod::<u32>(&self.device, &self.queue, &self.errors, buf, 0, n);
+        let starts = read(starts, cells + 1)?;
+        let entries = read(entries, starts[cells] as usize)?;
+        Ok(starts
+            .windows(2)
+            .map(|w| {
+                let list = entries.get(w[0] as usize..w[1] as usize);
+                list.map(<[u32]>::to_vec).unwrap_or_default()
+            })
+            .collect())
     }
 
     /// Bombs spawned so far (waits for the GPU). An error if more were spawned than

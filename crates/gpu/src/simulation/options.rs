@@ -3,7 +3,7 @@
 use crate::plan::{PLAN_MAX_BOMBS, PLAN_MAX_STEPS};
 
 /// Knobs of [`super::GpuSimulation::with_options`]; the defaults suit every scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GpuOptions {
     /// Caps the bytes of one fragment binding below the device's limit, to force
     /// chunking (tests). `None`: the device's `max_storage_buffer_binding_size`.
@@ -42,6 +42,13 @@ pub struct GpuOptions {
     /// Ball steps with fewer pushing bombs than this take `rk4_window` (or `rk4_step`)
     /// rather than the culled kernel; tests set 1 to cull every step.
     pub cull_min_bombs: u32,
+    /// Spheres whose box reaches this many times the mean `R + M` from their centre
+    /// are summed by every fragment of the step rather than gridded (default
+    /// [`CULL_WIDE`]).
+    pub cull_wide: u32,
+    /// The margin `M` of the reach grid (fragments wider than it sum every pushing
+    /// bomb); `None`: [`crate::layout::cull_margin`] of the fragments. Tests set it.
+    pub cull_margin: Option<f32>,
 }
 
 impl Default for GpuOptions {
@@ -57,6 +64,8 @@ impl Default for GpuOptions {
             four_lanes: None,
             cull: true,
             cull_min_bombs: CULL_MIN_BOMBS,
+            cull_wide: CULL_WIDE,
+            cull_margin: None,
         }
     }
 }
@@ -66,6 +75,11 @@ impl Default for GpuOptions {
 /// kernel (ball scene, `n = 1`), and `rk4_step`, which reads every bomb, lost to it by
 /// far (docs/performance.md).
 pub const CULL_MIN_BOMBS: u32 = PLAN_MAX_BOMBS as u32 + 1;
+
+/// The default [`GpuOptions::cull_wide`]: a sphere summed by every fragment costs a
+/// term per fragment, one gridded costs an entry per cell it meets; gridding all but
+/// the widest measured faster on the ball scenes (docs/performance-culling.md).
+pub const CULL_WIDE: u32 = 16;
 
 /// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): state traffic dominates the one-step kernel on software

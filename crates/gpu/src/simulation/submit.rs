@@ -192,9 +192,19 @@ impl GpuSimulation {
                 pass.dispatch_workgroups(1, 1, 1);
                 let culled = self.buffers.cull.binds.as_ref().map(|(grid, steps)| {
                     let kernels = self.kernels.cull(&self.device);
-                    pass.set_pipeline(&kernels.grid);
+                    let [clear, count, scan, scatter] = &kernels.grid;
+                    // Each pass returns at once unless the step reads the grid.
+                    let groups = self.buffers.cull.stride_groups();
                     pass.set_bind_group(0, grid, &[]);
-                    pass.dispatch_workgroups(1, 1, 1);
+                    for (p, g) in [
+                        (clear, groups),
+                        (count, groups),
+                        (scan, 1),
+                        (scatter, groups),
+                    ] {
+                        pass.set_pipeline(p);
+                        pass.dispatch_workgroups(g, 1, 1);
+                    }
                     pass.set_pipeline(&kernels.sort);
                     pass.dispatch_workgroups(CULL_SORT_GROUPS, 1, 1);
                     (&kernels.step, steps)

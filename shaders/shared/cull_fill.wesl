@@ -1,15 +1,19 @@
-// Fills the reach grid that `window_plan` laid out (shaders/shared/cull.wesl): each
-// cell lists, ascending (so in bomb order), the bomb indices of the global bombs and
-// of the gridded bombs whose box meets it. Twin of `ReachGrid::build`
-// (crates/sim/src/reach_grid.rs).
+// The reach grid's fill (issue 12): the bindings and the per-bomb visit shared by
+// `cull_clear`, `cull_count`, `cull_scan` and `cull_scatter` (shaders/sim/), which fill
+// the grid that `window_plan` laid out (shaders/shared/cull.wesl) in that order; then
+// `cull_sort` (cull_sort.wesl) sorts each cell's short list, so the lists do not
+// depend on the order the atomics ran in. Each cell lists, ascending (so in bomb
+// order), the bomb indices of the global bombs and of the gridded bombs whose box
+// meets it. Twin of `ReachGrid::build` (crates/sim/src/reach_grid.rs).
 //
-// One workgroup: count per cell with atomics, an exclusive scan, a scatter with
-// atomics; then `cull_sort` (cull_sort.wesl) sorts each cell's short list, so the lists do not depend
-// on the order the atomics ran in.
+// No pass has a barrier inside a loop: lavapipe and llvmpipe GL dropped whole SIMD
+// groups' writes when one workgroup looped over bombs between barriers and one bomb
+// of a round met thousands of cells (docs/performance-culling.md).
 
-import package::shared::cull::{CULL_GRID, CullLists, cell_index, cell_of, global_at, gridded_at, sphere_ext, spheres_at};
+import package::shared::cull::{CullLists, cell_index, cell_of, gridded_at, sphere_ext, spheres_at};
 
-const THREADS: u32 = 256u;
+// Threads per workgroup of the strided passes (clear, count, scatter).
+const STRIDE_THREADS: u32 = 64u;
 
 @group(0) @binding(0) var<storage, read> lists: CullLists;
 // Per cell `c`: its list is `entries[starts[c]..starts[c + 1]]`.
@@ -17,8 +21,6 @@ const THREADS: u32 = 256u;
 // Per cell: the count, then the next free entry.
 @group(0) @binding(3) var<storage, read_write> fill: array<atomic<u32>>;
 @group(0) @binding(4) var<storage, read_write> entries: array<u32>;
-
-var<workgroup> partial: array<u32, THREADS>;
 
 // Centre and reach of the `j`-th gridded bomb, and its index in the bomb buffer.
 struct Gridded {
@@ -56,20 +58,7 @@ fn reaches(g: Gridded, c: vec3<u32>) -> bool {
     return gap.x * gap.x + gap.y * gap.y + gap.z * gap.z <= r * r;
 }
 
-// Counts (`scatter` false) or enters (true) the gridded bombs in their cells, one
-// bomb per thread per round, rounds separated by barriers (llvmpipe GL miscounted when
-// one thread looped over several bombs between barriers).
-fn visit(lid: u32, scatter: bool) {
-    let gridded = lists.gridded;
-    for (var base = 0u; base < gridded; base += THREADS) {
-        let j = base + lid;
-        if (j < gridded) {
-            visit_one(j, scatter);
-        }
-        storageBarrier();
-    }
-}
-
+// Counts (`scatter` false) or enters (true) gridded bomb `j` in the cells it reaches.
 fn visit_one(j: u32, scatter: bool) {
     let corner = lists.corner;
     let inv_cell = lists.inv_cell;
@@ -96,51 +85,8 @@ fn visit_one(j: u32, scatter: bool) {
     }
 }
 
-@compute @workgroup_size(THREADS)
-fn cull_grid(@builtin(local_invocation_index) lid: u32) {
-    // Read-only storage: uniform across the workgroup, so the barriers below are too.
-    if (lists.mode != CULL_GRID) {
-        return;
-    }
-    let cells = lists.cells;
-    let per = (cells + THREADS - 1u) / THREADS;
-    let first = min(lid * per, cells);
-    let last = min(first + per, cells);
-    let global = lists.global;
-    for (var c = first; c < last; c++) {
-        atomicStore(&fill[c], global);
-    }
-    storageBarrier();
-    visit(lid, false);
-    storageBarrier();
-    // Exclusive scan: each thread sums its run of cells, thread 0 scans the runs.
-    var run = 0u;
-    for (var c = first; c < last; c++) {
-        run += atomicLoad(&fill[c]);
-    }
-    partial[lid] = run;
-    workgroupBarrier();
-    if (lid == 0u) {
-        var total = 0u;
-        for (var t = 0u; t < THREADS; t++) {
-            let v = partial[t];
-            partial[t] = total;
-            total += v;
-        }
-        starts[cells] = total;
-    }
-    workgroupBarrier();
-    var at = partial[lid];
-    let globals = global_at(lists.capacity);
-    for (var c = first; c < last; c++) {
-        let k = atomicLoad(&fill[c]);
-        starts[c] = at;
-        for (var i = 0u; i < global; i++) {
-            entries[at + i] = lists.items[lists.items[globals + i]];
-        }
-        atomicStore(&fill[c], at + global);
-        at += k;
-    }
-    storageBarrier();
-    visit(lid, true);
+// The first thread of this invocation in a grid-stride loop, and the stride.
+fn stride_of(gid: vec3<u32>, nwg: vec3<u32>) -> vec2<u32> {
+    return vec2<u32>(gid.x, nwg.x * STRIDE_THREADS);
 }
+
