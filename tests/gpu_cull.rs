@@ -269,16 +269,15 @@ fn bombs_starting_expiring_and_spawned_within_a_step_culled_equal_unculled() {
         .unwrap_or_else(|e| panic!("{e}"));
 }
 
-/// Whether `b` pushes a vertex of `v` at time `t` (`0 < d ≤ δ·p`, finite fronts).
+/// Whether `b` pushes a vertex of `v` at time `t` (`0 < d ≤` its reach then).
 fn pushes_at(b: &Bomb, t: f32, v: &[Vec3; 3]) -> bool {
-    let age = t - b.start;
-    if !(age >= 0.0 && age < b.duration) {
+    let Some(reach) = b.pushing_reach(t) else {
         return false;
-    }
+    };
     let o = Vec3::from(b.origin);
     v.iter().any(|q| {
         let d = (*q - o).length();
-        d > 0.0 && d <= age * b.expansion
+        d > 0.0 && d <= reach
     })
 }
 

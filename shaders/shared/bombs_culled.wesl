@@ -5,11 +5,11 @@
 //
 // A bomb left out has computed distance `d > R ≥ δ·p` at every vertex (the box rule in
 // cull.wesl), so `bomb_term` would have selected weight 0 and added ±0: a sum that
-// starts at +0 is never −0, so the bits are those of summing every pushing bomb. The
-// plain kernel takes the cell of each fragment's `q0` where its other vertices lie
-// within `M` of it. Otherwise (or with a coordinate of magnitude 2^60 or more, or not
-// finite) every pushing bomb is summed. One list per thread, walked alone: a
-// subgroup-shared variant did not pay for its complexity here.
+// starts at +0 is never −0, so the bits are those of summing every pushing bomb. A
+// fragment whose box is at most `M` wide reads the cell of the box's low corner;
+// otherwise (or with a coordinate of magnitude 2^60 or more, or not finite) it sums
+// every pushing bomb. One list per thread, walked alone: subgroup- and
+// workgroup-shared lists were slower (docs/performance-culling.md).
 
 import package::shared::bomb::VertexSums;
 import package::shared::bombs_buffer::{add_if_active, bombs};

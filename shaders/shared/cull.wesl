@@ -1,15 +1,16 @@
 // The reach grid of one ball step on the GPU (issue 12): which bombs can push a
 // fragment. `window_plan` lists the step's pushing bombs and their reach spheres and
-// sizes the grid, the fill passes (`cull_fill.wesl`) fill the cells, `rk4_step_culled` (`bombs_culled.wesl`)
-// reads one cell per fragment and stage. GPU twin of crates/sim/src/reach_grid.rs.
+// sizes the grid, the fill passes (`cull_fill.wesl`) fill the cells, `rk4_step_culled`
+// (`bombs_culled.wesl`) reads one cell per fragment and stage. GPU twin of
+// crates/sim/src/reach_grid.rs.
 //
 // Box rule: a gridded bomb with reach `R` (the largest of its stage reaches in the
 // step) is entered in every cell that its box `o ± ext` meets, `ext` from `sphere_ext`:
-// `R` plus the margin `M` plus slack for rounding. A fragment whose vertices all lie
-// within `M` of `q0` (per axis) reads the cell of `q0` only: a vertex at computed
-// distance `d ≤ R` from `o` lies within `R` of `o` up to sqrt's few ulp, so `q0` lies in
-// the box, and the cell index is monotone in the coordinate (`cell_coord`: one
-// subtraction and one product, both correctly rounded).
+// `R` plus the margin `M` plus slack for rounding. A fragment whose box of vertices is
+// at most `M` wide (per axis) reads only the cell of the box's low corner `lo`: a
+// vertex at computed distance `d ≤ R` from `o` lies within `R` of `o` up to sqrt's few
+// ulp, so `lo` lies in the sphere's box, and the cell index is monotone in the
+// coordinate (`cell_coord`: one subtraction and one product, both correctly rounded).
 
 // `mode`: the step is not culled (the fill passes do nothing); the fragments sum every
 // pushing bomb (the grid would not fit); or they read the grid. Keep in sync with
@@ -42,8 +43,8 @@ struct CullLists {
 
 // Keep in sync with `CullParams` in crates/gpu/src/layout.rs: the host's choices.
 struct CullParams {
-    // `M`: the largest distance of a fragment's vertex from its first, with room for
-    // rotation (`CullParams::of` on the host).
+    // `M` (`cull_margin` on the host): a fragment whose box is at most `M` wide per axis
+    // reads one cell.
     margin: f32,
     // Steps with fewer pushing bombs are not culled; `0xffffffff`: never.
     min_bombs: u32,

@@ -89,4 +89,3 @@ fn visit_one(j: u32, scatter: bool) {
 fn stride_of(gid: vec3<u32>, nwg: vec3<u32>) -> vec2<u32> {
     return vec2<u32>(gid.x, nwg.x * STRIDE_THREADS);
 }
-

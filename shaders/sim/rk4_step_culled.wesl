@@ -1,8 +1,8 @@
 // One RK4 step per fragment over the bombs that can reach it (issue 12): the culled
 // twin of `rk4_step`, dispatched by `window_plan` once a ball step has
-// `CullParams::min_bombs` pushing bombs, after the fill passes and `cull_sort`. Same bits as `rk4_step`
-// (shaders/shared/bombs_culled.wesl says why). Twin of the culled block loop
-// (`StageBombs::near`, crates/sim/src/rk4_window.rs).
+// `CullParams::min_bombs` pushing bombs, after the fill passes and `cull_sort`. Same
+// bits as `rk4_step` (shaders/shared/bombs_culled.wesl says why). Twin of the culled
+// block loop (`StageBombs::near`, crates/sim/src/rk4_window.rs).
 
 import package::shared::bombs_culled::{Stage, read_grid};
 import package::shared::fragments::{LANES, load_lane, store_state};

@@ -111,7 +111,8 @@ fn window_plan() {
 }
 
 // Cell size over the mean of `R + M`: smaller cells fit the spheres closer (the
-// cells a sphere misses are left out) but hold more entries (docs/performance.md).
+// cells a sphere misses are left out) but hold more entries
+// (docs/performance-culling.md).
 const CELL_SCALE: f32 = 0.5;
 
 // A sphere of the spheres region: centre and reach.
@@ -150,7 +151,6 @@ fn plan_cull(count: u32) {
     var gridded = 0u;
     var lo = vec3<f32>(3.0e38);
     var hi = vec3<f32>(-3.0e38);
-    let spheres = spheres_at(capacity);
     for (var p = 0u; p < count; p++) {
         let s = sphere(p);
         let ext = sphere_ext(s.xyz, s.w, m);

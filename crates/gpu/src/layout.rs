@@ -111,8 +111,8 @@ pub const CULL_GRID: u32 = 2;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]
 pub struct CullParams {
-    /// `M`: a fragment whose other vertices lie within `M` of its first (per axis)
-    /// reads one grid cell.
+    /// `M` ([`cull_margin`]): a fragment whose box of vertices is at most `M` wide
+    /// per axis reads one grid cell.
     pub margin: f32,
     /// Ball steps with fewer pushing bombs are not culled; `u32::MAX`: none is.
     pub min_bombs: u32,

@@ -13,15 +13,22 @@ fn validate_with(name: &str, src: &str, caps: naga::valid::Capabilities) -> naga
     module
 }
 
-fn struct_size(module: &naga::Module, name: &str) -> u32 {
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).unwrap();
-    let (handle, _) = module
+/// The type named `name` in `module`.
+fn named_type<'m>(
+    module: &'m naga::Module,
+    name: &str,
+) -> (naga::Handle<naga::Type>, &'m naga::Type) {
+    module
         .types
         .iter()
         .find(|(_, t)| t.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("no struct {name}"));
-    layouter[handle].size
+        .unwrap_or_else(|| panic!("no struct {name}"))
+}
+
+fn struct_size(module: &naga::Module, name: &str) -> u32 {
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    layouter[named_type(module, name).0].size
 }
 
 fn validate_linked(l: &Linked) -> naga::Module {
@@ -36,10 +43,10 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 12 kernels (with the reach grid's six), the probe, 7 render modules (fragments and textured fragments, each
-    // also rigid, spheres, grid, ground), rk4_window in 4 variants; the 3 rigid kernels
-    // with and without rotation, rigid_window's software variant with and without
-    // rotation, the 2 contact kernels with rotation.
+    // 12 kernels (with the reach grid's six), the probe, 7 render modules (fragments
+    // and textured fragments, each also rigid, spheres, grid, ground), rk4_window in 4
+    // variants; the 3 rigid kernels with and without rotation, rigid_window's software
+    // variant with and without rotation, the 2 contact kernels with rotation.
     assert_eq!(all.len(), 33);
     for l in &all {
         let module = validate_linked(l);
@@ -111,12 +118,7 @@ fn kernels_structs_match_the_host() {
 
 /// The byte offset of member `member` of struct `name` in `module`.
 fn member_offset(module: &naga::Module, name: &str, member: &str) -> u32 {
-    let (_, t) = module
-        .types
-        .iter()
-        .find(|(_, t)| t.name.as_deref() == Some(name))
-        .unwrap_or_else(|| panic!("no struct {name}"));
-    match &t.inner {
+    match &named_type(module, name).1.inner {
         naga::TypeInner::Struct { members, .. } => {
             members
                 .iter()

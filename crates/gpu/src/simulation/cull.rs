@@ -13,8 +13,8 @@ use crate::layout::{CullHeader, CullParams, StepParams};
 const CELLS_PER_BOMB: u64 = 8;
 const CELLS_FLOOR: u64 = 4096;
 const CELLS_MAX: u64 = 1 << 20;
-/// Cell entries per bomb the buffers hold (a gridded sphere meets at most 9³ cells;
-/// a step whose entries do not fit sums every pushing bomb instead).
+/// Cell entries per bomb the buffers hold: a step whose entries might not fit sums
+/// every pushing bomb instead (what ball scenes use: docs/performance-culling.md).
 const ENTRIES_PER_BOMB: u64 = 128;
 
 /// The reach grid's device buffers, and the bind groups of the fill passes and of

@@ -73,7 +73,7 @@ impl Default for GpuOptions {
 /// Pushing bombs from which a ball step takes the culled kernel by default: those
 /// that no window holds. On lavapipe a window of up to 1024 bombs beat the culled
 /// kernel (ball scene, `n = 1`), and `rk4_step`, which reads every bomb, lost to it by
-/// far (docs/performance.md).
+/// far (docs/performance-culling.md).
 pub const CULL_MIN_BOMBS: u32 = PLAN_MAX_BOMBS as u32 + 1;
 
 /// The default [`GpuOptions::cull_wide`]: a sphere summed by every fragment costs a
