@@ -438,4 +438,11 @@ fn info_shows_physics_ground_and_memory_per_fragment() {
         out.contains("memory       60.1 bytes per fragment"),
         "{out}"
     );
+    // A ball scene's culled steps hold a spatially ordered copy: 60.125 + 68.125 bytes.
+    let o = exploder(&["info", "assets/scenes/ball_collision.toml"]);
+    let out = stdout(&o);
+    assert!(
+        out.contains("memory       128.2 bytes per fragment"),
+        "{out}"
+    );
 }

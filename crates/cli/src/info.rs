@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use exploder_sim::fragments::bytes_per_fragment;
 use exploder_sim::subdivide::fragments_per_triangle;
 use exploder_sim::{LoadedScene, Mass, Mesh, Physics};
 
@@ -67,7 +66,8 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             None => outln!("ball         none"),
         }
         let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
-        print_physics(&s.physics(), fragments);
+        print_physics(&s.physics());
+        print_memory(s.bytes_per_fragment(), fragments);
     } else {
         let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
         print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
@@ -105,8 +105,8 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
     crate::load_args::print_warnings(report);
 }
 
-/// The §5 extensions of a scene, its ground and the memory its fragments take.
-fn print_physics(p: &Physics, fragments: u64) {
+/// The §5 extensions of a scene and its ground.
+fn print_physics(p: &Physics) {
     if p.is_paper() {
         outln!("physics      paper mode");
     } else {
@@ -135,7 +135,10 @@ fn print_physics(p: &Physics, fragments: u64) {
         ),
         None => outln!("ground       none"),
     }
-    let bytes = bytes_per_fragment(p);
+}
+
+/// The simulation's host memory for `fragments` at `bytes` each.
+fn print_memory(bytes: f64, fragments: u64) {
     outln!(
         "memory       {bytes:.1} bytes per fragment, {:.1} MiB for {fragments} fragments",
         bytes * fragments as f64 / f64::from(1u32 << 20)

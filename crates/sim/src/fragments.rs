@@ -106,6 +106,25 @@ pub struct BodyBlock {
     pub jinv: [[f32; LANES]; 6],
 }
 
+/// A block made of rows of [`LANES`] `f32`, lane `l` of every row belonging to the
+/// block's fragment `l`.
+pub trait LaneRows: Pod {
+    /// Copies fragment `from_lane` of `from` into lane `lane` of `self`.
+    #[inline]
+    fn copy_lane(&mut self, lane: usize, from: &Self, from_lane: usize) {
+        let to: &mut [[f32; LANES]] = bytemuck::cast_slice_mut(std::slice::from_mut(self));
+        let from: &[[f32; LANES]] = bytemuck::cast_slice(std::slice::from_ref(from));
+        for (t, f) in to.iter_mut().zip(from) {
+            t[lane] = f[from_lane];
+        }
+    }
+}
+
+impl LaneRows for RestBlock {}
+impl LaneRows for StateBlock {}
+impl LaneRows for SpinBlock {}
+impl LaneRows for BodyBlock {}
+
 /// All fragments of a subdivided mesh.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Fragments {

@@ -29,6 +29,7 @@ pub mod rk4_step;
 pub mod rk4_window;
 pub mod scene;
 pub mod simulation;
+pub mod spatial_order;
 pub mod subdivide;
 pub mod synthetic;
 pub mod term_counts;

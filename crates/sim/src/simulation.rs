@@ -9,6 +9,7 @@ use crate::physics::Physics;
 use crate::rigid_step::WholeForces;
 use crate::rigid_window::{StepConsts, rigid_window};
 use crate::rk4_window::rk4_window;
+use crate::spatial_order::SpatialOrder;
 use crate::window_plan::{StageBombs, StageTimes};
 
 /// Fragments and everything that pushes them, advanced by fixed RK4 steps.
@@ -27,6 +28,8 @@ pub struct Simulation {
     physics: Physics,
     /// Whether blocks sum only the bombs that can reach them ([`Simulation::set_cull`]).
     cull: bool,
+    /// The fragments in the order culled steps run them, made on the first one.
+    spatial: Option<SpatialOrder>,
 }
 
 impl Simulation {
@@ -42,6 +45,7 @@ impl Simulation {
             stage: StageBombs::default(),
             physics: Physics::default(),
             cull: true,
+            spatial: None,
         }
     }
 
@@ -68,6 +72,7 @@ impl Simulation {
     pub fn set_physics(&mut self, physics: Physics) {
         self.physics = physics;
         self.fragments.set_physics(&physics);
+        self.spatial = None;
         self.reset();
     }
 
@@ -118,18 +123,26 @@ impl Simulation {
         let st = StageTimes::of_step(self.steps, self.step_size);
         self.stage.prepare_culled(&self.bombs, &st, self.cull);
         let ground = GroundStep::of(&self.physics, st.h);
-        if self.physics.is_paper() {
-            rk4_window(&mut self.fragments, &self.stage, &st);
+        // Without a ball the ground contact follows each block's RK4 in registers.
+        let fused = if self.ball.is_none() { ground } else { None };
+        let (stage, physics) = (&self.stage, &self.physics);
+        let window = |frags: &mut Fragments| {
+            if physics.is_paper() {
+                rk4_window(frags, stage, &st);
+            } else {
+                let step = StepConsts {
+                    bombs: stage,
+                    h: st.h,
+                    forces: WholeForces::from(physics),
+                    ground: fused,
+                };
+                rigid_window(frags, step);
+            }
+        };
+        if stage.culled() {
+            spatial_order(&mut self.spatial, &self.fragments).run(&mut self.fragments, window);
         } else {
-            // Without a ball the ground contact follows each block's RK4 in registers.
-            let fused = if self.ball.is_none() { ground } else { None };
-            let step = StepConsts {
-                bombs: &self.stage,
-                h: st.h,
-                forces: WholeForces::from(&self.physics),
-                ground: fused,
-            };
-            rigid_window(&mut self.fragments, step);
+            window(&mut self.fragments);
         }
         let spawned = match &self.ball {
             Some(ball) => ball_contact(&mut self.fragments, ball, st.t1, &mut self.bombs),
@@ -140,6 +153,11 @@ impl Simulation {
         }
         self.steps += 1;
         spawned
+    }
+
+    /// The culled steps' order, once made for these fragments.
+    pub(crate) fn spatial_order_made(&self) -> Option<&SpatialOrder> {
+        self.spatial.as_ref().filter(|o| o.fits(&self.fragments))
     }
 
     /// Takes `n` steps.
@@ -177,4 +195,16 @@ impl Simulation {
         self.bombs.truncate(self.given_bombs);
         self.steps = 0;
     }
+}
+
+/// The order culled steps pack `frags` into blocks ([`crate::spatial_order`]), made the
+/// first time it is needed and again when the fragments change shape.
+pub(crate) fn spatial_order<'a>(
+    order: &'a mut Option<SpatialOrder>,
+    frags: &Fragments,
+) -> &'a mut SpatialOrder {
+    if !order.as_ref().is_some_and(|o| o.fits(frags)) {
+        *order = Some(SpatialOrder::new(frags));
+    }
+    order.as_mut().expect("made above")
 }

@@ -2,12 +2,15 @@
 //! culling efficiency), counted in a separate pass so the step itself pays nothing.
 //! `exploder bench --scene` reports them per fragment-step.
 
+use std::borrow::Cow;
+
 use glam::Vec3;
 
 use crate::fragments::LANES;
 use crate::lanes::{F8, LaneVec3};
 use crate::reach_grid::NearScratch;
 use crate::simulation::Simulation;
+use crate::spatial_order::SpatialOrder;
 use crate::window_plan::{ActiveBomb, Stage, StageBombs, StageTimes};
 
 /// Bomb terms of the fragments of a run of steps.
@@ -49,10 +52,24 @@ impl Simulation {
         let mut stage = StageBombs::default();
         stage.prepare_culled(self.bombs(), &st, self.cull());
         let frags = &self.fragments;
+        // Blocks as the step packs them: culled steps run in the spatial order.
+        let made;
+        let order = match self.spatial_order_made() {
+            _ if !stage.culled() => None,
+            Some(order) => order.ids(),
+            None => {
+                made = SpatialOrder::new(frags);
+                made.ids()
+            }
+        };
+        let order: Cow<'_, [u32]> = match order {
+            Some(ids) => Cow::Borrowed(ids),
+            None => (0..frags.len() as u32).collect(),
+        };
         let mut scratch = NearScratch::default();
         let mut counts = TermCounts::default();
-        for block in 0..frags.len().div_ceil(LANES) {
-            let ids: Vec<usize> = (block * LANES..((block + 1) * LANES).min(frags.len())).collect();
+        for ids in order.chunks(LANES) {
+            let ids: Vec<usize> = ids.iter().map(|&i| i as usize).collect();
             let verts: Vec<[Vec3; 3]> = ids.iter().map(|&i| frags.vertices(i)).collect();
             // Lanes past the end repeat the last fragment (their box adds nothing).
             let q: [LaneVec3<F8>; 3] = std::array::from_fn(|j| {

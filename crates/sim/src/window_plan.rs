@@ -140,6 +140,11 @@ impl StageBombs {
         self.grid.near(stage, q, all, scratch)
     }
 
+    /// Whether blocks sum only the bombs that can reach them this step.
+    pub fn culled(&self) -> bool {
+        self.culled
+    }
+
     /// The bombs active at `stage`.
     #[inline(always)]
     pub fn at(&self, stage: Stage) -> &[ActiveBomb] {

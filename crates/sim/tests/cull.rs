@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use exploder_sim::{Ball, Bomb, LoadedScene, Simulation};
+use exploder_sim::{Ball, Bomb, Ground, LoadedScene, Mass, Physics, Simulation};
 use glam::Vec3;
 
 /// Fragment state, rotational state, hit flags and every bomb, as bytes.
@@ -55,6 +55,30 @@ fn shipped(scene: &str) -> (LoadedScene, Simulation) {
 #[test]
 fn shipped_ball_scene_is_bit_for_bit_with_culling_on_and_off() {
     let (loaded, sim) = shipped("ball_collision.toml");
+    let most = assert_same_bits(&sim, loaded.scene.steps_until(1.0), 40);
+    assert!(
+        most > 100,
+        "the ball scene has many active bombs, got {most}"
+    );
+}
+
+#[test]
+fn rigid_ball_scene_is_bit_for_bit_with_culling_on_and_off() {
+    // Rotation, mass ∝ area, gravity and a ground: culled steps carry the spin and the
+    // per-fragment constants through their spatial order too.
+    let (loaded, sim) = shipped("ball_collision.toml");
+    let sim = sim.with_physics(Physics {
+        rotation: true,
+        mass: Mass::Area,
+        gravity: [0.0, -1.0, 0.0],
+        drag: 0.1,
+        angular_drag: 0.2,
+        ground: Some(Ground {
+            height: -0.7,
+            restitution: 0.3,
+            friction: 0.5,
+        }),
+    });
     let most = assert_same_bits(&sim, loaded.scene.steps_until(1.0), 40);
     assert!(
         most > 100,
@@ -223,5 +247,29 @@ fn a_blow_up_to_infinities_and_nan_keeps_the_bits() {
     assert!(
         bad > 0,
         "the scene must blow up for this test to mean anything"
+    );
+}
+
+#[test]
+fn culled_blocks_sum_within_twice_the_non_zero_terms_on_the_ball_scene() {
+    // Issue 12's efficiency limit, on the CPU engine's own blocks (spatial order):
+    // 4.8× with blocks in face order, 1.9× with the spatial order, over the whole scene.
+    let (loaded, mut sim) = shipped("ball_collision.toml");
+    let mut counts = exploder_sim::term_counts::TermCounts::default();
+    for s in 0..loaded.scene.steps_until(2.0) {
+        if s % 4 == 0 {
+            counts.add(sim.next_step_term_counts());
+        }
+        sim.step();
+    }
+    let (summed, nonzero) = (
+        counts.summed_per_fragment_step(),
+        counts.nonzero_per_fragment_step(),
+    );
+    assert!(nonzero > 0.5, "the ball pushes little: {nonzero}");
+    assert!(summed >= nonzero, "{summed} < {nonzero}");
+    assert!(
+        summed <= 2.0 * nonzero,
+        "{summed} summed, {nonzero} non-zero"
     );
 }

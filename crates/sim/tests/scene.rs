@@ -169,9 +169,10 @@ fn memory_limit_says_how_much_is_needed() {
     std::fs::write(&path, text).unwrap();
     let loaded = exploder_sim::LoadedScene::load(&path).unwrap();
     let e = loaded.build().unwrap_err().to_string();
-    // 3674 triangles × 64² fragments × 60.125 bytes.
+    // 3674 triangles × 64² fragments × (60.125 bytes + 68.125 for the culled steps'
+    // spatially ordered copy: the scene has a ball).
     assert!(e.contains("15048704 fragments"), "{e}");
-    assert!(e.contains("862.9 MiB"), "{e}");
+    assert!(e.contains("1840.6 MiB"), "{e}");
     assert!(e.contains("512 MiB"), "{e}");
 }
 

@@ -13,6 +13,7 @@ use crate::fragments::bytes_per_fragment;
 use crate::mesh::{LoadOptions, LoadReport, Mesh};
 use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
+use crate::spatial_order;
 use crate::subdivide::look::look_bytes_per_fragment;
 use crate::subdivide::{Look, fragments_per_triangle, subdivide, subdivide_look};
 
@@ -89,7 +90,7 @@ struct MemoryBudget<'a> {
 
 impl MemoryBudget<'_> {
     fn per_fragment(&self) -> f64 {
-        bytes_per_fragment(&self.scene.scene.physics()) + self.look_per_fragment
+        self.scene.scene.bytes_per_fragment() + self.look_per_fragment
     }
 
     fn limit_bytes(&self) -> f64 {
@@ -215,5 +216,19 @@ impl Scene {
             self.bombs.iter().map(BombSpec::to_bomb).collect(),
             self.ball.as_ref().map(BallSpec::to_ball),
         )
+    }
+}
+
+impl Scene {
+    /// Host bytes of simulation state per fragment: the fragments with the state the
+    /// physics needs, and, where steps can be culled, their spatially ordered copy.
+    pub fn bytes_per_fragment(&self) -> f64 {
+        let physics = self.physics();
+        let copy = if spatial_order::may_cull(self.bombs.len(), self.ball.is_some()) {
+            spatial_order::bytes_per_fragment(&physics)
+        } else {
+            0.0
+        };
+        bytes_per_fragment(&physics) + copy
     }
 }
