@@ -26,6 +26,7 @@
 
 pub mod app;
 pub mod camera;
+mod display;
 pub mod document;
 pub mod error;
 pub mod export;

@@ -13,6 +13,7 @@ use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
+use crate::display::Display;
 use crate::pick::{Ray, ray_sphere};
 
 /// Where the fragments to draw come from.
@@ -74,7 +75,8 @@ enum Drag {
 struct Gpu {
     state: egui_wgpu::RenderState,
     renderer: Renderer,
-    target: Option<RenderTarget>,
+    /// The render target and the copy of it that egui shows.
+    target: Option<(RenderTarget, Display)>,
     texture: Option<TextureId>,
     cpu: Option<(u64, CpuFragments)>,
     gpu: Option<(u64, Vec<ChunkBinding>)>,
@@ -359,31 +361,32 @@ impl Gpu {
         if self
             .target
             .as_ref()
-            .is_none_or(|t| [t.width(), t.height()] != px)
+            .is_none_or(|(t, _)| [t.width(), t.height()] != px)
         {
             let target = self
                 .renderer
                 .create_target(&device, px[0], px[1])
                 .map_err(|e| e.to_string())?;
+            let display = Display::new(&device, &target);
             let mut egui_renderer = self.state.renderer.write();
             match self.texture {
                 Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
                     &device,
-                    target.view(),
+                    display.view(),
                     wgpu::FilterMode::Nearest,
                     id,
                 ),
                 None => {
                     self.texture = Some(egui_renderer.register_native_texture(
                         &device,
-                        target.view(),
+                        display.view(),
                         wgpu::FilterMode::Nearest,
                     ))
                 }
             }
-            self.target = Some(target);
+            self.target = Some((target, display));
         }
-        let Some(target) = self.target.as_ref() else {
+        let Some((target, display)) = self.target.as_ref() else {
             return Ok(false);
         };
         self.renderer
@@ -398,6 +401,7 @@ impl Gpu {
             _ => empty,
         };
         self.renderer.encode(&mut encoder, target, chunks);
+        display.copy_from(&mut encoder, target);
         queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(format!("drawing the 3D view failed: {e}"));

@@ -471,3 +471,28 @@ fn dropping_a_scene_on_the_window_opens_it() {
     h.get_by_label_contains("The ball sets off its own bombs where it hits (0 so far)");
     assert!(h.query_by_label_contains("No bombs yet").is_none());
 }
+
+#[test]
+fn the_viewport_shows_the_colours_that_exploder_render_writes() {
+    if !have_adapter() {
+        return;
+    }
+    let mut h = harness(two_bombs());
+    settle(&mut h);
+    let image = h.render().unwrap();
+    // A background pixel near the viewport's top-right corner, below the hint line.
+    let rect = h.state().viewport().rect();
+    let ppp = image.width() as f32 / h.ctx.content_rect().width();
+    let (x, y) = ((rect.max.x - 12.0) * ppp, (rect.min.y + 60.0) * ppp);
+    let got = image.get_pixel(x as u32, y as u32).0;
+    // two_bombs.toml's linear background [0.08, 0.08, 0.1], sRGB-encoded as the PNGs
+    // are: 80, 80, 89 (the sampled linear bytes would be 20, 20, 26).
+    let srgb = |l: f32| (255.0 * (1.055 * l.powf(1.0 / 2.4) - 0.055)).round() as i32;
+    let want = [0.08, 0.08, 0.1].map(srgb);
+    for c in 0..3 {
+        assert!(
+            (i32::from(got[c]) - want[c]).abs() <= 2,
+            "pixel ({x}, {y}) is {got:?}, the scene's background is {want:?}"
+        );
+    }
+}
