@@ -4,9 +4,10 @@
 //! apart make each other sum bombs that only push the other. Fragment order follows
 //! the mesh's faces, which need not be near each other, so unless fragment order
 //! already packs compact blocks, a culled step runs on a copy of the fragments sorted
-//! by the Morton (Z-order) code of their rest centroids and writes the state back. A lane's result does not depend on the lanes beside it
-//! (a bomb left out adds `+0.0`), so the bits are those of fragment order; spawning
-//! and everything outside the step keep fragment order (SPEC §3).
+//! by the Morton (Z-order) code of their rest centroids and writes the state back. A
+//! lane's result does not depend on the lanes beside it (a bomb left out adds `+0.0`),
+//! so the bits are those of fragment order; spawning and everything outside the step
+//! keep fragment order (SPEC §3).
 
 use glam::Vec3;
 use rayon::prelude::*;
