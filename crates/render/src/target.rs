@@ -4,7 +4,8 @@
 use crate::error::RenderError;
 
 /// Format of the resolved image: RGBA8 with sRGB encoding, so shaders write linear
-/// colour and the bytes read back (or sampled by egui) are ready to show.
+/// colour and the bytes read back are ready to show (the viewer copies them as they are
+/// into the plain-RGBA8 texture egui expects).
 pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 /// Format of the depth attachment.
@@ -130,11 +131,6 @@ impl RenderTarget {
     /// The resolved image ([`TARGET_FORMAT`]; usable as a texture binding and copy source).
     pub fn texture(&self) -> &wgpu::Texture {
         &self.resolved
-    }
-
-    /// A view of the resolved image, e.g. to register with egui.
-    pub fn view(&self) -> &wgpu::TextureView {
-        &self.resolved_view
     }
 
     /// The colour attachment to draw into and where it resolves to.

@@ -54,6 +54,9 @@ impl Simulation {
     /// Off is kept for the tests that prove it.
     pub fn set_cull(&mut self, cull: bool) {
         self.cull = cull;
+        if !cull {
+            self.spatial = None;
+        }
     }
 
     /// Whether bombs are culled per block ([`Simulation::set_cull`]).
@@ -155,8 +158,9 @@ impl Simulation {
         spawned
     }
 
-    /// The culled steps' order, once made for these fragments.
-    pub(crate) fn spatial_order_made(&self) -> Option<&SpatialOrder> {
+    /// The order culled steps run the fragments in ([`crate::spatial_order`]), once the
+    /// first culled step has made it.
+    pub fn spatial_order_made(&self) -> Option<&SpatialOrder> {
         self.spatial.as_ref().filter(|o| o.fits(&self.fragments))
     }
 

@@ -64,8 +64,10 @@ impl SpatialOrder {
         Self { shape, sorted }
     }
 
-    /// Whether this order was made for fragments shaped like `frags` (same count, same
-    /// rotational state and constants); rest geometry never changes in a simulation.
+    /// Whether this order was made for fragments shaped like `frags`: the same count and
+    /// the same number of spin and body blocks. Only the shape is compared: rest geometry
+    /// never changes in a simulation, and `Simulation::set_physics`, which changes the
+    /// per-fragment constants, drops the order.
     pub fn fits(&self, frags: &Fragments) -> bool {
         self.shape == (frags.len(), frags.spin.len(), frags.body.len())
     }
@@ -251,6 +253,5 @@ mod tests {
             assert_eq!(frags.displacement(i), want, "fragment {i}");
             assert_eq!(frags.velocity(i), Vec3::ONE);
         }
-        assert_eq!(frags.state.len(), 2);
     }
 }

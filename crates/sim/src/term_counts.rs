@@ -10,7 +10,7 @@ use crate::fragments::LANES;
 use crate::lanes::{F8, LaneVec3};
 use crate::reach_grid::NearScratch;
 use crate::simulation::Simulation;
-use crate::spatial_order::SpatialOrder;
+use crate::spatial_order::block_order;
 use crate::window_plan::{ActiveBomb, Stage, StageBombs, StageTimes};
 
 /// Bomb terms of the fragments of a run of steps.
@@ -53,18 +53,15 @@ impl Simulation {
         stage.prepare_culled(self.bombs(), &st, self.cull());
         let frags = &self.fragments;
         // Blocks as the step packs them: culled steps run in the spatial order.
-        let made;
-        let order = match self.spatial_order_made() {
-            _ if !stage.culled() => None,
-            Some(order) => order.ids(),
+        let order: Cow<'_, [u32]> = match self.spatial_order_made() {
+            _ if !stage.culled() => Cow::Owned((0..frags.len() as u32).collect()),
+            Some(made) => made.ids().map_or_else(
+                || Cow::Owned((0..frags.len() as u32).collect()),
+                Cow::Borrowed,
+            ),
             None => {
-                made = SpatialOrder::new(frags);
-                made.ids()
+                Cow::Owned(block_order(frags).unwrap_or_else(|| (0..frags.len() as u32).collect()))
             }
-        };
-        let order: Cow<'_, [u32]> = match order {
-            Some(ids) => Cow::Borrowed(ids),
-            None => (0..frags.len() as u32).collect(),
         };
         let mut scratch = NearScratch::default();
         let mut counts = TermCounts::default();

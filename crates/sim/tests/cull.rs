@@ -84,6 +84,37 @@ fn rigid_ball_scene_is_bit_for_bit_with_culling_on_and_off() {
         most > 100,
         "the ball scene has many active bombs, got {most}"
     );
+    // The culled steps ran on the Morton-ordered copy, so its spin and constants count.
+    let mut run = sim.clone();
+    run.run_steps(loaded.scene.steps_until(1.0));
+    let order = run.spatial_order_made().and_then(|o| o.ids());
+    assert!(
+        order.is_some(),
+        "the ball scene's culled steps kept fragment order"
+    );
+}
+
+#[test]
+fn changing_physics_after_culled_steps_remakes_the_block_order() {
+    // Uniform to area mass keeps the copy's shape but changes its constants `s_i`.
+    let (loaded, sim) = shipped("ball_collision.toml");
+    let uniform = Physics {
+        rotation: true,
+        ..Physics::default()
+    };
+    let area = Physics {
+        mass: Mass::Area,
+        ..uniform
+    };
+    let steps = loaded.scene.steps_until(1.0);
+    let mut changed = sim.clone().with_physics(uniform);
+    changed.run_steps(steps);
+    assert!(changed.spatial_order_made().is_some(), "no culled step ran");
+    changed.set_physics(area);
+    changed.run_steps(steps);
+    let mut fresh = sim.with_physics(area);
+    fresh.run_steps(steps);
+    assert!(state_bytes(&changed) == state_bytes(&fresh));
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //! gamma-encoded `Rgba8Unorm`, but the render target is `Rgba8UnormSrgb`, whose sampled
 //! (decoded, linear) values egui would show too dark. So each frame's bytes are copied
 //! as they are into a texture of the plain format (the formats are copy-compatible), and
-//! the viewer shows what `exploder render` writes.
+//! the viewer shows what `exploder render` writes. A copy rather than a reinterpreting
+//! view because GL backends without texture views cannot make one.
 
 use exploder_render::RenderTarget;
 
