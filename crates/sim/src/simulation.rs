@@ -203,7 +203,7 @@ impl Simulation {
 
 /// The order culled steps pack `frags` into blocks ([`crate::spatial_order`]), made the
 /// first time it is needed and again when the fragments change shape.
-pub(crate) fn spatial_order<'a>(
+fn spatial_order<'a>(
     order: &'a mut Option<SpatialOrder>,
     frags: &Fragments,
 ) -> &'a mut SpatialOrder {

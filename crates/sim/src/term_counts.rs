@@ -53,16 +53,12 @@ impl Simulation {
         stage.prepare_culled(self.bombs(), &st, self.cull());
         let frags = &self.fragments;
         // Blocks as the step packs them: culled steps run in the spatial order.
-        let order: Cow<'_, [u32]> = match self.spatial_order_made() {
-            _ if !stage.culled() => Cow::Owned((0..frags.len() as u32).collect()),
-            Some(made) => made.ids().map_or_else(
-                || Cow::Owned((0..frags.len() as u32).collect()),
-                Cow::Borrowed,
-            ),
-            None => {
-                Cow::Owned(block_order(frags).unwrap_or_else(|| (0..frags.len() as u32).collect()))
-            }
+        let sorted = match self.spatial_order_made() {
+            _ if !stage.culled() => None,
+            Some(made) => made.ids().map(Cow::Borrowed),
+            None => block_order(frags).map(Cow::Owned),
         };
+        let order = sorted.unwrap_or_else(|| (0..frags.len() as u32).collect());
         let mut scratch = NearScratch::default();
         let mut counts = TermCounts::default();
         for ids in order.chunks(LANES) {

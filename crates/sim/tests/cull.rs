@@ -284,7 +284,7 @@ fn a_blow_up_to_infinities_and_nan_keeps_the_bits() {
 #[test]
 fn culled_blocks_sum_within_twice_the_non_zero_terms_on_the_ball_scene() {
     // Issue 12's efficiency limit, on the CPU engine's own blocks (spatial order):
-    // 4.8× with blocks in face order, 1.9× with the spatial order, over the whole scene.
+    // face order misses it at n = 1 (docs/performance-culling.md has the figures).
     let (loaded, mut sim) = shipped("ball_collision.toml");
     let mut counts = exploder_sim::term_counts::TermCounts::default();
     for s in 0..loaded.scene.steps_until(2.0) {

@@ -5,7 +5,7 @@
 //! the viewer shows what `exploder render` writes. A copy rather than a reinterpreting
 //! view because GL backends without texture views cannot make one.
 
-use exploder_render::RenderTarget;
+use exploder_render::{RenderTarget, TARGET_FORMAT};
 
 /// A plain-`Rgba8Unorm` twin of a render target, for egui.
 #[derive(Debug)]
@@ -23,7 +23,7 @@ impl Display {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
+            format: TARGET_FORMAT.remove_srgb_suffix(),
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });

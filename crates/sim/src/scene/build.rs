@@ -217,9 +217,7 @@ impl Scene {
             self.ball.as_ref().map(BallSpec::to_ball),
         )
     }
-}
 
-impl Scene {
     /// Host bytes of simulation state per fragment: the fragments with the state the
     /// physics needs, and, where steps can be culled, their spatially ordered copy.
     pub fn bytes_per_fragment(&self) -> f64 {
