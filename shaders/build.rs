@@ -80,6 +80,13 @@ fn main() {
             &format!("rigid_step{suffix}"),
             on,
         );
+        let mut culled = on.to_vec();
+        culled.push("culled");
+        link(
+            "package::sim::rigid_step",
+            &format!("rigid_step_culled{suffix}"),
+            &culled,
+        );
         link(
             "package::sim::rigid_window",
             &format!("rigid_window{suffix}"),

@@ -1,5 +1,5 @@
 //! The GPU's culled ball steps (issue 12) give the same bits as summing every pushing
-//! bomb: the shipped ball scene, seeded random ball scenes with `p = ∞` bombs mixed
+//! bomb: the shipped ball scene (also with rigid fragments), seeded random ball scenes with `p = ∞` bombs mixed
 //! in, and bombs that start, expire and are spawned within one step. Each case also
 //! checks that the culled kernel really ran (the reach grid's header, read back
 //! between steps) and that the unculled run never culled.
@@ -8,7 +8,7 @@
 use exploder_gpu::layout::{CULL_GRID, CULL_OFF, CullHeader};
 use exploder_gpu::{GpuContext, GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::{Ball, Bomb, LoadedScene, Simulation};
+use exploder_sim::{Ball, Bomb, Ground, LoadedScene, Mass, Physics, Simulation};
 use exploder_tests::gpu::{check_parity_with, gpu, repo_root};
 use exploder_tests::random_scene::{Rng, random_ball, random_bomb, random_mesh, tilted_grid_cells};
 use glam::Vec3;
@@ -60,6 +60,11 @@ fn run(ctx: &GpuContext, sim: &Simulation, steps: u64, every: u64, opts: GpuOpti
         .flat_map(|b| b.x.iter().chain(&b.u).flatten())
         .map(|v| v.to_bits())
         .collect();
+    if gpu.physics().rotation {
+        let spin = gpu.download_spin().unwrap();
+        let words = spin.iter().flat_map(|b| b.q.iter().chain(&b.l).flatten());
+        out.state.extend(words.map(|v| v.to_bits()));
+    }
     out.bombs = bombs
         .iter()
         .flat_map(|b| {
@@ -154,6 +159,42 @@ fn shipped_ball_scene_culled_equals_unculled() {
             r.max_gridded
         );
     }
+}
+
+/// The shipped ball scene with rotation, mass ∝ area, gravity, drag and a ground: the
+/// culled `rigid_step` gives the unculled one's bits, state and spin, and follows the CPU.
+#[test]
+fn rigid_ball_scene_culled_equals_unculled() {
+    let Some(ctx) = gpu() else { return };
+    let path = repo_root().join("assets/scenes/ball_collision.toml");
+    let loaded = LoadedScene::load(&path).unwrap();
+    let steps = loaded.scene.steps_until(0.75);
+    let sim = loaded.build().unwrap().simulation.with_physics(Physics {
+        rotation: true,
+        mass: Mass::Area,
+        gravity: [0.0, -1.0, 0.0],
+        drag: 0.1,
+        angular_drag: 0.2,
+        // Below what the debris reaches by 0.75 s: contacts would make the parity
+        // check chaotic (tests/rigid_parity.rs).
+        ground: Some(Ground {
+            height: -3.0,
+            restitution: 0.3,
+            friction: 0.5,
+        }),
+    });
+    let r = &same_bits(&ctx, "rigid ball_collision", &sim, steps, 8, &[culled(1)])[0];
+    assert!(
+        r.grid_steps > 0,
+        "rigid ball_collision: no sampled step read the grid"
+    );
+    assert!(
+        r.max_gridded > 256,
+        "at most {} gridded bombs",
+        r.max_gridded
+    );
+    check_parity_with(&ctx, "rigid ball culled", &sim, steps, 1e-4, culled(1))
+        .unwrap_or_else(|e| panic!("{e}"));
 }
 
 /// A random ball scene with 3–10 given bombs, at least one of them `p = ∞` and active

@@ -1,18 +1,31 @@
 // One rigid RK4 step per fragment (SPEC §5.3–5.4), bombs read from the bomb buffer and
 // tested for activity here, as `rk4_step` does: the scenes with §5 extensions on, per
 // step (ball scenes; too many bombs for a window). The ground contact is the
-// `ground_contact` pass that follows the ball's. WESL feature `rotation`. Twin of
-// `rigid_fragment` / `moving_fragment` (crates/sim/src/rigid_step.rs).
+// `ground_contact` pass that follows the ball's. WESL feature `rotation`; with `culled`
+// (issue 12) each stage sums only its fragment's cell of the reach grid, as
+// `rk4_step_culled` does, for the same bits. Twin of `rigid_fragment` /
+// `moving_fragment` (crates/sim/src/rigid_step.rs).
 
-import package::shared::bombs_buffer::{Stage, buffer_bombs};
+@if(!culled) import package::shared::bombs_buffer::{Stage, buffer_bombs};
+@if(culled) import package::shared::bombs_culled::{Grid, Stage, read_grid};
 import package::shared::fragments::{LANES, load_body, load_lane};
 import package::shared::physics::physics;
 import package::shared::rigid::{Whole, body_of, load_rigid, rigid_stages, store_rigid};
 import package::shared::step::{ChunkInfo, Control, StepParams, WORKGROUP, thread_index};
 
-@group(0) @binding(3) var<storage, read> control: Control;
+@if(!culled) @group(0) @binding(3) var<storage, read> control: Control;
 @group(0) @binding(4) var<uniform> step: StepParams;
 @group(0) @binding(5) var<uniform> chunk: ChunkInfo;
+
+// What every stage's `Stage` carries besides its time: the bomb count, or the grid.
+@if(!culled)
+fn bomb_source() -> u32 {
+    return buffer_bombs(control.bomb_count);
+}
+@if(culled)
+fn bomb_source() -> Grid {
+    return read_grid();
+}
 
 // One thread per fragment lane.
 @compute @workgroup_size(WORKGROUP)
@@ -30,7 +43,7 @@ fn rigid_step(
     let t1 = step.t1;
     let whole = Whole(physics.gravity.xyz, physics.drag, physics.angular_drag);
     let lanes = chunk.blocks * LANES;
-    let n = buffer_bombs(control.bomb_count);
+    let n = bomb_source();
     // Threads past the chunk's end step a copy of its last lane and store nothing.
     let i = thread_index(wid, nwg, lid);
     let k = min(i, max(lanes, 1u) - 1u);

@@ -46,6 +46,16 @@ pub mod sim {
         }
     }
 
+    /// `rigid_step` over the bombs the reach grid says can push (issue 12), with
+    /// rotation or without.
+    pub fn rigid_step_culled(rotation: bool) -> &'static str {
+        if rotation {
+            linked!("rigid_step_culled_rotation")
+        } else {
+            linked!("rigid_step_culled")
+        }
+    }
+
     /// `rigid_window`: up to 64 rigid steps per dispatch with the ground contact after
     /// each, with rotation or without, plain or in the software variant (`subgroup_sums`).
     pub fn rigid_window(rotation: bool, subgroup_sums: bool) -> &'static str {
@@ -149,6 +159,7 @@ pub fn all() -> Vec<Linked> {
     ];
     for rotation in [false, true] {
         out.push(plain("rigid_step", sim::rigid_step(rotation)));
+        out.push(plain("rigid_step", sim::rigid_step_culled(rotation)));
         for subgroup_sums in [false, true] {
             out.push(Linked {
                 name: "rigid_window",

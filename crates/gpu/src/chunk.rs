@@ -10,8 +10,8 @@ use crate::plan::PLAN_BYTES;
 
 mod rigid;
 
-pub(crate) use rigid::RigidShared;
 use rigid::{Common, RigidBinds, RigidChunk};
+pub(crate) use rigid::{RigidShared, culled_bind};
 
 /// One run of whole fragment blocks with its own buffers, in the CPU's AoSoA layout:
 /// fragment `first_fragment + i` is block `i / 8`, lane `i % 8` of `rest` and `state`.

@@ -142,8 +142,8 @@ impl CullParams {
 /// bits. `M` is a little over the widest rest box, so every paper fragment reads one
 /// cell (one lane summing every bomb holds up its whole SIMD group), unless that is
 /// over 4 times the 95th percentile: then a few outliers would enter every bomb in
-/// far more cells, and `M` stays at 4 times it. Paper fragments only translate; rigid
-/// ones turn (the rigid kernels do not cull yet).
+/// far more cells, and `M` stays at 4 times it. Paper fragments only translate; a
+/// turning rigid fragment whose box outgrows `M` sums every pushing bomb.
 pub fn cull_margin(frags: &exploder_sim::Fragments) -> f32 {
     let mut widths: Vec<f32> = (0..frags.len())
         .map(|i| {

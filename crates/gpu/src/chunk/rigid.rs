@@ -7,7 +7,7 @@ use wgpu::util::DeviceExt;
 
 use exploder_sim::fragments::{BodyBlock, SpinBlock};
 
-use super::{entire, first_bytes};
+use super::{FragmentChunk, entire, first_bytes};
 use crate::kernels::{BODY_BINDING, PHYSICS_BINDING, RigidKernels, SPIN_BINDING};
 use crate::layout::StepParams;
 use crate::plan::PLAN_BYTES;
@@ -100,6 +100,53 @@ fn make_group<'b>(
     })
 }
 
+/// The spin, body and physics entries of a rigid bind group.
+fn tail<'a>(
+    spin: Option<&'a wgpu::Buffer>,
+    body: Option<&'a wgpu::Buffer>,
+    r: &RigidShared<'a>,
+    physics: &'a wgpu::Buffer,
+) -> Vec<wgpu::BindGroupEntry<'a>> {
+    let mut e = Vec::new();
+    if r.kernels.rotation
+        && let Some(spin) = spin
+    {
+        e.push(entire(SPIN_BINDING, spin));
+    }
+    e.push(entire(BODY_BINDING, body.unwrap_or(r.unit_body)));
+    e.push(entire(PHYSICS_BINDING, physics));
+    e
+}
+
+/// `rigid_step_culled`'s bind group of `chunk` (issue 12): `rigid_step`'s entries less
+/// the bomb count, then the reach grid's `lists`, `starts` and `entries` (6–8).
+pub(crate) fn culled_bind(
+    device: &wgpu::Device,
+    chunk: &FragmentChunk,
+    r: &RigidShared<'_>,
+    bombs: &wgpu::Buffer,
+    params: &wgpu::Buffer,
+    grid: [&wgpu::Buffer; 3],
+) -> wgpu::BindGroup {
+    let [lists, starts, entries] = grid;
+    make_group(
+        device,
+        "rigid_step_culled",
+        &r.kernels.culled(device).0,
+        vec![
+            entire(0, &chunk.rest),
+            entire(1, &chunk.state),
+            entire(2, bombs),
+            first_bytes(4, params, size_of::<StepParams>() as u64),
+            entire(5, &chunk.info),
+            entire(6, lists),
+            entire(7, starts),
+            entire(8, entries),
+        ],
+        tail(chunk.spin.as_ref(), chunk.body.as_ref(), r, r.physics_step),
+    )
+}
+
 impl<'a> RigidChunk<'a> {
     /// The spin, body and physics entries of a rigid bind group.
     fn tail(
@@ -107,15 +154,7 @@ impl<'a> RigidChunk<'a> {
         r: &RigidShared<'a>,
         physics: &'a wgpu::Buffer,
     ) -> Vec<wgpu::BindGroupEntry<'a>> {
-        let mut e = Vec::new();
-        if r.kernels.rotation
-            && let Some(spin) = self.spin
-        {
-            e.push(entire(SPIN_BINDING, spin));
-        }
-        e.push(entire(BODY_BINDING, self.body.unwrap_or(r.unit_body)));
-        e.push(entire(PHYSICS_BINDING, physics));
-        e
+        tail(self.spin, self.body, r, physics)
     }
 
     /// Binds the chunk to the rigid kernels.

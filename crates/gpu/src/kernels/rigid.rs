@@ -1,6 +1,7 @@
 //! The pipelines of the rigid extensions (SPEC §5): `rigid_step`, `rigid_window`,
-//! `ground_contact` and, with rotation, the contact kernels on the rotated triangle.
-//! One set per rotation switch, compiled the first time a simulation needs it.
+//! `ground_contact`, with rotation the contact kernels on the rotated triangle, and
+//! `rigid_step_culled` for culled ball steps (issue 12). One set per rotation switch,
+//! compiled the first time a simulation needs it.
 
 use std::sync::OnceLock;
 
@@ -28,6 +29,9 @@ pub struct RigidKernels {
     pub step_layout: wgpu::BindGroupLayout,
     /// `rigid_step`.
     pub step: wgpu::ComputePipeline,
+    /// `rigid_step_culled` and its layout (rest, state, bombs, step, chunk, the reach
+    /// grid's lists, starts and entries, (spin), body, physics), compiled on first use.
+    culled: OnceLock<(wgpu::BindGroupLayout, wgpu::ComputePipeline)>,
     /// `rigid_window`: rest, state, chunk, plan, (spin), body, physics.
     pub window_layout: wgpu::BindGroupLayout,
     windows: [OnceLock<wgpu::ComputePipeline>; UNROLLED_MAX + 2],
@@ -135,11 +139,38 @@ impl RigidKernels {
                 variant.rigid_window_source(rotation),
             ),
             windows: Default::default(),
+            culled: OnceLock::new(),
             step_layout,
             window_layout,
             ground_layout,
             contact,
         }
+    }
+
+    /// `rigid_step_culled`'s layout and pipeline, compiled the first time they are asked
+    /// for. Errors surface through the caller's error scope.
+    pub fn culled(&self, device: &wgpu::Device) -> &(wgpu::BindGroupLayout, wgpu::ComputePipeline) {
+        self.culled.get_or_init(|| {
+            let l = layout(
+                device,
+                "rigid_step_culled",
+                vec![
+                    storage(0, true),
+                    storage(1, false),
+                    storage(2, true),
+                    uniform(4, STEP_SLOT),
+                    uniform(5, None),
+                    storage(6, true),
+                    storage(7, true),
+                    storage(8, true),
+                ],
+                self.rotation,
+            );
+            let source = sim::rigid_step_culled(self.rotation);
+            let m = module(device, "rigid_step_culled", source);
+            let p = pipeline(device, &l, &m, "rigid_step");
+            (l, p)
+        })
     }
 
     /// The `rigid_window` pipeline for a window of `unrolled` bombs (`None`: any

@@ -94,8 +94,8 @@ impl SimBuffers {
             rigid: rigid_shared,
         };
         let chunks = upload_chunks(device, &shared, frags, &limits.chunks);
-        // Culling needs the GPU's plans; the rigid kernels do not cull yet.
-        let cull_on = opts.cull && sim.cull() && limits.gpu_plans && rigid.is_none();
+        // Culling needs the GPU's plans.
+        let cull_on = opts.cull && sim.cull() && limits.gpu_plans;
         let min_bombs = if cull_on {
             opts.cull_min_bombs.max(1)
         } else {
@@ -117,6 +117,7 @@ impl SimBuffers {
                 bombs: &common.bombs,
                 params: &common.params,
                 chunks: &chunks,
+                rigid: shared.rigid.as_ref(),
             },
             params,
         );

@@ -4,7 +4,7 @@
 
 use wgpu::util::DeviceExt;
 
-use crate::chunk::{FragmentChunk, entire, first_bytes};
+use crate::chunk::{FragmentChunk, RigidShared, culled_bind, entire, first_bytes};
 use crate::kernels::Kernels;
 use crate::layout::{CullHeader, CullParams, StepParams};
 
@@ -25,7 +25,8 @@ pub(super) struct CullBuffers {
     pub params: wgpu::Buffer,
     /// `struct CullLists`: [`CullHeader`], then the lists.
     pub lists: wgpu::Buffer,
-    /// The fill passes' bind group and per chunk `rk4_step_culled`'s, when culling is on.
+    /// The fill passes' bind group and per chunk `rk4_step_culled`'s (or
+    /// `rigid_step_culled`'s, with §5 extensions), when culling is on.
     pub binds: Option<(wgpu::BindGroup, Vec<wgpu::BindGroup>)>,
     /// Bombs the lists hold at most ([`CullParams::capacity`]).
     capacity: u64,
@@ -40,6 +41,8 @@ pub(super) struct CullInputs<'a> {
     pub bombs: &'a wgpu::Buffer,
     pub params: &'a wgpu::Buffer,
     pub chunks: &'a [FragmentChunk],
+    /// With §5 extensions on: the chunks bind `rigid_step_culled` instead.
+    pub rigid: Option<&'a RigidShared<'a>>,
 }
 
 /// Workgroups of the grid build's strided passes at most (64 threads each, looping
@@ -107,6 +110,10 @@ impl CullBuffers {
                 .chunks
                 .iter()
                 .map(|c| {
+                    if let Some(r) = input.rigid {
+                        let grid = [&lists, &starts, &entries];
+                        return culled_bind(device, c, r, input.bombs, input.params, grid);
+                    }
                     device.create_bind_group(&wgpu::BindGroupDescriptor {
                         label: Some("rk4_step_culled"),
                         layout: &kernels.step_layout,

@@ -190,25 +190,9 @@ impl GpuSimulation {
                 pass.set_pipeline(&self.kernels.window_plan);
                 pass.set_bind_group(0, window, &[offset]);
                 pass.dispatch_workgroups(1, 1, 1);
-                let culled = self.buffers.cull.binds.as_ref().map(|(grid, steps)| {
-                    let kernels = self.kernels.cull(&self.device);
-                    let [clear, count, scan, scatter] = &kernels.grid;
-                    // Each pass returns at once unless the step reads the grid.
-                    let groups = self.buffers.cull.stride_groups();
-                    pass.set_bind_group(0, grid, &[]);
-                    for (p, g) in [
-                        (clear, groups),
-                        (count, groups),
-                        (scan, 1),
-                        (scatter, groups),
-                    ] {
-                        pass.set_pipeline(p);
-                        pass.dispatch_workgroups(g, 1, 1);
-                    }
-                    pass.set_pipeline(&kernels.sort);
-                    pass.dispatch_workgroups(CULL_SORT_GROUPS, 1, 1);
-                    (&kernels.step, steps)
-                });
+                let culled = self
+                    .record_grid(pass)
+                    .map(|steps| (&self.kernels.cull(&self.device).step, steps));
                 let fused = self.kernels.rk4_window(&self.device, None);
                 for (i, c) in self.buffers.chunks.iter().enumerate() {
                     let args = ARGS_PER_CHUNK * i as u64;
@@ -241,6 +225,29 @@ impl GpuSimulation {
         }
     }
 
+    /// When culling is on, the reach grid's fill passes after `window_plan` (each
+    /// returns at once unless the step reads the grid); returns the culled step's bind
+    /// groups, one per chunk.
+    fn record_grid(&self, pass: &mut wgpu::ComputePass<'_>) -> Option<&[wgpu::BindGroup]> {
+        let (grid, steps) = self.buffers.cull.binds.as_ref()?;
+        let kernels = self.kernels.cull(&self.device);
+        let [clear, count, scan, scatter] = &kernels.grid;
+        let groups = self.buffers.cull.stride_groups();
+        pass.set_bind_group(0, grid, &[]);
+        for (p, g) in [
+            (clear, groups),
+            (count, groups),
+            (scan, 1),
+            (scatter, groups),
+        ] {
+            pass.set_pipeline(p);
+            pass.dispatch_workgroups(g, 1, 1);
+        }
+        pass.set_pipeline(&kernels.sort);
+        pass.dispatch_workgroups(CULL_SORT_GROUPS, 1, 1);
+        Some(steps)
+    }
+
     /// The contact pass chunk by chunk, so the scan of chunk k starts from the count
     /// that chunks 0..k left: bombs come out in global fragment order.
     fn record_contact(&self, pass: &mut wgpu::ComputePass<'_>, offset: u32) {
@@ -260,8 +267,8 @@ impl GpuSimulation {
 }
 
 impl GpuSimulation {
-    /// One step with §5 extensions: `rigid_window` over the GPU's plan or
-    /// `rigid_step`, then the contact pass (on the rotated triangle with rotation),
+    /// One step with §5 extensions: `rigid_window` over the GPU's plan, `rigid_step` or
+    /// (culled ball steps) `rigid_step_culled`, then the contact pass (on the rotated triangle with rotation),
     /// then `ground_contact` with a ground.
     fn record_rigid_step(
         &self,
@@ -280,9 +287,17 @@ impl GpuSimulation {
                 pass.set_pipeline(&self.kernels.window_plan);
                 pass.set_bind_group(0, window, &[offset]);
                 pass.dispatch_workgroups(1, 1, 1);
+                let culled = self
+                    .record_grid(pass)
+                    .map(|steps| (&rigid.culled(&self.device).1, steps));
                 let fused = rigid.window(&self.device, None);
                 for (i, (_, binds)) in chunks.enumerate() {
                     let args = ARGS_PER_CHUNK * i as u64;
+                    if let Some((step, culled_binds)) = culled {
+                        pass.set_pipeline(step);
+                        pass.set_bind_group(0, &culled_binds[i], &[offset]);
+                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 24);
+                    }
                     if let Some((_, gpu_plan)) = &binds.windows {
                         pass.set_pipeline(fused);
                         pass.set_bind_group(0, gpu_plan, &[0]);
