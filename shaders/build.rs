@@ -30,6 +30,15 @@ fn link(root: &str, artifact: &str, on: &[&str]) {
 }
 
 fn main() {
+    link_paper();
+    link_rigid();
+    link("package::probe::accel_probe", "accel_probe", &[]);
+    link_render();
+}
+
+/// The paper's kernels: RK4 (per step, per window in four variants, culled), the
+/// planner, the reach grid's passes and the contact pass.
+fn link_paper() {
     link("package::sim::rk4_step", "rk4_step", &[]);
     for (subgroup_sums, four_lanes) in [(false, false), (false, true), (true, false), (true, true)]
     {
@@ -66,8 +75,11 @@ fn main() {
         &[],
     );
     link("package::sim::spawn_scan", "spawn_scan", &[]);
-    // The rigid kernels (SPEC §5), rotation off and on; the contact kernels on the
-    // rotated triangle.
+}
+
+/// The rigid kernels (SPEC §5), rotation off and on; the contact kernels on the
+/// rotated triangle.
+fn link_rigid() {
     for (rotation, suffix) in [(false, ""), (true, "_rotation")] {
         let on: &[&str] = if rotation { &["rotation"] } else { &[] };
         let window: &[&str] = if rotation {
@@ -117,7 +129,10 @@ fn main() {
         "ball_contact_scatter_rotation",
         &["rotation"],
     );
-    link("package::probe::accel_probe", "accel_probe", &[]);
+}
+
+/// The renderer's modules.
+fn link_render() {
     link(
         "package::render::fragments",
         "render_fragments",

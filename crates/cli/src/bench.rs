@@ -104,51 +104,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
+    let (cpu, gpu) = warm_engines(args, &sim)?;
+    let adapter = gpu.as_ref().and_then(|g| g.adapter().cloned());
     let work = args.fragments as f64 * steps as f64;
-
-    let mut cpu = (!args.gpu_only).then(|| {
-        let mut cpu = Engine::cpu_engine(sim.clone());
-        // Warm the caches and the thread pool (the CPU engine cannot fail).
-        let _ = cpu.run_steps(1);
-        cpu
-    });
-    // Both engines are timed: the GPU one on any adapter, software ones too.
-    let choice = backend_choice(args.backend.as_deref())?;
-    let ctx = match open_context(gpu_kind(args), choice) {
-        Ok(ctx) => ctx,
-        Err(e) => {
-            eprintln!("note: timing the CPU engine only: {e}");
-            None
-        }
-    };
-    let mut gpu = match ctx {
-        Some(ctx) => {
-            let mut gpu = Engine::with_context(Some(ctx), &sim)?;
-            // The first step compiles pipelines and finishes the upload: not timed.
-            gpu.run_steps(1)?;
-            gpu.finish()?;
-            Some(gpu)
-        }
-        None => None,
-    };
-    // Every bomb of the synthetic scene stays active, so each run does the same work.
-    let (mut cpu_runs, mut gpu_runs) = (Vec::new(), Vec::new());
-    for _ in 0..repeat {
-        if let Some(cpu) = &mut cpu {
-            let t = Instant::now();
-            cpu.run_steps(steps)?;
-            cpu_runs.push(work / t.elapsed().as_secs_f64());
-        }
-        if let Some(gpu) = &mut gpu {
-            let t = Instant::now();
-            gpu.run_steps(steps)?;
-            gpu.finish()?;
-            gpu_runs.push(work / t.elapsed().as_secs_f64());
-        }
-    }
+    let (cpu_runs, gpu_runs) = timed_rates(cpu, gpu, steps, repeat, work)?;
     let cpu_rate = median(&cpu_runs);
     let gpu_rate = median(&gpu_runs);
-    let adapter = gpu.as_ref().and_then(|g| g.adapter().cloned());
     let ratio = match (cpu_rate, gpu_rate) {
         (Some(c), Some(g)) => Some(g / c),
         _ => None,
@@ -170,24 +131,84 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "gpu_runs": gpu_runs,
         });
         outln!("{obj}");
-    } else {
-        let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
-        outln!("fragments   {}", args.fragments);
-        outln!("bombs       {} (active throughout)", args.bombs);
-        outln!("physics     {}", args.physics.name());
-        outln!("steps       {} per run, median of {} runs", steps, repeat);
-        outln!(
-            "cpu         {} fragment-steps/s ({} threads)",
-            m(cpu_rate),
-            rayon::current_num_threads()
-        );
-        outln!("gpu         {} fragment-steps/s", m(gpu_rate));
-        if let Some(r) = ratio {
-            outln!("gpu / cpu   {r:.2}×");
-        }
-        print_adapter(adapter.as_ref());
+        return Ok(());
     }
+    let m = |r: Option<f64>| r.map_or("-".to_string(), |r| format!("{:.1} M", r / 1e6));
+    outln!("fragments   {}", args.fragments);
+    outln!("bombs       {} (active throughout)", args.bombs);
+    outln!("physics     {}", args.physics.name());
+    outln!("steps       {} per run, median of {} runs", steps, repeat);
+    outln!(
+        "cpu         {} fragment-steps/s ({} threads)",
+        m(cpu_rate),
+        rayon::current_num_threads()
+    );
+    outln!("gpu         {} fragment-steps/s", m(gpu_rate));
+    if let Some(r) = ratio {
+        outln!("gpu / cpu   {r:.2}×");
+    }
+    print_adapter(adapter.as_ref());
     Ok(())
+}
+
+/// The engines to time, each after one untimed step: the CPU one unless `--gpu-only`,
+/// the GPU one on any adapter (software ones too) unless `--cpu-only` or none opens.
+fn warm_engines(
+    args: &BenchArgs,
+    sim: &Simulation,
+) -> anyhow::Result<(Option<Engine>, Option<Engine>)> {
+    let cpu = (!args.gpu_only).then(|| {
+        let mut cpu = Engine::cpu_engine(sim.clone());
+        // Warm the caches and the thread pool (the CPU engine cannot fail).
+        let _ = cpu.run_steps(1);
+        cpu
+    });
+    let choice = backend_choice(args.backend.as_deref())?;
+    let ctx = match open_context(gpu_kind(args), choice) {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("note: timing the CPU engine only: {e}");
+            None
+        }
+    };
+    let gpu = match ctx {
+        Some(ctx) => {
+            let mut gpu = Engine::with_context(Some(ctx), sim)?;
+            // The first step compiles pipelines and finishes the upload: not timed.
+            gpu.run_steps(1)?;
+            gpu.finish()?;
+            Some(gpu)
+        }
+        None => None,
+    };
+    Ok((cpu, gpu))
+}
+
+/// `repeat` runs of `steps` steps on each engine, taking turns: each run's
+/// fragment-steps per second (`work` fragment-steps per run). Every bomb of the
+/// synthetic scene stays active, so each run does the same work.
+fn timed_rates(
+    mut cpu: Option<Engine>,
+    mut gpu: Option<Engine>,
+    steps: u64,
+    repeat: usize,
+    work: f64,
+) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
+    let (mut cpu_runs, mut gpu_runs) = (Vec::new(), Vec::new());
+    for _ in 0..repeat {
+        if let Some(cpu) = &mut cpu {
+            let t = Instant::now();
+            cpu.run_steps(steps)?;
+            cpu_runs.push(work / t.elapsed().as_secs_f64());
+        }
+        if let Some(gpu) = &mut gpu {
+            let t = Instant::now();
+            gpu.run_steps(steps)?;
+            gpu.finish()?;
+            gpu_runs.push(work / t.elapsed().as_secs_f64());
+        }
+    }
+    Ok((cpu_runs, gpu_runs))
 }
 
 /// The engine kind whose context the GPU side opens: none with `--cpu-only`.
@@ -199,8 +220,6 @@ pub(crate) fn gpu_kind(args: &BenchArgs) -> EngineKind {
     }
 }
 
-/// How many whole steps every bomb of `sim` is active for, at all stage times (all of
-/// them start at 0 in the synthetic scene).
 /// The `adapter` line of both benches' text report.
 pub fn print_adapter(adapter: Option<&AdapterSummary>) {
     match adapter {
@@ -209,6 +228,8 @@ pub fn print_adapter(adapter: Option<&AdapterSummary>) {
     }
 }
 
+/// How many whole steps every bomb of `sim` is active for, at all stage times (all of
+/// them start at 0 in the synthetic scene).
 fn active_steps(sim: &Simulation) -> u64 {
     let end = sim
         .bombs()

@@ -3,9 +3,11 @@
 //! them are non-zero (counted in a separate untimed CPU run).
 
 use std::path::Path;
+use std::sync::Arc;
 use std::time::Instant;
 
 use exploder_engine::{Engine, open_context};
+use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_sim::term_counts::TermCounts;
 use exploder_sim::{LoadedScene, Simulation};
 
@@ -18,17 +20,10 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
     let built = loaded.build_with(&args.load.options())?;
     let mut sim = built.simulation;
     sim.set_cull(!args.no_cull);
-    let physics = if sim.physics().is_paper() {
-        "paper"
-    } else {
-        "rigid"
-    };
     let steps = args
         .steps
         .unwrap_or_else(|| loaded.scene.steps_until(loaded.scene.simulation.duration));
     let repeat = args.repeat.unwrap_or(1);
-    let fragments = sim.fragments.len();
-    let work = fragments as f64 * steps as f64;
 
     let choice = backend_choice(args.backend.as_deref())?;
     let ctx = match open_context(gpu_kind(args), choice) {
@@ -38,96 +33,166 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
             None
         }
     };
-    if let Some(ctx) = &ctx {
-        // Compile the pipelines once, untimed.
-        let mut warm = Engine::with_context(Some(ctx.clone()), &sim)?;
+    let runs = timed_runs(args, &sim, ctx.as_ref(), steps, repeat)?;
+    let figures = Figures {
+        scene,
+        fragments: sim.fragments.len(),
+        given: loaded.scene.bombs.len(),
+        physics: if sim.physics().is_paper() {
+            "paper"
+        } else {
+            "rigid"
+        },
+        steps,
+        repeat,
+        cull: !args.no_cull,
+        adapter: ctx.as_ref().map(|c| c.summary.clone()),
+        counts: count_terms(sim, steps),
+        runs,
+    };
+    if args.json {
+        outln!("{}", figures.json());
+    } else {
+        figures.print_text();
+    }
+    Ok(())
+}
+
+/// Wall times of the whole runs, per engine, and the bombs the last run spawned.
+struct Runs {
+    cpu: Vec<f64>,
+    gpu: Vec<f64>,
+    spawned: usize,
+}
+
+/// `repeat` runs of `steps` steps per engine, taking turns (the GPU's pipelines
+/// compiled first, untimed).
+fn timed_runs(
+    args: &BenchArgs,
+    sim: &Simulation,
+    ctx: Option<&Arc<GpuContext>>,
+    steps: u64,
+    repeat: usize,
+) -> anyhow::Result<Runs> {
+    if let Some(ctx) = ctx {
+        let mut warm = Engine::with_context(Some(ctx.clone()), sim)?;
         warm.run_steps(1)?;
         warm.finish()?;
     }
-    let (mut cpu_runs, mut gpu_runs) = (Vec::new(), Vec::new());
-    let mut spawned = 0;
+    let mut runs = Runs {
+        cpu: Vec::new(),
+        gpu: Vec::new(),
+        spawned: 0,
+    };
     for _ in 0..repeat {
         if !args.gpu_only {
             let mut cpu = Engine::cpu_engine(sim.clone());
             let t = Instant::now();
             cpu.run_steps(steps)?;
-            cpu_runs.push(t.elapsed().as_secs_f64());
-            spawned = cpu.spawned_bomb_count()?;
+            runs.cpu.push(t.elapsed().as_secs_f64());
+            runs.spawned = cpu.spawned_bomb_count()?;
         }
-        if let Some(ctx) = &ctx {
-            let mut gpu = Engine::with_context(Some(ctx.clone()), &sim)?;
+        if let Some(ctx) = ctx {
+            let mut gpu = Engine::with_context(Some(ctx.clone()), sim)?;
             let t = Instant::now();
             gpu.run_steps(steps)?;
             gpu.finish()?;
-            gpu_runs.push(t.elapsed().as_secs_f64());
-            spawned = gpu.spawned_bomb_count()?;
+            runs.gpu.push(t.elapsed().as_secs_f64());
+            runs.spawned = gpu.spawned_bomb_count()?;
         }
     }
-    let counts = count_terms(sim, steps);
-    let cpu_wall = median(&cpu_runs);
-    let gpu_wall = median(&gpu_runs);
-    let rate = |w: Option<f64>| w.map(|w| work / w);
-    let ratio = match (cpu_wall, gpu_wall) {
-        (Some(c), Some(g)) => Some(c / g),
-        _ => None,
-    };
-    let adapter = ctx.as_ref().map(|c| c.summary.clone());
-    if args.json {
-        let obj = serde_json::json!({
-            "scene": scene.display().to_string(),
-            "fragments": fragments,
-            "bombs": loaded.scene.bombs.len(),
-            "spawned_bombs": spawned,
-            "physics": physics,
-            "steps": steps,
-            "cull": !args.no_cull,
+    Ok(runs)
+}
+
+/// Everything the benchmark reports.
+struct Figures<'a> {
+    scene: &'a Path,
+    fragments: usize,
+    given: usize,
+    physics: &'static str,
+    steps: u64,
+    repeat: usize,
+    cull: bool,
+    adapter: Option<AdapterSummary>,
+    counts: TermCounts,
+    runs: Runs,
+}
+
+impl Figures<'_> {
+    fn work(&self) -> f64 {
+        self.fragments as f64 * self.steps as f64
+    }
+
+    fn ratio(&self) -> Option<f64> {
+        Some(median(&self.runs.cpu)? / median(&self.runs.gpu)?)
+    }
+
+    fn json(&self) -> serde_json::Value {
+        let work = self.work();
+        let (cpu_wall, gpu_wall) = (median(&self.runs.cpu), median(&self.runs.gpu));
+        let rate = |w: Option<f64>| w.map(|w| work / w);
+        let adapter = self.adapter.as_ref();
+        serde_json::json!({
+            "scene": self.scene.display().to_string(),
+            "fragments": self.fragments,
+            "bombs": self.given,
+            "spawned_bombs": self.runs.spawned,
+            "physics": self.physics,
+            "steps": self.steps,
+            "cull": self.cull,
             "cpu_fragment_steps_per_second": rate(cpu_wall),
             "gpu_fragment_steps_per_second": rate(gpu_wall),
-            "ratio": ratio,
+            "ratio": self.ratio(),
             "cpu_wall_seconds": cpu_wall,
             "gpu_wall_seconds": gpu_wall,
-            "adapter": adapter.as_ref().map(|a| a.name.clone()),
-            "backend": adapter.as_ref().map(|a| a.backend.clone()),
+            "adapter": adapter.map(|a| a.name.clone()),
+            "backend": adapter.map(|a| a.backend.clone()),
             "cpu_threads": rayon::current_num_threads(),
-            "repeat": repeat,
-            "cpu_runs": cpu_runs.iter().map(|w| work / w).collect::<Vec<_>>(),
-            "gpu_runs": gpu_runs.iter().map(|w| work / w).collect::<Vec<_>>(),
-            "bombs_summed_per_fragment_step": counts.summed_per_fragment_step(),
-            "bombs_nonzero_per_fragment_step": counts.nonzero_per_fragment_step(),
-        });
-        outln!("{obj}");
-        return Ok(());
-    }
-    let s = |w: Option<f64>| {
-        w.map_or("-".to_string(), |w| {
-            format!("{w:.2} s ({:.2} M fragment-steps/s)", work / w / 1e6)
+            "repeat": self.repeat,
+            "cpu_runs": self.runs.cpu.iter().map(|w| work / w).collect::<Vec<_>>(),
+            "gpu_runs": self.runs.gpu.iter().map(|w| work / w).collect::<Vec<_>>(),
+            "bombs_summed_per_fragment_step": self.counts.summed_per_fragment_step(),
+            "bombs_nonzero_per_fragment_step": self.counts.nonzero_per_fragment_step(),
         })
-    };
-    outln!("scene       {}", scene.display());
-    outln!("fragments   {fragments}");
-    outln!(
-        "bombs       {} given, {spawned} spawned",
-        loaded.scene.bombs.len()
-    );
-    outln!("physics     {physics}");
-    outln!("steps       {steps} per run, median of {repeat} runs");
-    outln!(
-        "cpu         {} ({} threads)",
-        s(cpu_wall),
-        rayon::current_num_threads()
-    );
-    outln!("gpu         {}", s(gpu_wall));
-    if let Some(r) = ratio {
-        outln!("gpu / cpu   {r:.2}×");
     }
-    outln!(
-        "bomb terms  {:.1} summed, {:.1} non-zero per fragment-step{}",
-        counts.summed_per_fragment_step(),
-        counts.nonzero_per_fragment_step(),
-        if args.no_cull { " (culling off)" } else { "" }
-    );
-    print_adapter(adapter.as_ref());
-    Ok(())
+
+    fn print_text(&self) {
+        let work = self.work();
+        let s = |w: Option<f64>| {
+            w.map_or("-".to_string(), |w| {
+                format!("{w:.2} s ({:.2} M fragment-steps/s)", work / w / 1e6)
+            })
+        };
+        outln!("scene       {}", self.scene.display());
+        outln!("fragments   {}", self.fragments);
+        outln!(
+            "bombs       {} given, {} spawned",
+            self.given,
+            self.runs.spawned
+        );
+        outln!("physics     {}", self.physics);
+        outln!(
+            "steps       {} per run, median of {} runs",
+            self.steps,
+            self.repeat
+        );
+        outln!(
+            "cpu         {} ({} threads)",
+            s(median(&self.runs.cpu)),
+            rayon::current_num_threads()
+        );
+        outln!("gpu         {}", s(median(&self.runs.gpu)));
+        if let Some(r) = self.ratio() {
+            outln!("gpu / cpu   {r:.2}×");
+        }
+        outln!(
+            "bomb terms  {:.1} summed, {:.1} non-zero per fragment-step{}",
+            self.counts.summed_per_fragment_step(),
+            self.counts.nonzero_per_fragment_step(),
+            if self.cull { "" } else { " (culling off)" }
+        );
+        print_adapter(self.adapter.as_ref());
+    }
 }
 
 /// The bomb terms of `steps` steps of `sim` from its start, on the CPU engine.

@@ -1,6 +1,6 @@
 //! `exploder simulate SCENE`: run a scene and print a summary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use exploder_engine::{Engine, EngineKind};
@@ -59,17 +59,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let wall = start.elapsed().as_secs_f64();
     let spawned = engine.spawned_bomb_count()?;
     if let Some(path) = &args.dump_obj {
-        let name = engine.name();
-        let sim = engine.download()?;
-        crate::obj_dump::write_obj(
-            path,
-            &sim.fragments,
-            &format!(
-                "exploder simulate {} at t = {} s ({name} engine)",
-                args.scene.display(),
-                sim.time()
-            ),
-        )?;
+        dump_obj(&mut engine, path, &args.scene)?;
     }
     let rate = if wall > 0.0 {
         (fragments as f64 * steps as f64) / wall
@@ -121,5 +111,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             outln!("obj         {}", p.display());
         }
     }
+    Ok(())
+}
+
+/// Writes the engine's current (rotated) fragments to `path` (`--dump-obj`).
+fn dump_obj(engine: &mut Engine, path: &Path, scene: &Path) -> anyhow::Result<()> {
+    let name = engine.name();
+    let sim = engine.download()?;
+    let header = format!(
+        "exploder simulate {} at t = {} s ({name} engine)",
+        scene.display(),
+        sim.time()
+    );
+    crate::obj_dump::write_obj(path, &sim.fragments, &header)?;
     Ok(())
 }

@@ -258,6 +258,118 @@ impl ChunkBuffers {
     }
 }
 
+/// The paper kernels' bind groups of one chunk.
+struct PaperBinds {
+    rk4: wgpu::BindGroup,
+    steps: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
+    contact: wgpu::BindGroup,
+    scan: wgpu::BindGroup,
+}
+
+impl ChunkBuffers {
+    /// Binds the chunk to the rigid kernels of `r` (with its spin and body blocks).
+    fn bind_rigid(
+        &self,
+        device: &wgpu::Device,
+        shared: &Shared<'_>,
+        r: &RigidShared<'_>,
+        spin: Option<&wgpu::Buffer>,
+        body: Option<&wgpu::Buffer>,
+    ) -> RigidBinds {
+        let chunk = RigidChunk {
+            rest: &self.rest,
+            state: &self.state,
+            spin,
+            body,
+            info: &self.info,
+            hit: &self.hit,
+            masks: &self.masks,
+            groups: &self.groups,
+        };
+        let common = Common {
+            bombs: shared.bombs,
+            control: shared.control,
+            params: shared.params,
+            plans: shared.plans,
+            gpu_plan: shared.gpu_plan,
+            ball: shared.ball,
+            fused: shared.fused,
+        };
+        chunk.bind(device, r, &common)
+    }
+
+    /// Binds the chunk to the paper kernels.
+    fn bind_paper(&self, device: &wgpu::Device, shared: &Shared<'_>) -> PaperBinds {
+        let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
+        let group = |label, layout, entries: &[wgpu::BindGroupEntry<'_>]| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries,
+            })
+        };
+        let k = shared.kernels;
+        let rk4 = group(
+            "rk4_step",
+            &k.rk4_layout,
+            &[
+                entire(0, &self.rest),
+                entire(1, &self.state),
+                entire(2, shared.bombs),
+                entire(3, shared.control),
+                step(4),
+                entire(5, &self.info),
+            ],
+        );
+        let steps_on = |plans: &wgpu::Buffer| {
+            group(
+                "rk4_window",
+                &k.window_layout,
+                &[
+                    entire(0, &self.rest),
+                    entire(1, &self.state),
+                    entire(5, &self.info),
+                    first_bytes(6, plans, PLAN_BYTES),
+                ],
+            )
+        };
+        let steps = shared
+            .fused
+            .then(|| (steps_on(shared.plans), steps_on(shared.gpu_plan)));
+        let contact = group(
+            "ball_contact",
+            &k.contact_layout,
+            &[
+                entire(0, &self.rest),
+                entire(1, &self.state),
+                entire(2, &self.hit),
+                entire(3, shared.bombs),
+                entire(4, &self.masks),
+                entire(5, &self.groups),
+                step(6),
+                entire(7, &self.info),
+                entire(8, shared.ball),
+                entire(9, &self.strength),
+            ],
+        );
+        let scan = group(
+            "spawn_scan",
+            &k.scan_layout,
+            &[
+                entire(0, &self.groups),
+                entire(1, shared.control),
+                entire(2, &self.info),
+            ],
+        );
+        PaperBinds {
+            rk4,
+            steps,
+            contact,
+            scan,
+        }
+    }
+}
+
 impl FragmentChunk {
     /// Uploads the blocks `data` (global first fragment `first_fragment`, `fragments`
     /// of them real) and binds them to the kernels.
@@ -279,81 +391,11 @@ impl FragmentChunk {
         );
         let label = format!("fragments {first_fragment}..");
         let (spin, body) = rigid::upload(device, &label, data.spin, data.body);
-        let rigid = shared.rigid.as_ref().map(|r| {
-            let chunk = RigidChunk {
-                rest: &b.rest,
-                state: &b.state,
-                spin: spin.as_ref(),
-                body: body.as_ref(),
-                info: &b.info,
-                hit: &b.hit,
-                masks: &b.masks,
-                groups: &b.groups,
-            };
-            let common = Common {
-                bombs: shared.bombs,
-                control: shared.control,
-                params: shared.params,
-                plans: shared.plans,
-                gpu_plan: shared.gpu_plan,
-                ball: shared.ball,
-                fused: shared.fused,
-            };
-            chunk.bind(device, r, &common)
-        });
-        let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
-        let rk4_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("rk4_step"),
-            layout: &shared.kernels.rk4_layout,
-            entries: &[
-                entire(0, &b.rest),
-                entire(1, &b.state),
-                entire(2, shared.bombs),
-                entire(3, shared.control),
-                step(4),
-                entire(5, &b.info),
-            ],
-        });
-        let steps_bind_on = |plans: &wgpu::Buffer| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("rk4_window"),
-                layout: &shared.kernels.window_layout,
-                entries: &[
-                    entire(0, &b.rest),
-                    entire(1, &b.state),
-                    entire(5, &b.info),
-                    first_bytes(6, plans, PLAN_BYTES),
-                ],
-            })
-        };
-        let steps_bind = shared
-            .fused
-            .then(|| (steps_bind_on(shared.plans), steps_bind_on(shared.gpu_plan)));
-        let contact_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("ball_contact"),
-            layout: &shared.kernels.contact_layout,
-            entries: &[
-                entire(0, &b.rest),
-                entire(1, &b.state),
-                entire(2, &b.hit),
-                entire(3, shared.bombs),
-                entire(4, &b.masks),
-                entire(5, &b.groups),
-                step(6),
-                entire(7, &b.info),
-                entire(8, shared.ball),
-                entire(9, &b.strength),
-            ],
-        });
-        let scan_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("spawn_scan"),
-            layout: &shared.kernels.scan_layout,
-            entries: &[
-                entire(0, &b.groups),
-                entire(1, shared.control),
-                entire(2, &b.info),
-            ],
-        });
+        let rigid = shared
+            .rigid
+            .as_ref()
+            .map(|r| b.bind_rigid(device, shared, r, spin.as_ref(), body.as_ref()));
+        let paper = b.bind_paper(device, shared);
         Self {
             rest: b.rest,
             state: b.state,
@@ -364,10 +406,10 @@ impl FragmentChunk {
             fragments,
             blocks,
             info: b.info,
-            rk4_bind,
-            steps_bind,
-            contact_bind,
-            scan_bind,
+            rk4_bind: paper.rk4,
+            steps_bind: paper.steps,
+            contact_bind: paper.contact,
+            scan_bind: paper.scan,
             rigid,
         }
     }

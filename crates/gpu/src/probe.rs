@@ -54,83 +54,88 @@ pub fn probe_acceleration(
     } else {
         bombs.to_vec()
     };
-    let out = ctx.scoped(|| {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("accel_probe"),
-            source: wgpu::ShaderSource::Wgsl(exploder_shaders::ACCEL_PROBE.into()),
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("accel_probe"),
-            layout: None,
-            module: &module,
-            entry_point: Some("accel_probe"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        let storage = wgpu::BufferUsages::STORAGE;
-        let tris = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("probe fragments"),
-            contents: bytemuck::cast_slice(&data),
-            usage: storage,
-        });
-        let bomb_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("probe bombs"),
-            contents: bytemuck::cast_slice(&bomb_data),
-            usage: storage,
-        });
-        let out = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("probe out"),
-            size: fragments.len() as u64 * 16,
-            usage: storage | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("probe params"),
-            contents: bytemuck::bytes_of(&ProbeParams {
-                t,
-                count: fragments.len() as u32,
-                bomb_count: bombs.len() as u32,
-                pad: 0,
-            }),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("accel_probe"),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: tris.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: out.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: bomb_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: params.as_entire_binding(),
-                },
-            ],
-        });
-        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("accel_probe"),
-        });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("accel_probe"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(groups as u32, 1, 1);
-        }
-        ctx.queue.submit(std::iter::once(enc.finish()));
-        out
-    })?;
+    let params = ProbeParams {
+        t,
+        count: fragments.len() as u32,
+        bomb_count: bombs.len() as u32,
+        pad: 0,
+    };
+    let out = ctx.scoped(|| dispatch_probe(ctx, &data, &bomb_data, params, groups as u32))?;
     let v: Vec<[f32; 4]> = read_pod(device, &ctx.queue, &ctx.errors, &out, 0, fragments.len())?;
     Ok(v.into_iter().map(|a| Vec3::new(a[0], a[1], a[2])).collect())
+}
+
+/// Records and submits one `accel_probe` dispatch of `groups` workgroups over the
+/// packed fragments `data`; returns the output buffer (one `vec4` per fragment).
+fn dispatch_probe(
+    ctx: &GpuContext,
+    data: &[f32],
+    bombs: &[Bomb],
+    params: ProbeParams,
+    groups: u32,
+) -> wgpu::Buffer {
+    let device = &ctx.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("accel_probe"),
+        source: wgpu::ShaderSource::Wgsl(exploder_shaders::ACCEL_PROBE.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("accel_probe"),
+        layout: None,
+        module: &module,
+        entry_point: Some("accel_probe"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let storage = wgpu::BufferUsages::STORAGE;
+    let init = |label, contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage,
+        })
+    };
+    let tris = init("probe fragments", bytemuck::cast_slice(data), storage);
+    let bomb_buf = init("probe bombs", bytemuck::cast_slice(bombs), storage);
+    let uniform = init(
+        "probe params",
+        bytemuck::bytes_of(&params),
+        wgpu::BufferUsages::UNIFORM,
+    );
+    let out = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("probe out"),
+        size: u64::from(params.count) * 16,
+        usage: storage | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: buffer.as_entire_binding(),
+        }
+    }
+    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("accel_probe"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            entry(0, &tris),
+            entry(1, &out),
+            entry(2, &bomb_buf),
+            entry(3, &uniform),
+        ],
+    });
+    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("accel_probe"),
+    });
+    {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("accel_probe"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.dispatch_workgroups(groups, 1, 1);
+    }
+    ctx.queue.submit(std::iter::once(enc.finish()));
+    out
 }

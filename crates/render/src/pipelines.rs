@@ -53,81 +53,28 @@ impl TexturedPipelines {
             label: Some("exploder corner attributes"),
             entries: &[storage_entry(0), storage_entry(1)],
         });
-        let fragment_entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty,
-            count: None,
-        };
-        let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exploder material"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ..fragment_entry(
-                        0,
-                        wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Uniform,
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                    )
-                },
-                fragment_entry(
-                    1,
-                    wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                ),
-                fragment_entry(
-                    2,
-                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                ),
-            ],
-        });
+        let material_layout = material_layout(device);
         let make = |label, chunk: &wgpu::BindGroupLayout, source: &'static str| {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            });
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: &[
-                    Some(&base.frame_layout),
-                    Some(chunk),
-                    Some(&attributes_layout),
-                    Some(&material_layout),
-                ],
-                immediate_size: 0,
-            });
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_textured"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                // Two-sided, like the flat fragments.
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: Some(depth_state(true, wgpu::CompareFunction::LessEqual)),
-                multisample: multisample(samples),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_textured"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: TARGET_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            let groups = [
+                &base.frame_layout,
+                chunk,
+                &attributes_layout,
+                &material_layout,
+            ];
+            let layout = pipeline_layout(device, label, &groups);
+            let module = module(device, label, source);
+            // Two-sided, like the flat fragments.
+            let desc = PipelineDesc {
+                label,
+                layout: &layout,
+                module: &module,
+                vs: "vs_textured",
+                fs: "fs_textured",
+                buffers: &[],
+                blend: None,
+                raster: Raster::OPAQUE,
+            };
+            render_pipeline(device, samples, &desc)
         };
         let fragments = make(
             "exploder textured fragments",
@@ -146,6 +93,109 @@ impl TexturedPipelines {
             spin_fragments,
         }
     }
+}
+
+/// Group 3 of the textured pipelines: the material's uniform, base colour texture and
+/// sampler.
+fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let entry = |binding, visibility, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty,
+        count: None,
+    };
+    let uniform = wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    let texture = wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    };
+    let sampler = wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering);
+    let fragment = wgpu::ShaderStages::FRAGMENT;
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("exploder material"),
+        entries: &[
+            entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT, uniform),
+            entry(1, fragment, texture),
+            entry(2, fragment, sampler),
+        ],
+    })
+}
+
+/// A shader module of linked WGSL.
+fn module(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
+fn pipeline_layout(
+    device: &wgpu::Device,
+    label: &str,
+    groups: &[&wgpu::BindGroupLayout],
+) -> wgpu::PipelineLayout {
+    let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
+    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &groups,
+        immediate_size: 0,
+    })
+}
+
+/// What differs between the render pipelines.
+struct PipelineDesc<'a> {
+    label: &'static str,
+    layout: &'a wgpu::PipelineLayout,
+    module: &'a wgpu::ShaderModule,
+    vs: &'static str,
+    fs: &'static str,
+    buffers: &'a [wgpu::VertexBufferLayout<'a>],
+    blend: Option<wgpu::BlendState>,
+    raster: Raster,
+}
+
+/// A pipeline drawing into the render target (`TARGET_FORMAT`, depth, `samples`).
+fn render_pipeline(
+    device: &wgpu::Device,
+    samples: u32,
+    p: &PipelineDesc<'_>,
+) -> wgpu::RenderPipeline {
+    let buffers: Vec<Option<wgpu::VertexBufferLayout<'_>>> =
+        p.buffers.iter().cloned().map(Some).collect();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(p.label),
+        layout: Some(p.layout),
+        vertex: wgpu::VertexState {
+            module: p.module,
+            entry_point: Some(p.vs),
+            compilation_options: Default::default(),
+            buffers: &buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: p.raster.topology,
+            cull_mode: p.raster.cull,
+            ..Default::default()
+        },
+        depth_stencil: Some(depth_state(p.raster.write, p.raster.compare)),
+        multisample: multisample(samples),
+        fragment: Some(wgpu::FragmentState {
+            module: p.module,
+            entry_point: Some(p.fs),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: TARGET_FORMAT,
+                blend: p.blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
@@ -203,17 +253,6 @@ const PREMULTIPLIED: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BL
 impl Pipelines {
     /// Compiles the shaders and builds the pipelines for `samples` samples per pixel.
     pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
-        let module = |label, source: &'static str| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            })
-        };
-        let fragment_module = module("render_fragments", render::FRAGMENTS);
-        let spin_module = module("render_fragments_spin", render::FRAGMENTS_SPIN);
-        let ground_module = module("render_ground", render::GROUND);
-        let sphere_module = module("render_spheres", render::SPHERES);
-        let grid_module = module("render_grid", render::GRID);
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("exploder frame uniforms"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -235,21 +274,63 @@ impl Pipelines {
             label: Some("exploder rigid fragment chunk"),
             entries: &[storage_entry(0), storage_entry(1), storage_entry(2)],
         });
-        let frame_only = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("exploder frame-only layout"),
-            bind_group_layouts: &[Some(&frame_layout)],
-            immediate_size: 0,
-        });
-        let with_chunk = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("exploder fragments layout"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&chunk_layout)],
-            immediate_size: 0,
-        });
-        let with_spin_chunk = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("exploder rigid fragments layout"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&spin_chunk_layout)],
-            immediate_size: 0,
-        });
+        // Fragments are two-sided: no culling.
+        let fragments_on = |label, chunk: &wgpu::BindGroupLayout, name, source| {
+            let layout = pipeline_layout(device, label, &[&frame_layout, chunk]);
+            let module = module(device, name, source);
+            let desc = PipelineDesc {
+                label,
+                layout: &layout,
+                module: &module,
+                vs: "vs_fragments",
+                fs: "fs_fragments",
+                buffers: &[],
+                blend: None,
+                raster: Raster::OPAQUE,
+            };
+            render_pipeline(device, samples, &desc)
+        };
+        let fragments = fragments_on(
+            "exploder fragments",
+            &chunk_layout,
+            "render_fragments",
+            render::FRAGMENTS,
+        );
+        let spin_fragments = fragments_on(
+            "exploder rigid fragments",
+            &spin_chunk_layout,
+            "render_fragments_spin",
+            render::FRAGMENTS_SPIN,
+        );
+        let frame_only = pipeline_layout(device, "exploder frame-only layout", &[&frame_layout]);
+        let overlays = Overlays::new(device, samples, &frame_only);
+        Pipelines {
+            frame_layout,
+            chunk_layout,
+            spin_chunk_layout,
+            fragments,
+            spin_fragments,
+            ground: overlays.ground,
+            spheres: overlays.spheres,
+            hidden_spheres: overlays.hidden_spheres,
+            grid: overlays.grid,
+        }
+    }
+}
+
+/// The pipelines drawn over the fragments, which bind only the frame uniforms.
+struct Overlays {
+    ground: wgpu::RenderPipeline,
+    spheres: wgpu::RenderPipeline,
+    hidden_spheres: wgpu::RenderPipeline,
+    grid: wgpu::RenderPipeline,
+}
+
+impl Overlays {
+    fn new(device: &wgpu::Device, samples: u32, layout: &wgpu::PipelineLayout) -> Overlays {
+        let ground_module = module(device, "render_ground", render::GROUND);
+        let sphere_module = module(device, "render_spheres", render::SPHERES);
+        let grid_module = module(device, "render_grid", render::GRID);
         let sphere_buffers = [
             wgpu::VertexBufferLayout {
                 array_stride: 12,
@@ -262,138 +343,74 @@ impl Pipelines {
                 attributes: &wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4],
             },
         ];
-        let make = |label,
-                    layout,
-                    module: &wgpu::ShaderModule,
-                    vs,
-                    fs,
-                    buffers: &[wgpu::VertexBufferLayout<'_>],
-                    blend,
-                    depth: Raster| {
-            let buffers: Vec<Option<wgpu::VertexBufferLayout<'_>>> =
-                buffers.iter().cloned().map(Some).collect();
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers: &buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: depth.topology,
-                    cull_mode: depth.cull,
-                    ..Default::default()
-                },
-                depth_stencil: Some(depth_state(depth.write, depth.compare)),
-                multisample: multisample(samples),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: TARGET_FORMAT,
-                        blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        // Fragments are two-sided: no culling.
-        let fragments = make(
-            "exploder fragments",
-            &with_chunk,
-            &fragment_module,
-            "vs_fragments",
-            "fs_fragments",
-            &[],
-            None,
-            Raster::OPAQUE,
-        );
-        let spin_fragments = make(
-            "exploder rigid fragments",
-            &with_spin_chunk,
-            &spin_module,
-            "vs_fragments",
-            "fs_fragments",
-            &[],
-            None,
-            Raster::OPAQUE,
-        );
-        // Drawn after the fragments, faded at its edge: blended, no depth write.
-        let ground = make(
-            "exploder ground",
-            &frame_only,
-            &ground_module,
-            "vs_ground",
-            "fs_ground",
-            &[],
-            Some(PREMULTIPLIED),
-            Raster {
-                write: false,
-                ..Raster::OPAQUE
-            },
-        );
-        let spheres = make(
-            "exploder spheres",
-            &frame_only,
-            &sphere_module,
-            "vs_spheres",
-            "fs_spheres",
-            &sphere_buffers,
-            Some(PREMULTIPLIED),
-            Raster {
-                cull: Some(wgpu::Face::Back),
-                ..Raster::OPAQUE
-            },
-        );
-        let hidden_spheres = make(
-            "exploder hidden spheres",
-            &frame_only,
-            &sphere_module,
-            "vs_spheres",
-            "fs_spheres_hidden",
-            &sphere_buffers,
-            Some(PREMULTIPLIED),
-            Raster {
-                write: false,
-                compare: wgpu::CompareFunction::Greater,
-                cull: Some(wgpu::Face::Back),
-                ..Raster::OPAQUE
-            },
-        );
         let grid_buffers = [wgpu::VertexBufferLayout {
             array_stride: 16,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x4],
         }];
-        let grid = make(
-            "exploder grid",
-            &frame_only,
-            &grid_module,
-            "vs_grid",
-            "fs_grid",
-            &grid_buffers,
-            Some(PREMULTIPLIED),
-            Raster {
-                topology: wgpu::PrimitiveTopology::LineList,
-                write: false,
-                ..Raster::OPAQUE
-            },
-        );
-        Pipelines {
-            frame_layout,
-            chunk_layout,
-            spin_chunk_layout,
-            fragments,
-            spin_fragments,
-            ground,
-            spheres,
-            hidden_spheres,
-            grid,
+        // All blended over what is drawn.
+        let make = |label, module, vs, fs, buffers, raster| {
+            let desc = PipelineDesc {
+                label,
+                layout,
+                module,
+                vs,
+                fs,
+                buffers,
+                blend: Some(PREMULTIPLIED),
+                raster,
+            };
+            render_pipeline(device, samples, &desc)
+        };
+        let front = Raster {
+            cull: Some(wgpu::Face::Back),
+            ..Raster::OPAQUE
+        };
+        Overlays {
+            // Drawn after the fragments, faded at its edge: no depth write.
+            ground: make(
+                "exploder ground",
+                &ground_module,
+                "vs_ground",
+                "fs_ground",
+                &[],
+                Raster {
+                    write: false,
+                    ..Raster::OPAQUE
+                },
+            ),
+            spheres: make(
+                "exploder spheres",
+                &sphere_module,
+                "vs_spheres",
+                "fs_spheres",
+                &sphere_buffers,
+                front,
+            ),
+            hidden_spheres: make(
+                "exploder hidden spheres",
+                &sphere_module,
+                "vs_spheres",
+                "fs_spheres_hidden",
+                &sphere_buffers,
+                Raster {
+                    write: false,
+                    compare: wgpu::CompareFunction::Greater,
+                    ..front
+                },
+            ),
+            grid: make(
+                "exploder grid",
+                &grid_module,
+                "vs_grid",
+                "fs_grid",
+                &grid_buffers,
+                Raster {
+                    topology: wgpu::PrimitiveTopology::LineList,
+                    write: false,
+                    ..Raster::OPAQUE
+                },
+            ),
         }
     }
 }

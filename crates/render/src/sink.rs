@@ -5,7 +5,7 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::mpsc::{self, Receiver, SyncSender};
+use std::sync::mpsc::{self, Receiver, Sender, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -105,6 +105,71 @@ pub struct FrameSink {
     threads: usize,
 }
 
+/// PNG encoder thread `i`: takes jobs from `rx` until it closes, adds its busy time
+/// and each frame written to `counters`, sends errors to `errors`.
+fn spawn_encoder(
+    i: usize,
+    rx: Arc<Mutex<Receiver<Job>>>,
+    errors: Sender<RenderError>,
+    counters: (Arc<AtomicU64>, Arc<AtomicU64>),
+) -> Result<JoinHandle<()>, RenderError> {
+    let (nanos, written) = counters;
+    std::thread::Builder::new()
+        .name(format!("png-encoder-{i}"))
+        .spawn(move || {
+            loop {
+                // The lock is held only while taking the next job.
+                let job = match rx.lock() {
+                    Ok(r) => r.recv(),
+                    Err(_) => return,
+                };
+                let Ok(job) = job else { return };
+                let start = Instant::now();
+                let result = write_png(&job.image, &job.path);
+                nanos.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
+                match result {
+                    Ok(()) => {
+                        written.fetch_add(1, Ordering::SeqCst);
+                    }
+                    Err(e) => {
+                        let _ = errors.send(e);
+                    }
+                }
+            }
+        })
+        .map_err(|e| RenderError::Thread(format!("cannot start an encoder thread: {e}")))
+}
+
+/// The GIF thread of `opts`; it stops early, removing its temporary file, once
+/// `abandoned` is set.
+fn spawn_gif(opts: GifOptions, abandoned: Arc<AtomicBool>) -> Result<GifThread, RenderError> {
+    let (tx, rx) = mpsc::sync_channel::<Arc<Image>>(2);
+    let every = opts.every.max(1);
+    let handle = std::thread::Builder::new()
+        .name("gif-encoder".into())
+        .spawn(move || {
+            let mut writer = GifWriter::new(&opts.path, opts.max_width, opts.delay_cs);
+            let mut busy = Duration::ZERO;
+            for image in rx {
+                if abandoned.load(Ordering::SeqCst) {
+                    break;
+                }
+                let start = Instant::now();
+                writer.push(&image)?;
+                busy += start.elapsed();
+            }
+            if abandoned.load(Ordering::SeqCst) {
+                // Dropping the writer removes its temporary file.
+                return Err(RenderError::Thread("GIF abandoned".into()));
+            }
+            let start = Instant::now();
+            writer.finish()?;
+            Ok(busy + start.elapsed())
+        })
+        .map_err(|e| RenderError::Thread(format!("cannot start the GIF thread: {e}")))?;
+    Ok((every, tx, handle))
+}
+
 impl std::fmt::Debug for FrameSink {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("FrameSink")
@@ -128,70 +193,13 @@ impl FrameSink {
         let written = Arc::new(AtomicU64::new(0));
         let mut workers = Vec::with_capacity(threads);
         for i in 0..threads {
-            let rx = rx.clone();
-            let err_tx = err_tx.clone();
-            let nanos = encode_nanos.clone();
-            let written = written.clone();
-            let spawned = std::thread::Builder::new()
-                .name(format!("png-encoder-{i}"))
-                .spawn(move || {
-                    loop {
-                        // The lock is held only while taking the next job.
-                        let job = match rx.lock() {
-                            Ok(r) => r.recv(),
-                            Err(_) => return,
-                        };
-                        let Ok(job) = job else { return };
-                        let start = Instant::now();
-                        let result = write_png(&job.image, &job.path);
-                        nanos.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
-                        match result {
-                            Ok(()) => {
-                                written.fetch_add(1, Ordering::SeqCst);
-                            }
-                            Err(e) => {
-                                let _ = err_tx.send(e);
-                            }
-                        }
-                    }
-                })
-                .map_err(|e| RenderError::Thread(format!("cannot start an encoder thread: {e}")))?;
-            workers.push(spawned);
+            let counters = (encode_nanos.clone(), written.clone());
+            workers.push(spawn_encoder(i, rx.clone(), err_tx.clone(), counters)?);
         }
         let abandoned = Arc::new(AtomicBool::new(false));
-        let gif = match gif {
-            Some(opts) => {
-                let abandoned = abandoned.clone();
-                let (tx, rx) = mpsc::sync_channel::<Arc<Image>>(2);
-                let every = opts.every.max(1);
-                let handle = std::thread::Builder::new()
-                    .name("gif-encoder".into())
-                    .spawn(move || {
-                        let mut writer = GifWriter::new(&opts.path, opts.max_width, opts.delay_cs);
-                        let mut busy = Duration::ZERO;
-                        for image in rx {
-                            if abandoned.load(Ordering::SeqCst) {
-                                break;
-                            }
-                            let start = Instant::now();
-                            writer.push(&image)?;
-                            busy += start.elapsed();
-                        }
-                        if abandoned.load(Ordering::SeqCst) {
-                            // Dropping the writer removes its temporary file.
-                            return Err(RenderError::Thread("GIF abandoned".into()));
-                        }
-                        let start = Instant::now();
-                        writer.finish()?;
-                        Ok(busy + start.elapsed())
-                    })
-                    .map_err(|e| {
-                        RenderError::Thread(format!("cannot start the GIF thread: {e}"))
-                    })?;
-                Some((every, tx, handle))
-            }
-            None => None,
-        };
+        let gif = gif
+            .map(|opts| spawn_gif(opts, abandoned.clone()))
+            .transpose()?;
         Ok(FrameSink {
             jobs: Some(jobs),
             workers,

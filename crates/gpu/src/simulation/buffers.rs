@@ -12,7 +12,9 @@ use super::options::GpuOptions;
 use super::window::WindowPlanner;
 use crate::chunk::{FragmentChunk, RigidShared, Shared, upload_chunks};
 use crate::kernels::Kernels;
-use crate::layout::{BOMB_BYTES, BallParams, Control, PhysicsParams, cull_margin, spawn_strengths};
+use crate::layout::{
+    BOMB_BYTES, BallParams, Control, CullParams, PhysicsParams, cull_margin, spawn_strengths,
+};
 use crate::plan::PLAN_BYTES;
 use exploder_sim::fragments::BodyBlock;
 
@@ -94,33 +96,15 @@ impl SimBuffers {
             rigid: rigid_shared,
         };
         let chunks = upload_chunks(device, &shared, frags, &limits.chunks);
-        // Culling needs the GPU's plans.
-        let cull_on = opts.cull && sim.cull() && limits.gpu_plans;
-        let min_bombs = if cull_on {
-            opts.cull_min_bombs.max(1)
-        } else {
-            u32::MAX
+        let inputs = CullInputs {
+            device,
+            kernels,
+            bombs: &common.bombs,
+            params: &common.params,
+            chunks: &chunks,
+            rigid: shared.rigid.as_ref(),
         };
-        let binding = device.limits().max_storage_buffer_binding_size;
-        let margin = opts.cull_margin.unwrap_or_else(|| cull_margin(frags));
-        let params = cull_params(
-            limits.bomb_capacity,
-            binding,
-            margin,
-            min_bombs,
-            opts.cull_wide as f32,
-        );
-        let cull = CullBuffers::new(
-            &CullInputs {
-                device,
-                kernels,
-                bombs: &common.bombs,
-                params: &common.params,
-                chunks: &chunks,
-                rigid: shared.rigid.as_ref(),
-            },
-            params,
-        );
+        let cull = CullBuffers::new(&inputs, grid_params(device, limits, sim, opts));
         let planner = WindowPlanner {
             device,
             kernels,
@@ -153,6 +137,31 @@ impl SimBuffers {
             cull,
         }
     }
+}
+
+/// The reach grid's sizes and choices for `sim` (culling needs the GPU's plans).
+fn grid_params(
+    device: &wgpu::Device,
+    limits: &SimLimits,
+    sim: &Simulation,
+    opts: &GpuOptions,
+) -> CullParams {
+    let cull_on = opts.cull && sim.cull() && limits.gpu_plans;
+    let min_bombs = if cull_on {
+        opts.cull_min_bombs.max(1)
+    } else {
+        u32::MAX
+    };
+    let margin = opts
+        .cull_margin
+        .unwrap_or_else(|| cull_margin(&sim.fragments));
+    cull_params(
+        limits.bomb_capacity,
+        device.limits().max_storage_buffer_binding_size,
+        margin,
+        min_bombs,
+        opts.cull_wide as f32,
+    )
 }
 
 impl Common {

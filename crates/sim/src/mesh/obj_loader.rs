@@ -266,54 +266,13 @@ fn sanitize(
                     seen.vn += 1;
                     ("normal", 3)
                 };
-                if args.len() < want {
-                    return Err(at(format!(
-                        "{name} needs at least {want} number(s), found {}",
-                        args.len()
-                    )));
-                }
-                let mut nums = [0.0f32; 3];
-                for (k, a) in args.iter().enumerate() {
-                    let x = a
-                        .parse::<f32>()
-                        .map_err(|_| at(format!("{name} has {a:?}, which is not a number")))?;
-                    if let Some(slot) = nums.get_mut(k) {
-                        *slot = if x.is_finite() { x } else { 0.0 };
-                    }
-                }
-                let [x, y, z] = nums;
+                let [x, y, z] = parse_attribute(&args, name, want).map_err(at)?;
                 let _ = match keyword {
                     "vt" => writeln!(attributes, "vt {x} {y}"),
                     _ => writeln!(attributes, "vn {x} {y} {z}"),
                 };
             }
-            "f" => {
-                if args.len() < 3 {
-                    return Err(at(format!(
-                        "face has {} vertex index(es); a face needs at least 3",
-                        args.len()
-                    )));
-                }
-                out.push('f');
-                for word in &args {
-                    let [v, vt, vn] = parse_face_vertex(word, seen, total).map_err(at)?;
-                    let _ = write!(out, " {}", v.unwrap_or_default());
-                    // A corner without them refers to the stand-ins added after the lists.
-                    match (total.vt > 0, total.vn > 0) {
-                        (false, false) => Ok(()),
-                        (true, false) => write!(out, "/{}", vt.unwrap_or(total.vt + 1)),
-                        (false, true) => write!(out, "//{}", vn.unwrap_or(total.vn + 1)),
-                        (true, true) => write!(
-                            out,
-                            "/{}/{}",
-                            vt.unwrap_or(total.vt + 1),
-                            vn.unwrap_or(total.vn + 1)
-                        ),
-                    }
-                    .ok();
-                }
-                out.push('\n');
-            }
+            "f" => write_face(&mut out, &args, seen, total).map_err(at)?,
             "o" | "g" => {
                 out.push_str(line.trim_start());
                 out.push('\n');
@@ -349,6 +308,67 @@ fn sanitize(
     positions.push_str(&attributes);
     positions.push_str(&out);
     Ok((positions, files))
+}
+
+/// Parses the arguments of a `vt` or `vn` statement (`name`, at least `want` numbers):
+/// up to 3 numbers, the missing ones and any that is not finite 0.
+fn parse_attribute(
+    args: &[&str],
+    name: &str,
+    want: usize,
+) -> std::result::Result<[f32; 3], String> {
+    if args.len() < want {
+        return Err(format!(
+            "{name} needs at least {want} number(s), found {}",
+            args.len()
+        ));
+    }
+    let mut nums = [0.0f32; 3];
+    for (k, a) in args.iter().enumerate() {
+        let x = a
+            .parse::<f32>()
+            .map_err(|_| format!("{name} has {a:?}, which is not a number"))?;
+        if let Some(slot) = nums.get_mut(k) {
+            *slot = if x.is_finite() { x } else { 0.0 };
+        }
+    }
+    Ok(nums)
+}
+
+/// Writes an `f` statement with absolute indices to `out`; `seen` counts the elements
+/// before it, `total` those of the whole file.
+fn write_face(
+    out: &mut String,
+    args: &[&str],
+    seen: Counts,
+    total: Counts,
+) -> std::result::Result<(), String> {
+    if args.len() < 3 {
+        return Err(format!(
+            "face has {} vertex index(es); a face needs at least 3",
+            args.len()
+        ));
+    }
+    out.push('f');
+    for word in args {
+        let [v, vt, vn] = parse_face_vertex(word, seen, total)?;
+        let _ = write!(out, " {}", v.unwrap_or_default());
+        // A corner without them refers to the stand-ins added after the lists.
+        match (total.vt > 0, total.vn > 0) {
+            (false, false) => Ok(()),
+            (true, false) => write!(out, "/{}", vt.unwrap_or(total.vt + 1)),
+            (false, true) => write!(out, "//{}", vn.unwrap_or(total.vn + 1)),
+            (true, true) => write!(
+                out,
+                "/{}/{}",
+                vt.unwrap_or(total.vt + 1),
+                vn.unwrap_or(total.vn + 1)
+            ),
+        }
+        .ok();
+    }
+    out.push('\n');
+    Ok(())
 }
 
 /// Parses the arguments of a `v` statement: `x y z`, optionally followed by a weight `w`
