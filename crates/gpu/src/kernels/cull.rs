@@ -4,6 +4,21 @@
 use super::{STEP_SLOT, module, pipeline, storage, uniform};
 use exploder_shaders::sim;
 
+/// The bindings of a culled step (`rk4_step_culled`, and `rigid_step_culled` before
+/// its rigid ones): rest, state, bombs, step, chunk, the grid's lists, starts, entries.
+pub(super) fn culled_step_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
+    vec![
+        storage(0, true),
+        storage(1, false),
+        storage(2, true),
+        uniform(4, STEP_SLOT),
+        uniform(5, None),
+        storage(6, true),
+        storage(7, true),
+        storage(8, true),
+    ]
+}
+
 /// The grid build's passes and `rk4_step_culled`, with their bind group layouts.
 #[derive(Debug)]
 pub struct CullKernels {
@@ -35,16 +50,7 @@ impl CullKernels {
         });
         let step_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("rk4_step_culled"),
-            entries: &[
-                storage(0, true),
-                storage(1, false),
-                storage(2, true),
-                uniform(4, STEP_SLOT),
-                uniform(5, None),
-                storage(6, true),
-                storage(7, true),
-                storage(8, true),
-            ],
+            entries: &culled_step_entries(),
         });
         let grid = [
             ("cull_clear", sim::CULL_CLEAR),

@@ -7,6 +7,7 @@ use std::sync::OnceLock;
 
 use wgpu::BindGroupLayoutEntry;
 
+use super::cull::culled_step_entries;
 use super::{STEP_SLOT, WindowPipelines, contact_entries, module, pipeline, storage, uniform};
 use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use crate::variant::KernelVariant;
@@ -154,16 +155,7 @@ impl RigidKernels {
             let l = layout(
                 device,
                 "rigid_step_culled",
-                vec![
-                    storage(0, true),
-                    storage(1, false),
-                    storage(2, true),
-                    uniform(4, STEP_SLOT),
-                    uniform(5, None),
-                    storage(6, true),
-                    storage(7, true),
-                    storage(8, true),
-                ],
+                culled_step_entries(),
                 self.rotation,
             );
             let source = sim::rigid_step_culled(self.rotation);
