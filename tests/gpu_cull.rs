@@ -161,15 +161,25 @@ fn shipped_ball_scene_culled_equals_unculled() {
     }
 }
 
-/// The shipped ball scene with rotation, mass ∝ area, gravity, drag and a ground: the
-/// culled `rigid_step` gives the unculled one's bits, state and spin, and follows the CPU.
-#[test]
-fn rigid_ball_scene_culled_equals_unculled() {
-    let Some(ctx) = gpu() else { return };
+/// The shipped ball scene with rigid fragments, culled from the first pushing bomb, and
+/// the number of steps to run: 0.75 s.
+fn rigid_ball_scene(physics: Physics) -> (Simulation, u64) {
     let path = repo_root().join("assets/scenes/ball_collision.toml");
     let loaded = LoadedScene::load(&path).unwrap();
     let steps = loaded.scene.steps_until(0.75);
-    let sim = loaded.build().unwrap().simulation.with_physics(Physics {
+    (
+        loaded.build().unwrap().simulation.with_physics(physics),
+        steps,
+    )
+}
+
+/// The culled `rigid_step` gives the unculled one's bits, state and spin, and follows
+/// the CPU: with rotation, mass ∝ area, gravity, drag and a ground in one chunk; and
+/// without rotation (the other linked variant) in 60-block chunks dispatched in 2D.
+#[test]
+fn rigid_ball_scene_culled_equals_unculled() {
+    let Some(ctx) = gpu() else { return };
+    let turning = Physics {
         rotation: true,
         mass: Mass::Area,
         gravity: [0.0, -1.0, 0.0],
@@ -182,19 +192,43 @@ fn rigid_ball_scene_culled_equals_unculled() {
             restitution: 0.3,
             friction: 0.5,
         }),
-    });
-    let r = &same_bits(&ctx, "rigid ball_collision", &sim, steps, 8, &[culled(1)])[0];
+    };
+    let sliding = Physics {
+        rotation: false,
+        angular_drag: 0.0,
+        ground: None,
+        ..turning
+    };
+    let chunked = GpuOptions {
+        max_binding_bytes: Some(60 * 288),
+        max_workgroups_per_dimension: Some(3),
+        ..culled(1)
+    };
+    for (case, physics, opts) in [
+        ("rigid ball_collision", turning, culled(1)),
+        (
+            "rigid ball_collision, no rotation, chunked",
+            sliding,
+            chunked,
+        ),
+    ] {
+        let (sim, steps) = rigid_ball_scene(physics);
+        let r = &same_bits(&ctx, case, &sim, steps, 8, &[opts])[0];
+        assert!(r.grid_steps > 0, "{case}: no sampled step read the grid");
+        assert!(
+            r.max_gridded > 256,
+            "{case}: at most {} gridded bombs",
+            r.max_gridded
+        );
+        check_parity_with(&ctx, case, &sim, steps, 1e-4, opts).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let (sim, _) = rigid_ball_scene(sliding);
+    let gpu = GpuSimulation::with_options(&ctx, &sim, chunked).unwrap();
     assert!(
-        r.grid_steps > 0,
-        "rigid ball_collision: no sampled step read the grid"
+        gpu.chunks().len() > 1,
+        "one chunk: {:?}",
+        gpu.chunks().len()
     );
-    assert!(
-        r.max_gridded > 256,
-        "at most {} gridded bombs",
-        r.max_gridded
-    );
-    check_parity_with(&ctx, "rigid ball culled", &sim, steps, 1e-4, culled(1))
-        .unwrap_or_else(|e| panic!("{e}"));
 }
 
 /// A random ball scene with 3–10 given bombs, at least one of them `p = ∞` and active

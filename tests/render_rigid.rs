@@ -1,15 +1,17 @@
 //! The renderer with SPEC §5: rigid fragments are drawn from their rotated vertices
 //! (`c + R(q̂)(r_j − m)`) and lit by their rotated normals, and the ground plane is
-//! drawn where a scene has `[ground]` and nowhere else.
+//! drawn where a scene has `[ground]` and nowhere else; a rigid frame drawn from the
+//! GPU simulation's buffers is the CPU engine's picture.
 //!
 //! Without a GPU adapter these tests print a notice and pass, except in CI (`CI=true`)
 //! where they fail.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::GpuContext;
+use exploder_gpu::{GpuContext, GpuSimulation};
 use exploder_render::compare::{Tolerance, diff};
-use exploder_render::{CpuFragments, Image, Offscreen, View};
-use exploder_sim::scene::{GroundSpec, PhysicsSpec};
+use exploder_render::{ChunkBinding, CpuFragments, Image, Offscreen, View};
+use exploder_sim::fragments::LANES;
+use exploder_sim::scene::{GroundSpec, MassSpec, PhysicsSpec};
 use exploder_sim::{Fragments, LoadedScene, Simulation};
 use exploder_tests::gpu::{gpu, repo_root};
 use glam::{Quat, Vec3};
@@ -136,4 +138,64 @@ fn the_ground_is_drawn_where_the_scene_has_one() {
     for x in (0..WIDTH).step_by(7) {
         assert_eq!(luma(&with, x, 1), luma(&without, x, 1), "sky at x = {x}");
     }
+}
+
+/// The two-bombs bunny with rotation, mass ∝ area, gravity and drag, 1.2 s in (both
+/// bombs have pushed), drawn
+/// from the GPU simulation's own buffers and from the CPU engine's state: the same
+/// picture (the engines agree to 1e-4 of the radius, under a pixel here), while the
+/// frame with every fragment unrotated differs.
+#[test]
+fn gpu_and_cpu_rigid_frames_are_the_same_picture() {
+    let Some(lock) = gpu() else { return };
+    let ctx: &GpuContext = &lock;
+    let rigid = PhysicsSpec {
+        rotation: true,
+        mass: MassSpec::Area,
+        gravity: [0.0, -0.5, 0.0],
+        drag: 0.1,
+        angular_drag: 0.1,
+    };
+    let (loaded, sim, bounds) = scene(Some(rigid), None);
+    let steps = loaded.scene.steps_until(1.2);
+    let mut gpu_sim = GpuSimulation::new(ctx, &sim).unwrap();
+    gpu_sim.run_steps(steps).unwrap();
+    gpu_sim.wait_idle().unwrap();
+    let mut cpu = sim.clone();
+    cpu.run_steps(steps);
+    let mut off = offscreen(ctx, &loaded, bounds);
+    let bindings: Vec<_> = gpu_sim
+        .chunks()
+        .iter()
+        .map(|c| {
+            let spin = c.spin.as_ref();
+            ChunkBinding::with_spin(
+                &ctx.device,
+                &off.renderer,
+                &c.rest,
+                &c.state,
+                spin,
+                c.fragments,
+            )
+        })
+        .collect();
+    let from_gpu = off.render(&ctx.device, &ctx.queue, &bindings, &[]).unwrap();
+    let from_cpu = draw(ctx, &mut off, &cpu.fragments);
+    // Edge pixels may flip where a vertex moved by a rounding error: a few more than
+    // the golden tolerance allows.
+    let close = Tolerance {
+        mean_abs: 0.5,
+        threshold: 48,
+        over_fraction: 0.005,
+    };
+    let d = diff(&from_gpu, &from_cpu, close.threshold).unwrap();
+    assert!(close.accepts(&d), "GPU and CPU frames differ: {d:?}");
+    // The same positions with every orientation reset to the identity.
+    let mut still = cpu.fragments.clone();
+    for block in &mut still.spin {
+        block.q = [[0.0; LANES], [0.0; LANES], [0.0; LANES], [1.0; LANES]];
+    }
+    let unrotated = draw(ctx, &mut off, &still);
+    let d = diff(&from_cpu, &unrotated, close.threshold).unwrap();
+    assert!(!close.accepts(&d), "the fragments barely turned: {d:?}");
 }

@@ -9,7 +9,8 @@
 // workgroups. So a ball scene's step costs its active bombs, not all the bombs spawned
 // so far, without a round trip to the CPU. From `cull.min_bombs` pushing bombs on, it
 // picks `rk4_step_culled` instead and lays out the step's reach grid (`plan_cull`),
-// which the fill passes (`cull_fill.wesl`) then fill.
+// which the fill passes (`cull_fill.wesl`) then fill. Rigid scenes read the same
+// arguments for `rigid_window`, `rigid_step` and `rigid_step_culled`.
 
 import package::shared::bomb::{Bomb, is_inf, reach_limit};
 import package::shared::cull::{CULL_ALL, CULL_GRID, CULL_OFF, CullLists, CullParams, bounded3, cell_of, global_at, gridded_at, sphere_ext, spheres_at};
@@ -21,7 +22,7 @@ import package::shared::step::{Control, StepParams};
 @group(0) @binding(2) var<uniform> step: StepParams;
 @group(0) @binding(3) var<storage, read_write> plan: StepPlan;
 // Per chunk c: words 9c..9c+3 dispatch `rk4_window`, 9c+3..9c+6 `rk4_step`,
-// 9c+6..9c+9 `rk4_step_culled`. Keep in sync with `ARGS_PER_CHUNK` in
+// 9c+6..9c+9 `rk4_step_culled` (or their rigid twins). Keep in sync with `ARGS_PER_CHUNK` in
 // crates/gpu/src/simulation/window.rs.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
 // Per chunk: the 2D workgroup counts of `rk4_window` (xy) and of `rk4_step` (zw).

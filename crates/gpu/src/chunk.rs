@@ -37,7 +37,8 @@ pub struct FragmentChunk {
     pub fragments: u32,
     /// Blocks in the chunk (padding included).
     pub blocks: u32,
-    /// [`ChunkInfo`] (uniform), also bound by kernels made later (`rk4_step_culled`).
+    /// [`ChunkInfo`] (uniform), also bound by kernels made later (`rk4_step_culled`,
+    /// `rigid_step_culled`).
     pub(crate) info: wgpu::Buffer,
     // The bind groups keep the chunk's other buffers (masks, groups, strength) alive.
     pub(crate) rk4_bind: wgpu::BindGroup,

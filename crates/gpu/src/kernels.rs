@@ -151,13 +151,25 @@ fn pipeline_with(
     entry: &str,
     constants: &[(&str, f64)],
 ) -> wgpu::ComputePipeline {
+    labelled_pipeline(device, layout, module, entry, entry, constants)
+}
+
+/// A pipeline labelled `label` (for a variant whose entry point shares its name).
+fn labelled_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+    label: &str,
+    constants: &[(&str, f64)],
+) -> wgpu::ComputePipeline {
     let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(entry),
+        label: Some(label),
         bind_group_layouts: &[Some(layout)],
         immediate_size: 0,
     });
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(entry),
+        label: Some(label),
         layout: Some(&pl),
         module,
         entry_point: Some(entry),

@@ -1,7 +1,7 @@
 //! A chunk's buffers and bind groups for the rigid extensions (SPEC §5): the spin
 //! blocks (with rotation), the body blocks (with rotation or mass ∝ area) and the bind
 //! groups of `rigid_step`, `rigid_window`, `ground_contact` and the rotated contact
-//! kernels.
+//! kernels, and of `rigid_step_culled` (made with the reach grid, `culled_bind`).
 
 use wgpu::util::DeviceExt;
 

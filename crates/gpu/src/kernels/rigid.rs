@@ -8,7 +8,10 @@ use std::sync::OnceLock;
 use wgpu::BindGroupLayoutEntry;
 
 use super::cull::culled_step_entries;
-use super::{STEP_SLOT, WindowPipelines, contact_entries, module, pipeline, storage, uniform};
+use super::{
+    STEP_SLOT, WindowPipelines, contact_entries, labelled_pipeline, module, pipeline, storage,
+    uniform,
+};
 use crate::plan::{PLAN_BYTES, UNROLLED_MAX};
 use crate::variant::KernelVariant;
 use exploder_shaders::sim;
@@ -160,7 +163,7 @@ impl RigidKernels {
             );
             let source = sim::rigid_step_culled(self.rotation);
             let m = module(device, "rigid_step_culled", source);
-            let p = pipeline(device, &l, &m, "rigid_step");
+            let p = labelled_pipeline(device, &l, &m, "rigid_step", "rigid_step_culled", &[]);
             (l, p)
         })
     }

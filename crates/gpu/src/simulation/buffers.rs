@@ -39,7 +39,7 @@ pub(super) struct SimBuffers {
     /// GPU-made plan too.
     pub window_bind: Option<wgpu::BindGroup>,
     /// Indirect arguments that `window_plan` writes: per chunk, `rk4_window`,
-    /// `rk4_step`, then `rk4_step_culled`.
+    /// `rk4_step`, then `rk4_step_culled` (or their rigid twins).
     pub window_args: wgpu::Buffer,
     /// The reach grid of culled ball steps (issue 12).
     pub cull: CullBuffers,

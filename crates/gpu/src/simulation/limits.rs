@@ -13,9 +13,9 @@ use crate::layout::{
 };
 use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
-/// Storage buffers one kernel binds at most (the contact kernels: rest, state, hit,
-/// bombs, masks, groups, spawn strengths).
-pub const STORAGE_BUFFERS_NEEDED: u32 = 7;
+/// Storage buffers one kernel binds at most (`rigid_step_culled` with rotation: rest,
+/// state, bombs, the reach grid's lists, starts and entries, spin, body).
+pub const STORAGE_BUFFERS_NEEDED: u32 = 8;
 
 /// What of a scene decides the limits: how much there is to hold, not what it is.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -365,7 +365,7 @@ mod tests {
         .unwrap_err();
         assert_eq!(
             err,
-            GpuError::Limits("the kernels bind 7 storage buffers, the device allows 4".into())
+            GpuError::Limits("the kernels bind 8 storage buffers, the device allows 4".into())
         );
     }
 

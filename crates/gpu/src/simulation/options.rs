@@ -36,7 +36,7 @@ pub struct GpuOptions {
     pub four_lanes: Option<bool>,
     /// Whether ball steps sum only the bombs whose reach can touch a fragment (issue
     /// 12: the same bits); also off when the uploaded [`exploder_sim::Simulation`]
-    /// has culling off ([`exploder_sim::Simulation::set_cull`]). Paper mode only.
+    /// has culling off ([`exploder_sim::Simulation::set_cull`]). Paper and rigid mode.
     /// On by default, from [`CULL_MIN_BOMBS`] pushing bombs.
     pub cull: bool,
     /// Ball steps with fewer pushing bombs than this take `rk4_window` (or `rk4_step`)

@@ -268,8 +268,8 @@ impl GpuSimulation {
 
 impl GpuSimulation {
     /// One step with §5 extensions: `rigid_window` over the GPU's plan, `rigid_step` or
-    /// (culled ball steps) `rigid_step_culled`, then the contact pass (on the rotated triangle with rotation),
-    /// then `ground_contact` with a ground.
+    /// (culled ball steps) `rigid_step_culled`, then the contact pass (on the rotated
+    /// triangle with rotation), then `ground_contact` with a ground.
     fn record_rigid_step(
         &self,
         pass: &mut wgpu::ComputePass<'_>,
@@ -277,11 +277,13 @@ impl GpuSimulation {
         p: &StepParams,
         offset: u32,
     ) {
+        // Indexed among all chunks, as `window_args` and the culled bind groups are.
         let chunks = self
             .buffers
             .chunks
             .iter()
-            .filter_map(|c| Some((c, c.rigid.as_ref()?)));
+            .enumerate()
+            .filter_map(|(i, c)| Some((i, c, c.rigid.as_ref()?)));
         match &self.buffers.window_bind {
             Some(window) if p.step_index != u32::MAX => {
                 pass.set_pipeline(&self.kernels.window_plan);
@@ -291,7 +293,7 @@ impl GpuSimulation {
                     .record_grid(pass)
                     .map(|steps| (&rigid.culled(&self.device).1, steps));
                 let fused = rigid.window(&self.device, None);
-                for (i, (_, binds)) in chunks.enumerate() {
+                for (i, _, binds) in chunks {
                     let args = ARGS_PER_CHUNK * i as u64;
                     if let Some((step, culled_binds)) = culled {
                         pass.set_pipeline(step);
@@ -310,7 +312,7 @@ impl GpuSimulation {
             }
             _ => {
                 pass.set_pipeline(&rigid.step);
-                for (c, binds) in chunks {
+                for (_, c, binds) in chunks {
                     pass.set_bind_group(0, &binds.step, &[offset]);
                     let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
                     pass.dispatch_workgroups(x, y, 1);

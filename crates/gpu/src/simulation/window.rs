@@ -20,7 +20,7 @@ pub(super) struct WindowPlanner<'a> {
 }
 
 /// Bytes of indirect arguments per chunk: `rk4_window`, `rk4_step`, `rk4_step_culled`
-/// (three `u32` each). Keep in sync with `args` in shaders/sim/window_plan.wesl.
+/// (three `u32` each; the rigid twins read the same). Keep in sync with `args` in shaders/sim/window_plan.wesl.
 pub(super) const ARGS_PER_CHUNK: u64 = 36;
 
 impl WindowPlanner<'_> {
