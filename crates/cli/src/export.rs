@@ -133,22 +133,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
     let loaded = LoadedScene::load(&args.scene)?;
-    let fps = fps(args.fps, &loaded.scene)?;
-    let total = frame_count(args.frames, args.duration, fps, &loaded.scene)?;
-    check_frame_count(total, args.max_frames).map_err(|e| {
-        UsageError(format!(
-            "{e}; pass --max-frames {total} (or more) to export them"
-        ))
-    })?;
-    let range = args.range.resolve(total)?;
-    let outputs = Outputs::new(args.out.as_deref(), &args.scene, args.gltf)?;
-    let existing = match args.overwrite {
-        true => Existing::Replace,
-        false => Existing::Refuse,
-    };
-    outputs
-        .check(existing)
-        .map_err(crate::render_cmd::loop_error)?;
+    let (fps, range, outputs) = frames_and_outputs(args, &loaded)?;
     let built = loaded.build_with(&args.load.options())?;
     let frags = &built.simulation.fragments;
     let geometry = Geometry::of(frags, built.look.as_deref());
@@ -210,6 +195,31 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     outln!("engine      {}", engine.name());
     outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The frame rate, the frames to export and the output files (which must not exist
+/// unless `--overwrite`), checked before anything is built.
+fn frames_and_outputs(
+    args: &ExportArgs,
+    loaded: &LoadedScene,
+) -> anyhow::Result<(f32, std::ops::Range<u64>, Outputs)> {
+    let fps = fps(args.fps, &loaded.scene)?;
+    let total = frame_count(args.frames, args.duration, fps, &loaded.scene)?;
+    check_frame_count(total, args.max_frames).map_err(|e| {
+        UsageError(format!(
+            "{e}; pass --max-frames {total} (or more) to export them"
+        ))
+    })?;
+    let range = args.range.resolve(total)?;
+    let outputs = Outputs::new(args.out.as_deref(), &args.scene, args.gltf)?;
+    let existing = match args.overwrite {
+        true => Existing::Replace,
+        false => Existing::Refuse,
+    };
+    outputs
+        .check(existing)
+        .map_err(crate::render_cmd::loop_error)?;
+    Ok((fps, range, outputs))
 }
 
 /// Advances `engine` frame by frame (frame `k` at step `steps(k)`, as `render` does)

@@ -276,6 +276,35 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.frame_bind, &[]);
+        self.draw_fragments(&mut pass, chunks);
+        if self.ground {
+            pass.set_pipeline(&self.pipelines.ground);
+            pass.draw(0..6, 0..1);
+        }
+        if let Some((_, lines, count)) = &self.grid
+            && *count > 0
+        {
+            pass.set_pipeline(&self.pipelines.grid);
+            pass.set_vertex_buffer(0, lines.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        let [hidden, fine, all] = self.instance_groups;
+        if all > 0 {
+            pass.set_vertex_buffer(1, self.instances.slice(..));
+            // Hidden parts first (against the fragments' depth only), then the spheres.
+            if hidden > 0 {
+                pass.set_pipeline(&self.pipelines.hidden_spheres);
+                draw_spheres(&mut pass, &self.sphere_fine, 0..hidden);
+            }
+            pass.set_pipeline(&self.pipelines.spheres);
+            draw_spheres(&mut pass, &self.sphere_fine, 0..fine);
+            draw_spheres(&mut pass, &self.sphere_coarse, fine..all);
+        }
+    }
+
+    /// The fragments of `chunks`, each with the pipeline of its kind (rigid or not,
+    /// with the source's look or flat), one draw per material run.
+    fn draw_fragments(&self, pass: &mut wgpu::RenderPass<'_>, chunks: &[ChunkBinding]) {
         let mut pipeline = None;
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
             let key = (chunk.spin, chunk.look.is_some());
@@ -300,29 +329,6 @@ impl Renderer {
                 }
                 _ => pass.draw(0..chunk.fragments() * 3, 0..1),
             }
-        }
-        if self.ground {
-            pass.set_pipeline(&self.pipelines.ground);
-            pass.draw(0..6, 0..1);
-        }
-        if let Some((_, lines, count)) = &self.grid
-            && *count > 0
-        {
-            pass.set_pipeline(&self.pipelines.grid);
-            pass.set_vertex_buffer(0, lines.slice(..));
-            pass.draw(0..*count, 0..1);
-        }
-        let [hidden, fine, all] = self.instance_groups;
-        if all > 0 {
-            pass.set_vertex_buffer(1, self.instances.slice(..));
-            // Hidden parts first (against the fragments' depth only), then the spheres.
-            if hidden > 0 {
-                pass.set_pipeline(&self.pipelines.hidden_spheres);
-                draw_spheres(&mut pass, &self.sphere_fine, 0..hidden);
-            }
-            pass.set_pipeline(&self.pipelines.spheres);
-            draw_spheres(&mut pass, &self.sphere_fine, 0..fine);
-            draw_spheres(&mut pass, &self.sphere_coarse, fine..all);
         }
     }
 }

@@ -67,48 +67,55 @@ fn main() -> Result<(), String> {
             tl.keyframes().len(),
             tl.keyframes().memory() as f64 / 1048576.0
         );
-        let mut worst = 0.0f64;
-        let mut sum = 0.0;
-        let targets = [90, 30, 150, 5, 179, 0, 120, 61];
-        for &f in &targets {
-            let t = Instant::now();
-            tl.seek(f.min(last))?;
-            let m = ms(t);
-            worst = worst.max(m);
-            sum += m;
-        }
-        println!(
-            "  scrub to {} frames: mean {:.1} ms, worst {:.1} ms",
-            targets.len(),
-            sum / targets.len() as f64,
-            worst
-        );
-        // Edits while looking at the last frame.
-        tl.seek(last)?;
-        let (mut bombs, ball) = scene.dynamics();
-        for (i, what) in [
-            (1, "second bomb (t = 0.9 s)"),
-            (0, "first bomb (t = 0.2 s)"),
-        ] {
-            bombs[i].duration *= 1.1;
-            let t = Instant::now();
-            let back = tl.set_dynamics(bombs.clone(), ball)?;
-            tl.seek(last)?;
-            println!(
-                "  change ε of the {what} at frame {last}: back to frame {back}, re-simulated in {:.0} ms",
-                ms(t)
-            );
-        }
-        let mid = 72;
-        tl.seek(mid)?;
-        bombs[0].duration *= 1.1;
+        scrub_and_edit(&mut tl, scene, last)?;
+    }
+    Ok(())
+}
+
+/// Scrubs `tl` to a few frames, then times the re-simulation after edits of the
+/// bombs' durations while viewing the last frame (`last`) and a middle one.
+fn scrub_and_edit(tl: &mut Timeline, scene: &exploder_sim::Scene, last: u64) -> Result<(), String> {
+    let mut worst = 0.0f64;
+    let mut sum = 0.0;
+    let targets = [90, 30, 150, 5, 179, 0, 120, 61];
+    for &f in &targets {
         let t = Instant::now();
-        tl.set_dynamics(bombs.clone(), ball)?;
-        tl.seek(mid)?;
+        tl.seek(f.min(last))?;
+        let m = ms(t);
+        worst = worst.max(m);
+        sum += m;
+    }
+    println!(
+        "  scrub to {} frames: mean {:.1} ms, worst {:.1} ms",
+        targets.len(),
+        sum / targets.len() as f64,
+        worst
+    );
+    // Edits while looking at the last frame.
+    tl.seek(last)?;
+    let (mut bombs, ball) = scene.dynamics();
+    for (i, what) in [
+        (1, "second bomb (t = 0.9 s)"),
+        (0, "first bomb (t = 0.2 s)"),
+    ] {
+        bombs[i].duration *= 1.1;
+        let t = Instant::now();
+        let back = tl.set_dynamics(bombs.clone(), ball)?;
+        tl.seek(last)?;
         println!(
-            "  change ε of the first bomb, view at frame {mid} (t = 1.2 s): {:.0} ms",
+            "  change ε of the {what} at frame {last}: back to frame {back}, re-simulated in {:.0} ms",
             ms(t)
         );
     }
+    let mid = 72;
+    tl.seek(mid)?;
+    bombs[0].duration *= 1.1;
+    let t = Instant::now();
+    tl.set_dynamics(bombs.clone(), ball)?;
+    tl.seek(mid)?;
+    println!(
+        "  change ε of the first bomb, view at frame {mid} (t = 1.2 s): {:.0} ms",
+        ms(t)
+    );
     Ok(())
 }

@@ -117,28 +117,35 @@ pub fn ui(
             });
         }
     });
-    if let Some(p) = export {
-        ui.horizontal(|ui| {
-            let frac = if p.total > 0 {
-                p.done as f32 / p.total as f32
-            } else {
-                0.0
-            };
-            let text = match (&p.error, p.finished) {
-                (Some(e), _) => format!("export failed: {e}"),
-                (None, true) if p.cancelled => format!("export cancelled after {} frames", p.done),
-                (None, true) => format!("exported {} frames", p.done),
-                (None, false) => format!("frame {} / {}", p.done, p.total),
-            };
-            if p.error.is_none() {
-                ui.add(egui::ProgressBar::new(frac).desired_width(120.0).text(text));
-            } else {
-                ui.colored_label(ui.visuals().error_fg_color, text);
-            }
-            if running && ui.button("Cancel").clicked() {
-                action = Some(FileAction::CancelExport);
-            }
-        });
+    if let Some(p) = export
+        && progress_row(ui, p, running)
+    {
+        action = Some(FileAction::CancelExport);
     }
     action
+}
+
+/// The export's progress bar (or its error), with a Cancel button while it runs;
+/// whether Cancel was clicked.
+fn progress_row(ui: &mut egui::Ui, p: &Progress, running: bool) -> bool {
+    ui.horizontal(|ui| {
+        let frac = if p.total > 0 {
+            p.done as f32 / p.total as f32
+        } else {
+            0.0
+        };
+        let text = match (&p.error, p.finished) {
+            (Some(e), _) => format!("export failed: {e}"),
+            (None, true) if p.cancelled => format!("export cancelled after {} frames", p.done),
+            (None, true) => format!("exported {} frames", p.done),
+            (None, false) => format!("frame {} / {}", p.done, p.total),
+        };
+        if p.error.is_none() {
+            ui.add(egui::ProgressBar::new(frac).desired_width(120.0).text(text));
+        } else {
+            ui.colored_label(ui.visuals().error_fg_color, text);
+        }
+        running && ui.button("Cancel").clicked()
+    })
+    .inner
 }
