@@ -4,7 +4,7 @@
 //! spawned-bomb buffer reports its overflow instead of dropping bombs.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_gpu::{GpuError, GpuOptions, GpuSimulation};
+use exploder_gpu::{GpuContext, GpuError, GpuOptions, GpuSimulation};
 use exploder_sim::fragments::Fragments;
 use exploder_sim::subdivide::subdivide_triangle;
 use exploder_sim::{Ball, Bomb, Simulation};
@@ -126,28 +126,7 @@ fn chunked_run_equals_unchunked_run() {
     assert_eq!(back.fragments.state, cs);
     assert_eq!(back.spawned_bombs(), &cb[..]);
 
-    // 100-block chunks: `rk4_window` (one thread per four lanes) needs 4 workgroups per
-    // chunk, so it too runs 2D with surplus workgroups: planned on the GPU (the ball
-    // is on from t = 0) and, without the ball, planned on the host.
-    let no_ball = Simulation::new(
-        sim.fragments.clone(),
-        sim.bombs().to_vec(),
-        None,
-        sim.step_size(),
-    );
-    for scene in [&sim, &no_ball] {
-        let opts = GpuOptions {
-            max_binding_bytes: Some(100 * 288),
-            max_workgroups_per_dimension: Some(3),
-            ..GpuOptions::default()
-        };
-        let mut wide = GpuSimulation::with_options(&ctx, scene, opts).unwrap();
-        assert!(wide.chunks().iter().any(|c| c.blocks == 100));
-        let mut one = GpuSimulation::new(&ctx, scene).unwrap();
-        wide.run_steps(steps).unwrap();
-        one.run_steps(steps).unwrap();
-        assert!(wide.download().unwrap() == one.download().unwrap());
-    }
+    wide_chunks_run_in_2d(&ctx, &sim, steps);
 
     // And both follow the CPU.
     let mut cpu = sim.clone();
@@ -180,4 +159,29 @@ fn bounded_spawn_capacity_is_an_error_not_a_loss() {
         g.spawned_bomb_count(),
         Err(GpuError::SpawnCapacity { .. })
     ));
+}
+
+/// 100-block chunks: `rk4_window` (one thread per four lanes) needs 4 workgroups per
+/// chunk, so it too runs 2D with surplus workgroups: planned on the GPU (the ball
+/// is on from t = 0) and, without the ball, planned on the host.
+fn wide_chunks_run_in_2d(ctx: &GpuContext, sim: &Simulation, steps: u64) {
+    let no_ball = Simulation::new(
+        sim.fragments.clone(),
+        sim.bombs().to_vec(),
+        None,
+        sim.step_size(),
+    );
+    for scene in [sim, &no_ball] {
+        let opts = GpuOptions {
+            max_binding_bytes: Some(100 * 288),
+            max_workgroups_per_dimension: Some(3),
+            ..GpuOptions::default()
+        };
+        let mut wide = GpuSimulation::with_options(ctx, scene, opts).unwrap();
+        assert!(wide.chunks().iter().any(|c| c.blocks == 100));
+        let mut one = GpuSimulation::new(ctx, scene).unwrap();
+        wide.run_steps(steps).unwrap();
+        one.run_steps(steps).unwrap();
+        assert!(wide.download().unwrap() == one.download().unwrap());
+    }
 }

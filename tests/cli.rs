@@ -430,6 +430,10 @@ fn info_shows_physics_ground_and_memory_per_fragment() {
         out.contains("memory       116.1 bytes per fragment"),
         "{out}"
     );
+    assert!(
+        out.contains("gpu memory   117.0 bytes per fragment"),
+        "{out}"
+    );
     let o = exploder(&["info", "assets/scenes/two_bombs.toml"]);
     let out = stdout(&o);
     assert!(out.contains("physics      paper mode"), "{out}");
@@ -438,11 +442,20 @@ fn info_shows_physics_ground_and_memory_per_fragment() {
         out.contains("memory       60.1 bytes per fragment"),
         "{out}"
     );
+    assert!(
+        out.contains("gpu memory   61.0 bytes per fragment, 3.4 MiB"),
+        "{out}"
+    );
     // A ball scene's culled steps hold a spatially ordered copy: 60.125 + 68.125 bytes.
     let o = exploder(&["info", "assets/scenes/ball_collision.toml"]);
     let out = stdout(&o);
     assert!(
         out.contains("memory       128.2 bytes per fragment"),
+        "{out}"
+    );
+    // On the GPU: 61 + 40 for the spawned-bomb slot and spawn strength, and the grid.
+    assert!(
+        out.contains("gpu memory   705.0 bytes per fragment (604.0 of them the reach grid)"),
         "{out}"
     );
 }

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use exploder_gpu::simulation::{GRID_BYTES_PER_SLOT, device_bytes_per_fragment};
 use exploder_sim::subdivide::fragments_per_triangle;
 use exploder_sim::{LoadedScene, Mass, Mesh, Physics};
 
@@ -68,6 +69,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
         print_physics(&s.physics());
         print_memory(s.bytes_per_fragment(), fragments);
+        print_gpu_memory(&s.physics(), s.ball.is_some(), fragments);
     } else {
         let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
         print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
@@ -134,6 +136,28 @@ fn print_physics(p: &Physics) {
             g.friction
         ),
         None => outln!("ground       none"),
+    }
+}
+
+/// What the GPU engine holds for `fragments`: with a ball, one bomb slot per fragment
+/// and the reach grid of culled ball steps (culling is on by default).
+fn print_gpu_memory(physics: &Physics, ball: bool, fragments: u64) {
+    let state = device_bytes_per_fragment(physics, ball);
+    let grid = if ball {
+        GRID_BYTES_PER_SLOT as f64
+    } else {
+        0.0
+    };
+    let bytes = state + grid;
+    let mib = bytes * fragments as f64 / f64::from(1u32 << 20);
+    if ball {
+        outln!(
+            "gpu memory   {bytes:.1} bytes per fragment ({grid:.1} of them the reach grid), {mib:.1} MiB for {fragments} fragments"
+        );
+    } else {
+        outln!(
+            "gpu memory   {bytes:.1} bytes per fragment, {mib:.1} MiB for {fragments} fragments"
+        );
     }
 }
 

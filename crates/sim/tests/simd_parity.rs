@@ -202,28 +202,14 @@ fn assert_rigid_steps_equal_scalar(
     let mut contacts = 0;
     for s in 0..steps {
         let st = StageTimes::of_step(s, h);
-        for i in 0..tris.len() {
-            let (b, l) = (i / LANES, i % LANES);
-            let rest = scalar.rest_vertices(i);
-            let mass = scalar.body.get(b).map_or(1.0, |body| body.s[l]);
-            let (x, u) = (scalar.displacement(i), scalar.velocity(i));
-            if physics.rotation {
-                let jinv = std::array::from_fn(|k| scalar.body[b].jinv[k][l]);
-                let body = Body::new(&rest.map(v3), mass, jinv);
-                let y = Rigid {
-                    x: v3(x),
-                    u: v3(u),
-                    q: scalar.orientation(i).to_array(),
-                    l: v3(scalar.angular_momentum(i)),
-                };
-                let y = rigid_fragment(bombs, &st, &body, &forces, y);
-                scalar.set_state(i, vec3(y.x), vec3(y.u));
-                scalar.set_spin(i, glam::Quat::from_array(y.q), vec3(y.l));
-            } else {
-                let y = moving_fragment(bombs, &st, &rest, mass, &forces, Motion { x, u });
-                scalar.set_state(i, y.x, y.u);
-            }
-        }
+        scalar_step(
+            &mut scalar,
+            tris.len(),
+            bombs,
+            &st,
+            &forces,
+            physics.rotation,
+        );
         if let Some(gs) = &ground {
             let before = scalar.state.clone();
             ground_contact(&mut scalar, gs);
@@ -254,27 +240,67 @@ fn assert_rigid_steps_equal_scalar(
             "dispatched and portable: q, ℓ after step {s}"
         );
         // Padding lanes move in the block loop only; compare the real fragments.
-        for i in 0..tris.len() {
-            let q = |f: &Fragments| f.orientation(i).to_array().map(f32::to_bits);
-            assert_eq!(
-                bits(frags.displacement(i)),
-                bits(scalar.displacement(i)),
-                "x: step {s} fragment {i}"
-            );
-            assert_eq!(
-                bits(frags.velocity(i)),
-                bits(scalar.velocity(i)),
-                "u: step {s} fragment {i}"
-            );
-            assert_eq!(q(&frags), q(&scalar), "q: step {s} fragment {i}");
-            assert_eq!(
-                bits(frags.angular_momentum(i)),
-                bits(scalar.angular_momentum(i)),
-                "ℓ: step {s} fragment {i}"
-            );
-        }
+        assert_lanes_equal(&frags, &scalar, tris.len(), s);
     }
     (frags, contacts)
+}
+
+/// One step of the first `n` fragments of `scalar` through the scalar twins
+/// (`rigid_fragment` with rotation, `moving_fragment` without).
+fn scalar_step(
+    scalar: &mut Fragments,
+    n: usize,
+    bombs: &[Bomb],
+    st: &StageTimes,
+    forces: &WholeForces,
+    rotation: bool,
+) {
+    for i in 0..n {
+        let (b, l) = (i / LANES, i % LANES);
+        let rest = scalar.rest_vertices(i);
+        let mass = scalar.body.get(b).map_or(1.0, |body| body.s[l]);
+        let (x, u) = (scalar.displacement(i), scalar.velocity(i));
+        if rotation {
+            let jinv = std::array::from_fn(|k| scalar.body[b].jinv[k][l]);
+            let body = Body::new(&rest.map(v3), mass, jinv);
+            let y = Rigid {
+                x: v3(x),
+                u: v3(u),
+                q: scalar.orientation(i).to_array(),
+                l: v3(scalar.angular_momentum(i)),
+            };
+            let y = rigid_fragment(bombs, st, &body, forces, y);
+            scalar.set_state(i, vec3(y.x), vec3(y.u));
+            scalar.set_spin(i, glam::Quat::from_array(y.q), vec3(y.l));
+        } else {
+            let y = moving_fragment(bombs, st, &rest, mass, forces, Motion { x, u });
+            scalar.set_state(i, y.x, y.u);
+        }
+    }
+}
+
+/// The first `n` fragments of `a` and `b` have the same `x`, `u`, `q` and `ℓ` bits
+/// after step `s`.
+fn assert_lanes_equal(a: &Fragments, b: &Fragments, n: usize, s: u64) {
+    for i in 0..n {
+        let q = |f: &Fragments| f.orientation(i).to_array().map(f32::to_bits);
+        assert_eq!(
+            bits(a.displacement(i)),
+            bits(b.displacement(i)),
+            "x: step {s} fragment {i}"
+        );
+        assert_eq!(
+            bits(a.velocity(i)),
+            bits(b.velocity(i)),
+            "u: step {s} fragment {i}"
+        );
+        assert_eq!(q(a), q(b), "q: step {s} fragment {i}");
+        assert_eq!(
+            bits(a.angular_momentum(i)),
+            bits(b.angular_momentum(i)),
+            "ℓ: step {s} fragment {i}"
+        );
+    }
 }
 
 fn rigid_physics(rotation: bool, mass: Mass) -> Physics {

@@ -45,6 +45,12 @@ pub(super) struct CullInputs<'a> {
     pub rigid: Option<&'a RigidShared<'a>>,
 }
 
+/// Device bytes of the reach grid per bomb slot, the floors and caps of [`cull_params`]
+/// aside: the lists (7 words: the pushing, global and gridded lists and the spheres'
+/// 4), the cells' starts and fill ([`CELLS_PER_BOMB`] each) and the entries
+/// ([`ENTRIES_PER_BOMB`]).
+pub const GRID_BYTES_PER_SLOT: u64 = 4 * (7 + 2 * CELLS_PER_BOMB + ENTRIES_PER_BOMB);
+
 /// Workgroups of the grid build's strided passes at most (64 threads each, looping
 /// over their share): enough for the bombs of a ball step, few enough that the steps
 /// that read no grid do not pay for many empty workgroups.
@@ -165,5 +171,23 @@ pub(super) fn cull_params(
         capacity: capacity.min(u64::from(u32::MAX) / 8) as u32,
         wide,
         pad: [0; 2],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{GRID_BYTES_PER_SLOT, cull_params};
+
+    /// The buffers `CullBuffers::new` makes for 100 000 bomb slots under a large
+    /// binding come to `GRID_BYTES_PER_SLOT` per slot, up to the fixed floor.
+    #[test]
+    fn grid_bytes_per_slot_are_what_the_buffers_hold() {
+        assert_eq!(GRID_BYTES_PER_SLOT, 604);
+        let slots = 100_000u64;
+        let p = cull_params(slots, 1 << 31, 0.1, 1, 16.0);
+        let cells = u64::from(p.max_cells);
+        let bytes = 4 * (p.list_words() + (cells + 1) + cells + u64::from(p.max_entries));
+        let header = bytes - slots * GRID_BYTES_PER_SLOT;
+        assert!(header < 20_000, "{bytes} bytes: {header} over 604 per slot");
     }
 }
