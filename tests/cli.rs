@@ -343,6 +343,34 @@ fn bench_json_has_the_documented_keys_and_consistent_figures() {
     assert!(!v["backend"].as_str().unwrap().is_empty());
 }
 
+#[test]
+fn bench_scene_json_has_the_documented_keys() {
+    if !have_gpu() {
+        return;
+    }
+    // 0.67 s: the ball has reached the bunny and spawned bombs.
+    let v = json(&[
+        "bench",
+        "--scene",
+        "assets/scenes/ball_collision.toml",
+        "--steps",
+        "160",
+        "--json",
+    ]);
+    assert_eq!(v["fragments"], 3674, "{v}");
+    assert_eq!(v["steps"], 160);
+    assert_eq!(v["physics"], "paper");
+    assert_eq!(v["cull"], true);
+    assert!(v["spawned_bombs"].as_u64().unwrap() > 100, "{v}");
+    for key in ["cpu_wall_seconds", "gpu_wall_seconds"] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}: {v}");
+    }
+    let summed = v["bombs_summed_per_fragment_step"].as_f64().unwrap();
+    let nonzero = v["bombs_nonzero_per_fragment_step"].as_f64().unwrap();
+    assert!(summed >= nonzero && nonzero > 0.0, "{v}");
+    assert_eq!(v["gpu_grid_fallback_steps"], 0, "{v}");
+}
+
 /// A scene with a valid mesh line and `tables` (the §5 tables, one value bad).
 fn rigid_scene(tables: &str) -> String {
     format!("[mesh]\npath = \"x.obj\"\n{tables}")

@@ -26,6 +26,8 @@ struct Run {
     /// The most global and gridded bombs a sampled step had.
     max_global: u32,
     max_gridded: u32,
+    /// Steps that could not cull: their grid would not fit (`grid_fallback_steps`).
+    fallbacks: u32,
 }
 
 /// Runs `sim` for `steps` steps on `ctx` with `opts`, reading the reach grid's header
@@ -40,6 +42,7 @@ fn run(ctx: &GpuContext, sim: &Simulation, steps: u64, every: u64, opts: GpuOpti
         culled_steps: 0,
         max_global: 0,
         max_gridded: 0,
+        fallbacks: 0,
     };
     let mut done = 0;
     while done < steps {
@@ -74,6 +77,7 @@ fn run(ctx: &GpuContext, sim: &Simulation, steps: u64, every: u64, opts: GpuOpti
         .map(f32::to_bits)
         .collect();
     out.hit = gpu.download_hit().unwrap();
+    out.fallbacks = gpu.grid_fallback_steps().unwrap();
     out
 }
 
@@ -158,7 +162,36 @@ fn shipped_ball_scene_culled_equals_unculled() {
             "at most {} gridded bombs",
             r.max_gridded
         );
+        assert_eq!(r.fallbacks, 0, "a step's grid did not fit");
     }
+}
+
+/// With room for no more than the grid's floor of entries, the steps that need more
+/// sum every pushing bomb (the same bits) and are counted, so the CLI can say so.
+#[test]
+fn steps_whose_grid_does_not_fit_sum_every_bomb_and_are_counted() {
+    let Some(ctx) = gpu() else { return };
+    let path = repo_root().join("assets/scenes/ball_collision.toml");
+    let loaded = LoadedScene::load(&path).unwrap();
+    let steps = loaded.scene.steps_until(0.75);
+    let sim = loaded.build().unwrap().simulation;
+    let cramped = GpuOptions {
+        cull_entries_per_bomb: 0,
+        ..culled(1)
+    };
+    let r = &same_bits(
+        &ctx,
+        "ball_collision, cramped grid",
+        &sim,
+        steps,
+        8,
+        &[cramped],
+    )[0];
+    assert!(r.fallbacks > 10, "only {} steps fell back", r.fallbacks);
+    // Early steps, with few bombs, still fit the floor and read the grid.
+    assert!(r.fallbacks < steps as u32, "every step fell back");
+    let plain = run(&ctx, &sim, steps, steps, unculled());
+    assert_eq!(plain.fallbacks, 0, "culling off counted fallbacks");
 }
 
 /// The shipped ball scene with rigid fragments, culled from the first pushing bomb, and

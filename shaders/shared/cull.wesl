@@ -36,7 +36,9 @@ struct CullLists {
     cells: u32,
     margin: f32,
     capacity: u32,
-    _pad0: u32,
+    // Planned steps so far whose entries would not fit (`CULL_ALL`): never reset, so
+    // the host can tell after a batch (`GpuSimulation::grid_fallback_steps`).
+    fallbacks: u32,
     _pad1: u32,
     items: array<u32>,
 }

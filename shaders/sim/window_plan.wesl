@@ -203,5 +203,7 @@ fn plan_cull(count: u32) {
     lists.cells = dims.x * dims.y * dims.z;
     lists.margin = m;
     lists.capacity = capacity;
-    lists.mode = select(CULL_ALL, CULL_GRID, total <= f32(cull.max_entries));
+    let fits = total <= f32(cull.max_entries);
+    lists.mode = select(CULL_ALL, CULL_GRID, fits);
+    lists.fallbacks += select(1u, 0u, fits);
 }

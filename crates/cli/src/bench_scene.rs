@@ -58,11 +58,13 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Wall times of the whole runs, per engine, and the bombs the last run spawned.
+/// Wall times of the whole runs, per engine, the bombs the last run spawned and the
+/// GPU's ball steps that could not cull (`GpuSimulation::grid_fallback_steps`).
 struct Runs {
     cpu: Vec<f64>,
     gpu: Vec<f64>,
     spawned: usize,
+    gpu_fallbacks: Option<u32>,
 }
 
 /// `repeat` runs of `steps` steps per engine, taking turns (the GPU's pipelines
@@ -83,6 +85,7 @@ fn timed_runs(
         cpu: Vec::new(),
         gpu: Vec::new(),
         spawned: 0,
+        gpu_fallbacks: None,
     };
     for _ in 0..repeat {
         if !args.gpu_only {
@@ -99,6 +102,10 @@ fn timed_runs(
             gpu.finish()?;
             runs.gpu.push(t.elapsed().as_secs_f64());
             runs.spawned = gpu.spawned_bomb_count()?;
+            runs.gpu_fallbacks = gpu
+                .gpu()
+                .map(|(_, g)| g.grid_fallback_steps())
+                .transpose()?;
         }
     }
     Ok(runs)
@@ -153,6 +160,7 @@ impl Figures<'_> {
             "gpu_runs": self.runs.gpu.iter().map(|w| work / w).collect::<Vec<_>>(),
             "bombs_summed_per_fragment_step": self.counts.summed_per_fragment_step(),
             "bombs_nonzero_per_fragment_step": self.counts.nonzero_per_fragment_step(),
+            "gpu_grid_fallback_steps": self.runs.gpu_fallbacks,
         })
     }
 

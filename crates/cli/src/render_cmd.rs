@@ -314,7 +314,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         &rendered,
         setup,
     );
-    Ok(())
+    crate::simulate::note_grid_fallbacks(&engine)
 }
 
 fn print_summary(

@@ -58,6 +58,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     engine.finish()?;
     let wall = start.elapsed().as_secs_f64();
     let spawned = engine.spawned_bomb_count()?;
+    note_grid_fallbacks(&engine)?;
     if let Some(path) = &args.dump_obj {
         dump_obj(&mut engine, path, &args.scene)?;
     }
@@ -124,5 +125,22 @@ fn dump_obj(engine: &mut Engine, path: &Path, scene: &Path) -> anyhow::Result<()
         sim.time()
     );
     crate::obj_dump::write_obj(path, &sim.fragments, &header)?;
+    Ok(())
+}
+
+/// On the GPU engine, a note on stderr when some ball steps summed every pushing bomb
+/// because their reach grid would not fit the GPU's buffers (the same result, slower).
+pub(crate) fn note_grid_fallbacks(engine: &Engine) -> anyhow::Result<()> {
+    let Some((_, gpu)) = engine.gpu() else {
+        return Ok(());
+    };
+    let n = gpu.grid_fallback_steps()?;
+    if n > 0 {
+        eprintln!(
+            "note: {n} ball steps summed every pushing bomb on the GPU: their reach grid \
+             would not fit its buffers (the same result, slower; many `expansion = inf` \
+             bombs in a ball scene do this)"
+        );
+    }
     Ok(())
 }

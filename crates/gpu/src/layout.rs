@@ -93,8 +93,11 @@ pub struct CullHeader {
     pub margin: f32,
     /// [`CullParams::capacity`].
     pub capacity: u32,
+    /// Planned steps so far whose cell entries would not have fitted (`CULL_ALL`: they
+    /// summed every pushing bomb, the same bits, far slower); never reset.
+    pub fallbacks: u32,
     /// Padding to 64 bytes.
-    pub pad: [u32; 2],
+    pub pad: u32,
 }
 
 /// [`CullHeader::mode`]: the last planned step was not culled, summed every pushing

@@ -161,6 +161,7 @@ fn grid_params(
         margin,
         min_bombs,
         opts.cull_wide as f32,
+        opts.cull_entries_per_bomb.into(),
     )
 }
 

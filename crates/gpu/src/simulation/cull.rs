@@ -4,6 +4,7 @@
 
 use wgpu::util::DeviceExt;
 
+use super::options::CULL_ENTRIES_PER_BOMB;
 use crate::chunk::{FragmentChunk, RigidShared, culled_bind, entire, first_bytes};
 use crate::kernels::Kernels;
 use crate::layout::{CullHeader, CullParams, StepParams};
@@ -13,9 +14,6 @@ use crate::layout::{CullHeader, CullParams, StepParams};
 const CELLS_PER_BOMB: u64 = 8;
 const CELLS_FLOOR: u64 = 4096;
 const CELLS_MAX: u64 = 1 << 20;
-/// Cell entries per bomb the buffers hold: a step whose entries might not fit sums
-/// every pushing bomb instead (what ball scenes use: docs/performance-culling.md).
-const ENTRIES_PER_BOMB: u64 = 128;
 
 /// The reach grid's device buffers, and the bind groups of the fill passes and of
 /// `rk4_step_culled` per chunk when culling is on.
@@ -48,8 +46,8 @@ pub(super) struct CullInputs<'a> {
 /// Device bytes of the reach grid per bomb slot, the floors and caps of [`cull_params`]
 /// aside: the lists (7 words: the pushing, global and gridded lists and the spheres'
 /// 4), the cells' starts and fill ([`CELLS_PER_BOMB`] each) and the entries
-/// ([`ENTRIES_PER_BOMB`]).
-pub const GRID_BYTES_PER_SLOT: u64 = 4 * (7 + 2 * CELLS_PER_BOMB + ENTRIES_PER_BOMB);
+/// ([`CULL_ENTRIES_PER_BOMB`] by default).
+pub const GRID_BYTES_PER_SLOT: u64 = 4 * (7 + 2 * CELLS_PER_BOMB + CULL_ENTRIES_PER_BOMB as u64);
 
 /// Workgroups of the grid build's strided passes at most (64 threads each, looping
 /// over their share): enough for the bombs of a ball step, few enough that the steps
@@ -150,19 +148,21 @@ impl CullBuffers {
 
 /// The grid's sizes for `capacity` bombs under a storage binding of `max_binding`
 /// bytes, culling from `min_bombs` pushing bombs with margin `margin`, gridding the
-/// spheres narrower than `wide` ([`CullParams::wide`]).
+/// spheres narrower than `wide` ([`CullParams::wide`]), with `entries_per_bomb` cell
+/// entries per bomb slot (plus a floor).
 pub(super) fn cull_params(
     capacity: u64,
     max_binding: u64,
     margin: f32,
     min_bombs: u32,
     wide: f32,
+    entries_per_bomb: u64,
 ) -> CullParams {
     let words = max_binding / 4;
     let cells = (capacity * CELLS_PER_BOMB)
         .clamp(CELLS_FLOOR, CELLS_MAX)
         .min(words - 1);
-    let entries = (capacity * ENTRIES_PER_BOMB + CELLS_FLOOR).min(words);
+    let entries = (capacity.saturating_mul(entries_per_bomb) + CELLS_FLOOR).min(words);
     CullParams {
         margin,
         min_bombs,
@@ -176,7 +176,7 @@ pub(super) fn cull_params(
 
 #[cfg(test)]
 mod tests {
-    use super::{GRID_BYTES_PER_SLOT, cull_params};
+    use super::{CULL_ENTRIES_PER_BOMB, GRID_BYTES_PER_SLOT, cull_params};
 
     /// The buffers `CullBuffers::new` makes for 100 000 bomb slots under a large
     /// binding come to `GRID_BYTES_PER_SLOT` per slot, up to the fixed floor.
@@ -184,7 +184,7 @@ mod tests {
     fn grid_bytes_per_slot_are_what_the_buffers_hold() {
         assert_eq!(GRID_BYTES_PER_SLOT, 604);
         let slots = 100_000u64;
-        let p = cull_params(slots, 1 << 31, 0.1, 1, 16.0);
+        let p = cull_params(slots, 1 << 31, 0.1, 1, 16.0, CULL_ENTRIES_PER_BOMB.into());
         let cells = u64::from(p.max_cells);
         let bytes = 4 * (p.list_words() + (cells + 1) + cells + u64::from(p.max_entries));
         let header = bytes - slots * GRID_BYTES_PER_SLOT;

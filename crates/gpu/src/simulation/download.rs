@@ -48,6 +48,13 @@ impl GpuSimulation {
         Ok(h.first().copied().unwrap_or_default())
     }
 
+    /// Ball steps so far whose reach grid would not have fitted its buffers, so they
+    /// summed every pushing bomb: the same bits, far slower (waits for the GPU). 0 with
+    /// culling off.
+    pub fn grid_fallback_steps(&self) -> Result<u32, GpuError> {
+        Ok(self.download_cull_header()?.fallbacks)
+    }
+
     /// The reach grid of the last planned step (waits for the GPU): per cell its
     /// list of bomb indices, as `rk4_step_culled` read them (tests check that they
     /// are ascending and miss no bomb). Empty when culling is off or the step did not

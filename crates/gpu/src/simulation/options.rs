@@ -49,6 +49,10 @@ pub struct GpuOptions {
     /// The margin `M` of the reach grid (fragments wider than it sum every pushing
     /// bomb); `None`: [`crate::layout::cull_margin`] of the fragments. Tests set it.
     pub cull_margin: Option<f32>,
+    /// Cell entries the reach grid holds per bomb slot (default
+    /// [`CULL_ENTRIES_PER_BOMB`]); a step needing more sums every pushing bomb instead
+    /// and counts in [`super::GpuSimulation::grid_fallback_steps`]. Tests set it small.
+    pub cull_entries_per_bomb: u32,
 }
 
 impl Default for GpuOptions {
@@ -66,6 +70,7 @@ impl Default for GpuOptions {
             cull_min_bombs: CULL_MIN_BOMBS,
             cull_wide: CULL_WIDE,
             cull_margin: None,
+            cull_entries_per_bomb: CULL_ENTRIES_PER_BOMB,
         }
     }
 }
@@ -80,6 +85,10 @@ pub const CULL_MIN_BOMBS: u32 = PLAN_MAX_BOMBS as u32 + 1;
 /// term per fragment, one gridded costs an entry per cell it meets; gridding all but
 /// the widest measured faster on the ball scenes (docs/performance-culling.md).
 pub const CULL_WIDE: u32 = 16;
+
+/// The default [`GpuOptions::cull_entries_per_bomb`]: 128 is about 3 times what the
+/// ball scene needs at `n = 5` (docs/performance-culling.md).
+pub const CULL_ENTRIES_PER_BOMB: u32 = 128;
 
 /// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
 /// (numerator, denominator): state traffic dominates the one-step kernel on software
