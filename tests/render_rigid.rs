@@ -9,7 +9,7 @@
 
 use exploder_gpu::{GpuContext, GpuSimulation};
 use exploder_render::compare::{Tolerance, diff};
-use exploder_render::{ChunkBinding, CpuFragments, Image, Offscreen, View};
+use exploder_render::{CpuFragments, Image, Offscreen, View, gpu_bindings};
 use exploder_sim::fragments::LANES;
 use exploder_sim::scene::{GroundSpec, MassSpec, PhysicsSpec};
 use exploder_sim::{Fragments, LoadedScene, Simulation};
@@ -164,21 +164,7 @@ fn gpu_and_cpu_rigid_frames_are_the_same_picture() {
     let mut cpu = sim.clone();
     cpu.run_steps(steps);
     let mut off = offscreen(ctx, &loaded, bounds);
-    let bindings: Vec<_> = gpu_sim
-        .chunks()
-        .iter()
-        .map(|c| {
-            let spin = c.spin.as_ref();
-            ChunkBinding::with_spin(
-                &ctx.device,
-                &off.renderer,
-                &c.rest,
-                &c.state,
-                spin,
-                c.fragments,
-            )
-        })
-        .collect();
+    let bindings = gpu_bindings(&ctx.device, &off.renderer, &gpu_sim);
     let from_gpu = off.render(&ctx.device, &ctx.queue, &bindings, &[]).unwrap();
     let from_cpu = draw(ctx, &mut off, &cpu.fragments);
     // Edge pixels may flip where a vertex moved by a rounding error: a few more than

@@ -16,13 +16,14 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use exploder_engine::Engine;
-use exploder_gpu::{GpuContext, GpuSimulation};
+use exploder_gpu::GpuContext;
 use exploder_sim::{Bomb, Scene};
 
 use crate::readback::Pending;
 use crate::sink::{FrameSink, GifOptions, SinkStats};
 use crate::{
-    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, supported_sample_count,
+    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, gpu_bindings,
+    supported_sample_count,
 };
 
 pub use files::{
@@ -153,7 +154,7 @@ pub fn render_frames(
         READBACK_SLOTS,
     )?;
     let mut source = match engine.gpu() {
-        Some((_, g)) => Source::Gpu(gpu_bindings(ctx, &off, g)),
+        Some((_, g)) => Source::Gpu(gpu_bindings(&ctx.device, &off.renderer, g)),
         None => Source::Cpu(CpuFragments::new(
             &ctx.device,
             &off.renderer,
@@ -377,22 +378,4 @@ impl Frames<'_> {
         self.progress.frame_done(self.done, total);
         Ok(())
     }
-}
-
-/// Bindings of the GPU simulation's own chunk buffers: drawn with no copy.
-fn gpu_bindings(ctx: &GpuContext, off: &Offscreen, g: &GpuSimulation) -> Vec<ChunkBinding> {
-    g.chunks()
-        .iter()
-        .map(|c| {
-            let spin = c.spin.as_ref();
-            ChunkBinding::with_spin(
-                &ctx.device,
-                &off.renderer,
-                &c.rest,
-                &c.state,
-                spin,
-                c.fragments,
-            )
-        })
-        .collect()
 }

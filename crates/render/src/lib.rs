@@ -55,7 +55,7 @@ pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_f
 pub use headless::Offscreen;
 pub use readback::{Image, Readback};
 pub use renderer::{ChunkBinding, Renderer, View};
-pub use source::CpuFragments;
+pub use source::{CpuFragments, gpu_bindings};
 pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 

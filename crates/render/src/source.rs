@@ -1,7 +1,8 @@
 //! Where fragments are drawn from: storage buffers in the simulation's AoSoA layout,
-//! either the GPU simulation's own (bound as they are with [`ChunkBinding::new`]) or
+//! either the GPU simulation's own (bound as they are, [`gpu_bindings`]) or
 //! uploads of the CPU state ([`CpuFragments`]).
 
+use exploder_gpu::GpuSimulation;
 use exploder_sim::Fragments;
 use exploder_sim::fragments::{LANES, RestBlock, SpinBlock, StateBlock};
 use wgpu::util::DeviceExt;
@@ -121,4 +122,19 @@ impl CpuFragments {
     pub fn bindings(&self) -> &[ChunkBinding] {
         &self.bindings
     }
+}
+
+/// Bindings of the GPU simulation's own chunk buffers: drawn with no copy.
+pub fn gpu_bindings(
+    device: &wgpu::Device,
+    renderer: &Renderer,
+    sim: &GpuSimulation,
+) -> Vec<ChunkBinding> {
+    sim.chunks()
+        .iter()
+        .map(|c| {
+            let spin = c.spin.as_ref();
+            ChunkBinding::with_spin(device, renderer, &c.rest, &c.state, spin, c.fragments)
+        })
+        .collect()
 }

@@ -8,7 +8,9 @@
 use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
 use exploder_render::look::LookRef;
-use exploder_render::{ChunkBinding, CpuFragments, RenderTarget, Renderer, Sphere, View};
+use exploder_render::{
+    ChunkBinding, CpuFragments, RenderTarget, Renderer, Sphere, View, gpu_bindings,
+};
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
 
@@ -457,20 +459,7 @@ impl Gpu {
             }) => {
                 self.cpu = None;
                 if new_look || self.gpu.as_ref().is_none_or(|(g, _)| *g != generation) {
-                    let mut bindings: Vec<ChunkBinding> = sim
-                        .chunks()
-                        .iter()
-                        .map(|c| {
-                            ChunkBinding::with_spin(
-                                device,
-                                &self.renderer,
-                                &c.rest,
-                                &c.state,
-                                c.spin.as_ref(),
-                                c.fragments,
-                            )
-                        })
-                        .collect();
+                    let mut bindings = gpu_bindings(device, &self.renderer, sim);
                     if let Some(look) = look {
                         self.renderer
                             .attach_look(device, queue, &mut bindings, &look.0);

@@ -86,8 +86,9 @@ pub const CULL_MIN_BOMBS: u32 = PLAN_MAX_BOMBS as u32 + 1;
 /// the widest measured faster on the ball scenes (docs/performance-culling.md).
 pub const CULL_WIDE: u32 = 16;
 
-/// The default [`GpuOptions::cull_entries_per_bomb`]: 128 is about 3 times what the
-/// ball scene needs at `n = 5` (docs/performance-culling.md).
+/// The default [`GpuOptions::cull_entries_per_bomb`]: the need grows with the
+/// subdivision, so this leaves room well past the shipped ball scene at `n = 5`
+/// (measured in docs/performance-culling.md).
 pub const CULL_ENTRIES_PER_BOMB: u32 = 128;
 
 /// What one step of `rk4_window` costs against one of `rk4_step`, as a fraction
