@@ -1,6 +1,6 @@
-# How the README's Blender figures were measured: imports an `exploder export` .glb into an
-# empty scene and times the import and frame changes (which evaluate every animated
-# object, as timeline playback does).
+# How the Blender figures in docs/performance.md were measured: imports an
+# `exploder export` .glb into an empty scene and times the import and frame changes
+# (which evaluate every animated object, as timeline playback does).
 #   blender -b --factory-startup --python docs/blender_import.py -- FILE.glb
 import sys
 import time
