@@ -77,7 +77,7 @@ fn link_paper() {
     link("package::sim::spawn_scan", "spawn_scan", &[]);
 }
 
-/// The rigid kernels (SPEC §5), rotation off and on; the contact kernels on the
+/// The rigid kernels (docs/model.md §5), rotation off and on; the contact kernels on the
 /// rotated triangle.
 fn link_rigid() {
     for (rotation, suffix) in [(false, ""), (true, "_rotation")] {

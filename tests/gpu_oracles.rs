@@ -1,4 +1,4 @@
-//! SPEC §3 oracles on the GPU, to float rounding (the CPU versions are in
+//! docs/model.md §3 oracles on the GPU, to float rounding (the CPU versions are in
 //! crates/sim/tests/physics.rs): fade (RK4 integrates the cubic exactly), front (nothing
 //! moves before `D/p`), sum (two identical bombs push twice as hard).
 #![allow(clippy::unwrap_used, missing_docs)]

@@ -1,4 +1,4 @@
-//! The renderer with SPEC §5: rigid fragments are drawn from their rotated vertices
+//! The renderer with docs/model.md §5: rigid fragments are drawn from their rotated vertices
 //! (`c + R(q̂)(r_j − m)`) and lit by their rotated normals, and the ground plane is
 //! drawn where a scene has `[ground]` and nowhere else; a rigid frame drawn from the
 //! GPU simulation's buffers is the CPU engine's picture.

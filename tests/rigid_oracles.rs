@@ -1,4 +1,4 @@
-//! SPEC §5's exact checks on the GPU engine (the CPU's are in crates/sim/tests):
+//! docs/model.md §5's exact checks on the GPU engine (the CPU's are in crates/sim/tests):
 //! angular momentum about a lone bomb is conserved (finite and infinite front), the
 //! symmetric fade oracle does not turn, rotation with zero torque is §2's result,
 //! gravity alone gives `x = g t²/2`, a flat drop bounces to about `e²·H`, and no vertex
@@ -304,7 +304,7 @@ fn no_vertex_ends_a_step_below_the_ground_on_gpu() {
     }
 }
 
-/// SPEC §5.5 with the resting contact of ARCHITECTURE.md: the shipped debris scene
+/// docs/model.md §5.5 with the resting contact of ARCHITECTURE.md: the shipped debris scene
 /// (`e < 1`, `μ > 0`) comes to rest on the GPU, kinetic energy below 1e-6 of its peak
 /// within its 5 s (the CPU's twin is in crates/sim/tests/debris_scene.rs).
 #[test]

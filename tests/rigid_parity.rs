@@ -1,4 +1,4 @@
-//! CPU/GPU parity with the rigid extensions on (SPEC §5): the seeded random scenes of
+//! CPU/GPU parity with the rigid extensions on (docs/model.md §5): the seeded random scenes of
 //! `parity.rs` (a ball in half of them) with rotation, mass ∝ area, gravity and drag,
 //! and again with a ground plane, run for one simulated second on both engines: every
 //! current (rotated) vertex within 1e-4 × the mesh's bounding radius (with rotation and

@@ -1,5 +1,5 @@
 // Test kernel: evaluates the acceleration of the force seam (shared/forces.wesl, bomb
-// buffer source) for a list of fragments at one time, for the SPEC §3 oracles and tools.
+// buffer source) for a list of fragments at one time, for the docs/model.md §3 oracles and tools.
 //
 // `tris` holds per fragment 12 f32: r0.xyz, r1.xyz, r2.xyz, x.xyz; `out` gets A as
 // vec4 (w unused). The bombs are bound at binding 2 (shared/bombs_buffer.wesl).

@@ -1,7 +1,7 @@
 // Fragments, pulled straight from the simulation's storage buffers (no vertex buffer):
 // one chunk's blocks (shared/fragments.wesl, WESL feature `render`: bound read only in
 // group 1); fragment indices are local to the chunk. With WESL feature `rotation` (rigid
-// fragments, SPEC §5.3) the chunk's spin blocks are bound too and every fragment is
+// fragments, docs/model.md §5.3) the chunk's spin blocks are bound too and every fragment is
 // drawn rotated about its centroid.
 
 import package::render::common::{frame, shade};
@@ -18,7 +18,7 @@ struct FragmentOut {
 };
 
 // Paper mode: fragments only translate, so the rest normal is the current one. (Kept
-// as it was before SPEC §5, so paper-mode pictures stay bit for bit.)
+// as it was before docs/model.md §5, so paper-mode pictures stay bit for bit.)
 // Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i.
 @if(!rotation)
 @vertex

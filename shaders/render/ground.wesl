@@ -1,4 +1,4 @@
-// The ground plane of SPEC §5.5 (`[ground]`, the plane y = height): one square of two
+// The ground plane of docs/model.md §5.5 (`[ground]`, the plane y = height): one square of two
 // triangles around the mesh (wide: debris lands far away), lit like the fragments, with grid lines drawn per pixel
 // (anti-aliased by their screen-space width) and faded out toward the edge so the
 // square has no visible border. Premultiplied alpha.

@@ -1,4 +1,4 @@
-// Collision via explosion (SPEC §4): what the contact kernels share. GPU twin of
+// Collision via explosion (docs/model.md §4): what the contact kernels share. GPU twin of
 // `crates/sim/src/ball_contact.rs`.
 //
 // Spawned bombs must come out in fragment order whatever the scheduling, so one
@@ -14,7 +14,7 @@
 // are one u32 word per block (the CPU's u8, widened). Kernels 1 and 3 share one bind
 // group layout, declared here.
 //
-// WESL feature `rotation` (SPEC §5.3 on): the contact is with the current rotated
+// WESL feature `rotation` (docs/model.md §5.3 on): the contact is with the current rotated
 // triangle and normal (`p_j = c + R(q̂)ρ_j`, `n = normalize(R(q̂)·n_rest)`), so `l` is
 // computed here from that normal, and binding 9 is the spin buffer instead of
 // `strength`. Off, everything is exactly the paper's.

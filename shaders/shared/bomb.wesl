@@ -1,4 +1,4 @@
-// The bomb of SPEC §2: its record and its one term `g_k`. GPU twin of `Bomb`
+// The bomb of docs/model.md §2: its record and its one term `g_k`. GPU twin of `Bomb`
 // (crates/sim/src/bomb.rs) and `bomb_acceleration` (crates/sim/src/forces.rs).
 
 // Keep in sync with `exploder_sim::Bomb` (crates/sim/src/bomb.rs): nine f32, 36 bytes,
@@ -39,7 +39,7 @@ fn bomb_term(q: vec3<f32>, o: vec3<f32>, a: f32, b: f32, c: f32, fade: f32, limi
     return diff * select(0.0, w, d > 0.0 && d <= limit);
 }
 
-// The per-vertex sums `G_i0`, `G_i1`, `G_i2` of a fragment (SPEC §2: the terms at its
+// The per-vertex sums `G_i0`, `G_i1`, `G_i2` of a fragment (docs/model.md §2: the terms at its
 // vertices q0, q1, q2, summed in bomb order; `forces::bomb_sums_block` on the CPU).
 struct VertexSums {
     g0: vec3<f32>,

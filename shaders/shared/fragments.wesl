@@ -2,7 +2,7 @@
 // Keep in sync with `exploder_sim::fragments::{RestBlock, StateBlock, SpinBlock,
 // BodyBlock}`: fragment i is lane i % LANES of block i / LANES; a rest block is 9 rows
 // of LANES f32 (row 3j + c is component c of rest vertex j), a state block 3 rows of x
-// then 3 rows of u. With the rigid extensions (SPEC §5): a spin block is 7 rows, q's
+// then 3 rows of u. With the rigid extensions (docs/model.md §5): a spin block is 7 rows, q's
 // x, y, z, w then ℓ's x, y, z (rotation only); a body block 7 rows, s then J⁻¹'s xx,
 // yy, zz, xy, xz, yz (rotation or mass ∝ area).
 
@@ -112,7 +112,7 @@ fn store_lane_rows(i: u32, st: Stepped) {
     state_quads[at + 10u][c] = st.u.z;
 }
 
-// The rigid kernels' blocks (SPEC §5). `body` may be a single block of `s = 1` (mass
+// The rigid kernels' blocks (docs/model.md §5). `body` may be a single block of `s = 1` (mass
 // uniform, rotation off: no per-fragment constants are stored), so its block index is
 // clamped to what it holds.
 @if(!render) @group(0) @binding(9) var<storage, read_write> spin: array<f32>;

@@ -1,4 +1,4 @@
-// The ground contact of SPEC §5.5 for one fragment, after its RK4 step and the ball
+// The ground contact of docs/model.md §5.5 for one fragment, after its RK4 step and the ball
 // contact: push out of the plane `y = y_g` (normal n = (0, 1, 0)), then an impulse at
 // the mean of the vertices touching it, with restitution and Coulomb friction. WESL feature
 // `rotation`: off, `W = 0` and the vertices are `r_j + x`. GPU twin of
@@ -66,7 +66,7 @@ fn touching(acc: Touching, p: vec3<f32>, yg: f32, d: f32, touch: f32) -> Touchin
     return Touching(acc.n + 1u, acc.sum + p);
 }
 
-// `y` after the ground contact of SPEC §5.5 with the constants `ph`, with the resting
+// `y` after the ground contact of docs/model.md §5.5 with the constants `ph`, with the resting
 // contact of ARCHITECTURE.md (touching vertices in the contact point, the resting rule).
 fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
     let yg = ph.ground_height;

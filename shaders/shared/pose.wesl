@@ -1,4 +1,4 @@
-// Where a rigid fragment is (SPEC §5.1, §5.3): `q̂`, `R(q̂)`, the rest centroid and the
+// Where a rigid fragment is (docs/model.md §5.1, §5.3): `q̂`, `R(q̂)`, the rest centroid and the
 // current vertices `p_j = c + R(q̂)·ρ_j`. No bindings, so the render shaders may import
 // it too. GPU twin of `unit`, `rotation`, `mat_vec`, `mat_t_vec`,
 // `world_inverse_inertia` and `Pose` (crates/sim/src/rigid_step.rs), in their

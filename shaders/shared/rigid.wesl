@@ -1,7 +1,7 @@
-// The rigid RK4 step of SPEC §5.3–5.4 on the 13 numbers `(x, u, q, ℓ)`, written once
+// The rigid RK4 step of docs/model.md §5.3–5.4 on the 13 numbers `(x, u, q, ℓ)`, written once
 // for `rigid_step` and `rigid_window`, through the force seam's per-vertex sums
 // (`vertex_sums`). WESL feature `rotation`: off, the state is `(x, u)` with vertices
-// exactly `r_j + x` (SPEC §2) and `u' = (s·A + g) − k_d·u`. GPU twin of `rigid_rates`,
+// exactly `r_j + x` (docs/model.md §2) and `u' = (s·A + g) − k_d·u`. GPU twin of `rigid_rates`,
 // `rigid_fragment` and `moving_fragment` (crates/sim/src/rigid_step.rs).
 
 import package::shared::forces::{ONE_THIRD, Stage, vertex_sums};
@@ -36,7 +36,7 @@ fn body_of(f: Lane, k: BodyConsts) -> Body {
     return Body(f.r0, f.r1, f.r2, m, f.r0 - m, f.r1 - m, f.r2 - m, k);
 }
 
-// The forces on the fragment as a whole (SPEC §5.4).
+// The forces on the fragment as a whole (docs/model.md §5.4).
 struct Whole {
     g: vec3<f32>,
     kd: f32,
@@ -126,7 +126,7 @@ fn rigid_normalised(y: Rigid) -> Rigid {
     return y;
 }
 
-// One RK4 step (SPEC §3's stages) of fragment `b` in state `y`; `s0`, `sh`, `s1` are the
+// One RK4 step (docs/model.md §3's stages) of fragment `b` in state `y`; `s0`, `sh`, `s1` are the
 // bombs at t0, t0 + h/2 (stages 2 and 3) and t0 + h.
 fn rigid_stages(b: Body, w: Whole, y: Rigid, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
     return rigid_stages_at(b, w, y, place(b, y).pose, h, hh, h6, s0, sh, s1);

@@ -1,4 +1,4 @@
-// The classical RK4 step of SPEC §3, written once for `rk4_step` and `rk4_window`.
+// The classical RK4 step of docs/model.md §3, written once for `rk4_step` and `rk4_window`.
 // GPU twin of `rk4_fragment` (crates/sim/src/rk4_step.rs).
 
 import package::shared::forces::{Stage, acceleration};

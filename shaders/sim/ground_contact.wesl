@@ -1,4 +1,4 @@
-// The ground contact pass of SPEC §5.5, one thread per fragment lane: after the RK4
+// The ground contact pass of docs/model.md §5.5, one thread per fragment lane: after the RK4
 // step (`rigid_step`, or `rigid_window` over a GPU-made plan) and the ball contact, in
 // the scenes stepped one step at a time. The fused `rigid_window` applies the same
 // contact (`touch_ground`) after each of its steps in registers. WESL feature

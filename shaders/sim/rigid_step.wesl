@@ -1,4 +1,4 @@
-// One rigid RK4 step per fragment (SPEC §5.3–5.4), bombs read from the bomb buffer and
+// One rigid RK4 step per fragment (docs/model.md §5.3–5.4), bombs read from the bomb buffer and
 // tested for activity here, as `rk4_step` does: the scenes with §5 extensions on, per
 // step (ball scenes; too many bombs for a window). The ground contact is the
 // `ground_contact` pass that follows the ball's. WESL feature `rotation`; with `culled`

@@ -1,5 +1,5 @@
 // Up to 64 rigid RK4 steps per dispatch over a planned window of bombs (the `StepPlan`
-// of `rk4_window`), with the ground contact of SPEC §5.5 after each step, the fragment
+// of `rk4_window`), with the ground contact of docs/model.md §5.5 after each step, the fragment
 // in registers throughout: its state read once and written once. WESL feature
 // `rotation`. Twin of crates/sim/src/rigid_window.rs.
 

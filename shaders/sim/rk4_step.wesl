@@ -1,4 +1,4 @@
-// One RK4 step per fragment (SPEC §3), bombs read from the bomb buffer and tested for
+// One RK4 step per fragment (docs/model.md §3), bombs read from the bomb buffer and tested for
 // activity here: used when the GPU may have spawned bombs the host does not know (ball
 // scenes), or too many bombs push at once for a window. Twin of `rk4_fragment`
 // (crates/sim/src/rk4_step.rs).

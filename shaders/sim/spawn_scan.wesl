@@ -1,4 +1,4 @@
-// Step 2 of a contact pass (SPEC §4, see shared/ball_contact.wesl): exclusive prefix sum
+// Step 2 of a contact pass (docs/model.md §4, see shared/ball_contact.wesl): exclusive prefix sum
 // of the bombs each workgroup of `ball_contact_count` spawns, offset by the current bomb
 // count, which it then advances. One workgroup walks the group counts in tiles of 256,
 // so chunks are scanned in order and bombs land in fragment order across chunks too.

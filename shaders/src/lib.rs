@@ -37,7 +37,7 @@ pub mod sim {
     /// `spawn_scan`: step 2 of a contact pass.
     pub const SPAWN_SCAN: &str = linked!("spawn_scan");
 
-    /// `rigid_step`: one rigid RK4 step per fragment (SPEC §5), with rotation or without.
+    /// `rigid_step`: one rigid RK4 step per fragment (docs/model.md §5), with rotation or without.
     pub fn rigid_step(rotation: bool) -> &'static str {
         if rotation {
             linked!("rigid_step_rotation")
@@ -67,7 +67,7 @@ pub mod sim {
         }
     }
 
-    /// `ground_contact`: SPEC §5.5's contact pass, with rotation or without.
+    /// `ground_contact`: docs/model.md §5.5's contact pass, with rotation or without.
     pub fn ground_contact(rotation: bool) -> &'static str {
         if rotation {
             linked!("ground_contact_rotation")
@@ -76,7 +76,7 @@ pub mod sim {
         }
     }
 
-    /// `ball_contact_count` on the rotated triangle (SPEC §5.3 with §4).
+    /// `ball_contact_count` on the rotated triangle (docs/model.md §5.3 with §4).
     pub const BALL_CONTACT_COUNT_ROTATION: &str = linked!("ball_contact_count_rotation");
     /// `ball_contact_scatter` on the rotated triangle.
     pub const BALL_CONTACT_SCATTER_ROTATION: &str = linked!("ball_contact_scatter_rotation");
@@ -103,14 +103,14 @@ pub mod render {
     /// `vs_fragments`, `fs_fragments`.
     pub const FRAGMENTS: &str = linked!("render_fragments");
     /// `vs_fragments`, `fs_fragments` for rigid fragments (WESL feature `spin`): the
-    /// chunk's spin blocks bound too, fragments drawn rotated (SPEC §5.3).
+    /// chunk's spin blocks bound too, fragments drawn rotated (docs/model.md §5.3).
     pub const FRAGMENTS_SPIN: &str = linked!("render_fragments_spin");
     /// `vs_textured`, `fs_textured`: fragments with the source's look (texture
     /// coordinates, normals, materials of `exploder_sim::subdivide::Look`).
     pub const TEXTURED: &str = linked!("render_textured");
     /// `vs_textured`, `fs_textured` for rigid fragments (spin blocks bound, rotated).
     pub const TEXTURED_SPIN: &str = linked!("render_textured_spin");
-    /// `vs_ground`, `fs_ground`: the ground plane of SPEC §5.5.
+    /// `vs_ground`, `fs_ground`: the ground plane of docs/model.md §5.5.
     pub const GROUND: &str = linked!("render_ground");
     /// `vs_spheres`, `fs_spheres`, `fs_spheres_hidden`.
     pub const SPHERES: &str = linked!("render_spheres");

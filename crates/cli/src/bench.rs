@@ -39,7 +39,7 @@ pub struct BenchArgs {
     /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
     #[arg(long)]
     pub backend: Option<String>,
-    /// The physics of the synthetic scene: `paper` (SPEC §2–4) or `rigid` (SPEC §5:
+    /// The physics of the synthetic scene: `paper` (docs/model.md §2–4) or `rigid` (docs/model.md §5:
     /// rotation from torque, mass ∝ area, gravity −9.81 in y, drag and angular drag
     /// 0.1 /s, a ground at y = −1 with restitution 0.3 and friction 0.5).
     #[arg(long, value_enum, default_value_t = BenchPhysics::Paper)]
@@ -61,7 +61,7 @@ pub struct BenchArgs {
 /// The physics `exploder bench` times.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BenchPhysics {
-    /// The paper's model (every SPEC §5 extension off).
+    /// The paper's model (every docs/model.md §5 extension off).
     Paper,
     /// Rigid fragments: [`bench_rigid_physics`].
     Rigid,

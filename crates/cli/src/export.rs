@@ -1,6 +1,6 @@
 //! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per
 //! fragment with its triangle in its rest frame and LINEAR translation (and, with
-//! SPEC §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
+//! docs/model.md §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
 //! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
 //!
 //! The document is built and its size checked against `--max-size` before anything

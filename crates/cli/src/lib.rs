@@ -2,7 +2,7 @@
 //! subcommand. The `exploder` binary is a one-line wrapper around it, and so is the
 //! end-to-end test binary in `tests/`, which Cargo cannot otherwise point at.
 //!
-//! Errors caused by user input (a missing file, a malformed mesh, a scene value SPEC §6
+//! Errors caused by user input (a missing file, a malformed mesh, a scene value docs/model.md §6
 //! rejects) print `error: <file>: <what is wrong>` and exit with code 2; other failures
 //! (no GPU, a device lost, a write error) exit with code 1; a render stopped by SIGINT
 //! or SIGTERM exits with 130 or 143.

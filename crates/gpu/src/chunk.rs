@@ -23,10 +23,10 @@ pub struct FragmentChunk {
     /// `StateBlock`s (x rows, then u rows; 3 × 8 f32 each).
     pub state: wgpu::Buffer,
     /// `SpinBlock`s (q rows x, y, z, w, then ℓ rows; 7 × 8 f32 each) with rotation
-    /// on (SPEC §5.3), `None` otherwise. The renderer rotates the fragments by it.
+    /// on (docs/model.md §5.3), `None` otherwise. The renderer rotates the fragments by it.
     pub spin: Option<wgpu::Buffer>,
     /// `BodyBlock`s (`s`, then the six `J⁻¹` rows; 7 × 8 f32 each) with rotation or
-    /// mass ∝ area (SPEC §5.2–5.3), `None` otherwise; never written after upload.
+    /// mass ∝ area (docs/model.md §5.2–5.3), `None` otherwise; never written after upload.
     pub body: Option<wgpu::Buffer>,
     /// One u32 per block: bit `lane` is set once that fragment has been hit by the ball
     /// (padding lanes are set).

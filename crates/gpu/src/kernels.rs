@@ -85,7 +85,7 @@ pub struct Kernels {
     pub window_plan: wgpu::ComputePipeline,
     /// The culled ball step (issue 12), compiled on first use.
     cull: OnceLock<CullKernels>,
-    /// The rigid kernels (SPEC §5) without and with rotation, compiled on first use.
+    /// The rigid kernels (docs/model.md §5) without and with rotation, compiled on first use.
     rigid: [OnceLock<RigidKernels>; 2],
 }
 

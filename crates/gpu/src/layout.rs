@@ -253,7 +253,7 @@ pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32>
     out
 }
 
-/// The §5 constants of a simulation (SPEC §5.4–5.5), a uniform of the rigid kernels.
+/// The §5 constants of a simulation (docs/model.md §5.4–5.5), a uniform of the rigid kernels.
 /// Keep in sync with `struct PhysicsParams` in shaders/shared/physics.wesl.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 #[repr(C)]

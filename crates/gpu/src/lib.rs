@@ -1,6 +1,6 @@
 //! # exploder-gpu — Exploder's simulation as WGSL compute kernels
 //!
-//! The same model as `exploder-sim` (SPEC §2–4), run on any wgpu device: [`GpuContext`]
+//! The same model as `exploder-sim` (docs/model.md §2–4), run on any wgpu device: [`GpuContext`]
 //! picks an adapter (real GPU first, then lavapipe / llvmpipe), and [`GpuSimulation`]
 //! keeps fragments, bombs and the ball on the device, advancing a batch of steps in
 //! one submission. Fragment buffers use the CPU's AoSoA block layout unchanged, so the

@@ -1,4 +1,4 @@
-//! Evaluating the force seam's acceleration (`shaders/probe/accel_probe.wesl`) directly, for the SPEC §3 oracles
+//! Evaluating the force seam's acceleration (`shaders/probe/accel_probe.wesl`) directly, for the docs/model.md §3 oracles
 //! and for tools: `A_i(t, x_i)` of a list of fragments against a list of bombs.
 
 use bytemuck::{Pod, Zeroable};
@@ -21,7 +21,7 @@ struct ProbeParams {
     pad: u32,
 }
 
-/// `A(t, x)` of SPEC §2 on the GPU for each fragment `(rest vertices, displacement)`.
+/// `A(t, x)` of docs/model.md §2 on the GPU for each fragment `(rest vertices, displacement)`.
 /// Blocks until the result is read back.
 pub fn probe_acceleration(
     ctx: &GpuContext,

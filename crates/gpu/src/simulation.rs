@@ -33,7 +33,7 @@ use buffers::SimBuffers;
 use submit::Dispatch;
 
 /// A [`Simulation`] living on a wgpu device. Computes the same steps as the CPU
-/// (SPEC §2–4) with the same operations in the same order; results agree to float
+/// (docs/model.md §2–4) with the same operations in the same order; results agree to float
 /// rounding (GPU `sqrt`, `/` and `pow` are not correctly rounded).
 #[derive(Debug)]
 pub struct GpuSimulation {
@@ -160,7 +160,7 @@ impl GpuSimulation {
         self.steps
     }
 
-    /// Simulated time `s·h` (a product, SPEC §3).
+    /// Simulated time `s·h` (a product, docs/model.md §3).
     pub fn time(&self) -> f32 {
         self.steps as f32 * self.step_size
     }

@@ -21,7 +21,7 @@ pub fn grid_placement(bounds: (Vec3, Vec3)) -> (Vec3, f32, f32) {
     )
 }
 
-/// Where the ground plane (SPEC §5.5, at `height`) is drawn for rest-mesh `bounds`:
+/// Where the ground plane (docs/model.md §5.5, at `height`) is drawn for rest-mesh `bounds`:
 /// the centre of its square, the half side (wide enough for debris flung far) and the
 /// spacing of its grid lines. The square lies a hair under `height` so that fragments
 /// resting exactly on the plane are not lost to depth fighting.

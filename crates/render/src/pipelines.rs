@@ -19,9 +19,9 @@ pub struct Pipelines {
     pub spin_chunk_layout: wgpu::BindGroupLayout,
     /// Fragments pulled from storage buffers.
     pub fragments: wgpu::RenderPipeline,
-    /// Rigid fragments (SPEC §5.3), drawn rotated by their spin blocks.
+    /// Rigid fragments (docs/model.md §5.3), drawn rotated by their spin blocks.
     pub spin_fragments: wgpu::RenderPipeline,
-    /// The ground plane (SPEC §5.5).
+    /// The ground plane (docs/model.md §5.5).
     pub ground: wgpu::RenderPipeline,
     /// Instanced spheres (markers, ball).
     pub spheres: wgpu::RenderPipeline,

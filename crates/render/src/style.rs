@@ -14,7 +14,7 @@ pub struct Style {
     pub grid: bool,
     /// Colour of the grid lines.
     pub grid_color: [f32; 3],
-    /// Height of the scene's ground plane (`[ground]`, SPEC §5.5), drawn when present
+    /// Height of the scene's ground plane (`[ground]`, docs/model.md §5.5), drawn when present
     /// (instead of the grid).
     pub ground: Option<f32>,
     /// Colour of the ground plane.

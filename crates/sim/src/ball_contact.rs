@@ -1,4 +1,4 @@
-//! Collision via explosion (SPEC §4). CPU twin of `shaders/sim/ball_contact_count.wesl`
+//! Collision via explosion (docs/model.md §4). CPU twin of `shaders/sim/ball_contact_count.wesl`
 //! and `ball_contact_scatter.wesl`.
 //!
 //! After the RK4 advance of a step from `t` to `t + h`, the ball is placed at
@@ -14,7 +14,7 @@ use crate::bomb::Bomb;
 use crate::fragments::{Fragments, LANES, SpinBlock};
 use crate::rigid_step::{current_normal, current_vertices};
 
-/// A ball moving at constant velocity (SPEC §4).
+/// A ball moving at constant velocity (docs/model.md §4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ball {
     /// Centre `C_0` at time `t_0`.
@@ -180,7 +180,7 @@ pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec
                     |j: usize| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]);
                 let r = [rest(0), rest(1), rest(2)];
                 let (tri, n) = if rotates {
-                    // SPEC §4 on the current rotated triangle and normal.
+                    // docs/model.md §4 on the current rotated triangle and normal.
                     let q = spin[bi].q;
                     let q = Some([q[0][l], q[1][l], q[2][l], q[3][l]]);
                     (current_vertices(&r, x, q), current_normal(&r, q))

@@ -1,4 +1,4 @@
-//! Bombs (SPEC §2).
+//! Bombs (docs/model.md §2).
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;

@@ -33,7 +33,7 @@ pub enum SimError {
         /// What the parser said, with line and column.
         reason: String,
     },
-    /// A scene value is out of range (SPEC §6).
+    /// A scene value is out of range (docs/model.md §6).
     #[error("{}: {key}: {reason}", path.display())]
     SceneValue {
         /// The scene file (or `<scene>` for scenes built in memory).

@@ -1,10 +1,10 @@
-//! The force seam: the per-vertex bomb sums `G_ij = Σ_k g_k(t, q_ij)` of SPEC §2 at
+//! The force seam: the per-vertex bomb sums `G_ij = Σ_k g_k(t, q_ij)` of docs/model.md §2 at
 //! three given vertex positions, and how the integrators compose them into the
 //! fragment's acceleration `A_i = (1/3) Σ_j G_ij`. CPU twin of the shared WGSL bomb
 //! module (`g_k` and the per-vertex sums) in `shaders/`.
 //!
 //! [`bomb_acceleration`] and [`bomb_sums`] are the readable scalar reference, written
-//! like the SPEC. [`bomb_sums_block`] is the same for the [`LANES`] fragments of a
+//! like docs/model.md §2. [`bomb_sums_block`] is the same for the [`LANES`] fragments of a
 //! block, generic over [`Lanes`]: the one SIMD body of `g_k`, run with AVX2 or the
 //! portable lanes, over the bombs of one stage found beforehand
 //! ([`crate::window_plan`]), with no per-bomb branches. Both compute the same `f32`
@@ -21,7 +21,7 @@ use crate::fragments::RestBlock;
 use crate::lanes::{LaneVec3, Lanes};
 use crate::window_plan::ActiveBomb;
 
-/// `g_k(t, q)` of SPEC §2.
+/// `g_k(t, q)` of docs/model.md §2.
 pub fn bomb_acceleration(bomb: &Bomb, t: f32, q: Vec3) -> Vec3 {
     let delta = t - bomb.start;
     if delta < 0.0 || delta >= bomb.duration {
@@ -81,14 +81,14 @@ pub fn bomb_sums_block<L: Lanes>(bombs: &[ActiveBomb], q: &[LaneVec3<L>; 3]) -> 
 }
 
 /// The mean `((G_0 + G_1) + G_2)·(1/3)` of three per-vertex values, in that order
-/// (SPEC §2: bombs are summed per vertex first, so two identical bombs give exactly
+/// (docs/model.md §2: bombs are summed per vertex first, so two identical bombs give exactly
 /// twice the acceleration of one; doubling commutes with rounding).
 #[inline(always)]
 pub fn vertex_mean<V: Add<Output = V> + Mul<f32, Output = V>>([g0, g1, g2]: [V; 3]) -> V {
     ((g0 + g1) + g2) * (1.0 / 3.0)
 }
 
-/// `A_i(t, x_i) = (1/3) Σ_j Σ_k g_k(t, r_ij + x_i)` of SPEC §2.
+/// `A_i(t, x_i) = (1/3) Σ_j Σ_k g_k(t, r_ij + x_i)` of docs/model.md §2.
 pub fn fragment_acceleration(bombs: &[Bomb], t: f32, rest: &[Vec3; 3], x: Vec3) -> Vec3 {
     vertex_mean(bomb_sums(bombs, t, &rest.map(|r| r + x)))
 }

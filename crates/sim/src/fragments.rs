@@ -1,4 +1,4 @@
-//! Fragments in a blocked structure-of-arrays layout (SPEC §1–2).
+//! Fragments in a blocked structure-of-arrays layout (docs/model.md §1–2).
 //!
 //! Fragments are stored in blocks of [`LANES`] ("AoSoA"): each block holds, for each
 //! scalar component, `LANES` consecutive values. The hot loops then work on whole
@@ -8,7 +8,7 @@
 //!
 //! Memory in paper mode: 9 floats of rest vertices + 6 floats of state + 1 bit of
 //! "hit" flag = 60.125 bytes per fragment (the limit is 64). The rigid extensions of
-//! SPEC §5 add per-fragment constants ([`BodyBlock`], 7 floats, with rotation or mass
+//! docs/model.md §5 add per-fragment constants ([`BodyBlock`], 7 floats, with rotation or mass
 //! ∝ area) and the rotational state ([`SpinBlock`], 7 floats, with rotation), only
 //! when a scene turns them on ([`bytes_per_fragment`]).
 //!
@@ -26,10 +26,10 @@ use crate::rigid_step::{current_normal, current_vertices};
 pub const LANES: usize = 8;
 
 /// Bytes of simulation state per fragment in paper mode, used for the memory limit of
-/// SPEC §6.
+/// docs/model.md §6.
 pub const BYTES_PER_FRAGMENT: f64 = (15 * 4) as f64 + 1.0 / 8.0;
 
-/// Bytes per fragment with the extensions `physics` turns on (SPEC §5): paper mode's
+/// Bytes per fragment with the extensions `physics` turns on (docs/model.md §5): paper mode's
 /// [`BYTES_PER_FRAGMENT`], plus a [`BodyBlock`] lane with rotation or mass ∝ area, plus
 /// a [`SpinBlock`] lane with rotation.
 pub fn bytes_per_fragment(physics: &Physics) -> f64 {
@@ -67,7 +67,7 @@ pub struct StateBlock {
     pub u: [[f32; LANES]; 3],
 }
 
-/// The rotational state of [`LANES`] fragments (SPEC §5.1): the orientation `q` as
+/// The rotational state of [`LANES`] fragments (docs/model.md §5.1): the orientation `q` as
 /// rows x, y, z (vector part) and w (scalar part), and the angular momentum per unit
 /// mass `ℓ`. [`SpinBlock::default`] is the identity orientation at rest.
 ///
@@ -92,7 +92,7 @@ impl Default for SpinBlock {
     }
 }
 
-/// The per-fragment constants of [`LANES`] fragments (SPEC §5.2–5.3), computed once on
+/// The per-fragment constants of [`LANES`] fragments (docs/model.md §5.2–5.3), computed once on
 /// the host ([`crate::physics::body_blocks`]) and shared by both engines: the mass
 /// scale `s_i` and the symmetric regularised inverse inertia `J_i⁻¹` per unit mass.
 ///
@@ -136,15 +136,15 @@ pub struct Fragments {
     /// Bit `lane` of `hit[block]` is set once the fragment has been hit by the ball.
     pub hit: Vec<u8>,
     /// Orientation and angular momentum by block: one per block with rotation on
-    /// (SPEC §5.3), empty otherwise.
+    /// (docs/model.md §5.3), empty otherwise.
     pub spin: Vec<SpinBlock>,
     /// Per-fragment constants by block: one per block with rotation or mass ∝ area
-    /// on (SPEC §5.2–5.3), empty otherwise.
+    /// on (docs/model.md §5.2–5.3), empty otherwise.
     pub body: Vec<BodyBlock>,
 }
 
 impl Fragments {
-    /// Builds fragments from rest triangles; state starts at zero (SPEC §2).
+    /// Builds fragments from rest triangles; state starts at zero (docs/model.md §2).
     pub fn from_triangles(tris: &[[Vec3; 3]]) -> Self {
         let blocks = tris.len().div_ceil(LANES);
         let mut rest = vec![RestBlock::default(); blocks];
@@ -182,7 +182,7 @@ impl Fragments {
         self.reset_state();
     }
 
-    /// Whether the fragments rotate (SPEC §5.3).
+    /// Whether the fragments rotate (docs/model.md §5.3).
     pub fn rotates(&self) -> bool {
         !self.spin.is_empty()
     }
@@ -279,8 +279,8 @@ impl Fragments {
         self.rotates().then(|| self.orientation(i).to_array())
     }
 
-    /// Current vertices of fragment `i`: `q_ij = r_ij + x_i` in paper mode (SPEC §2),
-    /// `q_ij = c_i + R(q̂_i)·ρ_ij` with rotation (SPEC §5.1), computed with the
+    /// Current vertices of fragment `i`: `q_ij = r_ij + x_i` in paper mode (docs/model.md §2),
+    /// `q_ij = c_i + R(q̂_i)·ρ_ij` with rotation (docs/model.md §5.1), computed with the
     /// engine's own formula ([`current_vertices`]), so the ground test sees the same
     /// bits.
     pub fn vertices(&self, i: usize) -> [Vec3; 3] {

@@ -1,4 +1,4 @@
-//! The ground plane (SPEC §5.5): after the RK4 step and the ball contact, every
+//! The ground plane (docs/model.md §5.5): after the RK4 step and the ball contact, every
 //! fragment with a vertex below `y = y_g` is pushed out and, when it moves into the
 //! plane, given the impulse of a rigid contact with restitution and Coulomb friction.
 //! CPU twin of `shaders/sim/ground_contact.wesl`.
@@ -16,7 +16,7 @@ use crate::lanes::LaneVec3;
 use crate::physics::{Ground, Physics};
 use crate::rigid_step::{Body, Pose, V3, vec3, world_inverse_inertia};
 
-/// `|v_t|` at or below which the contact has no tangential velocity (SPEC §5.5).
+/// `|v_t|` at or below which the contact has no tangential velocity (docs/model.md §5.5).
 pub const TANGENT_EPSILON: f32 = 1e-12;
 
 /// The ground of one step: the plane and the speed `2·|g|·h` a fragment must hit it
@@ -59,7 +59,7 @@ impl GroundStep {
 }
 
 /// The rotation of a fragment as the contact needs it: `R(q̂)` and `J⁻¹`, for
-/// `W = R J⁻¹ Rᵀ` (SPEC §5.5; `W = 0` without rotation).
+/// `W = R J⁻¹ Rᵀ` (docs/model.md §5.5; `W = 0` without rotation).
 #[derive(Clone, Copy, Debug)]
 pub struct Turning<'a> {
     /// `R(q̂)`.
@@ -68,7 +68,7 @@ pub struct Turning<'a> {
     pub jinv: &'a [f32; 6],
 }
 
-/// SPEC §5.5 for one fragment with current vertices `p` and centroid `c`: pushes `x`
+/// docs/model.md §5.5 for one fragment with current vertices `p` and centroid `c`: pushes `x`
 /// out of the ground and applies the contact impulse to `u` (and `ℓ` when `turning`).
 /// Returns whether a vertex was below the plane.
 pub fn ground_fragment(
@@ -133,7 +133,7 @@ pub fn ground_fragment(
     true
 }
 
-/// The resting rule (beyond SPEC §5.5's formulas, see ARCHITECTURE.md): after a contact
+/// The resting rule (beyond docs/model.md §5.5's formulas, see ARCHITECTURE.md): after a contact
 /// that neither bounced nor slid, a fragment that lies flat (its vertices' heights
 /// within `touch`) and whose every vertex moves slower than `bounce_speed` stops.
 /// Without it, and without touching vertices in the contact point, a fragment rocks

@@ -21,7 +21,7 @@ mod avx2;
 
 /// A number the physics is written over once: `f32` for the scalar references and
 /// every [`Lanes`] for the SIMD bodies, so a formula written generic over `Real` is the
-/// same IEEE operations in the same order on both (SPEC §5.3's rigid math).
+/// same IEEE operations in the same order on both (docs/model.md §5.3's rigid math).
 pub trait Real:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
 {

@@ -1,6 +1,6 @@
 //! # exploder-sim — the CPU reference of Exploder
 //!
-//! A pure-Rust implementation of the explosion model of `SPEC.md` (after the paper
+//! A pure-Rust implementation of the explosion model of `docs/model.md` (after the paper
 //! "Exploding Object via Particle System"): meshes are loaded ([`mesh`]), cut into
 //! `n²` rigid fragments per triangle ([`subdivide`]), pushed by point bombs
 //! ([`bomb`], [`forces`]) through a classical RK4 integrator ([`rk4_step`], run over

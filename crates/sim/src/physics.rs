@@ -1,4 +1,4 @@
-//! The rigid-fragment extensions of SPEC §5: which are on ([`Physics`]) and the
+//! The rigid-fragment extensions of docs/model.md §5: which are on ([`Physics`]) and the
 //! per-fragment constants they need, computed once on the host and shared by both
 //! engines ([`body_blocks`]).
 //!
@@ -9,15 +9,15 @@ use glam::{DMat3, DQuat, DVec3};
 
 use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock};
 
-/// The largest mass scale `s_i = min(Ā / A_i, 100)` (SPEC §5.2): slivers are not shot
+/// The largest mass scale `s_i = min(Ā / A_i, 100)` (docs/model.md §5.2): slivers are not shot
 /// off faster than a hundred times the mean fragment.
 pub const MAX_MASS_SCALE: f64 = 100.0;
 
 /// The inertia of a fragment is regularised to `J + 1e-4·tr(J)·𝟙` before it is
-/// inverted (SPEC §5.3), so slivers get a finite `J⁻¹`.
+/// inverted (docs/model.md §5.3), so slivers get a finite `J⁻¹`.
 pub const INERTIA_REGULARISATION: f64 = 1e-4;
 
-/// How bombs scale with fragment size (SPEC §5.2).
+/// How bombs scale with fragment size (docs/model.md §5.2).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Mass {
     /// Every fragment gets the same acceleration (paper mode, `s_i = 1`).
@@ -27,7 +27,7 @@ pub enum Mass {
     Area,
 }
 
-/// The ground plane `y = height` (SPEC §5.5), normal `(0, 1, 0)`.
+/// The ground plane `y = height` (docs/model.md §5.5), normal `(0, 1, 0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ground {
     /// `y_g`.
@@ -76,7 +76,7 @@ impl Physics {
 }
 
 /// The per-fragment constants of `len` fragments with rest blocks `rest`: `s_i` and
-/// the regularised `J_i⁻¹` (SPEC §5.2–5.3), computed in f64 and stored as f32.
+/// the regularised `J_i⁻¹` (docs/model.md §5.2–5.3), computed in f64 and stored as f32.
 /// Padding lanes get `s = 0` and `J⁻¹ = 0`, so they never move.
 pub fn body_blocks(rest: &[RestBlock], len: usize, physics: &Physics) -> Vec<BodyBlock> {
     let tri = |i: usize| -> [[f64; 3]; 3] {
@@ -174,7 +174,7 @@ fn invert3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 
 /// The kinetic energy `Σ A_i (½|u_i|² + ½ ℓ_i·ω_i)` of the fragments, in f64, weighing
 /// each by its rest area (as `mass = "area"` does) with `ω = R J⁻¹ Rᵀ ℓ` (`ℓ` is per
-/// unit mass; 0 without rotation). SPEC §5.5's "comes to rest" is measured with it.
+/// unit mass; 0 without rotation). docs/model.md §5.5's "comes to rest" is measured with it.
 pub fn kinetic_energy(f: &Fragments) -> f64 {
     (0..f.len())
         .map(|i| {

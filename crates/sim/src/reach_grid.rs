@@ -2,7 +2,7 @@
 //! spheres of the bombs that push during one step, queried per block and stage.
 //!
 //! A bomb with reach `r` at a stage time pushes no vertex farther than `r` from its
-//! centre (SPEC §2: `g_k = 0` when `d > reach`). [`ReachGrid::near`] lists, in bomb
+//! centre (docs/model.md §2: `g_k = 0` when `d > reach`). [`ReachGrid::near`] lists, in bomb
 //! order, the stage's bombs whose sphere meets the box of a block's 24 vertices; every
 //! bomb it leaves out would have added `±0.0` to sums that are never `−0.0` (they start
 //! at `+0.0`, and an IEEE sum is `−0.0` only when both terms are), so the result is the

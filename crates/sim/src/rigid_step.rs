@@ -1,4 +1,4 @@
-//! One RK4 step of a rigid fragment (SPEC §5.3–5.4): the 13-number state
+//! One RK4 step of a rigid fragment (docs/model.md §5.3–5.4): the 13-number state
 //! ([`Rigid`]), its derivative ([`rigid_rates`]) and the scalar reference of one step
 //! of one fragment ([`rigid_fragment`]); and the rotation-off case with gravity, drag
 //! or mass ∝ area ([`moving_fragment`]). CPU twin of `shaders/sim/rigid_step.wesl`.
@@ -73,7 +73,7 @@ impl<R: Real> Mul<f32> for Rigid<R> {
     }
 }
 
-/// The forces on a fragment as a whole (SPEC §5.4): gravity `g`, drag `k_d`, angular
+/// The forces on a fragment as a whole (docs/model.md §5.4): gravity `g`, drag `k_d`, angular
 /// drag `k_a`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WholeForces {
@@ -229,7 +229,7 @@ pub fn centroid_rate<R: Real>(a: V3<R>, u: V3<R>, s: R, k: &WholeForces) -> V3<R
 }
 
 /// `y' = f(t, y)` of a rigid fragment at pose `pose` (of `y`) with the per-vertex bomb
-/// sums `g` at its vertices (SPEC §5.3).
+/// sums `g` at its vertices (docs/model.md §5.3).
 #[inline(always)]
 pub fn rigid_rates<R: Real>(
     body: &Body<R>,
@@ -284,7 +284,7 @@ pub fn rigid_fragment(
 }
 
 /// Scalar reference with rotation off but gravity, drag or mass ∝ area on: one RK4
-/// step of `(x, u)` with vertices exactly `r_j + x` (SPEC §2) and
+/// step of `(x, u)` with vertices exactly `r_j + x` (docs/model.md §2) and
 /// `u' = (s·A + g) − k_d·u`.
 pub fn moving_fragment(
     bombs: &[Bomb],
@@ -307,7 +307,7 @@ pub fn moving_fragment(
 }
 
 /// The current vertices of a fragment with rest vertices `rest` and displacement `x`:
-/// `r_j + x` without rotation (exactly SPEC §2), `c + R(q̂)ρ_j` with orientation `q`.
+/// `r_j + x` without rotation (exactly docs/model.md §2), `c + R(q̂)ρ_j` with orientation `q`.
 pub fn current_vertices(rest: &[Vec3; 3], x: Vec3, q: Option<[f32; 4]>) -> [Vec3; 3] {
     match q {
         None => [rest[0] + x, rest[1] + x, rest[2] + x],
@@ -319,7 +319,7 @@ pub fn current_vertices(rest: &[Vec3; 3], x: Vec3, q: Option<[f32; 4]>) -> [Vec3
 }
 
 /// The current unit normal: the rest normal `normalize((r1 − r0) × (r2 − r0))`, turned
-/// by `R(q̂)` and normalised again with orientation `q` (SPEC §4 on rotated fragments).
+/// by `R(q̂)` and normalised again with orientation `q` (docs/model.md §4 on rotated fragments).
 pub fn current_normal(rest: &[Vec3; 3], q: Option<[f32; 4]>) -> Vec3 {
     let n = (rest[1] - rest[0])
         .cross(rest[2] - rest[0])

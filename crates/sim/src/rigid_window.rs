@@ -1,4 +1,4 @@
-//! One RK4 step of every fragment with the rigid extensions of SPEC §5 on, block by
+//! One RK4 step of every fragment with the rigid extensions of docs/model.md §5 on, block by
 //! block in parallel, optionally followed in registers by the ground contact (when no
 //! ball contact comes between). CPU twin of `shaders/sim/rigid_window.wesl`.
 //!
@@ -246,7 +246,7 @@ impl<L: Lanes> Derivative<Motion<LaneVec3<L>>> for MovingRates<'_, L> {
 /// Blocks handed to one rayon task: large enough to amortise scheduling.
 const BLOCKS_PER_TASK: usize = 256;
 
-/// Advances every fragment by one RK4 step with the extensions on (SPEC §5), in
+/// Advances every fragment by one RK4 step with the extensions on (docs/model.md §5), in
 /// parallel, with the widest lanes the CPU has; with `step.ground` the ground contact
 /// of each block follows its RK4 step. Thread count does not change the result.
 pub fn rigid_window(frags: &mut Fragments, step: StepConsts<'_>) {

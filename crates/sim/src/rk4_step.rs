@@ -1,4 +1,4 @@
-//! One classical RK4 step (SPEC §3): the stage sequence, written once for every state
+//! One classical RK4 step (docs/model.md §3): the stage sequence, written once for every state
 //! type ([`rk4_stages`]), and the scalar reference of one step of one fragment
 //! ([`rk4_fragment`]). CPU twin of `shaders/sim/rk4_step.wesl`.
 //!

@@ -1,5 +1,5 @@
 //! A running simulation: fragments, bombs (given and spawned), the optional ball and
-//! the step loop of SPEC §3–4.
+//! the step loop of docs/model.md §3–4.
 
 use crate::ball_contact::{Ball, ball_contact};
 use crate::bomb::Bomb;
@@ -64,13 +64,13 @@ impl Simulation {
         self.cull
     }
 
-    /// This simulation with the extensions `physics` (SPEC §5), back at time 0.
+    /// This simulation with the extensions `physics` (docs/model.md §5), back at time 0.
     pub fn with_physics(mut self, physics: Physics) -> Self {
         self.set_physics(physics);
         self
     }
 
-    /// Turns the extensions `physics` on or off (SPEC §5): the fragments get the state
+    /// Turns the extensions `physics` on or off (docs/model.md §5): the fragments get the state
     /// and constants they need, and the simulation goes back to time 0.
     pub fn set_physics(&mut self, physics: Physics) {
         self.physics = physics;
@@ -94,7 +94,7 @@ impl Simulation {
         self.steps
     }
 
-    /// Simulated time `s·h` (a product, SPEC §3).
+    /// Simulated time `s·h` (a product, docs/model.md §3).
     pub fn time(&self) -> f32 {
         self.steps as f32 * self.step_size
     }
@@ -120,7 +120,7 @@ impl Simulation {
     }
 
     /// One step from `t` to `t + h`: RK4 for every fragment, then the ball contact pass,
-    /// then (SPEC §5.5) the ground contact. Returns the number of bombs spawned in this
+    /// then (docs/model.md §5.5) the ground contact. Returns the number of bombs spawned in this
     /// step. Paper mode takes the §3–4 path unchanged.
     pub fn step(&mut self) -> usize {
         let st = StageTimes::of_step(self.steps, self.step_size);

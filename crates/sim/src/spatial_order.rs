@@ -7,7 +7,7 @@
 //! by the Morton (Z-order) code of their rest centroids and writes the state back. A
 //! lane's result does not depend on the lanes beside it (a bomb left out adds `+0.0`),
 //! so the bits are those of fragment order; spawning and everything outside the step
-//! keep fragment order (SPEC §3).
+//! keep fragment order (docs/model.md §3).
 
 use glam::Vec3;
 use rayon::prelude::*;

@@ -1,4 +1,4 @@
-//! Subdivision of triangles into `n²` fragments, exactly as SPEC §1, and of their
+//! Subdivision of triangles into `n²` fragments, exactly as docs/model.md §1, and of their
 //! texture coordinates and normals with the same barycentric weights ([`look`]).
 
 pub mod look;
@@ -12,7 +12,7 @@ use crate::mesh::Mesh;
 
 pub use look::{Look, MaterialRun, subdivide_look};
 
-/// The weights `(a/n, b/n, (n−a−b)/n)` of the lattice point `P(a, b)` of SPEC §1.
+/// The weights `(a/n, b/n, (n−a−b)/n)` of the lattice point `P(a, b)` of docs/model.md §1.
 pub fn lattice_weights(n: u32, a: u32, b: u32) -> [f32; 3] {
     let nf = n as f32;
     [a as f32 / nf, b as f32 / nf, (n - a - b) as f32 / nf]

@@ -1,6 +1,6 @@
 //! Synthetic scenes: for benchmarks, `n` small fragments scattered in the unit ball and
 //! `b` bombs that are active (and reach everywhere) for the whole run, so every
-//! fragment-step does the full work; and the one-fragment scenes of SPEC §3's oracles,
+//! fragment-step does the full work; and the one-fragment scenes of docs/model.md §3's oracles,
 //! shared by the CPU and GPU oracle tests.
 
 use glam::Vec3;
@@ -70,7 +70,7 @@ pub fn bench_rigid_physics() -> Physics {
     }
 }
 
-/// The small equilateral fragment of the SPEC §3 oracles: centred at `(d, 0, 0)`,
+/// The small equilateral fragment of the docs/model.md §3 oracles: centred at `(d, 0, 0)`,
 /// perpendicular to the x axis, circumradius 1e-4.
 pub fn oracle_fragment(d: f32) -> [Vec3; 3] {
     let r = 1e-4f32;

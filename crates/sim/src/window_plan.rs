@@ -10,7 +10,7 @@ use crate::bomb::Bomb;
 use crate::lanes::{LaneVec3, Lanes};
 use crate::reach_grid::{CULL_MIN_BOMBS, NearScratch, ReachGrid};
 
-/// One of the three times at which an RK4 step evaluates the acceleration (SPEC §3):
+/// One of the three times at which an RK4 step evaluates the acceleration (docs/model.md §3):
 /// stage 1 at `t`, stages 2 and 3 at `t + h/2`, stage 4 at `t + h`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -29,7 +29,7 @@ pub struct StageTimes {
     pub t0: f32,
     /// `t + h/2`.
     pub t_half: f32,
-    /// `t + h`, computed as `(s + 1)·h` (SPEC §3: time is a product, not a sum).
+    /// `t + h`, computed as `(s + 1)·h` (docs/model.md §3: time is a product, not a sum).
     pub t1: f32,
     /// The step `h`.
     pub h: f32,

@@ -1,9 +1,9 @@
-//! The shipped rigid-debris scene (`assets/scenes/debris.toml`, SPEC §5): it uses every
+//! The shipped rigid-debris scene (`assets/scenes/debris.toml`, docs/model.md §5): it uses every
 //! extension, no vertex ever ends a step below the ground, and within its 5 s every
 //! fragment lands and the debris settles.
 //!
-//! "Settles" is SPEC §5.5's check: kinetic energy below 1e-6 of its peak within the 5 s.
-//! It needs the resting contact of ARCHITECTURE.md; with SPEC §5.5's formulas alone the
+//! "Settles" is docs/model.md §5.5's check: kinetic energy below 1e-6 of its peak within the 5 s.
+//! It needs the resting contact of ARCHITECTURE.md; with docs/model.md §5.5's formulas alone the
 //! fragments rock on alternating vertices near 3e-4 of the peak for ever.
 #![allow(clippy::unwrap_used, missing_docs)]
 

@@ -1,4 +1,4 @@
-//! Mesh loaders (SPEC §1): OBJ through `tobj`, glTF/GLB through `gltf`, validation and
+//! Mesh loaders (docs/model.md §1): OBJ through `tobj`, glTF/GLB through `gltf`, validation and
 //! normalisation, against hand-made fixtures in `tests/fixtures/`.
 #![allow(clippy::unwrap_used)]
 

@@ -1,5 +1,5 @@
 //! The source's look through loading and subdivision: texture coordinates and normals of
-//! each fragment corner come from the same barycentric weights as its position (SPEC §1),
+//! each fragment corner come from the same barycentric weights as its position (docs/model.md §1),
 //! materials follow their triangles, and a missing texture is a warning that names it.
 #![allow(clippy::unwrap_used, missing_docs)]
 

@@ -1,4 +1,4 @@
-//! Paper mode stays bit for bit what it was before the SPEC §5 extensions existed: the
+//! Paper mode stays bit for bit what it was before the docs/model.md §5 extensions existed: the
 //! shipped paper-mode scenes, run on the CPU reference, hash to the values recorded from
 //! the code before rigid fragments were added (main at 707b05f, 2026-12-18, whose §2–4 step
 //! code is fd30c7e's). If a change alters these on purpose, say why in its commit.

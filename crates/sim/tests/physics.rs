@@ -1,4 +1,4 @@
-//! SPEC §2–4 oracles and properties of the CPU reference.
+//! docs/model.md §2–4 oracles and properties of the CPU reference.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 mod common;

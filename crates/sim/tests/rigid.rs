@@ -1,4 +1,4 @@
-//! SPEC §5's exact checks on the CPU engine: conserved angular momentum about a lone
+//! docs/model.md §5's exact checks on the CPU engine: conserved angular momentum about a lone
 //! bomb, the symmetric fade oracle, zero torque, gravity alone, the ground's bounce,
 //! no vertex below the ground, debris at rest, and paper mode unchanged.
 #![allow(clippy::unwrap_used, missing_docs)]

@@ -1,4 +1,4 @@
-//! Scene parsing and SPEC §6 validation.
+//! Scene parsing and docs/model.md §6 validation.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::path::Path;
@@ -176,7 +176,7 @@ fn memory_limit_says_how_much_is_needed() {
     assert!(e.contains("512 MiB"), "{e}");
 }
 
-/// The rigid-fragment tables of SPEC §5 with every key set.
+/// The rigid-fragment tables of docs/model.md §5 with every key set.
 const RIGID: &str = r#"
 [physics]
 rotation = true
@@ -212,7 +212,7 @@ fn physics_and_ground_tables_parse_into_physics_and_round_trip() {
     );
 }
 
-/// Each bad §5 value of SPEC §6: (line of [`RIGID`], its replacement, what the error
+/// Each bad §5 value of docs/model.md §6: (line of [`RIGID`], its replacement, what the error
 /// must name).
 pub const BAD_RIGID: &[(&str, &str, &str)] = &[
     (

@@ -1,4 +1,4 @@
-//! SPEC §1 subdivision properties.
+//! docs/model.md §1 subdivision properties.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_sim::Mesh;

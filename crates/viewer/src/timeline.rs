@@ -167,7 +167,7 @@ impl Timeline {
         Ok(self.frame)
     }
 
-    /// New SPEC §5 extensions. They act from time 0 and change what a keyframe holds
+    /// New docs/model.md §5 extensions. They act from time 0 and change what a keyframe holds
     /// (spin only with rotation), so every keyframe goes and the working simulation
     /// goes back to frame 0. Returns the frame it went back to.
     pub fn set_physics(&mut self, physics: Physics) -> Result<u64, String> {

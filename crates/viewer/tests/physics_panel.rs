@@ -1,4 +1,4 @@
-//! The Physics panel (SPEC §5) driven through its widgets with `egui_kittest`: its
+//! The Physics panel (docs/model.md §5) driven through its widgets with `egui_kittest`: its
 //! edits land in the scene's `[physics]` and `[ground]` tables (and in a saved file),
 //! and the timeline re-simulates from time 0 with them, bit for bit a fresh run.
 //!

@@ -4,9 +4,9 @@
 //!
 //! One node and one mesh per fragment, under one root node `explosion`. A fragment's
 //! triangle is stored once, in its rest frame relative to its rest centroid
-//! (`ρ_ij = r_ij − m_i`, SPEC §5), so the node's translation is the centroid
+//! (`ρ_ij = r_ij − m_i`, docs/model.md §5), so the node's translation is the centroid
 //! `c_i = m_i + x_i` and its rotation `q̂_i`: the node puts the corners at
-//! `c_i + R(q̂_i)·ρ_ij`, SPEC §5.1's current vertices.
+//! `c_i + R(q̂_i)·ρ_ij`, docs/model.md §5.1's current vertices.
 
 use std::collections::BTreeMap;
 

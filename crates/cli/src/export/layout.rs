@@ -27,7 +27,7 @@ pub struct Shape {
     pub fragments: u64,
     /// Frames sampled (key times).
     pub frames: u64,
-    /// A rotation channel per fragment (SPEC §5.3 rotation on).
+    /// A rotation channel per fragment (docs/model.md §5.3 rotation on).
     pub rotation: bool,
     /// Per-corner attributes besides the position.
     pub corners: CornerKinds,

@@ -1,4 +1,4 @@
-//! A chunk's buffers and bind groups for the rigid extensions (SPEC §5): the spin
+//! A chunk's buffers and bind groups for the rigid extensions (docs/model.md §5): the spin
 //! blocks (with rotation), the body blocks (with rotation or mass ∝ area) and the bind
 //! groups of `rigid_step`, `rigid_window`, `ground_contact` and the rotated contact
 //! kernels, and of `rigid_step_culled` (made with the reach grid, `culled_bind`).

@@ -1,4 +1,4 @@
-//! The pipelines of the rigid extensions (SPEC §5): `rigid_step`, `rigid_window`,
+//! The pipelines of the rigid extensions (docs/model.md §5): `rigid_step`, `rigid_window`,
 //! `ground_contact`, with rotation the contact kernels on the rotated triangle, and
 //! `rigid_step_culled` for culled ball steps (issue 12). One set per rotation switch,
 //! compiled the first time a simulation needs it.

@@ -50,7 +50,7 @@ fn hittable(frags: &Fragments) -> u64 {
     frags.hit.iter().map(|h| u64::from(h.count_zeros())).sum()
 }
 
-/// Device memory per fragment, in bytes (SPEC §6's limit is about the CPU's
+/// Device memory per fragment, in bytes (docs/model.md §6's limit is about the CPU's
 /// [`exploder_sim::fragments::bytes_per_fragment`]; this is what the GPU holds): rest
 /// blocks 36, state 24, the hit flags and contact masks (one u32 per block each) 1;
 /// with a ball, one spawned-bomb slot per fragment (36) and, without rotation, the

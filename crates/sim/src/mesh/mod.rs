@@ -1,4 +1,4 @@
-//! Triangle meshes: loading (OBJ, glTF/GLB), validation and normalisation (SPEC §1).
+//! Triangle meshes: loading (OBJ, glTF/GLB), validation and normalisation (docs/model.md §1).
 
 pub(crate) mod files;
 mod gltf_loader;
@@ -143,7 +143,7 @@ impl Mesh {
         parsed.validated(path)
     }
 
-    /// Checks indices and positions (SPEC §1) and drops zero-area triangles.
+    /// Checks indices and positions (docs/model.md §1) and drops zero-area triangles.
     pub fn validated(mut self, path: &Path, objects: usize) -> Result<(Mesh, LoadReport)> {
         let n = self.positions.len();
         if let Some((i, p)) = self

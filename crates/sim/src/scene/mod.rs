@@ -37,10 +37,10 @@ pub struct Scene {
     /// The optional ball (`[ball]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ball: Option<BallSpec>,
-    /// Rigid-fragment physics (`[physics]`, SPEC §5); paper mode when absent.
+    /// Rigid-fragment physics (`[physics]`, docs/model.md §5); paper mode when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub physics: Option<PhysicsSpec>,
-    /// The ground plane (`[ground]`, SPEC §5.5); present = on.
+    /// The ground plane (`[ground]`, docs/model.md §5.5); present = on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground: Option<GroundSpec>,
     /// Camera for rendering and the viewer; framed on the mesh when absent.
@@ -78,7 +78,7 @@ pub struct SimulationSpec {
     /// Length of the animation in seconds.
     #[serde(default = "default_duration")]
     pub duration: f32,
-    /// Largest memory the fragments may take (SPEC §6), in MiB.
+    /// Largest memory the fragments may take (docs/model.md §6), in MiB.
     #[serde(default = "default_memory_limit")]
     pub memory_limit_mib: u64,
 }
@@ -189,7 +189,7 @@ impl Default for BallSpec {
     }
 }
 
-/// `[physics]` (SPEC §5): every key optional, the defaults are paper mode.
+/// `[physics]` (docs/model.md §5): every key optional, the defaults are paper mode.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhysicsSpec {
@@ -221,7 +221,7 @@ pub enum MassSpec {
     Area,
 }
 
-/// `[ground]` (SPEC §5.5): the plane `y = height`.
+/// `[ground]` (docs/model.md §5.5): the plane `y = height`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroundSpec {

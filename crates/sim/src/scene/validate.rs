@@ -1,4 +1,4 @@
-//! The numbers a scene must reject (SPEC §6), each named by its key.
+//! The numbers a scene must reject (docs/model.md §6), each named by its key.
 
 use std::path::Path;
 
@@ -83,7 +83,7 @@ impl Check<'_> {
 }
 
 impl Scene {
-    /// Checks every value against SPEC §6; the error names the key, e.g.
+    /// Checks every value against docs/model.md §6; the error names the key, e.g.
     /// `bomb[1].duration` (bombs counted from 0, in file order).
     pub fn validate(&self, path: &Path) -> Result<()> {
         let ck = Check { path };

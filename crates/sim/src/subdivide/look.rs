@@ -1,5 +1,5 @@
 //! The source's look per fragment corner: texture coordinates and normals subdivided with
-//! the same lattice weights as the positions (SPEC §1), and which material each fragment
+//! the same lattice weights as the positions (docs/model.md §1), and which material each fragment
 //! has. Built once on the host, next to the fragments; the simulation never reads it
 //! (the renderer and exporters do).
 

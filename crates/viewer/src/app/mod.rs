@@ -100,7 +100,7 @@ pub struct ExploderApp {
     shown: (u64, u64, u64),
     /// Bombs the ball has spawned up to the state drawn.
     spawned: Vec<exploder_sim::Bomb>,
-    /// The Physics section comes right after Bombs, open (the opened scene uses SPEC
+    /// The Physics section comes right after Bombs, open (the opened scene uses docs/model.md
     /// §5), or last and folded (paper scenes: the sections users need most stay in
     /// view). Set when a scene is opened, so the section never jumps while edited.
     physics_first: bool,
@@ -379,7 +379,7 @@ impl ExploderApp {
         }
     }
 
-    /// "Physics" (SPEC §5): open when the scene uses it.
+    /// "Physics" (docs/model.md §5): open when the scene uses it.
     fn physics_section(&mut self, ui: &mut egui::Ui) {
         egui::CollapsingHeader::new("Physics")
             .default_open(self.physics_first)

@@ -33,7 +33,7 @@ pub struct Applied {
     pub simulation: SimulationSpec,
     /// Bombs and ball as simulated.
     pub dynamics: (Vec<Bomb>, Option<Ball>),
-    /// The SPEC §5 extensions as simulated.
+    /// The docs/model.md §5 extensions as simulated.
     pub physics: Physics,
     /// The mesh's look (texture coordinates, normals, materials), when it has one.
     pub look: Option<LookRef>,

@@ -1,4 +1,4 @@
-//! "Physics": the rigid-fragment extensions of SPEC §5 (rotation from torque, mass ∝
+//! "Physics": the rigid-fragment extensions of docs/model.md §5 (rotation from torque, mass ∝
 //! area, gravity, drag, the ground plane). Edits go to the scene's `[physics]` and
 //! `[ground]` tables through [`Scene::set_physics`], so saving writes them; the app
 //! re-simulates from time 0, since every one of them acts from the start.
