@@ -51,6 +51,25 @@ fn simulate_json_has_the_documented_keys_and_values() {
     assert!(v["wall_seconds"].as_f64().unwrap() > 0.0);
     assert!(v["fragment_steps_per_second"].as_f64().unwrap() > 0.0);
     assert_eq!(v["engine"], "cpu");
+    assert_eq!(v["capped_spin_steps"], 0, "paper mode has no spin to cap");
+}
+
+/// The shipped debris scene spins slivers past the default cap of 50 rad/s while the
+/// bombs push: `capped_spin_steps` says how often the cap shaped it.
+#[test]
+fn simulate_json_counts_the_capped_spin_steps() {
+    let v = json(&[
+        "simulate",
+        "assets/scenes/debris.toml",
+        "--until",
+        "0.6",
+        "--engine",
+        "cpu",
+        "--json",
+    ]);
+    let capped = v["capped_spin_steps"].as_u64().unwrap();
+    assert!(capped > 100, "{v}");
+    assert!(capped < 3674 * 144, "{v}");
 }
 
 #[test]
@@ -369,6 +388,8 @@ fn bench_scene_json_has_the_documented_keys() {
     let nonzero = v["bombs_nonzero_per_fragment_step"].as_f64().unwrap();
     assert!(summed >= nonzero && nonzero > 0.0, "{v}");
     assert_eq!(v["gpu_grid_fallback_steps"], 0, "{v}");
+    assert_eq!(v["capped_spin_steps"], 0, "{v}");
+    assert_eq!(v["gpu_capped_spin_steps"], 0, "{v}");
 }
 
 /// A scene with a valid mesh line and `tables` (the §5 tables, one value bad).
@@ -377,7 +398,7 @@ fn rigid_scene(tables: &str) -> String {
 }
 
 const RIGID_TABLES: &str = "[physics]\nrotation = true\nmass = \"area\"\n\
-    gravity = [0.0, -9.81, 0.0]\ndrag = 0.1\nangular_drag = 0.2\n\
+    gravity = [0.0, -9.81, 0.0]\ndrag = 0.1\nangular_drag = 0.2\nmax_angular_speed = 30.0\n\
     [ground]\nheight = -1.0\nrestitution = 0.3\nfriction = 0.5\n";
 
 #[test]
@@ -414,6 +435,16 @@ fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
             "mass = \"area\"",
             "mass = \"heavy\"",
             "expected `uniform` or `area`",
+        ),
+        (
+            "max_angular_speed = 30.0",
+            "max_angular_speed = 0.0",
+            "physics.max_angular_speed",
+        ),
+        (
+            "max_angular_speed = 30.0",
+            "max_angular_speed = nan",
+            "physics.max_angular_speed",
         ),
         ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
         ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
@@ -455,11 +486,18 @@ fn info_shows_physics_ground_and_memory_per_fragment() {
         "{out}"
     );
     assert!(
-        out.contains("memory       116.1 bytes per fragment"),
+        out.contains(
+            "spin cap     30.0 rad/s (max_angular_speed 30 rad/s; a quarter turn per step 188.5 rad/s)"
+        ),
+        "{out}"
+    );
+    // The spin block's eighth row, the cap count, is 4 bytes per rotating fragment.
+    assert!(
+        out.contains("memory       120.1 bytes per fragment"),
         "{out}"
     );
     assert!(
-        out.contains("gpu memory   117.0 bytes per fragment"),
+        out.contains("gpu memory   121.0 bytes per fragment"),
         "{out}"
     );
     let o = exploder(&["info", "assets/scenes/two_bombs.toml"]);

@@ -225,6 +225,7 @@ fn rigid_ball_scene_culled_equals_unculled() {
             restitution: 0.3,
             friction: 0.5,
         }),
+        ..Physics::default()
     };
     let sliding = Physics {
         rotation: false,

@@ -155,6 +155,7 @@ fn gpu_and_cpu_rigid_frames_are_the_same_picture() {
         gravity: [0.0, -0.5, 0.0],
         drag: 0.1,
         angular_drag: 0.1,
+        ..PhysicsSpec::default()
     };
     let (loaded, sim, bounds) = scene(Some(rigid), None);
     let steps = loaded.scene.steps_until(1.2);

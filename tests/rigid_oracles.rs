@@ -16,9 +16,11 @@ use exploder_tests::gpu::{GpuLock, bounding_radius, gpu, with_state};
 use exploder_tests::random_scene::random_scene;
 use glam::{DVec3, Vec3};
 
+/// Rotation with no cap but a quarter turn per step, as docs/model.md §5.6 runs §5.3's checks.
 fn rotation_only() -> Physics {
     Physics {
         rotation: true,
+        max_angular_speed: f32::INFINITY,
         ..Physics::default()
     }
 }

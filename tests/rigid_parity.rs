@@ -9,10 +9,7 @@
 use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::{Ground, Mass, Physics};
-use exploder_tests::gpu::{
-    bounding_radius, check_parity_with, compare, gpu, in_ci, vertex_error, wide_lavapipe,
-    with_state,
-};
+use exploder_tests::gpu::{check_parity_with, gpu, ground_parity, in_ci, wide_lavapipe};
 use exploder_tests::random_scene::random_scene;
 
 const REL_TOL: f32 = 1e-4;
@@ -26,6 +23,7 @@ fn rigid() -> Physics {
         drag: 0.3,
         angular_drag: 0.5,
         ground: None,
+        ..Physics::default()
     }
 }
 
@@ -91,40 +89,19 @@ fn rigid_random_scenes_match_cpu() {
     scenes_match("rigid", 0..24, rigid(), 20);
 }
 
-/// Fragments that spin and land do not keep parity to the vertex: a fast-spinning
-/// sliver (large `J⁻¹`) turns a rounding difference in `ℓ` into one in `q`, and each
-/// bounce turns that (through `W = R J⁻¹ Rᵀ` and which vertices are below) into one in
-/// `u`. So with rotation and a ground, all but 1 % of the fragments (5 % of any one
-/// scene) must agree to 1e-4 × radius after 1 s, and the hit flags and spawned bombs
-/// exactly.
+/// Fragments that spin and land do not keep parity to the vertex ([`ground_parity`]):
+/// all but 1 % of the fragments (5 % of any one scene) must agree to 1e-4 × radius
+/// after 1 s, and the hit flags and spawned bombs exactly.
 #[test]
 fn rigid_random_scenes_on_a_ground_match_cpu() {
     let Some(ctx) = gpu() else { return };
     let (mut off, mut total, mut spawned) = (0usize, 0usize, 0usize);
     for seed in 100..124u64 {
         let (sim, steps) = random_scene(seed);
-        let sim = sim.with_physics(rigid_ground());
-        let tol = REL_TOL * bounding_radius(&sim.fragments);
-        let mut g = GpuSimulation::new(&ctx, &sim).unwrap();
-        let mut cpu = sim.clone();
-        g.run_steps(steps).unwrap();
-        cpu.run_steps(steps);
-        let (state, bombs) = g.download().unwrap();
-        let view = with_state(&sim.fragments, &state, &g.download_spin().unwrap());
-        let hit = g.download_hit().unwrap();
-        assert!(
-            compare(&cpu, &state, &hit, &bombs, f32::INFINITY).is_none(),
-            "seed {seed}: hit flags or spawned bombs differ"
-        );
-        let n = sim.fragments.len();
-        let bad = (0..n)
-            .filter(|&i| {
-                let e = vertex_error(&cpu.fragments, &view, i);
-                e.is_nan() || e > tol
-            })
-            .count();
-        assert!(bad * 20 <= n, "seed {seed}: {bad} of {n} fragments off");
-        (off, total, spawned) = (off + bad, total + n, spawned + bombs.len());
+        let run = ground_parity(&ctx, seed, &sim.with_physics(rigid_ground()), steps);
+        off += run.off;
+        total += run.view.len();
+        spawned += run.cpu.spawned_bombs().len();
     }
     eprintln!(
         "rigid-ground: {off} of {total} fragments beyond 1e-4 × radius; {spawned} bombs spawned"

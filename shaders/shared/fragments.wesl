@@ -2,14 +2,15 @@
 // Keep in sync with `exploder_sim::fragments::{RestBlock, StateBlock, SpinBlock,
 // BodyBlock}`: fragment i is lane i % LANES of block i / LANES; a rest block is 9 rows
 // of LANES f32 (row 3j + c is component c of rest vertex j), a state block 3 rows of x
-// then 3 rows of u. With the rigid extensions (docs/model.md §5): a spin block is 7 rows, q's
-// x, y, z, w then ℓ's x, y, z (rotation only); a body block 7 rows, s then J⁻¹'s xx,
-// yy, zz, xy, xz, yz (rotation or mass ∝ area).
+// then 3 rows of u. With the rigid extensions (docs/model.md §5): a spin block is 8 rows, q's
+// x, y, z, w, ℓ's x, y, z, then how often the angular speed cap scaled ℓ (an f32
+// count, docs/model.md §5.6; rotation only); a body block 7 rows, s then J⁻¹'s xx, yy, zz, xy,
+// xz, yz (rotation or mass ∝ area).
 
 const LANES: u32 = 8u;
 const REST_FLOATS: u32 = 72u;
 const STATE_FLOATS: u32 = 48u;
-const SPIN_FLOATS: u32 = 56u;
+const SPIN_FLOATS: u32 = 64u;
 const BODY_FLOATS: u32 = 56u;
 
 // Compute kernels bind the chunk in group 0; the render pipeline binds it read only in
@@ -118,10 +119,11 @@ fn store_lane_rows(i: u32, st: Stepped) {
 @if(!render) @group(0) @binding(9) var<storage, read_write> spin: array<f32>;
 @if(!render) @group(0) @binding(10) var<storage, read> body: array<f32>;
 
-// Orientation `q` (x, y, z, w) and angular momentum `ℓ` of fragment lane `i`.
+// Orientation `q` (x, y, z, w), angular momentum `ℓ` and cap count of fragment lane `i`.
 struct Spin {
     q: vec4<f32>,
     l: vec3<f32>,
+    capped: f32,
 }
 
 @if(!render)
@@ -130,6 +132,7 @@ fn load_spin(i: u32) -> Spin {
     return Spin(
         vec4<f32>(spin[base], spin[base + LANES], spin[base + 2u * LANES], spin[base + 3u * LANES]),
         vec3<f32>(spin[base + 4u * LANES], spin[base + 5u * LANES], spin[base + 6u * LANES]),
+        spin[base + 7u * LANES],
     );
 }
 
@@ -143,6 +146,7 @@ fn store_spin(i: u32, sp: Spin) {
     spin[base + 4u * LANES] = sp.l.x;
     spin[base + 5u * LANES] = sp.l.y;
     spin[base + 6u * LANES] = sp.l.z;
+    spin[base + 7u * LANES] = sp.capped;
 }
 
 // The constants of fragment lane `i`: `s`, then J⁻¹ as (xx, yy, zz) and (xy, xz, yz).

@@ -5,7 +5,7 @@
 // crates/sim/src/ground_contact.rs.
 
 import package::shared::physics::PhysicsParams;
-import package::shared::pose::{Rot, pose_of, pose_vertices, world_inverse};
+import package::shared::pose::{Rot, cap_spin, pose_of, pose_vertices, world_inverse};
 import package::shared::rigid::{Body, Rigid};
 import package::shared::vec3::{cross3, dot3};
 
@@ -105,7 +105,7 @@ fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
         held = stick <= limit;
     }
     out.u = y.u + delta;
-    out.l = add_spin(y.l, r, delta);
+    out = add_spin(pl, b, out, r, delta, ph.spin_cap);
     if (!bounces && held && rests(pl, b, out, bounce, touch)) {
         out.u = vec3<f32>(0.0);
         out.l = vec3<f32>(0.0);
@@ -128,13 +128,17 @@ fn slow(u: vec3<f32>, omega: vec3<f32>, r: vec3<f32>, bounce: f32) -> bool {
     return sqrt(dot3(v, v)) <= bounce;
 }
 
-// `ℓ + r × Δ` with rotation; `ℓ` unchanged without.
+// `ℓ + r × Δ` with rotation, capped (docs/model.md §5.6) and counted; `y` unchanged without.
 @if(rotation)
-fn add_spin(l: vec3<f32>, r: vec3<f32>, delta: vec3<f32>) -> vec3<f32> {
-    return l + cross3(r, delta);
+fn add_spin(pl: Placed, b: Body, y: Rigid, r: vec3<f32>, delta: vec3<f32>, cap: f32) -> Rigid {
+    let c = cap_spin(pl.rot, b.k.jd, b.k.jo, y.l + cross3(r, delta), cap);
+    var out = y;
+    out.l = c.xyz;
+    out.capped = y.capped + select(0.0, 1.0, c.w < 1.0);
+    return out;
 }
 
 @if(!rotation)
-fn add_spin(l: vec3<f32>, r: vec3<f32>, delta: vec3<f32>) -> vec3<f32> {
-    return l;
+fn add_spin(pl: Placed, b: Body, y: Rigid, r: vec3<f32>, delta: vec3<f32>, cap: f32) -> Rigid {
+    return y;
 }

@@ -17,6 +17,8 @@ struct PhysicsParams {
     // 1 where `rigid_window` applies the ground contact after each of its steps (host
     // plans: the ball is off); 0 where the `ground_contact` pass follows (GPU plans).
     window_ground: u32,
+    // `ω_cap = min(ω_max, (π/4)/h)` (docs/model.md §5.6), from the host.
+    spin_cap: f32,
 }
 
 @group(0) @binding(11) var<uniform> physics: PhysicsParams;

@@ -56,6 +56,20 @@ fn world_inverse(r: Rot, jd: vec3<f32>, jo: vec3<f32>, v: vec3<f32>) -> vec3<f32
     return rot_mul(r, jb);
 }
 
+// The angular speed cap of docs/model.md §5.6: `ℓ·f` (xyz) and `f = min(cap / max(|W ℓ|, cap), 1)`
+// (w), `f < 1` where it capped. `max` keeps the division away from 0 (at rest); `f = 1`
+// wherever `|ω| ≤ cap`. GPU twin of `cap_spin` (crates/sim/src/rigid_step.rs).
+fn cap_spin(r: Rot, jd: vec3<f32>, jo: vec3<f32>, l: vec3<f32>, cap: f32) -> vec4<f32> {
+    let f = cap_factor(world_inverse(r, jd, jo, l), cap);
+    return vec4<f32>(l * f, f);
+}
+
+// `min(cap / max(|ω|, cap), 1)`: `cap/|ω|` above the cap, exactly 1 at or below it. Twin
+// of `cap_factor`.
+fn cap_factor(omega: vec3<f32>, cap: f32) -> f32 {
+    return min(cap / max(sqrt(dot3(omega, omega)), cap), 1.0);
+}
+
 // The rest centroid `m = ((r0 + r1) + r2)·(1/3)`.
 fn rest_centroid(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
     return ((r0 + r1) + r2) * THIRD;

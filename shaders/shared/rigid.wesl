@@ -6,16 +6,18 @@
 
 import package::shared::forces::{ONE_THIRD, Stage, vertex_sums};
 import package::shared::fragments::{BodyConsts, Lane, Spin, load_spin, store_spin, store_state};
-import package::shared::pose::{Pose, Vertices, pose_of, pose_vertices, rest_centroid, unit_quat, world_inverse};
+import package::shared::pose::{Pose, Vertices, cap_factor, cap_spin, pose_of, pose_vertices, rest_centroid, rotation, unit_quat, world_inverse};
 import package::shared::vec3::{cross3, dot3};
 
 // The state of a rigid fragment, or its derivative. Without rotation `q` and `l` stay
-// at their start values.
+// at their start values. `capped` counts the cap's applications (docs/model.md §5.6); it is
+// carried, not integrated: derivatives have 0 there.
 struct Rigid {
     x: vec3<f32>,
     u: vec3<f32>,
     q: vec4<f32>,
     l: vec3<f32>,
+    capped: f32,
 }
 
 // What the derivative reads of a fragment: rest vertices, rest centroid `m`, body
@@ -36,11 +38,13 @@ fn body_of(f: Lane, k: BodyConsts) -> Body {
     return Body(f.r0, f.r1, f.r2, m, f.r0 - m, f.r1 - m, f.r2 - m, k);
 }
 
-// The forces on the fragment as a whole (docs/model.md §5.4).
+// The forces on the fragment as a whole (docs/model.md §5.4), and the angular speed cap of
+// every step's end (docs/model.md §5.6), all read from uniforms before any branch.
 struct Whole {
     g: vec3<f32>,
     kd: f32,
     ka: f32,
+    cap: f32,
 }
 
 // `((G0 + G1) + G2)·(1/3)`.
@@ -65,16 +69,18 @@ fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
     let g = vertex_sums(st, v.p0, v.p1, v.p2);
     let torque = mean3(cross3(p.d0, g.g0), cross3(p.d1, g.g1), cross3(p.d2, g.g2));
     let l_rate = torque * b.k.s - y.l * w.ka;
-    let omega = world_inverse(p.rot, b.k.jd, b.k.jo, y.l);
+    // Every stage's turn is bounded by the cap too (docs/model.md §5.6).
+    let w_raw = world_inverse(p.rot, b.k.jd, b.k.jo, y.l);
+    let omega = w_raw * cap_factor(w_raw, w.cap);
     let qv = p.qhat.xyz;
     let dq = (omega * p.qhat.w + cross3(omega, qv)) * 0.5;
-    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(dq, dot3(omega, qv) * -0.5), l_rate);
+    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(dq, dot3(omega, qv) * -0.5), l_rate, 0.0);
 }
 
 @if(!rotation)
 fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
     let g = vertex_sums(st, b.r0 + y.x, b.r1 + y.x, b.r2 + y.x);
-    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(0.0), vec3<f32>(0.0));
+    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(0.0), vec3<f32>(0.0), 0.0);
 }
 
 // Rotation off, the pose is not used: the vertices are `r_j + x`.
@@ -104,25 +110,28 @@ fn place(b: Body, y: Rigid) -> Placement {
 
 // `y + k·h` on every number.
 fn rigid_axpy(y: Rigid, k: Rigid, h: f32) -> Rigid {
-    return Rigid(y.x + k.x * h, y.u + k.u * h, y.q + k.q * h, y.l + k.l * h);
+    return Rigid(y.x + k.x * h, y.u + k.u * h, y.q + k.q * h, y.l + k.l * h, y.capped);
 }
 
-// `y + (k1 + 2k2 + 2k3 + k4)·h6`, then (with rotation) `q ← q̂`.
-fn rigid_finish(y: Rigid, k1: Rigid, k2: Rigid, k3: Rigid, k4: Rigid, h6: f32) -> Rigid {
+// `y + (k1 + 2k2 + 2k3 + k4)·h6`, then (with rotation) `q ← q̂` and the cap on `ℓ`.
+fn rigid_finish(b: Body, w: Whole, y: Rigid, k1: Rigid, k2: Rigid, k3: Rigid, k4: Rigid, h6: f32) -> Rigid {
     let x = y.x + (k1.x + k2.x * 2.0 + k3.x * 2.0 + k4.x) * h6;
     let u = y.u + (k1.u + k2.u * 2.0 + k3.u * 2.0 + k4.u) * h6;
     let q = y.q + (k1.q + k2.q * 2.0 + k3.q * 2.0 + k4.q) * h6;
     let l = y.l + (k1.l + k2.l * 2.0 + k3.l * 2.0 + k4.l) * h6;
-    return rigid_normalised(Rigid(x, u, q, l));
+    return rigid_normalised(b, w, Rigid(x, u, q, l, y.capped));
 }
 
+// `q ← q̂`, then `ℓ` capped to `w.cap` with `W` of `R(q̂)` (docs/model.md §5.6).
 @if(rotation)
-fn rigid_normalised(y: Rigid) -> Rigid {
-    return Rigid(y.x, y.u, unit_quat(y.q), y.l);
+fn rigid_normalised(b: Body, w: Whole, y: Rigid) -> Rigid {
+    let q = unit_quat(y.q);
+    let c = cap_spin(rotation(q), b.k.jd, b.k.jo, y.l, w.cap);
+    return Rigid(y.x, y.u, q, c.xyz, y.capped + select(0.0, 1.0, c.w < 1.0));
 }
 
 @if(!rotation)
-fn rigid_normalised(y: Rigid) -> Rigid {
+fn rigid_normalised(b: Body, w: Whole, y: Rigid) -> Rigid {
     return y;
 }
 
@@ -139,26 +148,26 @@ fn rigid_stages_at(b: Body, w: Whole, y: Rigid, p1: Pose, h: f32, hh: f32, h6: f
     let k2 = rigid_rates(sh, b, w, rigid_axpy(y, k1, hh));
     let k3 = rigid_rates(sh, b, w, rigid_axpy(y, k2, hh));
     let k4 = rigid_rates(s1, b, w, rigid_axpy(y, k3, h));
-    return rigid_finish(y, k1, k2, k3, k4, h6);
+    return rigid_finish(b, w, y, k1, k2, k3, k4, h6);
 }
 
 // The state of fragment lane `i` whose rest and translation are `f`.
 @if(rotation)
 fn load_rigid(i: u32, f: Lane) -> Rigid {
     let sp = load_spin(i);
-    return Rigid(f.x, f.u, sp.q, sp.l);
+    return Rigid(f.x, f.u, sp.q, sp.l, sp.capped);
 }
 
 @if(!rotation)
 fn load_rigid(i: u32, f: Lane) -> Rigid {
-    return Rigid(f.x, f.u, vec4<f32>(0.0, 0.0, 0.0, 1.0), vec3<f32>(0.0));
+    return Rigid(f.x, f.u, vec4<f32>(0.0, 0.0, 0.0, 1.0), vec3<f32>(0.0), 0.0);
 }
 
 // Writes the state of fragment lane `i`.
 @if(rotation)
 fn store_rigid(i: u32, y: Rigid) {
     store_state(i, y.x, y.u);
-    store_spin(i, Spin(y.q, y.l));
+    store_spin(i, Spin(y.q, y.l, y.capped));
 }
 
 @if(!rotation)

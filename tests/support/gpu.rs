@@ -329,3 +329,51 @@ pub struct Parity {
     /// Bombs the ball spawned (same on both).
     pub spawned: usize,
 }
+
+/// A run of a scene with rotation and a ground on both engines, compared the way such a
+/// run can be ([`ground_parity`]).
+pub struct GroundRun {
+    /// The CPU engine after the run.
+    pub cpu: Simulation,
+    /// The GPU engine after the run.
+    pub gpu: GpuSimulation,
+    /// The GPU's fragments, read back.
+    pub view: Fragments,
+    /// Fragments whose vertices are farther than 1e-4 × radius from the CPU's.
+    pub off: usize,
+}
+
+/// Runs `sim` for `steps` on the CPU and on `ctx` and compares them as rotation with a
+/// ground allows: a fast-spinning sliver (large `J⁻¹`) turns a rounding difference in
+/// `ℓ` into one in `q`, and each bounce turns that into one in `u`, so fragments are
+/// counted, not required, beyond 1e-4 × radius (at most 5 % of the scene), while the
+/// hit flags and spawned bombs must be the same.
+pub fn ground_parity(ctx: &GpuContext, seed: u64, sim: &Simulation, steps: u64) -> GroundRun {
+    let tol = 1e-4 * bounding_radius(&sim.fragments);
+    let mut gpu = GpuSimulation::new(ctx, sim).expect("upload");
+    let mut cpu = sim.clone();
+    gpu.run_steps(steps).expect("GPU run");
+    cpu.run_steps(steps);
+    let (state, bombs) = gpu.download().expect("download");
+    let spin = gpu.download_spin().expect("download");
+    let view = with_state(&sim.fragments, &state, &spin);
+    let hit = gpu.download_hit().expect("download");
+    assert!(
+        compare(&cpu, &state, &hit, &bombs, f32::INFINITY).is_none(),
+        "seed {seed}: hit flags or spawned bombs differ"
+    );
+    let n = sim.fragments.len();
+    let off = (0..n)
+        .filter(|&i| {
+            let e = vertex_error(&cpu.fragments, &view, i);
+            e.is_nan() || e > tol
+        })
+        .count();
+    assert!(off * 20 <= n, "seed {seed}: {off} of {n} fragments off");
+    GroundRun {
+        cpu,
+        gpu,
+        view,
+        off,
+    }
+}

@@ -58,13 +58,16 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Wall times of the whole runs, per engine, the bombs the last run spawned and the
-/// GPU's ball steps that could not cull (`GpuSimulation::grid_fallback_steps`).
+/// Wall times of the whole runs, per engine, the bombs the last run spawned, the
+/// GPU's ball steps that could not cull (`GpuSimulation::grid_fallback_steps`) and each
+/// engine's count of capped spins (docs/model.md §5.6).
 struct Runs {
     cpu: Vec<f64>,
     gpu: Vec<f64>,
     spawned: usize,
     gpu_fallbacks: Option<u32>,
+    cpu_capped: Option<u64>,
+    gpu_capped: Option<u64>,
 }
 
 /// `repeat` runs of `steps` steps per engine, taking turns (the GPU's pipelines
@@ -86,6 +89,8 @@ fn timed_runs(
         gpu: Vec::new(),
         spawned: 0,
         gpu_fallbacks: None,
+        cpu_capped: None,
+        gpu_capped: None,
     };
     for _ in 0..repeat {
         if !args.gpu_only {
@@ -94,6 +99,7 @@ fn timed_runs(
             cpu.run_steps(steps)?;
             runs.cpu.push(t.elapsed().as_secs_f64());
             runs.spawned = cpu.spawned_bomb_count()?;
+            runs.cpu_capped = Some(cpu.capped_spin_steps()?);
         }
         if let Some(ctx) = ctx {
             let mut gpu = Engine::with_context(Some(ctx.clone()), sim)?;
@@ -102,6 +108,7 @@ fn timed_runs(
             gpu.finish()?;
             runs.gpu.push(t.elapsed().as_secs_f64());
             runs.spawned = gpu.spawned_bomb_count()?;
+            runs.gpu_capped = Some(gpu.capped_spin_steps()?);
             runs.gpu_fallbacks = gpu
                 .gpu()
                 .map(|(_, g)| g.grid_fallback_steps())
@@ -161,6 +168,8 @@ impl Figures<'_> {
             "bombs_summed_per_fragment_step": self.counts.summed_per_fragment_step(),
             "bombs_nonzero_per_fragment_step": self.counts.nonzero_per_fragment_step(),
             "gpu_grid_fallback_steps": self.runs.gpu_fallbacks,
+            "capped_spin_steps": self.runs.cpu_capped.or(self.runs.gpu_capped),
+            "gpu_capped_spin_steps": self.runs.gpu_capped,
         })
     }
 
@@ -199,6 +208,9 @@ impl Figures<'_> {
             self.counts.nonzero_per_fragment_step(),
             if self.cull { "" } else { " (culling off)" }
         );
+        if let Some(n) = self.runs.cpu_capped.or(self.runs.gpu_capped) {
+            outln!("spin cap    {n} fragment-steps capped");
+        }
         print_adapter(self.adapter.as_ref());
     }
 }

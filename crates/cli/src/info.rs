@@ -67,7 +67,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             None => outln!("ball         none"),
         }
         let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
-        print_physics(&s.physics());
+        print_physics(&s.physics(), s.step_size());
         print_memory(s.bytes_per_fragment(), fragments);
         print_gpu_memory(&s.physics(), s.ball.is_some(), fragments);
     } else {
@@ -107,8 +107,8 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
     crate::load_args::print_warnings(report);
 }
 
-/// The §5 extensions of a scene and its ground.
-fn print_physics(p: &Physics) {
+/// The §5 extensions of a scene and its ground; `h` is the step (the spin cap).
+fn print_physics(p: &Physics, h: f32) {
     if p.is_paper() {
         outln!("physics      paper mode");
     } else {
@@ -127,6 +127,14 @@ fn print_physics(p: &Physics) {
             p.drag,
             p.angular_drag
         );
+        if p.rotation {
+            outln!(
+                "spin cap     {:.1} rad/s (max_angular_speed {} rad/s; a quarter turn per step {:.1} rad/s)",
+                p.spin_cap(h),
+                p.max_angular_speed,
+                std::f32::consts::FRAC_PI_4 / h
+            );
+        }
     }
     match &p.ground {
         Some(g) => outln!(

@@ -58,6 +58,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     engine.finish()?;
     let wall = start.elapsed().as_secs_f64();
     let spawned = engine.spawned_bomb_count()?;
+    let capped = engine.capped_spin_steps()?;
     note_grid_fallbacks(&engine)?;
     if let Some(path) = &args.dump_obj {
         dump_obj(&mut engine, path, &args.scene)?;
@@ -78,6 +79,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             "sim_time": sim_time,
             "wall_seconds": wall,
             "fragment_steps_per_second": rate,
+            "capped_spin_steps": capped,
             "engine": engine.name(),
         });
         if let Some(a) = engine.adapter() {
@@ -108,6 +110,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         outln!("sim time    {sim_time:.3} s");
         outln!("wall time   {wall:.3} s");
         outln!("speed       {:.1} M fragment-steps/s", rate / 1e6);
+        if built.simulation.physics().rotation {
+            outln!(
+                "spin cap    {capped} fragment-steps capped at {} rad/s",
+                built
+                    .simulation
+                    .physics()
+                    .spin_cap(built.simulation.step_size())
+            );
+        }
         if let Some(p) = &args.dump_obj {
             outln!("obj         {}", p.display());
         }

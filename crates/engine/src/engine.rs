@@ -163,6 +163,15 @@ impl Engine {
         })
     }
 
+    /// How many times the angular speed cap scaled a fragment's spin so far (docs/model.md §5.6;
+    /// a readback of the spin blocks with the GPU engine).
+    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
+        match &self.gpu {
+            Some((_, g)) => g.capped_spin_steps(),
+            None => Ok(self.cpu.fragments.capped_spin_steps()),
+        }
+    }
+
     /// The bombs spawned by the ball so far (read back from the GPU only when the
     /// scene has a ball).
     pub fn spawned_bombs(&self) -> Result<Vec<Bomb>, GpuError> {

@@ -277,6 +277,10 @@ pub struct PhysicsParams {
     /// 1 where `rigid_window` applies the ground contact after each of its steps (over
     /// host plans, the ball off); 0 where the `ground_contact` pass follows instead.
     pub window_ground: u32,
+    /// `ω_cap` (docs/model.md §5.6, [`Physics::spin_cap`]), computed on the host for both engines.
+    pub spin_cap: f32,
+    /// Pads the uniform to 16 bytes.
+    pub pad: [f32; 3],
 }
 
 impl PhysicsParams {
@@ -294,6 +298,8 @@ impl PhysicsParams {
             restitution: ground.map_or(0.0, |g| g.restitution),
             friction: ground.map_or(0.0, |g| g.friction),
             window_ground: u32::from(window_ground),
+            spin_cap: physics.spin_cap(h),
+            pad: [0.0; 3],
         }
     }
 }
@@ -306,8 +312,8 @@ pub const EXACT_STEPS: u64 = 1 << 24;
 pub const REST_BLOCK_BYTES: u64 = 9 * 8 * 4;
 /// Bytes of one `StateBlock` (6 × 8 f32).
 pub const STATE_BLOCK_BYTES: u64 = 6 * 8 * 4;
-/// Bytes of one `SpinBlock` (7 × 8 f32).
-pub const SPIN_BLOCK_BYTES: u64 = 7 * 8 * 4;
+/// Bytes of one `SpinBlock` (8 × 8 f32).
+pub const SPIN_BLOCK_BYTES: u64 = 8 * 8 * 4;
 /// Bytes of one `BodyBlock` (7 × 8 f32).
 pub const BODY_BLOCK_BYTES: u64 = 7 * 8 * 4;
 /// Bytes of one `Bomb` (9 f32).
@@ -324,7 +330,7 @@ const _: () = {
     assert!(std::mem::offset_of!(CullHeader, mode) == 28);
     assert!(std::mem::offset_of!(CullHeader, capacity) == 52);
     assert!(size_of::<BallParams>() == 64);
-    assert!(size_of::<PhysicsParams>() == 48);
+    assert!(size_of::<PhysicsParams>() == 64);
     assert!(size_of::<exploder_sim::fragments::SpinBlock>() as u64 == SPIN_BLOCK_BYTES);
     assert!(size_of::<exploder_sim::fragments::BodyBlock>() as u64 == BODY_BLOCK_BYTES);
     assert!(size_of::<exploder_sim::Bomb>() as u64 == BOMB_BYTES);

@@ -9,7 +9,7 @@
 //! Memory in paper mode: 9 floats of rest vertices + 6 floats of state + 1 bit of
 //! "hit" flag = 60.125 bytes per fragment (the limit is 64). The rigid extensions of
 //! docs/model.md §5 add per-fragment constants ([`BodyBlock`], 7 floats, with rotation or mass
-//! ∝ area) and the rotational state ([`SpinBlock`], 7 floats, with rotation), only
+//! ∝ area) and the rotational state ([`SpinBlock`], 8 floats, with rotation), only
 //! when a scene turns them on ([`bytes_per_fragment`]).
 //!
 //! The last block is padded with zero-area fragments at the origin. Padding lanes are
@@ -68,8 +68,9 @@ pub struct StateBlock {
 }
 
 /// The rotational state of [`LANES`] fragments (docs/model.md §5.1): the orientation `q` as
-/// rows x, y, z (vector part) and w (scalar part), and the angular momentum per unit
-/// mass `ℓ`. [`SpinBlock::default`] is the identity orientation at rest.
+/// rows x, y, z (vector part) and w (scalar part), the angular momentum per unit
+/// mass `ℓ`, and how often the angular speed cap scaled `ℓ` (docs/model.md §5.6).
+/// [`SpinBlock::default`] is the identity orientation at rest, never capped.
 ///
 /// Uploaded to the GPU as is: keep in sync with the spin layout in `shaders/shared/fragments.wesl`.
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -79,6 +80,9 @@ pub struct SpinBlock {
     pub q: [[f32; LANES]; 4],
     /// Angular momentum per unit mass `ℓ_i` by component.
     pub l: [[f32; LANES]; 3],
+    /// How many times the cap scaled `ℓ_i`: at a step's end or after a ground impulse.
+    /// An f32 so the block stays rows of f32 on both engines; exact up to 2²⁴.
+    pub capped: [f32; LANES],
 }
 
 impl Default for SpinBlock {
@@ -88,6 +92,7 @@ impl Default for SpinBlock {
         Self {
             q,
             l: [[0.0; LANES]; 3],
+            capped: [0.0; LANES],
         }
     }
 }
@@ -253,6 +258,20 @@ impl Fragments {
             }
             None => Vec3::ZERO,
         }
+    }
+
+    /// How many times the angular speed cap scaled `ℓ_i` (docs/model.md §5.6; 0 without
+    /// rotation).
+    pub fn capped_steps(&self, i: usize) -> u64 {
+        self.spin
+            .get(i / LANES)
+            .map_or(0, |s| s.capped[i % LANES] as u64)
+    }
+
+    /// The sum of [`Fragments::capped_steps`] over every fragment: how many times the
+    /// cap shaped the result (`capped_spin_steps` in the CLI's JSON).
+    pub fn capped_spin_steps(&self) -> u64 {
+        (0..self.len).map(|i| self.capped_steps(i)).sum()
     }
 
     /// Sets the rotational state of fragment `i` (tests and GPU readback); ignored

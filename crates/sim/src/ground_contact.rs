@@ -14,7 +14,7 @@ use crate::forces::vertex_mean;
 use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock, SpinBlock, StateBlock};
 use crate::lanes::LaneVec3;
 use crate::physics::{Ground, Physics};
-use crate::rigid_step::{Body, Pose, V3, vec3, world_inverse_inertia};
+use crate::rigid_step::{Body, Pose, V3, cap_spin, v3, vec3, world_inverse_inertia};
 
 /// `|v_t|` at or below which the contact has no tangential velocity (docs/model.md §5.5).
 pub const TANGENT_EPSILON: f32 = 1e-12;
@@ -34,6 +34,8 @@ pub struct GroundStep {
     /// `τ = 2·((2·|g|)·h)·h`: a vertex this close above the plane touches it, and a
     /// fragment whose vertices' heights are this close lies flat (resting contact).
     pub touch: f32,
+    /// `ω_cap` (docs/model.md §5.6): the impulse's new `ℓ` is capped like a step's.
+    pub spin_cap: f32,
 }
 
 impl GroundStep {
@@ -52,6 +54,7 @@ impl GroundStep {
                     friction,
                     bounce_speed,
                     touch: 2.0 * bounce_speed * h,
+                    spin_cap: physics.spin_cap(h),
                 }
             },
         )
@@ -68,9 +71,18 @@ pub struct Turning<'a> {
     pub jinv: &'a [f32; 6],
 }
 
+/// What the ground contact of one fragment did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Touch {
+    /// A vertex was below the plane (it was pushed out).
+    pub below: bool,
+    /// The angular speed cap scaled `ℓ` after the impulse (docs/model.md §5.6).
+    pub capped: bool,
+}
+
 /// docs/model.md §5.5 for one fragment with current vertices `p` and centroid `c`: pushes `x`
-/// out of the ground and applies the contact impulse to `u` (and `ℓ` when `turning`).
-/// Returns whether a vertex was below the plane.
+/// out of the ground and applies the contact impulse to `u` (and `ℓ` when `turning`,
+/// then capped by docs/model.md §5.6 before the resting rule looks at it).
 pub fn ground_fragment(
     gs: &GroundStep,
     p: &[Vec3; 3],
@@ -79,11 +91,12 @@ pub fn ground_fragment(
     x: &mut Vec3,
     u: &mut Vec3,
     l: &mut Vec3,
-) -> bool {
+) -> Touch {
     let below = |q: &Vec3| q.y < gs.height;
     if !p.iter().any(below) {
-        return false;
+        return Touch::default();
     }
+    let mut capped = false;
     let depth = p
         .iter()
         .filter(|q| below(q))
@@ -122,15 +135,20 @@ pub fn ground_fragment(
         };
         let delta = n * jn - t * jt;
         *u += delta;
-        if turning.is_some() {
-            *l += r.cross(delta);
+        if let Some(t) = turning {
+            let (lc, f) = cap_spin(t.rot, t.jinv, v3(*l + r.cross(delta)), gs.spin_cap);
+            *l = vec3(lc);
+            capped = f < 1.0;
         }
         if !bounces && held && rests(gs, p, c, *u, w(*l)) {
             *u = Vec3::ZERO;
             *l = Vec3::ZERO;
         }
     }
-    true
+    Touch {
+        below: true,
+        capped,
+    }
 }
 
 /// The resting rule (beyond docs/model.md §5.5's formulas, see ARCHITECTURE.md): after a contact
@@ -149,8 +167,9 @@ fn rests(gs: &GroundStep, p: &[Vec3; 3], c: Vec3, u: Vec3, omega: Vec3) -> bool 
 }
 
 /// [`ground_fragment`] for lane `lane` of a block, reading and writing the block's
-/// rows; `spin` and `body` with rotation on. The vertices are computed as the SIMD
-/// body computes them (the same generic [`Pose`], or `r_j + x` without rotation).
+/// rows (the cap count too); `spin` and `body` with rotation on. The vertices are
+/// computed as the SIMD body computes them (the same generic [`Pose`], or `r_j + x`
+/// without rotation).
 pub fn ground_lane(
     gs: &GroundStep,
     rest: &RestBlock,
@@ -158,7 +177,7 @@ pub fn ground_lane(
     state: &mut StateBlock,
     spin: Option<&mut SpinBlock>,
     lane: usize,
-) -> bool {
+) -> Touch {
     let r = &rest.r;
     let vertex = |j: usize| LaneVec3([r[3 * j][lane], r[3 * j + 1][lane], r[3 * j + 2][lane]]);
     let rv = [vertex(0), vertex(1), vertex(2)];
@@ -179,6 +198,9 @@ pub fn ground_lane(
             let hit = ground_fragment(gs, &p, vec3(pose.c), Some(turning), &mut x, &mut u, &mut l);
             for k in 0..3 {
                 sp.l[k][lane] = l[k];
+            }
+            if hit.capped {
+                sp.capped[lane] += 1.0;
             }
             hit
         }

@@ -29,6 +29,11 @@ pub trait Real:
     fn splat(v: f32) -> Self;
     /// IEEE square root (lane-wise).
     fn sqrt(self) -> Self;
+    /// `if self < o { self } else { o }` (lane-wise): `o` when either is NaN, as x86's
+    /// `minps` computes it, so every path gives the same bits.
+    fn min(self, o: Self) -> Self;
+    /// `if self > o { self } else { o }` (lane-wise), as x86's `maxps`.
+    fn max(self, o: Self) -> Self;
 }
 
 impl Real for f32 {
@@ -40,6 +45,16 @@ impl Real for f32 {
     #[inline(always)]
     fn sqrt(self) -> f32 {
         f32::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn min(self, o: f32) -> f32 {
+        if self < o { self } else { o }
+    }
+
+    #[inline(always)]
+    fn max(self, o: f32) -> f32 {
+        if self > o { self } else { o }
     }
 }
 
@@ -135,6 +150,32 @@ impl Real for F8 {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
             r[i] = self.0[i].sqrt();
+        }
+        F8(r)
+    }
+
+    #[inline(always)]
+    fn min(self, o: F8) -> F8 {
+        let mut r = [0.0; LANES];
+        for i in 0..LANES {
+            r[i] = if self.0[i] < o.0[i] {
+                self.0[i]
+            } else {
+                o.0[i]
+            };
+        }
+        F8(r)
+    }
+
+    #[inline(always)]
+    fn max(self, o: F8) -> F8 {
+        let mut r = [0.0; LANES];
+        for i in 0..LANES {
+            r[i] = if self.0[i] > o.0[i] {
+                self.0[i]
+            } else {
+                o.0[i]
+            };
         }
         F8(r)
     }

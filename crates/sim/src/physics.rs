@@ -38,8 +38,11 @@ pub struct Ground {
     pub friction: f32,
 }
 
+/// The default `max_angular_speed` in rad/s (docs/model.md §5.6), Unity's and PhysX's default.
+pub const DEFAULT_MAX_ANGULAR_SPEED: f32 = 50.0;
+
 /// The §5 extensions of one simulation. [`Physics::default`] is paper mode.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Physics {
     /// Rotation from torque (§5.3): the state gains `q` and `ℓ`.
     pub rotation: bool,
@@ -53,13 +56,40 @@ pub struct Physics {
     pub angular_drag: f32,
     /// The ground plane, when there is one (§5.5).
     pub ground: Option<Ground>,
+    /// `ω_max` in rad/s (§5.6), `inf` allowed; it acts only with rotation on.
+    pub max_angular_speed: f32,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Self {
+            rotation: false,
+            mass: Mass::Uniform,
+            gravity: [0.0; 3],
+            drag: 0.0,
+            angular_drag: 0.0,
+            ground: None,
+            max_angular_speed: DEFAULT_MAX_ANGULAR_SPEED,
+        }
+    }
 }
 
 impl Physics {
     /// True when every extension is off: the paper's model, computed by the paper-mode
-    /// code paths bit for bit as before §5 existed.
+    /// code paths bit for bit as before §5 existed. The cap (§5.6) acts only on
+    /// rotation, so it does not count.
     pub fn is_paper(&self) -> bool {
-        *self == Physics::default()
+        let uncapped = Physics {
+            max_angular_speed: DEFAULT_MAX_ANGULAR_SPEED,
+            ..*self
+        };
+        uncapped == Physics::default()
+    }
+
+    /// `ω_cap = min(ω_max, (π/4)/h)` for steps of size `h` (docs/model.md §5.6): no fragment
+    /// turns more than π/4 in a step. Computed once in f32 and given to both engines.
+    pub fn spin_cap(&self, h: f32) -> f32 {
+        (std::f32::consts::FRAC_PI_4 / h).min(self.max_angular_speed)
     }
 
     /// Whether fragments carry per-fragment constants ([`BodyBlock`]): with rotation
@@ -253,5 +283,23 @@ mod tests {
         };
         assert!(!p.is_paper());
         assert!(!p.needs_body());
+        let capped = Physics {
+            max_angular_speed: 3.0,
+            ..Physics::default()
+        };
+        assert!(capped.is_paper(), "the cap alone changes nothing");
+    }
+
+    #[test]
+    fn spin_cap_is_the_lower_of_max_and_a_quarter_turn_per_step() {
+        let h = 1.0 / 240.0;
+        let p = Physics::default();
+        assert_eq!(p.spin_cap(h), 50.0);
+        let free = Physics {
+            max_angular_speed: f32::INFINITY,
+            ..p
+        };
+        assert_eq!(free.spin_cap(h), std::f32::consts::FRAC_PI_4 / h);
+        assert!((free.spin_cap(h) - 188.495_56).abs() < 1e-3);
     }
 }

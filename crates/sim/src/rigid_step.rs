@@ -13,8 +13,14 @@
 //! x' = u
 //! u' = (s·(((G0 + G1) + G2)·(1/3)) + g) − k_d·u
 //! ℓ' = s·(((d0×G0 + d1×G1) + d2×G2)·(1/3)) − k_a·ℓ
-//! ω  = R·(J⁻¹·(Rᵀ·ℓ))
+//! ω  = R·(J⁻¹·(Rᵀ·ℓ)),  then ω·min(ω_cap / max(|ω|, ω_cap), 1)
 //! q' = ((q̂.w·ω + ω×q̂.xyz)·½,  (ω·q̂.xyz)·(−½))
+//! ```
+//!
+//! After the step `q ← q̂` and the angular speed cap (docs/model.md §5.6, [`cap_spin`]):
+//!
+//! ```text
+//! ω = R(q)·(J⁻¹·(R(q)ᵀ·ℓ)),  f = min(ω_cap / √(ω·ω), 1),  ℓ ← ℓ·f
 //! ```
 
 use std::ops::{Add, Mul};
@@ -73,8 +79,8 @@ impl<R: Real> Mul<f32> for Rigid<R> {
     }
 }
 
-/// The forces on a fragment as a whole (docs/model.md §5.4): gravity `g`, drag `k_d`, angular
-/// drag `k_a`.
+/// What a rigid step applies to a fragment as a whole: gravity `g`, drag `k_d` and
+/// angular drag `k_a` (docs/model.md §5.4), and the angular speed cap `ω_cap` (§5.6).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WholeForces {
     /// `g`.
@@ -83,14 +89,18 @@ pub struct WholeForces {
     pub drag: f32,
     /// `k_a`.
     pub angular_drag: f32,
+    /// `ω_cap` ([`Physics::spin_cap`]); rotation only.
+    pub spin_cap: f32,
 }
 
-impl From<&Physics> for WholeForces {
-    fn from(p: &Physics) -> Self {
+impl WholeForces {
+    /// The whole-fragment terms of `physics` for steps of size `h`.
+    pub fn of(p: &Physics, h: f32) -> Self {
         Self {
             gravity: p.gravity,
             drag: p.drag,
             angular_drag: p.angular_drag,
+            spin_cap: p.spin_cap(h),
         }
     }
 }
@@ -182,6 +192,24 @@ pub fn world_inverse_inertia<R: Real>(rot: &[V3<R>; 3], jinv: &[R; 6], v: V3<R>)
     mat_vec(rot, jb)
 }
 
+/// The angular speed cap of docs/model.md §5.6 on `ℓ` of a fragment with rotation `rot` and
+/// `J⁻¹` `jinv`: `f = min(cap / max(|W ℓ|, cap), 1)` and `ℓ·f`. Where `|ω| ≤ cap`,
+/// `f = 1` and `ℓ` keeps its bits; `max` keeps the division away from 0 (a fragment at
+/// rest), which a GPU need not compute as IEEE does. Returns `(ℓ·f, f)`; `f < 1` where
+/// it capped.
+#[inline(always)]
+pub fn cap_spin<R: Real>(rot: &[V3<R>; 3], jinv: &[R; 6], l: V3<R>, cap: f32) -> (V3<R>, R) {
+    let f = cap_factor(world_inverse_inertia(rot, jinv, l), cap);
+    (l.scale(f), f)
+}
+
+/// `min(cap / max(|ω|, cap), 1)`: `cap/|ω|` above the cap, exactly 1 at or below it.
+#[inline(always)]
+pub fn cap_factor<R: Real>(omega: V3<R>, cap: f32) -> R {
+    let c = R::splat(cap);
+    (c / omega.dot(omega).sqrt().max(c)).min(R::splat(1.0))
+}
+
 /// Where a rigid fragment is: `q̂`, `R(q̂)`, the centroid `c = m + x` and the body
 /// offsets in the world `d_j = R ρ_j` (vertices `p_j = c + d_j`).
 #[derive(Clone, Copy, Debug)]
@@ -241,7 +269,10 @@ pub fn rigid_rates<R: Real>(
     let d = &pose.d;
     let torque = vertex_mean([d[0].cross(g[0]), d[1].cross(g[1]), d[2].cross(g[2])]);
     let l_rate = torque.scale(body.s) - y.l.scale(R::splat(k.angular_drag));
+    // The turn of every stage is bounded too (docs/model.md §5.6): a stiff sliver's
+    // `W ℓ` at a stage's pose can exceed the cap its step began under.
     let omega = world_inverse_inertia(&pose.rot, &body.jinv, y.l);
+    let omega = omega.scale(cap_factor(omega, k.spin_cap));
     let [qx, qy, qz, qw] = pose.qhat;
     let v = LaneVec3([qx, qy, qz]);
     let (half, minus_half) = (R::splat(0.5), R::splat(-0.5));
@@ -265,14 +296,16 @@ pub fn vec3(v: V3<f32>) -> Vec3 {
 }
 
 /// Scalar reference: one RK4 step of one rigid fragment with constants `body` under
-/// `bombs` and the whole-fragment forces `k`; `q` is renormalised after the step.
+/// `bombs` and the whole-fragment forces `k`; `q` is renormalised after the step and
+/// `ℓ` capped to angular speed `k.spin_cap` (docs/model.md §5.6). Returns the state and
+/// whether the cap scaled `ℓ`.
 pub fn rigid_fragment(
     bombs: &[Bomb],
     st: &StageTimes,
     body: &Body<f32>,
     k: &WholeForces,
     y: Rigid<f32>,
-) -> Rigid<f32> {
+) -> (Rigid<f32>, bool) {
     let mut f = |stage: Stage, y: Rigid<f32>| {
         let pose = Pose::new(body, y.x, y.q);
         let p = pose.vertices().map(vec3);
@@ -280,7 +313,9 @@ pub fn rigid_fragment(
         rigid_rates(body, k, &y, &pose, g)
     };
     let y = rk4_stages(y, st.h, &mut f);
-    Rigid { q: unit(y.q), ..y }
+    let q = unit(y.q);
+    let (l, f) = cap_spin(&rotation(q), &body.jinv, y.l, k.spin_cap);
+    (Rigid { q, l, ..y }, f < 1.0)
 }
 
 /// Scalar reference with rotation off but gravity, drag or mass ∝ area on: one RK4

@@ -12,11 +12,14 @@
 use rayon::prelude::*;
 
 use crate::forces::{block_vertices, bomb_sums_block, vertex_mean};
-use crate::fragments::{BodyBlock, Fragments, RestBlock, SpinBlock, StateBlock};
+use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock, SpinBlock, StateBlock};
 use crate::ground_contact::{GroundStep, ground_block};
 use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
+use crate::physics::Physics;
 use crate::reach_grid::NearScratch;
-use crate::rigid_step::{Body, Pose, Rigid, WholeForces, centroid_rate, rigid_rates, unit};
+use crate::rigid_step::{
+    Body, Pose, Rigid, WholeForces, cap_spin, centroid_rate, rigid_rates, rotation, unit,
+};
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
 use crate::window_plan::{Stage, StageBombs, StageTimes};
 
@@ -27,7 +30,7 @@ pub struct StepConsts<'a> {
     pub bombs: &'a StageBombs,
     /// The step `h`.
     pub h: f32,
-    /// Gravity and drag.
+    /// Gravity, drag and the angular speed cap.
     pub forces: WholeForces,
     /// The ground, when its contact runs inside the block loop.
     pub ground: Option<GroundStep>,
@@ -110,10 +113,12 @@ impl LaneKernel for SpinBlocks<'_> {
             };
             let y = rk4_stages(y, step.h, &mut f);
             let q = unit(y.q);
+            let (l, cap) = cap_spin(&rotation(q), &fb.jinv, y.l, step.forces.spin_cap);
             s.x = y.x.to_rows();
             s.u = y.u.to_rows();
             sp.q = [q[0].to_row(), q[1].to_row(), q[2].to_row(), q[3].to_row()];
-            sp.l = y.l.to_rows();
+            sp.l = l.to_rows();
+            count_capped(&mut sp.capped, cap.below_mask(1.0));
             if let Some(gs) = step
                 .ground
                 .as_ref()
@@ -126,6 +131,18 @@ impl LaneKernel for SpinBlocks<'_> {
                 if below != 0 {
                     ground_block(gs, r, Some(b), s, Some(sp), below);
                 }
+            }
+        }
+    }
+}
+
+/// Adds 1 to the cap count of every lane whose bit is set in `lanes`.
+#[inline(always)]
+pub(crate) fn count_capped(capped: &mut [f32; LANES], lanes: u8) {
+    if lanes != 0 {
+        for (lane, c) in capped.iter_mut().enumerate() {
+            if lanes & (1 << lane) != 0 {
+                *c += 1.0;
             }
         }
     }
@@ -319,13 +336,13 @@ fn for_each_run(frags: &mut Fragments, step: StepConsts<'_>, body: impl Fn(Run<'
 pub fn step_consts<'a>(
     bombs: &'a StageBombs,
     st: &StageTimes,
-    forces: WholeForces,
+    physics: &Physics,
     ground: Option<GroundStep>,
 ) -> StepConsts<'a> {
     StepConsts {
         bombs,
         h: st.h,
-        forces,
+        forces: WholeForces::of(physics, st.h),
         ground,
     }
 }

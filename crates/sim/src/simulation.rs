@@ -6,8 +6,7 @@ use crate::bomb::Bomb;
 use crate::fragments::Fragments;
 use crate::ground_contact::{GroundStep, ground_contact};
 use crate::physics::Physics;
-use crate::rigid_step::WholeForces;
-use crate::rigid_window::{StepConsts, rigid_window};
+use crate::rigid_window::{rigid_window, step_consts};
 use crate::rk4_window::rk4_window;
 use crate::spatial_order::SpatialOrder;
 use crate::window_plan::{StageBombs, StageTimes};
@@ -133,13 +132,7 @@ impl Simulation {
             if physics.is_paper() {
                 rk4_window(frags, stage, &st);
             } else {
-                let step = StepConsts {
-                    bombs: stage,
-                    h: st.h,
-                    forces: WholeForces::from(physics),
-                    ground: fused,
-                };
-                rigid_window(frags, step);
+                rigid_window(frags, step_consts(stage, &st, physics, fused));
             }
         };
         if stage.culled() {

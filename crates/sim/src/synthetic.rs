@@ -54,7 +54,8 @@ pub fn bench_simulation(fragments: usize, bombs: usize) -> Simulation {
 
 /// The rigid physics `exploder bench --physics rigid` times on [`bench_simulation`]:
 /// rotation, mass ∝ area, gravity −9.81 in y, drag and angular drag 0.1 /s and a ground
-/// at y = −1 (restitution 0.3, friction 0.5), just below the fragments' unit ball.
+/// at y = −1 (restitution 0.3, friction 0.5), just below the fragments' unit ball, and
+/// the default angular speed cap.
 pub fn bench_rigid_physics() -> Physics {
     Physics {
         rotation: true,
@@ -67,6 +68,7 @@ pub fn bench_rigid_physics() -> Physics {
             restitution: 0.3,
             friction: 0.5,
         }),
+        ..Physics::default()
     }
 }
 

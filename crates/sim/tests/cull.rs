@@ -78,6 +78,7 @@ fn rigid_ball_scene_is_bit_for_bit_with_culling_on_and_off() {
             restitution: 0.3,
             friction: 0.5,
         }),
+        ..Physics::default()
     });
     let most = assert_same_bits(&sim, loaded.scene.steps_until(1.0), 40);
     assert!(

@@ -17,9 +17,12 @@ use glam::{DVec3, Vec3};
 
 const G: [f32; 3] = [0.0, -9.81, 0.0];
 
+/// Rotation with no cap but a quarter turn per step: docs/model.md §5.3's exact checks are run
+/// so (§5.6), and their spins stay below `(π/4)/h`.
 fn rotating() -> Physics {
     Physics {
         rotation: true,
+        max_angular_speed: f32::INFINITY,
         ..Physics::default()
     }
 }
@@ -302,6 +305,7 @@ fn debris_scene(seed: u64, ground: Ground) -> Simulation {
         drag: 0.1,
         angular_drag: 0.5,
         ground: Some(ground),
+        ..Physics::default()
     };
     Simulation::new(Fragments::from_triangles(&tris), bombs, None, 1.0 / 240.0)
         .with_physics(physics)

@@ -184,6 +184,7 @@ mass = "area"
 gravity = [0.0, -9.81, 0.0]
 drag = 0.1
 angular_drag = 0.2
+max_angular_speed = 30.0
 
 [ground]
 height = -1.0
@@ -198,9 +199,24 @@ fn physics_and_ground_tables_parse_into_physics_and_round_trip() {
     assert!(p.rotation && p.mass == exploder_sim::Mass::Area);
     assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
     assert_eq!((p.drag, p.angular_drag), (0.1, 0.2));
+    assert_eq!(p.max_angular_speed, 30.0);
+    assert_eq!(p.spin_cap(s.step_size()), 30.0);
     let g = p.ground.unwrap();
     assert_eq!((g.height, g.restitution, g.friction), (-1.0, 0.3, 0.5));
     assert_eq!(parse(&s.to_toml_string()).unwrap(), s);
+    // `inf` is allowed, round-trips, and leaves the quarter turn per step; absent, the
+    // cap is 50 rad/s.
+    let free = parse(&format!(
+        "{BASE}{}",
+        RIGID.replacen("max_angular_speed = 30.0", "max_angular_speed = inf", 1)
+    ))
+    .unwrap();
+    assert_eq!(free.physics().max_angular_speed, f32::INFINITY);
+    assert_eq!(parse(&free.to_toml_string()).unwrap(), free);
+    let h = free.step_size();
+    assert_eq!(free.physics().spin_cap(h), std::f32::consts::FRAC_PI_4 / h);
+    let default = parse(&format!("{BASE}\n[physics]\nrotation = true\n")).unwrap();
+    assert_eq!(default.physics().max_angular_speed, 50.0);
     // Absent tables, and tables with every key at its default, are paper mode.
     assert!(parse(BASE).unwrap().physics().is_paper());
     let defaults = "\n[physics]\nrotation = false\nmass = \"uniform\"\ndrag = 0.0\n";
@@ -248,6 +264,26 @@ pub const BAD_RIGID: &[(&str, &str, &str)] = &[
         "gravity = [0.0, -9.81, 0.0]",
         "gravity = [-inf, 0.0, 0.0]",
         "physics.gravity",
+    ),
+    (
+        "max_angular_speed = 30.0",
+        "max_angular_speed = 0.0",
+        "physics.max_angular_speed",
+    ),
+    (
+        "max_angular_speed = 30.0",
+        "max_angular_speed = -5.0",
+        "physics.max_angular_speed",
+    ),
+    (
+        "max_angular_speed = 30.0",
+        "max_angular_speed = nan",
+        "physics.max_angular_speed",
+    ),
+    (
+        "max_angular_speed = 30.0",
+        "max_angular_speed = -inf",
+        "physics.max_angular_speed",
     ),
     ("mass = \"area\"", "mass = \"heavy\"", "mass"),
     ("rotation = true", "rotation = true\nspin = 2.0", "spin"),

@@ -196,7 +196,7 @@ fn assert_rigid_steps_equal_scalar(
     let mut portable = frags.clone();
     let mut scalar = frags.clone();
     let h = 1.0 / 240.0;
-    let forces = WholeForces::from(physics);
+    let forces = WholeForces::of(physics, h);
     let ground = GroundStep::of(physics, h);
     let mut stage = StageBombs::default();
     let mut contacts = 0;
@@ -269,9 +269,12 @@ fn scalar_step(
                 q: scalar.orientation(i).to_array(),
                 l: v3(scalar.angular_momentum(i)),
             };
-            let y = rigid_fragment(bombs, st, &body, forces, y);
+            let (y, capped) = rigid_fragment(bombs, st, &body, forces, y);
             scalar.set_state(i, vec3(y.x), vec3(y.u));
             scalar.set_spin(i, glam::Quat::from_array(y.q), vec3(y.l));
+            if capped {
+                scalar.spin[b].capped[l] += 1.0;
+            }
         } else {
             let y = moving_fragment(bombs, st, &rest, mass, forces, Motion { x, u });
             scalar.set_state(i, y.x, y.u);
@@ -300,6 +303,11 @@ fn assert_lanes_equal(a: &Fragments, b: &Fragments, n: usize, s: u64) {
             bits(b.angular_momentum(i)),
             "ℓ: step {s} fragment {i}"
         );
+        assert_eq!(
+            a.capped_steps(i),
+            b.capped_steps(i),
+            "cap count: step {s} fragment {i}"
+        );
     }
 }
 
@@ -315,6 +323,7 @@ fn rigid_physics(rotation: bool, mass: Mass) -> Physics {
             restitution: 0.5,
             friction: 0.4,
         }),
+        ..Physics::default()
     }
 }
 
@@ -331,6 +340,23 @@ fn rigid_block_step_equals_scalar_reference_bitwise() {
         .filter(|&i| frags.angular_momentum(i).length() > 1e-3)
         .count();
     assert!(turned > 30, "fragments turn: {turned}");
+}
+
+/// The angular speed cap (docs/model.md §5.6) engaged at a step's end and after ground impulses:
+/// the SIMD bodies' `min`, `max` and counts equal the scalar reference's.
+#[test]
+fn capped_rigid_block_step_equals_scalar_reference_bitwise() {
+    let mut rng = Lcg(43);
+    let tris = random_triangles(&mut rng, 45, 0.3);
+    let bombs = random_bombs(&mut rng, 4, 0.02, 0.2);
+    let physics = Physics {
+        max_angular_speed: 2.0,
+        ..rigid_physics(true, Mass::Area)
+    };
+    let (frags, contacts) = assert_rigid_steps_equal_scalar(&tris, &bombs, &physics, 90);
+    assert!(contacts > 20, "the ground was hit: {contacts}");
+    let capped = frags.capped_spin_steps();
+    assert!(capped > 500, "the cap engaged: {capped} times");
 }
 
 #[test]

@@ -37,6 +37,9 @@ fn physics_edits_change_the_scene_and_resimulate() {
     assert_eq!(h.state().engine().start().physics().drag, 0.2);
     h.get_by_label("rotation").click();
     h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "max angular speed ω_max")
+        .set_value_accesskit(20.0);
+    h.run_steps(2);
     h.get_by_label("area").click();
     h.run_steps(2);
     h.get_by_label("Earth").click();
@@ -53,6 +56,7 @@ fn physics_edits_change_the_scene_and_resimulate() {
     assert!(p.rotation);
     assert_eq!(p.mass, Mass::Area);
     assert_eq!(p.gravity, [0.0, -9.81, 0.0]);
+    assert_eq!(p.max_angular_speed, 20.0);
     assert_eq!(
         p.ground,
         Some(Ground {

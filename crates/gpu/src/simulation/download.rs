@@ -1,7 +1,7 @@
 //! Reading a [`GpuSimulation`] back: bombs, state, rotational state, hit flags (each
 //! call waits for the GPU).
 
-use exploder_sim::fragments::{Fragments, SpinBlock, StateBlock};
+use exploder_sim::fragments::{Fragments, LANES, SpinBlock, StateBlock};
 use exploder_sim::{Bomb, Simulation};
 
 use super::GpuSimulation;
@@ -132,6 +132,19 @@ impl GpuSimulation {
             }
         }
         Ok(out)
+    }
+
+    /// How many times the angular speed cap scaled a fragment's `ℓ` so far, summed over
+    /// every fragment (docs/model.md §5.6; waits for the GPU, reading the spin blocks). 0 without
+    /// rotation. [`Fragments::capped_spin_steps`] on the CPU counts the same.
+    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
+        let spin = self.download_spin()?;
+        Ok((0..self.fragments)
+            .map(|i| {
+                spin.get(i / LANES)
+                    .map_or(0, |b| b.capped[i % LANES] as u64)
+            })
+            .sum())
     }
 
     /// The hit flags by block, as the CPU stores them (bit `lane` per fragment).

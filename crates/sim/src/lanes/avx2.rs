@@ -17,8 +17,8 @@
 
 use std::arch::x86_64::{
     __m256, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps,
-    _mm256_div_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_sqrt_ps,
-    _mm256_sub_ps,
+    _mm256_div_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set1_ps,
+    _mm256_sqrt_ps, _mm256_sub_ps,
 };
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
@@ -71,6 +71,20 @@ impl Real for Avx8 {
     fn sqrt(self) -> Avx8 {
         // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs).
         Avx8(unsafe { _mm256_sqrt_ps(self.0) })
+    }
+
+    #[inline(always)]
+    fn min(self, o: Avx8) -> Avx8 {
+        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs). `minps`
+        // returns its second operand unless the first is strictly less: `Real::min`.
+        Avx8(unsafe { _mm256_min_ps(self.0, o.0) })
+    }
+
+    #[inline(always)]
+    fn max(self, o: Avx8) -> Avx8 {
+        // SAFETY: as `min`; `maxps` returns its second operand unless the first is
+        // strictly greater: `Real::max`.
+        Avx8(unsafe { _mm256_max_ps(self.0, o.0) })
     }
 }
 

@@ -185,6 +185,7 @@ impl Scene {
             drag: p.drag,
             angular_drag: p.angular_drag,
             ground: self.ground.as_ref().map(GroundSpec::to_ground),
+            max_angular_speed: p.max_angular_speed,
         }
     }
 
@@ -200,6 +201,7 @@ impl Scene {
             gravity: physics.gravity,
             drag: physics.drag,
             angular_drag: physics.angular_drag,
+            max_angular_speed: physics.max_angular_speed,
         };
         self.physics = (p != PhysicsSpec::default()).then_some(p);
         self.ground = physics.ground.map(|g| GroundSpec {

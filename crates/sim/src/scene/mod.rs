@@ -190,7 +190,7 @@ impl Default for BallSpec {
 }
 
 /// `[physics]` (docs/model.md §5): every key optional, the defaults are paper mode.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhysicsSpec {
     /// Rotation from torque (§5.3).
@@ -208,6 +208,27 @@ pub struct PhysicsSpec {
     /// Angular drag `k_a` in 1/s.
     #[serde(default)]
     pub angular_drag: f32,
+    /// `ω_max` in rad/s (§5.6), `inf` allowed: with rotation, no fragment spins faster
+    /// than `min(ω_max, (π/4)/h)`.
+    #[serde(default = "default_max_angular_speed")]
+    pub max_angular_speed: f32,
+}
+
+impl Default for PhysicsSpec {
+    fn default() -> Self {
+        Self {
+            rotation: false,
+            mass: MassSpec::default(),
+            gravity: [0.0; 3],
+            drag: 0.0,
+            angular_drag: 0.0,
+            max_angular_speed: default_max_angular_speed(),
+        }
+    }
+}
+
+fn default_max_angular_speed() -> f32 {
+    crate::physics::DEFAULT_MAX_ANGULAR_SPEED
 }
 
 /// `physics.mass`: how bombs scale with fragment size.

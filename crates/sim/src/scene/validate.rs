@@ -49,8 +49,8 @@ impl Check<'_> {
         }
     }
 
-    /// `p > 0`, `+inf` allowed.
-    fn expansion(&self, key: &str, v: f32) -> Result<()> {
+    /// `> 0`, `+inf` allowed (`p`, `max_angular_speed`).
+    fn positive_or_inf(&self, key: &str, v: f32) -> Result<()> {
         if v == f32::INFINITY {
             return Ok(());
         }
@@ -105,7 +105,7 @@ impl Scene {
             ck.finite(&format!("{key}.start"), b.start)?;
             ck.positive(&format!("{key}.duration"), b.duration)?;
             ck.attenuation(&key, b.a, b.b, b.c)?;
-            ck.expansion(&format!("{key}.expansion"), b.expansion)?;
+            ck.positive_or_inf(&format!("{key}.expansion"), b.expansion)?;
             if let Some(c) = b.color {
                 ck.color(&format!("{key}.color"), c)?;
             }
@@ -118,12 +118,13 @@ impl Scene {
             ck.non_negative("ball.k", ball.k)?;
             ck.positive("ball.duration", ball.duration)?;
             ck.attenuation("ball", ball.a, ball.b, ball.c)?;
-            ck.expansion("ball.expansion", ball.expansion)?;
+            ck.positive_or_inf("ball.expansion", ball.expansion)?;
         }
         if let Some(p) = &self.physics {
             ck.finite3("physics.gravity", p.gravity)?;
             ck.non_negative("physics.drag", p.drag)?;
             ck.non_negative("physics.angular_drag", p.angular_drag)?;
+            ck.positive_or_inf("physics.max_angular_speed", p.max_angular_speed)?;
         }
         if let Some(g) = &self.ground {
             ck.finite("ground.height", g.height)?;

@@ -127,24 +127,38 @@ pub fn expansion_edit(
     tip: &'static str,
     p: &mut f32,
 ) -> bool {
+    let param = Param::log(label, tip, 0.1..=100.0)
+        .limits(1e-3, 1e6)
+        .suffix(" /s");
+    infinite_or(
+        ui,
+        &param,
+        "Infinite expansion: the blast reaches everywhere at once",
+        4.0,
+        p,
+    )
+}
+
+/// `param` with an "∞" toggle beside it (hover text `inf_tip`): off, the value becomes
+/// `finite` and the slider edits it; true when the value changed.
+pub fn infinite_or(
+    ui: &mut egui::Ui,
+    param: &Param,
+    inf_tip: &'static str,
+    finite: f32,
+    value: &mut f32,
+) -> bool {
     let mut changed = false;
     ui.horizontal(|ui| {
-        let mut inf = *p == f32::INFINITY;
-        if ui
-            .checkbox(&mut inf, "∞")
-            .on_hover_text("Infinite expansion: the blast reaches everywhere at once")
-            .changed()
-        {
-            *p = if inf { f32::INFINITY } else { 4.0 };
+        let mut inf = *value == f32::INFINITY;
+        if ui.checkbox(&mut inf, "∞").on_hover_text(inf_tip).changed() {
+            *value = if inf { f32::INFINITY } else { finite };
             changed = true;
         }
         ui.add_enabled_ui(!inf, |ui| {
-            let param = Param::log(label, tip, 0.1..=100.0)
-                .limits(1e-3, 1e6)
-                .suffix(" /s");
-            let mut v = if inf { 100.0 } else { *p };
+            let mut v = if inf { *param.range.end() } else { *value };
             if param.show(ui, &mut v) && !inf {
-                *p = v;
+                *value = v;
                 changed = true;
             }
         });

@@ -1,12 +1,13 @@
 //! "Physics": the rigid-fragment extensions of docs/model.md §5 (rotation from torque, mass ∝
-//! area, gravity, drag, the ground plane). Edits go to the scene's `[physics]` and
+//! area, gravity, drag, the angular speed cap, the ground plane). Edits go to the scene's `[physics]` and
 //! `[ground]` tables through [`Scene::set_physics`], so saving writes them; the app
 //! re-simulates from time 0, since every one of them acts from the start.
 
+use exploder_sim::physics::DEFAULT_MAX_ANGULAR_SPEED;
 use exploder_sim::scene::GroundSpec;
 use exploder_sim::{Mass, Physics, Scene};
 
-use super::{Param, vec3_edit};
+use super::{Param, infinite_or, vec3_edit};
 
 /// Standard gravity, for the "Earth" button (scene units are metres then).
 const EARTH: [f32; 3] = [0.0, -9.81, 0.0];
@@ -72,7 +73,29 @@ fn edit(ui: &mut egui::Ui, p: &mut Physics) -> bool {
     .limits(0.0, 1e6)
     .suffix(" /s")
     .show(ui, &mut p.angular_drag);
+    if p.rotation {
+        changed |= spin_cap_edit(ui, p);
+    }
     changed | ground_edit(ui, p)
+}
+
+/// `max_angular_speed` (docs/model.md §5.6), with "∞" for no cap beyond a quarter turn per step.
+fn spin_cap_edit(ui: &mut egui::Ui, p: &mut Physics) -> bool {
+    let param = Param::log(
+        "max angular speed ω_max",
+        "No fragment spins faster than this (nor turns more than π/4 in one step): \
+         slivers no longer strobe, and landed debris stays down",
+        1.0..=1000.0,
+    )
+    .limits(1e-3, 1e6)
+    .suffix(" rad/s");
+    infinite_or(
+        ui,
+        &param,
+        "No cap but a quarter turn per step",
+        DEFAULT_MAX_ANGULAR_SPEED,
+        &mut p.max_angular_speed,
+    )
 }
 
 /// The ground checkbox and, when on, its height, restitution and friction.
