@@ -9,7 +9,9 @@
 use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::{Ground, Mass, Physics};
-use exploder_tests::gpu::{check_parity_with, gpu, ground_parity, in_ci, wide_lavapipe};
+use exploder_tests::gpu::{
+    check_parity_with, gpu, ground_parity, in_ci, wide_lavapipe, with_state,
+};
 use exploder_tests::random_scene::random_scene;
 
 const REL_TOL: f32 = 1e-4;

@@ -133,7 +133,10 @@ fn slow(u: vec3<f32>, omega: vec3<f32>, r: vec3<f32>, bounce: f32) -> bool {
 fn add_spin(pl: Placed, b: Body, y: Rigid, r: vec3<f32>, delta: vec3<f32>, cap: f32) -> Rigid {
     let c = cap_spin(pl.rot, b.k.jd, b.k.jo, y.l + cross3(r, delta), cap);
     var out = y;
-    out.l = c.xyz;
+    out.l = y.l + cross3(r, delta);
+    // Where the cap does not act, `ℓ` itself, not `ℓ·1`: a multiply the compiler may fuse
+    // differently per kernel variant.
+    out.l = select(out.l, c.xyz, c.w < 1.0);
     out.capped = y.capped + select(0.0, 1.0, c.w < 1.0);
     return out;
 }

@@ -19,6 +19,9 @@ struct PhysicsParams {
     window_ground: u32,
     // `ω_cap = min(ω_max, (π/4)/h)` (docs/model.md §5.6), from the host.
     spin_cap: f32,
+    // cos and sin of half the step's turn limit `ω_cap·h`, from the host.
+    turn_cos: f32,
+    turn_sin: f32,
 }
 
 @group(0) @binding(11) var<uniform> physics: PhysicsParams;

@@ -56,18 +56,41 @@ fn world_inverse(r: Rot, jd: vec3<f32>, jo: vec3<f32>, v: vec3<f32>) -> vec3<f32
     return rot_mul(r, jb);
 }
 
-// The angular speed cap of docs/model.md §5.6: `ℓ·f` (xyz) and `f = min(cap / max(|W ℓ|, cap), 1)`
-// (w), `f < 1` where it capped. `max` keeps the division away from 0 (at rest); `f = 1`
-// wherever `|ω| ≤ cap`. GPU twin of `cap_spin` (crates/sim/src/rigid_step.rs).
+// The angular speed cap of docs/model.md §5.6: `ℓ·f` (xyz) and `f` = `cap_factor` of
+// `W ℓ` (w), `f < 1` where it capped. GPU twin of `cap_spin` (crates/sim/src/rigid_step.rs).
 fn cap_spin(r: Rot, jd: vec3<f32>, jo: vec3<f32>, l: vec3<f32>, cap: f32) -> vec4<f32> {
     let f = cap_factor(world_inverse(r, jd, jo, l), cap);
     return vec4<f32>(l * f, f);
 }
 
-// `min(cap / max(|ω|, cap), 1)`: `cap/|ω|` above the cap, exactly 1 at or below it. Twin
-// of `cap_factor`.
+// `min(cap/|ω|, 1)` where `|ω|² > cap²`, else exactly 1 (at rest too: no division by 0).
+// Twin of `cap_factor`.
 fn cap_factor(omega: vec3<f32>, cap: f32) -> f32 {
-    return min(cap / max(sqrt(dot3(omega, omega)), cap), 1.0);
+    let w2 = dot3(omega, omega);
+    return select(1.0, min(cap / sqrt(w2), 1.0), w2 > cap * cap);
+}
+
+// `((a.x·b.x + a.y·b.y) + a.z·b.z) + a.w·b.w`.
+fn dot4(a: vec4<f32>, b: vec4<f32>) -> f32 {
+    return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+}
+
+// The step's turn limit (docs/model.md §5.6) on the unit `q1` reached from the unit `q0`:
+// where `|q0·q1| < cos`, the orientation `q0·cos + r̂·sin` (`r = ±q1 − |c|·q0`), else
+// `q1`. GPU twin of `limit_turn` (crates/sim/src/rigid_step.rs).
+struct Turned {
+    q: vec4<f32>,
+    limited: bool,
+}
+
+// Branch-free: the software variant's subgroup sums must not follow a divergent return.
+fn limit_turn(q0: vec4<f32>, q1: vec4<f32>, cos_lim: f32, sin_lim: f32) -> Turned {
+    let c = dot4(q0, q1);
+    let limited = -max(c, -c) > -cos_lim;
+    let sign = select(-1.0, 1.0, c > 0.0);
+    let r = q1 * sign - q0 * (c * sign);
+    let inv = 1.0 / sqrt(select(1.0, dot4(r, r), limited));
+    return Turned(select(q1, q0 * cos_lim + (r * inv) * sin_lim, limited), limited);
 }
 
 // The rest centroid `m = ((r0 + r1) + r2)·(1/3)`.

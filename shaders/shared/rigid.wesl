@@ -6,7 +6,7 @@
 
 import package::shared::forces::{ONE_THIRD, Stage, vertex_sums};
 import package::shared::fragments::{BodyConsts, Lane, Spin, load_spin, store_spin, store_state};
-import package::shared::pose::{Pose, Vertices, cap_factor, cap_spin, pose_of, pose_vertices, rest_centroid, rotation, unit_quat, world_inverse};
+import package::shared::pose::{Pose, Vertices, cap_spin, limit_turn, pose_of, pose_vertices, rest_centroid, rotation, unit_quat, world_inverse};
 import package::shared::vec3::{cross3, dot3};
 
 // The state of a rigid fragment, or its derivative. Without rotation `q` and `l` stay
@@ -38,13 +38,16 @@ fn body_of(f: Lane, k: BodyConsts) -> Body {
     return Body(f.r0, f.r1, f.r2, m, f.r0 - m, f.r1 - m, f.r2 - m, k);
 }
 
-// The forces on the fragment as a whole (docs/model.md §5.4), and the angular speed cap of
-// every step's end (docs/model.md §5.6), all read from uniforms before any branch.
+// The forces on the fragment as a whole (docs/model.md §5.4), and the angular speed cap and
+// turn limit of every step's end (docs/model.md §5.6), all read from uniforms before any
+// branch.
 struct Whole {
     g: vec3<f32>,
     kd: f32,
     ka: f32,
     cap: f32,
+    turn_cos: f32,
+    turn_sin: f32,
 }
 
 // `((G0 + G1) + G2)·(1/3)`.
@@ -69,9 +72,7 @@ fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
     let g = vertex_sums(st, v.p0, v.p1, v.p2);
     let torque = mean3(cross3(p.d0, g.g0), cross3(p.d1, g.g1), cross3(p.d2, g.g2));
     let l_rate = torque * b.k.s - y.l * w.ka;
-    // Every stage's turn is bounded by the cap too (docs/model.md §5.6).
-    let w_raw = world_inverse(p.rot, b.k.jd, b.k.jo, y.l);
-    let omega = w_raw * cap_factor(w_raw, w.cap);
+    let omega = world_inverse(p.rot, b.k.jd, b.k.jo, y.l);
     let qv = p.qhat.xyz;
     let dq = (omega * p.qhat.w + cross3(omega, qv)) * 0.5;
     return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(dq, dot3(omega, qv) * -0.5), l_rate, 0.0);
@@ -119,19 +120,22 @@ fn rigid_finish(b: Body, w: Whole, y: Rigid, k1: Rigid, k2: Rigid, k3: Rigid, k4
     let u = y.u + (k1.u + k2.u * 2.0 + k3.u * 2.0 + k4.u) * h6;
     let q = y.q + (k1.q + k2.q * 2.0 + k3.q * 2.0 + k4.q) * h6;
     let l = y.l + (k1.l + k2.l * 2.0 + k3.l * 2.0 + k4.l) * h6;
-    return rigid_normalised(b, w, Rigid(x, u, q, l, y.capped));
+    return rigid_normalised(b, w, y.q, Rigid(x, u, q, l, y.capped));
 }
 
-// `q ← q̂`, then `ℓ` capped to `w.cap` with `W` of `R(q̂)` (docs/model.md §5.6).
+// `q ← q̂`, its turn from `start` limited, then `ℓ` capped to `w.cap` with `W` of the
+// result (docs/model.md §5.6); counted where either acted.
 @if(rotation)
-fn rigid_normalised(b: Body, w: Whole, y: Rigid) -> Rigid {
-    let q = unit_quat(y.q);
-    let c = cap_spin(rotation(q), b.k.jd, b.k.jo, y.l, w.cap);
-    return Rigid(y.x, y.u, q, c.xyz, y.capped + select(0.0, 1.0, c.w < 1.0));
+fn rigid_normalised(b: Body, w: Whole, start: vec4<f32>, y: Rigid) -> Rigid {
+    let t = limit_turn(start, unit_quat(y.q), w.turn_cos, w.turn_sin);
+    let c = cap_spin(rotation(t.q), b.k.jd, b.k.jo, y.l, w.cap);
+    // Where the cap does not act, `ℓ` itself, not `ℓ·1`: a multiply the compiler may fuse
+    // differently per kernel variant, which must give the same bits.
+    return Rigid(y.x, y.u, t.q, select(y.l, c.xyz, c.w < 1.0), y.capped + select(0.0, 1.0, c.w < 1.0 || t.limited));
 }
 
 @if(!rotation)
-fn rigid_normalised(b: Body, w: Whole, y: Rigid) -> Rigid {
+fn rigid_normalised(b: Body, w: Whole, start: vec4<f32>, y: Rigid) -> Rigid {
     return y;
 }
 

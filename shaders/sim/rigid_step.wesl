@@ -41,7 +41,7 @@ fn rigid_step(
     let t0 = step.t0;
     let t_half = step.t_half;
     let t1 = step.t1;
-    let whole = Whole(physics.gravity.xyz, physics.drag, physics.angular_drag, physics.spin_cap);
+    let whole = Whole(physics.gravity.xyz, physics.drag, physics.angular_drag, physics.spin_cap, physics.turn_cos, physics.turn_sin);
     let lanes = chunk.blocks * LANES;
     let n = bomb_source();
     // Threads past the chunk's end step a copy of its last lane and store nothing.

@@ -120,7 +120,7 @@ fn rigid_window(
         plan.steps,
         select(BOMBS, plan.count, DYNAMIC_COUNT),
         window_lane(),
-        Whole(ph.gravity.xyz, ph.drag, ph.angular_drag, ph.spin_cap),
+        Whole(ph.gravity.xyz, ph.drag, ph.angular_drag, ph.spin_cap, ph.turn_cos, ph.turn_sin),
         ph.ground_on != 0u && ph.window_ground != 0u,
         ph,
     );

@@ -4,6 +4,7 @@
 //! `shaders/shared/physics.wesl` (`PhysicsParams`).
 
 use bytemuck::{Pod, Zeroable};
+use exploder_sim::rigid_step::TurnLimit;
 use exploder_sim::window_plan::StageTimes;
 use exploder_sim::{Ball, Physics};
 
@@ -279,8 +280,12 @@ pub struct PhysicsParams {
     pub window_ground: u32,
     /// `ω_cap` (docs/model.md §5.6, [`Physics::spin_cap`]), computed on the host for both engines.
     pub spin_cap: f32,
+    /// `cos` of half the step's turn limit `ω_cap·h` ([`TurnLimit`]).
+    pub turn_cos: f32,
+    /// `sin` of half the step's turn limit.
+    pub turn_sin: f32,
     /// Pads the uniform to 16 bytes.
-    pub pad: [f32; 3],
+    pub pad: f32,
 }
 
 impl PhysicsParams {
@@ -288,6 +293,7 @@ impl PhysicsParams {
     pub fn of(physics: &Physics, h: f32, window_ground: bool) -> Self {
         let [gx, gy, gz] = physics.gravity;
         let ground = physics.ground;
+        let turn = TurnLimit::of(physics, h);
         Self {
             gravity: [gx, gy, gz, physics.gravity_magnitude()],
             drag: physics.drag,
@@ -299,7 +305,9 @@ impl PhysicsParams {
             friction: ground.map_or(0.0, |g| g.friction),
             window_ground: u32::from(window_ground),
             spin_cap: physics.spin_cap(h),
-            pad: [0.0; 3],
+            turn_cos: turn.cos,
+            turn_sin: turn.sin,
+            pad: 0.0,
         }
     }
 }

@@ -34,6 +34,10 @@ pub trait Real:
     fn min(self, o: Self) -> Self;
     /// `if self > o { self } else { o }` (lane-wise), as x86's `maxps`.
     fn max(self, o: Self) -> Self;
+    /// Whether some lane is `> v` (false for NaN): lets a body skip work no lane needs.
+    fn any_above(self, v: f32) -> bool;
+    /// `then` where `self > v`, else `otherwise` (lane-wise; `otherwise` for NaN).
+    fn select_above(self, v: f32, then: Self, otherwise: Self) -> Self;
 }
 
 impl Real for f32 {
@@ -55,6 +59,16 @@ impl Real for f32 {
     #[inline(always)]
     fn max(self, o: f32) -> f32 {
         if self > o { self } else { o }
+    }
+
+    #[inline(always)]
+    fn any_above(self, v: f32) -> bool {
+        self > v
+    }
+
+    #[inline(always)]
+    fn select_above(self, v: f32, then: f32, otherwise: f32) -> f32 {
+        if self > v { then } else { otherwise }
     }
 }
 
@@ -175,6 +189,28 @@ impl Real for F8 {
                 self.0[i]
             } else {
                 o.0[i]
+            };
+        }
+        F8(r)
+    }
+
+    #[inline(always)]
+    fn any_above(self, v: f32) -> bool {
+        let mut any = false;
+        for i in 0..LANES {
+            any |= self.0[i] > v;
+        }
+        any
+    }
+
+    #[inline(always)]
+    fn select_above(self, v: f32, then: F8, otherwise: F8) -> F8 {
+        let mut r = [0.0; LANES];
+        for i in 0..LANES {
+            r[i] = if self.0[i] > v {
+                then.0[i]
+            } else {
+                otherwise.0[i]
             };
         }
         F8(r)

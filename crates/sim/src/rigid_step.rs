@@ -13,7 +13,7 @@
 //! x' = u
 //! u' = (s·(((G0 + G1) + G2)·(1/3)) + g) − k_d·u
 //! ℓ' = s·(((d0×G0 + d1×G1) + d2×G2)·(1/3)) − k_a·ℓ
-//! ω  = R·(J⁻¹·(Rᵀ·ℓ)),  then ω·min(ω_cap / max(|ω|, ω_cap), 1)
+//! ω  = R·(J⁻¹·(Rᵀ·ℓ))
 //! q' = ((q̂.w·ω + ω×q̂.xyz)·½,  (ω·q̂.xyz)·(−½))
 //! ```
 //!
@@ -91,6 +91,8 @@ pub struct WholeForces {
     pub angular_drag: f32,
     /// `ω_cap` ([`Physics::spin_cap`]); rotation only.
     pub spin_cap: f32,
+    /// The most one step may turn a fragment, `ω_cap·h`; rotation only.
+    pub turn: TurnLimit,
 }
 
 impl WholeForces {
@@ -101,6 +103,29 @@ impl WholeForces {
             drag: p.drag,
             angular_drag: p.angular_drag,
             spin_cap: p.spin_cap(h),
+            turn: TurnLimit::of(p, h),
+        }
+    }
+}
+
+/// The turn limit of one step (docs/model.md §5.6): the cosine and sine of half of
+/// `ω_cap·h`, the largest angle a step may turn a fragment by; computed once in f64 on
+/// the host and given to both engines.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnLimit {
+    /// `cos(ω_cap·h/2)`.
+    pub cos: f32,
+    /// `sin(ω_cap·h/2)`.
+    pub sin: f32,
+}
+
+impl TurnLimit {
+    /// The limit of `physics` for steps of size `h`.
+    pub fn of(p: &Physics, h: f32) -> Self {
+        let half = 0.5 * f64::from(p.spin_cap(h)) * f64::from(h);
+        Self {
+            cos: half.cos() as f32,
+            sin: half.sin() as f32,
         }
     }
 }
@@ -192,22 +217,75 @@ pub fn world_inverse_inertia<R: Real>(rot: &[V3<R>; 3], jinv: &[R; 6], v: V3<R>)
     mat_vec(rot, jb)
 }
 
-/// The angular speed cap of docs/model.md §5.6 on `ℓ` of a fragment with rotation `rot` and
-/// `J⁻¹` `jinv`: `f = min(cap / max(|W ℓ|, cap), 1)` and `ℓ·f`. Where `|ω| ≤ cap`,
-/// `f = 1` and `ℓ` keeps its bits; `max` keeps the division away from 0 (a fragment at
-/// rest), which a GPU need not compute as IEEE does. Returns `(ℓ·f, f)`; `f < 1` where
-/// it capped.
+/// The angular speed cap of docs/model.md §5.6 on `ℓ` of a fragment with rotation `rot`
+/// and `J⁻¹` `jinv`: `ℓ·f` with `f` = [`cap_factor`] of `ω = W ℓ`. Returns `(ℓ·f, f)`;
+/// `f < 1` where it capped, and where `f = 1` `ℓ` keeps its bits.
 #[inline(always)]
 pub fn cap_spin<R: Real>(rot: &[V3<R>; 3], jinv: &[R; 6], l: V3<R>, cap: f32) -> (V3<R>, R) {
     let f = cap_factor(world_inverse_inertia(rot, jinv, l), cap);
     (l.scale(f), f)
 }
 
-/// `min(cap / max(|ω|, cap), 1)`: `cap/|ω|` above the cap, exactly 1 at or below it.
+/// `f = min(cap/|ω|, 1)` where `|ω|² > cap²`, else exactly 1 (also at rest, so no
+/// division by 0, which a GPU need not compute as IEEE does). Skips the square root and
+/// the division when no lane is above the cap.
 #[inline(always)]
 pub fn cap_factor<R: Real>(omega: V3<R>, cap: f32) -> R {
-    let c = R::splat(cap);
-    (c / omega.dot(omega).sqrt().max(c)).min(R::splat(1.0))
+    let (w2, c2, one) = (omega.dot(omega), cap * cap, R::splat(1.0));
+    if !w2.any_above(c2) {
+        return one;
+    }
+    w2.select_above(c2, (R::splat(cap) / w2.sqrt()).min(one), one)
+}
+
+/// Whether `|W ℓ|` may exceed `cap` for some lane: `|W ℓ| ≤ λ_max(J⁻¹)·|ℓ| ≤ tr(J⁻¹)·|ℓ|`
+/// (`J⁻¹` is positive semi-definite), with a margin of 1e-3 far above the rounding of
+/// `W ℓ`. Where it says no, [`cap_spin`] would give `f = 1`: the caller may skip it.
+#[inline(always)]
+pub fn may_exceed_cap<R: Real>(jinv: &[R; 6], l: V3<R>, cap: f32) -> bool {
+    let trace = jinv[0] + jinv[1] + jinv[2];
+    (trace * trace * l.dot(l)).any_above(cap * cap * (1.0 - 1e-3))
+}
+
+/// The cap at a step's end (docs/model.md §5.6): `ℓ` capped with `W` of the renormalised
+/// `q`, or `(ℓ, 1)` unchanged where no lane can be above the cap.
+#[inline(always)]
+pub fn cap_step_end<R: Real>(q: [R; 4], jinv: &[R; 6], l: V3<R>, cap: f32) -> (V3<R>, R) {
+    if may_exceed_cap(jinv, l, cap) {
+        cap_spin(&rotation(q), jinv, l, cap)
+    } else {
+        (l, R::splat(1.0))
+    }
+}
+
+/// `((a.x·b.x + a.y·b.y) + a.z·b.z) + a.w·b.w`.
+#[inline(always)]
+fn dot4<R: Real>(a: [R; 4], b: [R; 4]) -> R {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
+/// The step's turn limit (docs/model.md §5.6) on the unit orientation `to` a step
+/// reached from the unit `from`: where they are further apart than `2·acos(lim.cos)`
+/// (`|from·to| < lim.cos`), the orientation that far from `from` towards `to`,
+/// `from·cos + r̂·sin` with `r = ±to − |c|·from`; elsewhere `to` with its bits. Returns
+/// the orientation and 1 where it limited (else 0). Slivers need it: `ℓ` capped at each
+/// step's end does not bound how far RK4's stages turn a very stiff body in between.
+#[inline(always)]
+pub fn limit_turn<R: Real>(from: [R; 4], to: [R; 4], lim: &TurnLimit) -> ([R; 4], R) {
+    let (zero, one) = (R::splat(0.0), R::splat(1.0));
+    let c = dot4(from, to);
+    // `−|c|`: above `−cos` where the step turned further than the limit.
+    let far = zero - c.max(zero - c);
+    if !far.any_above(-lim.cos) {
+        return (to, zero);
+    }
+    let sign = c.select_above(0.0, one, zero - one);
+    let r = [0, 1, 2, 3].map(|k| to[k] * sign - from[k] * (c * sign));
+    let inv = one / dot4(r, r).sqrt();
+    let (cos, sin) = (R::splat(lim.cos), R::splat(lim.sin));
+    let q =
+        [0, 1, 2, 3].map(|k| far.select_above(-lim.cos, from[k] * cos + (r[k] * inv) * sin, to[k]));
+    (q, far.select_above(-lim.cos, one, zero))
 }
 
 /// Where a rigid fragment is: `q̂`, `R(q̂)`, the centroid `c = m + x` and the body
@@ -269,10 +347,7 @@ pub fn rigid_rates<R: Real>(
     let d = &pose.d;
     let torque = vertex_mean([d[0].cross(g[0]), d[1].cross(g[1]), d[2].cross(g[2])]);
     let l_rate = torque.scale(body.s) - y.l.scale(R::splat(k.angular_drag));
-    // The turn of every stage is bounded too (docs/model.md §5.6): a stiff sliver's
-    // `W ℓ` at a stage's pose can exceed the cap its step began under.
     let omega = world_inverse_inertia(&pose.rot, &body.jinv, y.l);
-    let omega = omega.scale(cap_factor(omega, k.spin_cap));
     let [qx, qy, qz, qw] = pose.qhat;
     let v = LaneVec3([qx, qy, qz]);
     let (half, minus_half) = (R::splat(0.5), R::splat(-0.5));
@@ -296,9 +371,9 @@ pub fn vec3(v: V3<f32>) -> Vec3 {
 }
 
 /// Scalar reference: one RK4 step of one rigid fragment with constants `body` under
-/// `bombs` and the whole-fragment forces `k`; `q` is renormalised after the step and
-/// `ℓ` capped to angular speed `k.spin_cap` (docs/model.md §5.6). Returns the state and
-/// whether the cap scaled `ℓ`.
+/// `bombs` and the whole-fragment forces `k`; `q` is renormalised after the step, its
+/// turn limited and `ℓ` capped to angular speed `k.spin_cap` (docs/model.md §5.6).
+/// Returns the state and whether the limit or the cap acted.
 pub fn rigid_fragment(
     bombs: &[Bomb],
     st: &StageTimes,
@@ -312,10 +387,11 @@ pub fn rigid_fragment(
         let g = bomb_sums(bombs, st.at(stage), &p).map(v3);
         rigid_rates(body, k, &y, &pose, g)
     };
+    let start = y.q;
     let y = rk4_stages(y, st.h, &mut f);
-    let q = unit(y.q);
-    let (l, f) = cap_spin(&rotation(q), &body.jinv, y.l, k.spin_cap);
-    (Rigid { q, l, ..y }, f < 1.0)
+    let (q, turned) = limit_turn(start, unit(y.q), &k.turn);
+    let (l, f) = cap_step_end(q, &body.jinv, y.l, k.spin_cap);
+    (Rigid { q, l, ..y }, f < 1.0 || turned > 0.0)
 }
 
 /// Scalar reference with rotation off but gravity, drag or mass ∝ area on: one RK4

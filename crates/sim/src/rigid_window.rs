@@ -18,7 +18,7 @@ use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
 use crate::physics::Physics;
 use crate::reach_grid::NearScratch;
 use crate::rigid_step::{
-    Body, Pose, Rigid, WholeForces, cap_spin, centroid_rate, rigid_rates, rotation, unit,
+    Body, Pose, Rigid, WholeForces, cap_step_end, centroid_rate, limit_turn, rigid_rates, unit,
 };
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
 use crate::window_plan::{Stage, StageBombs, StageTimes};
@@ -111,14 +111,18 @@ impl LaneKernel for SpinBlocks<'_> {
                 bombs: step.bombs,
                 scratch: &mut scratch,
             };
+            let start = y.q;
             let y = rk4_stages(y, step.h, &mut f);
-            let q = unit(y.q);
-            let (l, cap) = cap_spin(&rotation(q), &fb.jinv, y.l, step.forces.spin_cap);
+            let (q, turned) = limit_turn(start, unit(y.q), &step.forces.turn);
+            let (l, cap) = cap_step_end(q, &fb.jinv, y.l, step.forces.spin_cap);
             s.x = y.x.to_rows();
             s.u = y.u.to_rows();
             sp.q = [q[0].to_row(), q[1].to_row(), q[2].to_row(), q[3].to_row()];
             sp.l = l.to_rows();
-            count_capped(&mut sp.capped, cap.below_mask(1.0));
+            count_capped(
+                &mut sp.capped,
+                cap.below_mask(1.0) | (L::splat(0.0) - turned).below_mask(0.0),
+            );
             if let Some(gs) = step
                 .ground
                 .as_ref()

@@ -82,23 +82,24 @@ fn rounding(f: &Fragments, i: usize) -> f64 {
     16.0 * f64::from(f32::EPSILON) * condition
 }
 
-/// `y' = f(y)` of a torque-free fragment's `(q, ℓ)` in f64, as docs/model.md §5.3 and
-/// §5.6 write it: `ω = W ℓ` capped to `cap`, `q' = ½ (0, ω) ⊗ q̂`, `ℓ' = −k_a ℓ`.
-fn rates64(jinv: DMat3, cap: f64, ka: f64, (q, l): (DQuat, DVec3)) -> (DQuat, DVec3) {
+/// `y' = f(y)` of a torque-free fragment's `(q, ℓ)` in f64, as docs/model.md §5.3
+/// writes it: `ω = W ℓ`, `q' = ½ (0, ω) ⊗ q̂`, `ℓ' = −k_a ℓ`.
+fn rates64(jinv: DMat3, ka: f64, (q, l): (DQuat, DVec3)) -> (DQuat, DVec3) {
     let qh = q.normalize();
     let r = DMat3::from_quat(qh);
     let w = r * (jinv * (r.transpose() * l));
-    let w = w * (cap / w.length()).min(1.0);
     let v = DVec3::new(qh.x, qh.y, qh.z);
     let dv = (w * qh.w + w.cross(v)) * 0.5;
     (DQuat::from_xyzw(dv.x, dv.y, dv.z, -0.5 * w.dot(v)), l * -ka)
 }
 
-/// One RK4 step of [`rates64`], then `q ← q̂` and the step's cap on `ℓ`; returns the
-/// state and whether the cap scaled `ℓ`.
-fn step64(jinv: DMat3, cap: f64, ka: f64, h: f64, y: (DQuat, DVec3)) -> ((DQuat, DVec3), f64) {
+/// One RK4 step of [`rates64`], then `q ← q̂`, the step's turn limit (at most `cap·h`
+/// from the start, along the great circle towards the RK4 result) and the step's cap
+/// on `ℓ`. Returns the state and, over 1 where they acted, the RK4 turn over `cap·h` and
+/// `|ω|` over `cap`.
+fn step64(jinv: DMat3, cap: f64, ka: f64, h: f64, y: (DQuat, DVec3)) -> ((DQuat, DVec3), f64, f64) {
     let add = |(q, l): (DQuat, DVec3), (dq, dl): (DQuat, DVec3), s: f64| (q + dq * s, l + dl * s);
-    let f = |y| rates64(jinv, cap, ka, y);
+    let f = |y| rates64(jinv, ka, y);
     let k1 = f(y);
     let k2 = f(add(y, k1, h / 2.0));
     let k3 = f(add(y, k2, h / 2.0));
@@ -108,16 +109,22 @@ fn step64(jinv: DMat3, cap: f64, ka: f64, h: f64, y: (DQuat, DVec3)) -> ((DQuat,
         k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1,
     );
     let (q, l) = add(y, sum, h / 6.0);
-    let q = q.normalize();
+    let (start, q) = (y.0, q.normalize());
+    let turn = start.angle_between(q);
+    let q = if turn > cap * h {
+        start.slerp(if start.dot(q) < 0.0 { -q } else { q }, cap * h / turn)
+    } else {
+        q
+    };
     let r = DMat3::from_quat(q);
     let w = (r * (jinv * (r.transpose() * l))).length();
-    ((q, l * (cap / w).min(1.0)), w / cap)
+    ((q, l * (cap / w).min(1.0)), turn / (cap * h), w / cap)
 }
 
 /// Torque-free fragments given spins of up to eight times the cap, stepped by the
 /// engine and, from the engine's state before each step, by an independent f64
 /// computation of docs/model.md §5.6 ([`step64`]): the same `q` and `ℓ` to f32 rounding,
-/// and the step counted as capped exactly where `|ω|` ended above the cap.
+/// and the step counted exactly where the turn limit or the cap acted.
 #[test]
 fn capped_steps_match_an_f64_computation_of_section_5_6() {
     let mut rng = Lcg(5);
@@ -149,7 +156,7 @@ fn capped_steps_match_an_f64_computation_of_section_5_6() {
         for i in 0..tris.len() {
             let j = jinv(&before, i);
             let y = (quat(&before, i), before.angular_momentum(i).as_dvec3());
-            let ((q, l), over) = step64(j, f64::from(cap), f64::from(ka), f64::from(H), y);
+            let ((q, l), turned, over) = step64(j, f64::from(cap), f64::from(ka), f64::from(H), y);
             let tol = rounding(&before, i);
             let turn = quat(&sim.fragments, i).angle_between(q);
             assert!(turn <= tol, "q: step {s} fragment {i}: off by {turn:e} rad");
@@ -159,16 +166,17 @@ fn capped_steps_match_an_f64_computation_of_section_5_6() {
                 "ℓ: step {s} fragment {i}: {got} vs {l} (tolerance {tol:e})"
             );
             let counted = sim.fragments.capped_steps(i) - before.capped_steps(i);
-            if over > 1.0 + tol {
+            let acted = turned.max(over);
+            if acted > 1.0 + tol {
                 assert_eq!(
                     counted, 1,
-                    "step {s} fragment {i}: |ω|/cap = {over} not counted"
+                    "step {s} fragment {i}: {turned}, {over} not counted"
                 );
                 capped += 1;
-            } else if over < 1.0 - tol {
+            } else if acted < 1.0 - tol {
                 assert_eq!(
                     counted, 0,
-                    "step {s} fragment {i}: |ω|/cap = {over} counted"
+                    "step {s} fragment {i}: {turned}, {over} counted"
                 );
             }
             steps += 1;

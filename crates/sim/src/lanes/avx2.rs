@@ -16,9 +16,9 @@
 )]
 
 use std::arch::x86_64::{
-    __m256, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps,
-    _mm256_div_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set1_ps,
-    _mm256_sqrt_ps, _mm256_sub_ps,
+    __m256, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
+    _mm256_cmp_ps, _mm256_div_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps,
+    _mm256_set1_ps, _mm256_sqrt_ps, _mm256_sub_ps,
 };
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
@@ -85,6 +85,22 @@ impl Real for Avx8 {
         // SAFETY: as `min`; `maxps` returns its second operand unless the first is
         // strictly greater: `Real::max`.
         Avx8(unsafe { _mm256_max_ps(self.0, o.0) })
+    }
+
+    #[inline(always)]
+    fn any_above(self, v: f32) -> bool {
+        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs).
+        unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(self.0, _mm256_set1_ps(v))) != 0 }
+    }
+
+    #[inline(always)]
+    fn select_above(self, v: f32, then: Avx8, otherwise: Avx8) -> Avx8 {
+        // SAFETY: an `Avx8` exists only on a CPU with AVX2 (module docs). `blendv` takes
+        // `then` where the mask lane's sign bit is set: where `self > v` (ordered).
+        Avx8(unsafe {
+            let mask = _mm256_cmp_ps::<_CMP_GT_OQ>(self.0, _mm256_set1_ps(v));
+            _mm256_blendv_ps(otherwise.0, then.0, mask)
+        })
     }
 }
 
