@@ -280,11 +280,23 @@ pub fn limit_turn<R: Real>(from: [R; 4], to: [R; 4], lim: &TurnLimit) -> ([R; 4]
         return (to, zero);
     }
     let sign = c.select_above(0.0, one, zero - one);
-    let r = [0, 1, 2, 3].map(|k| to[k] * sign - from[k] * (c * sign));
+    // No closures here: one would be compiled outside the SIMD dispatch, without its
+    // target features (crate::lanes).
+    let cs = c * sign;
+    let r = [
+        to[0] * sign - from[0] * cs,
+        to[1] * sign - from[1] * cs,
+        to[2] * sign - from[2] * cs,
+        to[3] * sign - from[3] * cs,
+    ];
     let inv = one / dot4(r, r).sqrt();
     let (cos, sin) = (R::splat(lim.cos), R::splat(lim.sin));
-    let q =
-        [0, 1, 2, 3].map(|k| far.select_above(-lim.cos, from[k] * cos + (r[k] * inv) * sin, to[k]));
+    let q = [
+        far.select_above(-lim.cos, from[0] * cos + (r[0] * inv) * sin, to[0]),
+        far.select_above(-lim.cos, from[1] * cos + (r[1] * inv) * sin, to[1]),
+        far.select_above(-lim.cos, from[2] * cos + (r[2] * inv) * sin, to[2]),
+        far.select_above(-lim.cos, from[3] * cos + (r[3] * inv) * sin, to[3]),
+    ];
     (q, far.select_above(-lim.cos, one, zero))
 }
 
