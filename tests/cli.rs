@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use exploder_tests::cli::assert_user_error;
+
 fn exploder(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
         .args(args)
@@ -52,24 +54,6 @@ fn simulate_json_has_the_documented_keys_and_values() {
     assert!(v["fragment_steps_per_second"].as_f64().unwrap() > 0.0);
     assert_eq!(v["engine"], "cpu");
     assert_eq!(v["capped_spin_steps"], 0, "paper mode has no spin to cap");
-}
-
-/// The shipped debris scene spins slivers past the default cap of 50 rad/s while the
-/// bombs push: `capped_spin_steps` says how often the cap shaped it.
-#[test]
-fn simulate_json_counts_the_capped_spin_steps() {
-    let v = json(&[
-        "simulate",
-        "assets/scenes/debris.toml",
-        "--until",
-        "0.6",
-        "--engine",
-        "cpu",
-        "--json",
-    ]);
-    let capped = v["capped_spin_steps"].as_u64().unwrap();
-    assert!(capped > 100, "{v}");
-    assert!(capped < 3674 * 144, "{v}");
 }
 
 #[test]
@@ -191,24 +175,6 @@ fn a_failing_stdout_is_an_error() {
     let o = info_into(full, "assets/bunny.obj");
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).starts_with("error: stdout: "), "{}", stderr(&o));
-}
-
-fn assert_user_error(o: &Output, file: &str, what: &str) {
-    let err = stderr(o);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "exit code 2 expected; stderr: {err}"
-    );
-    assert!(
-        err.starts_with(&format!("error: {file}")),
-        "names the file: {err}"
-    );
-    assert!(err.contains(what), "says what is wrong ({what}): {err}");
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "no panic: {err}"
-    );
 }
 
 #[test]
@@ -390,138 +356,4 @@ fn bench_scene_json_has_the_documented_keys() {
     assert_eq!(v["gpu_grid_fallback_steps"], 0, "{v}");
     assert_eq!(v["capped_spin_steps"], 0, "{v}");
     assert_eq!(v["gpu_capped_spin_steps"], 0, "{v}");
-}
-
-/// A scene with a valid mesh line and `tables` (the §5 tables, one value bad).
-fn rigid_scene(tables: &str) -> String {
-    format!("[mesh]\npath = \"x.obj\"\n{tables}")
-}
-
-const RIGID_TABLES: &str = "[physics]\nrotation = true\nmass = \"area\"\n\
-    gravity = [0.0, -9.81, 0.0]\ndrag = 0.1\nangular_drag = 0.2\nmax_angular_speed = 30.0\n\
-    [ground]\nheight = -1.0\nrestitution = 0.3\nfriction = 0.5\n";
-
-#[test]
-fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
-    let cases: &[(&str, &str, &str)] = &[
-        (
-            "restitution = 0.3",
-            "restitution = 1.5",
-            "ground.restitution",
-        ),
-        (
-            "restitution = 0.3",
-            "restitution = -0.1",
-            "ground.restitution",
-        ),
-        ("friction = 0.5", "friction = -0.5", "ground.friction"),
-        ("drag = 0.1", "drag = -0.1", "physics.drag"),
-        (
-            "angular_drag = 0.2",
-            "angular_drag = -2.0",
-            "physics.angular_drag",
-        ),
-        (
-            "gravity = [0.0, -9.81, 0.0]",
-            "gravity = [0.0, nan, 0.0]",
-            "physics.gravity",
-        ),
-        (
-            "gravity = [0.0, -9.81, 0.0]",
-            "gravity = [inf, 0.0, 0.0]",
-            "physics.gravity",
-        ),
-        (
-            "mass = \"area\"",
-            "mass = \"heavy\"",
-            "expected `uniform` or `area`",
-        ),
-        (
-            "max_angular_speed = 30.0",
-            "max_angular_speed = 0.0",
-            "physics.max_angular_speed",
-        ),
-        (
-            "max_angular_speed = 30.0",
-            "max_angular_speed = nan",
-            "physics.max_angular_speed",
-        ),
-        ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
-        ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
-    ];
-    let dir = tempfile::tempdir().unwrap();
-    for (i, (from, to, what)) in cases.iter().enumerate() {
-        assert!(RIGID_TABLES.contains(from), "{from}");
-        let path = dir.path().join(format!("bad_rigid_{i}.toml"));
-        std::fs::write(&path, rigid_scene(&RIGID_TABLES.replacen(from, to, 1))).unwrap();
-        let file = path.to_str().unwrap();
-        for sub in ["simulate", "info"] {
-            let o = exploder(&[sub, file]);
-            assert_user_error(&o, file, what);
-        }
-    }
-}
-
-#[test]
-fn info_shows_physics_ground_and_memory_per_fragment() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::copy(
-        root().join("assets/bunny.obj"),
-        dir.path().join("bunny.obj"),
-    )
-    .unwrap();
-    let path = dir.path().join("rigid.toml");
-    std::fs::write(
-        &path,
-        format!("[mesh]\npath = \"bunny.obj\"\n{RIGID_TABLES}"),
-    )
-    .unwrap();
-    let o = exploder(&["info", path.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    assert!(out.contains("physics      rotation, mass ∝ area"), "{out}");
-    assert!(out.contains("gravity [0.0, -9.81, 0.0]"), "{out}");
-    assert!(
-        out.contains("ground       y = -1, restitution 0.3, friction 0.5"),
-        "{out}"
-    );
-    assert!(
-        out.contains(
-            "spin cap     30.0 rad/s (max_angular_speed 30 rad/s; a quarter turn per step 188.5 rad/s)"
-        ),
-        "{out}"
-    );
-    // The spin block's eighth row, the cap count, is 4 bytes per rotating fragment.
-    assert!(
-        out.contains("memory       120.1 bytes per fragment"),
-        "{out}"
-    );
-    assert!(
-        out.contains("gpu memory   121.0 bytes per fragment"),
-        "{out}"
-    );
-    let o = exploder(&["info", "assets/scenes/two_bombs.toml"]);
-    let out = stdout(&o);
-    assert!(out.contains("physics      paper mode"), "{out}");
-    assert!(out.contains("ground       none"), "{out}");
-    assert!(
-        out.contains("memory       60.1 bytes per fragment"),
-        "{out}"
-    );
-    assert!(
-        out.contains("gpu memory   61.0 bytes per fragment, 3.4 MiB"),
-        "{out}"
-    );
-    // A ball scene's culled steps hold a spatially ordered copy: 60.125 + 68.125 bytes.
-    let o = exploder(&["info", "assets/scenes/ball_collision.toml"]);
-    let out = stdout(&o);
-    assert!(
-        out.contains("memory       128.2 bytes per fragment"),
-        "{out}"
-    );
-    // On the GPU: 61 + 40 for the spawned-bomb slot and spawn strength, and the grid.
-    assert!(
-        out.contains("gpu memory   705.0 bytes per fragment (604.0 of them the reach grid)"),
-        "{out}"
-    );
 }

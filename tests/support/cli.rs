@@ -23,3 +23,23 @@ pub fn text(o: &Output) -> String {
         String::from_utf8_lossy(&o.stderr)
     )
 }
+
+/// `o` failed as bad user input does: exit code 2 and `error: <file>: …` naming `what`,
+/// no panic.
+pub fn assert_user_error(o: &Output, file: &str, what: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "exit code 2 expected; stderr: {err}"
+    );
+    assert!(
+        err.starts_with(&format!("error: {file}")),
+        "names the file: {err}"
+    );
+    assert!(err.contains(what), "says what is wrong ({what}): {err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "no panic: {err}"
+    );
+}

@@ -255,8 +255,8 @@ mod tests {
             mass: exploder_sim::Mass::Area,
             ..Physics::default()
         };
-        assert_eq!(device_bytes_per_fragment(&rigid, false), 117.0);
-        assert_eq!(device_bytes_per_fragment(&rigid, true), 153.0);
+        assert_eq!(device_bytes_per_fragment(&rigid, false), 121.0);
+        assert_eq!(device_bytes_per_fragment(&rigid, true), 157.0);
         let area = Physics {
             mass: exploder_sim::Mass::Area,
             ..Physics::default()
