@@ -46,7 +46,8 @@ fn simulate_json_counts_the_capped_spin_steps() {
     ]);
     let capped = v["capped_spin_steps"].as_u64().unwrap();
     assert!(capped > 100, "{v}");
-    assert!(capped < 3674 * 144, "{v}");
+    // At most a step's end and a ground impulse per fragment and step.
+    assert!(capped < 2 * 3674 * 144, "{v}");
 }
 
 /// A scene with a valid mesh line and `tables` (the §5 tables, one value bad).

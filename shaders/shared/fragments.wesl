@@ -3,8 +3,8 @@
 // BodyBlock}`: fragment i is lane i % LANES of block i / LANES; a rest block is 9 rows
 // of LANES f32 (row 3j + c is component c of rest vertex j), a state block 3 rows of x
 // then 3 rows of u. With the rigid extensions (docs/model.md §5): a spin block is 8 rows, q's
-// x, y, z, w, ℓ's x, y, z, then how often the angular speed cap scaled ℓ (an f32
-// count, docs/model.md §5.6; rotation only); a body block 7 rows, s then J⁻¹'s xx, yy, zz, xy,
+// x, y, z, w, ℓ's x, y, z, then how often the angular speed cap or the turn limit acted
+// (an f32 count, docs/model.md §5.6; rotation only); a body block 7 rows, s then J⁻¹'s xx, yy, zz, xy,
 // xz, yz (rotation or mass ∝ area).
 
 const LANES: u32 = 8u;

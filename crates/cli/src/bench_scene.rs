@@ -209,7 +209,7 @@ impl Figures<'_> {
             if self.cull { "" } else { " (culling off)" }
         );
         if let Some(n) = self.runs.cpu_capped.or(self.runs.gpu_capped) {
-            outln!("spin cap    {n} fragment-steps capped");
+            outln!("spin cap    {n} times capped (steps and ground impulses)");
         }
         print_adapter(self.adapter.as_ref());
     }

@@ -112,7 +112,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         outln!("speed       {:.1} M fragment-steps/s", rate / 1e6);
         if built.simulation.physics().rotation {
             outln!(
-                "spin cap    {capped} fragment-steps capped at {} rad/s",
+                "spin cap    {capped} times capped at {} rad/s (steps and ground impulses)",
                 built
                     .simulation
                     .physics()

@@ -163,7 +163,7 @@ impl Engine {
         })
     }
 
-    /// How many times the angular speed cap scaled a fragment's spin so far (docs/model.md §5.6;
+    /// How many times the angular speed cap or the turn limit acted so far (docs/model.md §5.6;
     /// a readback of the spin blocks with the GPU engine).
     pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
         match &self.gpu {

@@ -69,7 +69,8 @@ pub struct StateBlock {
 
 /// The rotational state of [`LANES`] fragments (docs/model.md §5.1): the orientation `q` as
 /// rows x, y, z (vector part) and w (scalar part), the angular momentum per unit
-/// mass `ℓ`, and how often the angular speed cap scaled `ℓ` (docs/model.md §5.6).
+/// mass `ℓ`, and how often the angular speed cap or the turn limit acted (docs/model.md
+/// §5.6).
 /// [`SpinBlock::default`] is the identity orientation at rest, never capped.
 ///
 /// Uploaded to the GPU as is: keep in sync with the spin layout in `shaders/shared/fragments.wesl`.
@@ -80,8 +81,9 @@ pub struct SpinBlock {
     pub q: [[f32; LANES]; 4],
     /// Angular momentum per unit mass `ℓ_i` by component.
     pub l: [[f32; LANES]; 3],
-    /// How many times the cap scaled `ℓ_i`: at a step's end or after a ground impulse.
-    /// An f32 so the block stays rows of f32 on both engines; exact up to 2²⁴.
+    /// How many times the cap or the turn limit acted on fragment `i`: steps whose end
+    /// they changed, plus ground impulses the cap changed. An f32 so the block stays rows
+    /// of f32 on both engines; exact up to 2²⁴ (it stops counting there).
     pub capped: [f32; LANES],
 }
 
@@ -260,8 +262,8 @@ impl Fragments {
         }
     }
 
-    /// How many times the angular speed cap scaled `ℓ_i` (docs/model.md §5.6; 0 without
-    /// rotation).
+    /// How many times the angular speed cap or the turn limit acted on fragment `i`
+    /// (docs/model.md §5.6; 0 without rotation).
     pub fn capped_steps(&self, i: usize) -> u64 {
         self.spin
             .get(i / LANES)

@@ -17,10 +17,11 @@
 //! q' = ((q̂.w·ω + ω×q̂.xyz)·½,  (ω·q̂.xyz)·(−½))
 //! ```
 //!
-//! After the step `q ← q̂` and the angular speed cap (docs/model.md §5.6, [`cap_spin`]):
+//! After the step `q ← q̂`, the turn limit ([`limit_turn`]: at most `ω_cap·h` from the
+//! step's start) and the angular speed cap (docs/model.md §5.6, [`cap_spin`]):
 //!
 //! ```text
-//! ω = R(q)·(J⁻¹·(R(q)ᵀ·ℓ)),  f = min(ω_cap / √(ω·ω), 1),  ℓ ← ℓ·f
+//! ω = R(q)·(J⁻¹·(R(q)ᵀ·ℓ)),  f = min(ω_cap / √(ω·ω), 1) where ω·ω > ω_cap², else 1,  ℓ ← ℓ·f
 //! ```
 
 use std::ops::{Add, Mul};
@@ -120,12 +121,15 @@ pub struct TurnLimit {
 }
 
 impl TurnLimit {
-    /// The limit of `physics` for steps of size `h`.
+    /// The limit of `physics` for steps of size `h`. `cos` is at most `1 − 2⁻²¹` (a turn of
+    /// about 2.8e-3 rad): closer to 1, the rounding of a unit quaternion alone would read
+    /// as a turn, and a fragment at rest would be "limited" every step.
     pub fn of(p: &Physics, h: f32) -> Self {
         let half = 0.5 * f64::from(p.spin_cap(h)) * f64::from(h);
+        let cos = half.cos().min(1.0 - f64::from(2.0f32.powi(-21)));
         Self {
-            cos: half.cos() as f32,
-            sin: half.sin() as f32,
+            cos: cos as f32,
+            sin: (1.0 - cos * cos).sqrt() as f32,
         }
     }
 }
@@ -247,8 +251,9 @@ pub fn may_exceed_cap<R: Real>(jinv: &[R; 6], l: V3<R>, cap: f32) -> bool {
     (trace * trace * l.dot(l)).any_above(cap * cap * (1.0 - 1e-3))
 }
 
-/// The cap at a step's end (docs/model.md §5.6): `ℓ` capped with `W` of the renormalised
-/// `q`, or `(ℓ, 1)` unchanged where no lane can be above the cap.
+/// The cap at a step's end (docs/model.md §5.6): `ℓ` capped with `W` of the step's final
+/// `q` (renormalised, then turn-limited), or `(ℓ, 1)` unchanged where no lane can be
+/// above the cap.
 #[inline(always)]
 pub fn cap_step_end<R: Real>(q: [R; 4], jinv: &[R; 6], l: V3<R>, cap: f32) -> (V3<R>, R) {
     if may_exceed_cap(jinv, l, cap) {

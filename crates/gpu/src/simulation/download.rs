@@ -134,7 +134,7 @@ impl GpuSimulation {
         Ok(out)
     }
 
-    /// How many times the angular speed cap scaled a fragment's `ℓ` so far, summed over
+    /// How many times the angular speed cap or the turn limit acted so far, summed over
     /// every fragment (docs/model.md §5.6; waits for the GPU, reading the spin blocks). 0 without
     /// rotation. [`Fragments::capped_spin_steps`] on the CPU counts the same.
     pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
