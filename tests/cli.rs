@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use exploder_tests::cli::assert_user_error;
+use exploder_tests::cli::{assert_user_error, stderr, stdout, success_json};
 
 fn exploder(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
@@ -19,19 +19,9 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 /// Runs `exploder args` (which must succeed) and parses its one-line JSON output.
 fn json(args: &[&str]) -> serde_json::Value {
-    let o = exploder(args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    serde_json::from_str(stdout(&o).trim()).unwrap()
+    success_json(&exploder(args))
 }
 
 #[test]

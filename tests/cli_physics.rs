@@ -5,30 +5,16 @@
 
 use std::process::Output;
 
-use exploder_tests::cli::{assert_user_error, run_in_root};
+use exploder_tests::cli::{assert_user_error, run_in_root, stderr, stdout, success_json};
 use exploder_tests::gpu::repo_root;
 
 fn exploder(args: &[&str]) -> Output {
     run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
 }
 
-fn root() -> std::path::PathBuf {
-    repo_root()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 /// Runs `exploder args` (which must succeed) and parses its one-line JSON output.
 fn json(args: &[&str]) -> serde_json::Value {
-    let o = exploder(args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    serde_json::from_str(stdout(&o).trim()).unwrap()
+    success_json(&exploder(args))
 }
 
 /// The shipped debris scene spins slivers past the default cap of 50 rad/s while the
@@ -124,7 +110,7 @@ fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
 fn info_shows_physics_ground_and_memory_per_fragment() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(
-        root().join("assets/bunny.obj"),
+        repo_root().join("assets/bunny.obj"),
         dir.path().join("bunny.obj"),
     )
     .unwrap();

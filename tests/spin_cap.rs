@@ -8,11 +8,11 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuOptions, GpuSimulation};
-use exploder_sim::fragments::{Fragments, LANES};
+use exploder_sim::fragments::Fragments;
+use exploder_sim::physics::{angular_velocity_f64, orientation_f64};
 use exploder_sim::{Ground, Mass, Physics, Simulation};
 use exploder_tests::gpu::{GpuLock, gpu, ground_parity};
 use exploder_tests::random_scene::random_scene;
-use glam::{DMat3, DQuat, DVec3};
 
 const G: f64 = 9.81;
 
@@ -40,23 +40,6 @@ fn one_step() -> GpuOptions {
     }
 }
 
-/// `ω = R(q̂) J⁻¹ R(q̂)ᵀ ℓ` of fragment `i`, in f64 from the stored f32 values.
-fn omega(f: &Fragments, i: usize) -> DVec3 {
-    let (b, l) = (i / LANES, i % LANES);
-    let e = |k: usize| f64::from(f.body[b].jinv[k][l]);
-    let jinv = DMat3::from_cols(
-        DVec3::new(e(0), e(3), e(4)),
-        DVec3::new(e(3), e(1), e(5)),
-        DVec3::new(e(4), e(5), e(2)),
-    );
-    let r = DMat3::from_quat(quat(f, i));
-    r * (jinv * (r.transpose() * f.angular_momentum(i).as_dvec3()))
-}
-
-fn quat(f: &Fragments, i: usize) -> DQuat {
-    DQuat::from_array(f.orientation(i).to_array().map(f64::from)).normalize()
-}
-
 /// The GPU's fragments after `n` more steps of `g`.
 fn advance(g: &mut GpuSimulation, like: &Fragments, n: u64) -> Fragments {
     g.run_steps(n).unwrap();
@@ -73,7 +56,7 @@ fn worst_spin_over_cap(ctx: &GpuLock, sim: &Simulation, steps: u64, opts: GpuOpt
     for _ in 0..steps {
         let f = advance(&mut g, &sim.fragments, 1);
         for i in 0..f.len() {
-            worst = worst.max(omega(&f, i).length() / cap);
+            worst = worst.max(angular_velocity_f64(&f, i).length() / cap);
         }
     }
     worst
@@ -178,7 +161,7 @@ fn landing(sim: &Simulation, after: u64, mut advance: impl FnMut(u64) -> Fragmen
         let b = advance(1);
         for (i, top) in top.iter().enumerate() {
             out.rise = out.rise.max(b.centroid(i).y as f64 - top);
-            let turn = quat(&a, i).angle_between(quat(&b, i));
+            let turn = orientation_f64(&a, i).angle_between(orientation_f64(&b, i));
             out.turn = out.turn.max(turn / (cap * f64::from(h)));
         }
     }

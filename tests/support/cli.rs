@@ -24,10 +24,26 @@ pub fn text(o: &Output) -> String {
     )
 }
 
+/// The standard output of `o`.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The standard error of `o`.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The one-line JSON that `o`, which must have succeeded, printed.
+pub fn success_json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_str(stdout(o).trim()).expect("one JSON object on stdout")
+}
+
 /// `o` failed as bad user input does: exit code 2 and `error: <file>: …` naming `what`,
 /// no panic.
 pub fn assert_user_error(o: &Output, file: &str, what: &str) {
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = stderr(o);
     assert_eq!(
         o.status.code(),
         Some(2),

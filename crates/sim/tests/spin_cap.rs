@@ -7,7 +7,8 @@
 mod common;
 
 use common::Lcg;
-use exploder_sim::fragments::{Fragments, LANES};
+use exploder_sim::fragments::Fragments;
+use exploder_sim::physics::{angular_velocity_f64, inverse_inertia_of, orientation_f64};
 use exploder_sim::{Ball, Bomb, Ground, Mass, Physics, Simulation};
 use glam::{DMat3, DQuat, DVec3, Vec3};
 
@@ -50,33 +51,11 @@ fn spinning(cap: f32) -> Physics {
     }
 }
 
-/// `J⁻¹` of fragment `i` in f64.
-fn jinv(f: &Fragments, i: usize) -> DMat3 {
-    let (b, l) = (i / LANES, i % LANES);
-    let e = |k: usize| f64::from(f.body[b].jinv[k][l]);
-    DMat3::from_cols(
-        DVec3::new(e(0), e(3), e(4)),
-        DVec3::new(e(3), e(1), e(5)),
-        DVec3::new(e(4), e(5), e(2)),
-    )
-}
-
-/// The stored orientation of fragment `i`, normalised in f64.
-fn quat(f: &Fragments, i: usize) -> DQuat {
-    DQuat::from_array(f.orientation(i).to_array().map(f64::from)).normalize()
-}
-
-/// `ω = R(q̂) J⁻¹ R(q̂)ᵀ ℓ` of fragment `i`, in f64 from the stored f32 values.
-fn omega(f: &Fragments, i: usize) -> DVec3 {
-    let r = DMat3::from_quat(quat(f, i));
-    r * (jinv(f, i) * (r.transpose() * f.angular_momentum(i).as_dvec3()))
-}
-
 /// The relative f32 rounding of the engines' `ω = W ℓ` for fragment `i`: a few ulps
 /// times the condition of `J⁻¹` (bounded by `tr J⁻¹ · tr J`), which the
 /// regularisation `J + 1e-4·tr(J)·𝟙` keeps below about 1e4 for slivers.
 fn rounding(f: &Fragments, i: usize) -> f64 {
-    let j = jinv(f, i);
+    let j = inverse_inertia_of(f, i);
     let trace = |m: DMat3| m.x_axis.x + m.y_axis.y + m.z_axis.z;
     let condition = (trace(j) * trace(j.inverse())).max(1.0);
     16.0 * f64::from(f32::EPSILON) * condition
@@ -142,7 +121,7 @@ fn capped_steps_match_an_f64_computation_of_section_5_6() {
     let mut sim =
         Simulation::new(Fragments::from_triangles(&tris), vec![], None, H).with_physics(physics);
     for i in 0..tris.len() {
-        let j = jinv(&sim.fragments, i);
+        let j = inverse_inertia_of(&sim.fragments, i);
         let dir = rng.v(2.0).as_dvec3().normalize();
         // ℓ whose |ω| is up to 8 × cap (many fragments capped in their first steps).
         let w = (j * dir).length();
@@ -154,11 +133,14 @@ fn capped_steps_match_an_f64_computation_of_section_5_6() {
         let before = sim.fragments.clone();
         sim.step();
         for i in 0..tris.len() {
-            let j = jinv(&before, i);
-            let y = (quat(&before, i), before.angular_momentum(i).as_dvec3());
+            let j = inverse_inertia_of(&before, i);
+            let y = (
+                orientation_f64(&before, i),
+                before.angular_momentum(i).as_dvec3(),
+            );
             let ((q, l), turned, over) = step64(j, f64::from(cap), f64::from(ka), f64::from(H), y);
             let tol = rounding(&before, i);
-            let turn = quat(&sim.fragments, i).angle_between(q);
+            let turn = orientation_f64(&sim.fragments, i).angle_between(q);
             assert!(turn <= tol, "q: step {s} fragment {i}: off by {turn:e} rad");
             let got = sim.fragments.angular_momentum(i).as_dvec3();
             assert!(
@@ -195,7 +177,7 @@ fn assert_capped_every_step(mut sim: Simulation, steps: u64) -> u64 {
     for s in 0..steps {
         sim.step();
         for i in 0..sim.fragments.len() {
-            let w = omega(&sim.fragments, i).length();
+            let w = angular_velocity_f64(&sim.fragments, i).length();
             worst = worst.max(w);
             let tol = rounding(&sim.fragments, i);
             assert!(w <= cap * (1.0 + tol), "step {s} fragment {i}: |ω| = {w}");
