@@ -4,8 +4,8 @@
 //! `shaders/shared/physics.wesl` (`PhysicsParams`).
 
 use bytemuck::{Pod, Zeroable};
-use exploder_sim::rigid_step::TurnLimit;
-use exploder_sim::window_plan::StageTimes;
+use exploder_sim::spin_cap::TurnLimit;
+use exploder_sim::stage::StageTimes;
 use exploder_sim::{Ball, Physics};
 
 /// Per-step parameters (a uniform bound with a dynamic offset, one slot per step).

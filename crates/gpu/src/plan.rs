@@ -6,7 +6,7 @@
 //! [`PLAN_MAX_STEPS`] steps per fragment with the fragment held in registers: state is
 //! read and written once per dispatch instead of once per step. The plan lists the
 //! bombs that are active at some stage of its steps (the window), in bomb order; the
-//! kernel tests each one's activity per stage as `exploder_sim::window_plan::active_bombs`
+//! kernel tests each one's activity per stage as `exploder_sim::bomb::active_bombs`
 //! does, and an inactive bomb adds exactly nothing.
 //!
 //! Windows of up to [`UNROLLED_MAX`] bombs run on a pipeline specialised to their
@@ -17,7 +17,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use exploder_sim::Bomb;
-use exploder_sim::window_plan::StageTimes;
+use exploder_sim::stage::StageTimes;
 
 // Later steps take the one-step kernel, which gets its times from the host.
 use crate::layout::EXACT_STEPS;

@@ -1,4 +1,6 @@
-//! Bombs (docs/model.md §2).
+//! Bombs (docs/model.md §2): a bomb, its envelope at a time ([`Bomb::envelope`]: fade and
+//! reach, the one definition every integrator reads), and the bombs active at a stage
+//! time ([`active_bombs`]).
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
@@ -43,28 +45,86 @@ impl Bomb {
         t - self.start >= self.duration
     }
 
-    /// How far the front has travelled at time `t` (`δ·p`, `+inf` for `p = +inf`,
-    /// also at `δ = 0`), or `None` when the bomb is not active.
-    pub fn reach(&self, t: f32) -> Option<f32> {
+    /// The bomb's envelope at time `t` (docs/model.md §2): its fade `1 − δ/ε` and how far
+    /// its front has travelled, `δ·p` (`+inf` for `p = +inf`, also at `δ = 0`), or
+    /// `None` when the bomb is not active (`δ = t − t_k` outside `[0, ε)`).
+    pub fn envelope(&self, t: f32) -> Option<Envelope> {
         let delta = t - self.start;
         if !self.is_active(t) {
             return None;
         }
-        Some(if self.expansion == f32::INFINITY {
+        let reach = if self.expansion == f32::INFINITY {
             f32::INFINITY
         } else {
             delta * self.expansion
+        };
+        Some(Envelope {
+            fade: 1.0 - delta / self.duration,
+            reach,
         })
+    }
+
+    /// How far the front has travelled at time `t` ([`Bomb::envelope`]'s reach), or
+    /// `None` when the bomb is not active.
+    pub fn reach(&self, t: f32) -> Option<f32> {
+        self.envelope(t).map(|e| e.reach)
     }
 
     /// The reach at `t` when the bomb can push anything then: active, and a reach that
     /// is not 0 (at reach 0 every vertex has `d > 0 = reach` or `d = 0`).
     pub fn pushing_reach(&self, t: f32) -> Option<f32> {
-        self.reach(t).filter(|&r| r != 0.0)
+        self.pushing_envelope(t).map(|e| e.reach)
+    }
+
+    /// [`Bomb::envelope`] at `t` when the bomb can push anything then
+    /// ([`Bomb::pushing_reach`]).
+    pub fn pushing_envelope(&self, t: f32) -> Option<Envelope> {
+        self.envelope(t).filter(|e| e.reach != 0.0)
     }
 
     /// Whether the bomb can push anything at time `t` ([`Bomb::pushing_reach`]).
     pub fn pushes_at(&self, t: f32) -> bool {
         self.pushing_reach(t).is_some()
+    }
+}
+
+/// A bomb's envelope at one time: what multiplies and bounds its push (docs/model.md §2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Envelope {
+    /// `1 − δ/ε`.
+    pub fade: f32,
+    /// `δ·p` (or `+inf`).
+    pub reach: f32,
+}
+
+/// A bomb that is active at one stage time, with its fade `1 − δ/ε` and reach `δ·p`
+/// already computed: what the lane form of `g_k` reads
+/// ([`crate::forces::bomb_sums_block`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActiveBomb {
+    /// Centre.
+    pub origin: [f32; 3],
+    /// `a_k`, `b_k`, `c_k`.
+    pub abc: [f32; 3],
+    /// `1 − δ/ε`.
+    pub fade: f32,
+    /// `δ·p` (or `+inf`).
+    pub reach: f32,
+}
+
+/// The bombs of `bombs` that can push anything at time `t` ([`Bomb::pushing_reach`]), in
+/// order.
+pub fn active_bombs(bombs: &[Bomb], t: f32, out: &mut Vec<ActiveBomb>) {
+    out.clear();
+    for bomb in bombs {
+        let Some(Envelope { fade, reach }) = bomb.pushing_envelope(t) else {
+            continue;
+        };
+        out.push(ActiveBomb {
+            origin: bomb.origin,
+            abc: [bomb.a, bomb.b, bomb.c],
+            fade,
+            reach,
+        });
     }
 }

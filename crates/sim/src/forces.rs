@@ -10,34 +10,26 @@
 //! ([`crate::window_plan`]), with no per-bomb branches. Both compute the same `f32`
 //! operations in the same order, so they agree bit for bit (tests check).
 //!
-//! [`LANES`]: crate::fragments::LANES
+//! [`LANES`]: crate::lanes::LANES
 
 use std::ops::{Add, Mul};
 
 use glam::Vec3;
 
-use crate::bomb::Bomb;
-use crate::fragments::RestBlock;
+use crate::blocks::RestBlock;
+use crate::bomb::{ActiveBomb, Bomb, Envelope};
 use crate::lanes::{LaneVec3, Lanes};
-use crate::window_plan::ActiveBomb;
 
 /// `g_k(t, q)` of docs/model.md §2.
 pub fn bomb_acceleration(bomb: &Bomb, t: f32, q: Vec3) -> Vec3 {
-    let delta = t - bomb.start;
-    if delta < 0.0 || delta >= bomb.duration {
+    let Some(Envelope { fade, reach }) = bomb.envelope(t) else {
         return Vec3::ZERO;
-    }
-    let reach = if bomb.expansion == f32::INFINITY {
-        f32::INFINITY
-    } else {
-        delta * bomb.expansion
     };
     let diff = q - bomb.origin();
     let d = (diff.x * diff.x + diff.y * diff.y + diff.z * diff.z).sqrt();
     if d > reach || d == 0.0 {
         return Vec3::ZERO;
     }
-    let fade = 1.0 - delta / bomb.duration;
     let denom = bomb.a * (d * d) + bomb.b * d + bomb.c;
     diff * (fade / (d * denom))
 }
@@ -54,7 +46,7 @@ pub fn bomb_sums(bombs: &[Bomb], t: f32, q: &[Vec3; 3]) -> [Vec3; 3] {
     })
 }
 
-/// [`bomb_sums`] for the [`crate::fragments::LANES`] fragments of a block, over the
+/// [`bomb_sums`] for the [`crate::lanes::LANES`] fragments of a block, over the
 /// bombs active at the stage time (fade and reach computed there). A lane where the
 /// bomb does not push adds `±0.0`, as the scalar reference's skipped bomb adds `+0.0`:
 /// the sums start at `+0.0`, so both give the same bits.
@@ -93,7 +85,7 @@ pub fn fragment_acceleration(bombs: &[Bomb], t: f32, rest: &[Vec3; 3], x: Vec3) 
     vertex_mean(bomb_sums(bombs, t, &rest.map(|r| r + x)))
 }
 
-/// [`fragment_acceleration`] of the [`crate::fragments::LANES`] fragments of one block
+/// [`fragment_acceleration`] of the [`crate::lanes::LANES`] fragments of one block
 /// with displacement `x`, over the bombs active at the stage time.
 #[inline(always)]
 pub fn fragment_acceleration_block<L: Lanes>(

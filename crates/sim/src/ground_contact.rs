@@ -10,11 +10,13 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use crate::blocks::{BodyBlock, RestBlock, SpinBlock, StateBlock};
 use crate::forces::vertex_mean;
-use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock, SpinBlock, StateBlock};
-use crate::lanes::LaneVec3;
+use crate::fragments::Fragments;
+use crate::lanes::{LANES, LaneVec3};
 use crate::physics::{Ground, Physics};
-use crate::rigid_step::{Body, Pose, V3, cap_spin, v3, vec3, world_inverse_inertia};
+use crate::pose::{Body, Pose, V3, v3, vec3, world_inverse_inertia};
+use crate::spin_cap::cap_spin;
 
 /// `|v_t|` at or below which the contact has no tangential velocity (docs/model.md §5.5).
 pub const TANGENT_EPSILON: f32 = 1e-12;

@@ -14,10 +14,11 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
-use crate::fragments::LANES;
-
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+
+/// Fragments per block. 8 × f32 fills one AVX register and two NEON/SSE registers.
+pub const LANES: usize = 8;
 
 /// A number the physics is written over once: `f32` for the scalar references and
 /// every [`Lanes`] for the SIMD bodies, so a formula written generic over `Real` is the

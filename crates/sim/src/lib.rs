@@ -13,15 +13,20 @@
 //! compare two independent implementations.
 
 pub mod ball_contact;
+pub mod blocks;
 pub mod bomb;
+pub mod diagnostics;
 pub mod error;
 pub mod forces;
 pub mod fragments;
 pub mod fuzz_targets;
+pub mod geometry;
 pub mod ground_contact;
+pub mod inertia;
 pub mod lanes;
 pub mod mesh;
 pub mod physics;
+pub mod pose;
 pub mod reach_grid;
 pub mod rigid_step;
 pub mod rigid_window;
@@ -30,6 +35,8 @@ pub mod rk4_window;
 pub mod scene;
 pub mod simulation;
 pub mod spatial_order;
+pub mod spin_cap;
+pub mod stage;
 pub mod subdivide;
 pub mod synthetic;
 pub mod term_counts;

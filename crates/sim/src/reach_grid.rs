@@ -13,10 +13,9 @@
 //! box with a non-finite coordinate takes the whole list (a NaN vertex makes every
 //! term NaN).
 
-use crate::bomb::Bomb;
-use crate::fragments::LANES;
-use crate::lanes::{LaneVec3, Lanes};
-use crate::window_plan::{ActiveBomb, StageTimes};
+use crate::bomb::{ActiveBomb, Bomb};
+use crate::lanes::{LANES, LaneVec3, Lanes};
+use crate::stage::{Stage, StageTimes};
 
 /// Below this many bombs at a stage a block sums them all: the query costs more.
 pub(crate) const CULL_MIN_BOMBS: usize = 8;
@@ -62,8 +61,7 @@ pub struct NearScratch {
 }
 
 /// The stage index of [`ReachGrid::stage`].
-fn stage_slot(stage: crate::window_plan::Stage) -> usize {
-    use crate::window_plan::Stage;
+fn stage_slot(stage: Stage) -> usize {
     match stage {
         Stage::Start => 0,
         Stage::Half => 1,
@@ -210,7 +208,7 @@ impl ReachGrid {
     #[inline(always)]
     pub fn near<'a, L: Lanes>(
         &'a self,
-        stage: crate::window_plan::Stage,
+        stage: Stage,
         q: &[LaneVec3<L>; 3],
         all: &'a [ActiveBomb],
         scratch: &'a mut NearScratch,

@@ -11,17 +11,19 @@
 
 use rayon::prelude::*;
 
+use crate::blocks::{BodyBlock, RestBlock, SpinBlock, StateBlock};
 use crate::forces::{block_vertices, bomb_sums_block, vertex_mean};
-use crate::fragments::{BodyBlock, Fragments, LANES, RestBlock, SpinBlock, StateBlock};
+use crate::fragments::Fragments;
 use crate::ground_contact::{GroundStep, ground_block};
-use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
+use crate::lanes::{LANES, LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
 use crate::physics::Physics;
+use crate::pose::{Body, Pose, unit};
 use crate::reach_grid::NearScratch;
-use crate::rigid_step::{
-    Body, Pose, Rigid, WholeForces, cap_step_end, centroid_rate, limit_turn, rigid_rates, unit,
-};
+use crate::rigid_step::{Rigid, WholeForces, centroid_rate, rigid_rates};
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
-use crate::window_plan::{Stage, StageBombs, StageTimes};
+use crate::spin_cap::{cap_step_end, limit_turn};
+use crate::stage::{Stage, StageTimes};
+use crate::window_plan::StageBombs;
 
 /// What every block of a step shares.
 #[derive(Clone, Copy)]

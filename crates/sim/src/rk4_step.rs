@@ -12,7 +12,7 @@ use glam::Vec3;
 
 use crate::bomb::Bomb;
 use crate::forces::fragment_acceleration;
-use crate::window_plan::{Stage, StageTimes};
+use crate::stage::{Stage, StageTimes};
 
 /// The state `y = (x, u)` of a translating fragment (or of a block of them), and its
 /// derivative `(x', u')`.

@@ -11,12 +11,14 @@
 
 use rayon::prelude::*;
 
+use crate::blocks::{RestBlock, StateBlock};
 use crate::forces::{block_vertices, bomb_sums_block, vertex_mean};
-use crate::fragments::{Fragments, RestBlock, StateBlock};
+use crate::fragments::Fragments;
 use crate::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
 use crate::reach_grid::NearScratch;
 use crate::rk4_step::{Derivative, Motion, rk4_stages};
-use crate::window_plan::{Stage, StageBombs, StageTimes};
+use crate::stage::{Stage, StageTimes};
+use crate::window_plan::StageBombs;
 
 /// One RK4 step of a run of blocks, as a body over lanes.
 pub struct Rk4Blocks<'a> {

@@ -9,7 +9,8 @@ use crate::physics::Physics;
 use crate::rigid_window::{rigid_window, step_consts};
 use crate::rk4_window::rk4_window;
 use crate::spatial_order::SpatialOrder;
-use crate::window_plan::{StageBombs, StageTimes};
+use crate::stage::StageTimes;
+use crate::window_plan::StageBombs;
 
 /// Fragments and everything that pushes them, advanced by fixed RK4 steps.
 #[derive(Clone, Debug)]

@@ -6,12 +6,14 @@ use std::borrow::Cow;
 
 use glam::Vec3;
 
+use crate::bomb::ActiveBomb;
 use crate::fragments::LANES;
 use crate::lanes::{F8, LaneVec3};
 use crate::reach_grid::NearScratch;
 use crate::simulation::Simulation;
 use crate::spatial_order::block_order;
-use crate::window_plan::{ActiveBomb, Stage, StageBombs, StageTimes};
+use crate::stage::{Stage, StageTimes};
+use crate::window_plan::StageBombs;
 
 /// Bomb terms of the fragments of a run of steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -2,94 +2,14 @@
 //! twin of `shaders/sim/window_plan.wesl`.
 //!
 //! A step from `t` evaluates the acceleration at three times ([`StageTimes`]); for
-//! each, [`active_bombs`] lists the bombs that can push then ([`ActiveBomb`], with fade
+//! each, [`active_bombs`] (in [`crate::bomb`]) lists the bombs that can push then ([`ActiveBomb`], with fade
 //! and reach computed), so the per-fragment loop of [`crate::rk4_window`] has no
 //! per-bomb branches.
 
-use crate::bomb::Bomb;
+use crate::bomb::{ActiveBomb, Bomb, active_bombs};
 use crate::lanes::{LaneVec3, Lanes};
 use crate::reach_grid::{CULL_MIN_BOMBS, NearScratch, ReachGrid};
-
-/// One of the three times at which an RK4 step evaluates the acceleration (docs/model.md §3):
-/// stage 1 at `t`, stages 2 and 3 at `t + h/2`, stage 4 at `t + h`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    /// `t`.
-    Start,
-    /// `t + h/2`.
-    Half,
-    /// `t + h`.
-    End,
-}
-
-/// The three times at which one step from `t` evaluates the acceleration.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StageTimes {
-    /// `t`.
-    pub t0: f32,
-    /// `t + h/2`.
-    pub t_half: f32,
-    /// `t + h`, computed as `(s + 1)·h` (docs/model.md §3: time is a product, not a sum).
-    pub t1: f32,
-    /// The step `h`.
-    pub h: f32,
-}
-
-impl StageTimes {
-    /// The stage times of step number `s` (0-based) with step `h`.
-    pub fn of_step(s: u64, h: f32) -> Self {
-        let t0 = s as f32 * h;
-        Self {
-            t0,
-            t_half: t0 + 0.5 * h,
-            t1: (s + 1) as f32 * h,
-            h,
-        }
-    }
-
-    /// The time of `stage`.
-    #[inline(always)]
-    pub fn at(&self, stage: Stage) -> f32 {
-        match stage {
-            Stage::Start => self.t0,
-            Stage::Half => self.t_half,
-            Stage::End => self.t1,
-        }
-    }
-}
-
-/// A bomb that is active at one stage time, with its fade `1 − δ/ε` and reach `δ·p`
-/// already computed: what the lane form of `g_k` reads
-/// ([`crate::forces::bomb_sums_block`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ActiveBomb {
-    /// Centre.
-    pub origin: [f32; 3],
-    /// `a_k`, `b_k`, `c_k`.
-    pub abc: [f32; 3],
-    /// `1 − δ/ε`.
-    pub fade: f32,
-    /// `δ·p` (or `+inf`).
-    pub reach: f32,
-}
-
-/// The bombs of `bombs` that can push anything at time `t` ([`Bomb::pushing_reach`]), in
-/// order.
-pub fn active_bombs(bombs: &[Bomb], t: f32, out: &mut Vec<ActiveBomb>) {
-    out.clear();
-    for bomb in bombs {
-        let Some(reach) = bomb.pushing_reach(t) else {
-            continue;
-        };
-        let delta = t - bomb.start;
-        out.push(ActiveBomb {
-            origin: bomb.origin,
-            abc: [bomb.a, bomb.b, bomb.c],
-            fade: 1.0 - delta / bomb.duration,
-            reach,
-        });
-    }
-}
+use crate::stage::{Stage, StageTimes};
 
 /// The active bombs at each stage time of one step.
 #[derive(Clone, Debug, Default)]

@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use exploder_sim::physics::kinetic_energy;
+use exploder_sim::diagnostics::kinetic_energy;
 use exploder_sim::{LoadedScene, Mass, Simulation};
 
 fn debris() -> LoadedScene {

@@ -4,16 +4,17 @@
 mod common;
 
 use common::Lcg;
-use exploder_sim::ball_contact::{Region, closest_point_on_triangle, contact};
+use exploder_sim::ball_contact::contact;
+use exploder_sim::bomb::active_bombs;
 use exploder_sim::forces::{fragment_acceleration, fragment_acceleration_block};
 use exploder_sim::fragments::Fragments;
+use exploder_sim::geometry::{Region, closest_point_on_triangle};
 use exploder_sim::lanes::{F8, LaneVec3};
 use exploder_sim::synthetic::{
     ORACLE_FADE_RATES, ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact,
     oracle_fade_tolerance, oracle_fragment, oracle_simulation, oracle_sum_bomb,
     oracle_sum_fragment,
 };
-use exploder_sim::window_plan::active_bombs;
 use exploder_sim::{Ball, Bomb, Simulation};
 use glam::Vec3;
 

@@ -6,8 +6,9 @@
 mod common;
 
 use common::Lcg;
+use exploder_sim::diagnostics::kinetic_energy;
 use exploder_sim::fragments::Fragments;
-use exploder_sim::physics::{Ground, Mass, Physics, kinetic_energy};
+use exploder_sim::physics::{Ground, Mass, Physics};
 use exploder_sim::synthetic::{
     ORACLE_FRONT_EXPANSION, oracle_bomb, oracle_fade_exact, oracle_fade_tolerance,
     oracle_simulation,

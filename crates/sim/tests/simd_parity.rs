@@ -7,19 +7,20 @@ mod common;
 
 use common::Lcg;
 use exploder_sim::Bomb;
+use exploder_sim::bomb::{ActiveBomb, active_bombs};
 use exploder_sim::forces::{bomb_acceleration, bomb_sums, bomb_sums_block};
 use exploder_sim::fragments::{Fragments, LANES};
 use exploder_sim::ground_contact::{GroundStep, ground_contact};
 use exploder_sim::lanes::{LaneKernel, LaneVec3, Lanes, run_dispatched, run_portable};
 use exploder_sim::physics::{Ground, Mass, Physics};
-use exploder_sim::rigid_step::{
-    Body, Rigid, WholeForces, moving_fragment, rigid_fragment, v3, vec3,
-};
+use exploder_sim::pose::{Body, v3, vec3};
+use exploder_sim::rigid_step::{Rigid, WholeForces, moving_fragment, rigid_fragment};
 use exploder_sim::rigid_window::{StepConsts, rigid_window, rigid_window_portable};
 use exploder_sim::rk4_step::Motion;
 use exploder_sim::rk4_step::rk4_fragment;
 use exploder_sim::rk4_window::{rk4_window, rk4_window_portable};
-use exploder_sim::window_plan::{ActiveBomb, StageBombs, StageTimes, active_bombs};
+use exploder_sim::stage::StageTimes;
+use exploder_sim::window_plan::StageBombs;
 use glam::Vec3;
 
 /// `count` fragments of size about `size` scattered in a cube of side 2.

@@ -7,8 +7,8 @@
 mod common;
 
 use common::Lcg;
+use exploder_sim::diagnostics::{angular_velocity_f64, inverse_inertia_of, orientation_f64};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::physics::{angular_velocity_f64, inverse_inertia_of, orientation_f64};
 use exploder_sim::{Ball, Bomb, Ground, Mass, Physics, Simulation};
 use glam::{DMat3, DQuat, DVec3, Vec3};
 

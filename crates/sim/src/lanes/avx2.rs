@@ -22,8 +22,8 @@ use std::arch::x86_64::{
 };
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
+use super::LANES;
 use super::{LaneKernel, Lanes, Real};
-use crate::fragments::LANES;
 
 /// Eight `f32` lanes in one AVX register. Exists only inside [`run`].
 #[derive(Clone, Copy)]
