@@ -15,6 +15,7 @@
 pub mod ball_contact;
 pub mod blocks;
 pub mod bomb;
+pub mod contact;
 pub mod diagnostics;
 pub mod error;
 pub mod forces;

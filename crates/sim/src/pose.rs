@@ -149,16 +149,47 @@ pub fn vec3(v: V3<f32>) -> Vec3 {
     Vec3::from_array(v.0)
 }
 
+/// A fragment placed where it is now (docs/model.md §2, §5.1): its current vertices
+/// and centroid, and with an orientation `R(q̂)`. What every contact reads.
+#[derive(Clone, Copy, Debug)]
+pub struct Placed<R> {
+    /// `p_j`.
+    pub vertices: [V3<R>; 3],
+    /// `c = m + x`.
+    pub centroid: V3<R>,
+    /// `R(q̂)` with an orientation, else `None`.
+    pub rot: Option<[V3<R>; 3]>,
+}
+
+impl<R: Real> Placed<R> {
+    /// The fragment with rest vertices `rest` and displacement `x`: vertices `r_j + x`
+    /// without an orientation (exactly docs/model.md §2), `c + R(q̂)ρ_j` ([`Pose`]) with
+    /// orientation `q`.
+    #[inline(always)]
+    pub fn new(rest: &[V3<R>; 3], x: V3<R>, q: Option<[R; 4]>) -> Self {
+        match q {
+            None => Self {
+                vertices: [rest[0] + x, rest[1] + x, rest[2] + x],
+                centroid: vertex_mean(*rest) + x,
+                rot: None,
+            },
+            Some(q) => {
+                let body = Body::new(rest, R::splat(1.0), [R::splat(0.0); 6]);
+                let pose = Pose::new(&body, x, q);
+                Self {
+                    vertices: pose.vertices(),
+                    centroid: pose.c,
+                    rot: Some(pose.rot),
+                }
+            }
+        }
+    }
+}
+
 /// The current vertices of a fragment with rest vertices `rest` and displacement `x`:
 /// `r_j + x` without rotation (exactly docs/model.md §2), `c + R(q̂)ρ_j` with orientation `q`.
 pub fn current_vertices(rest: &[Vec3; 3], x: Vec3, q: Option<[f32; 4]>) -> [Vec3; 3] {
-    match q {
-        None => [rest[0] + x, rest[1] + x, rest[2] + x],
-        Some(q) => {
-            let body = Body::new(&rest.map(v3), 1.0, [0.0; 6]);
-            Pose::new(&body, v3(x), q).vertices().map(vec3)
-        }
-    }
+    Placed::new(&rest.map(v3), v3(x), q).vertices.map(vec3)
 }
 
 /// The current unit normal: the rest normal `normalize((r1 − r0) × (r2 − r0))`, turned
