@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use exploder_gpu::simulation::{GRID_BYTES_PER_SLOT, device_bytes_per_fragment};
-use exploder_sim::subdivide::fragments_per_triangle;
+use exploder_sim::subdivide::SubdivisionPlan;
 use exploder_sim::{LoadedScene, Mass, Mesh, Physics};
 
 /// Arguments of `exploder info`.
@@ -66,7 +66,8 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             ),
             None => outln!("ball         none"),
         }
-        let fragments = report.triangles as u64 * fragments_per_triangle(s.mesh.subdivision);
+        let plan = SubdivisionPlan::uniform(report.triangles, s.mesh.subdivision);
+        let fragments = plan.fragment_count() as u64;
         print_physics(&s.physics(), s.step_size());
         print_memory(s.bytes_per_fragment(), fragments);
         print_gpu_memory(&s.physics(), s.ball.is_some(), fragments);
@@ -88,7 +89,7 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
     outln!("radius       {}", mesh.bounding_radius());
     outln!(
         "fragments    {} at n = {n}",
-        report.triangles as u64 * fragments_per_triangle(n)
+        SubdivisionPlan::uniform(report.triangles, n).fragment_count()
     );
     let s = &mesh.surface;
     if !s.is_empty() {

@@ -244,8 +244,7 @@ pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32>
     }
     let vhat = ball.velocity / speed;
     for (i, slot) in out.iter_mut().enumerate().take(frags.len()) {
-        let [a, b, c] = frags.rest_vertices(i);
-        let n = (b - a).cross(c - a).normalize_or_zero();
+        let n = frags.rest_normal(i);
         let l = vhat.dot(n).abs().powf(ball.k) * speed;
         if l != 0.0 && l.is_finite() {
             *slot = l;

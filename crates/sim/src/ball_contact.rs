@@ -15,7 +15,7 @@ use crate::bomb::Bomb;
 use crate::fragments::Fragments;
 use crate::geometry::closest_point_on_triangle;
 use crate::lanes::LANES;
-use crate::pose::{current_normal, current_vertices};
+use crate::pose::{current_normal, current_vertices, rest_normal};
 
 /// A ball moving at constant velocity (docs/model.md §4).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,7 +145,7 @@ pub fn ball_contact(frags: &mut Fragments, ball: &Ball, t1: f32, bombs: &mut Vec
                     let q = Some([q[0][l], q[1][l], q[2][l], q[3][l]]);
                     (current_vertices(&r, x, q), current_normal(&r, q))
                 } else {
-                    let n = (r[1] - r[0]).cross(r[2] - r[0]).normalize_or_zero();
+                    let n = rest_normal(&r);
                     ([r[0] + x, r[1] + x, r[2] + x], n)
                 };
                 if let Some((q, push)) = contact(&tri, n, c, ball.radius, ball.velocity) {

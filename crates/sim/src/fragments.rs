@@ -24,7 +24,7 @@ pub use crate::blocks::{
 use crate::inertia::body_blocks;
 pub use crate::lanes::LANES;
 use crate::physics::Physics;
-use crate::pose::{current_normal, current_vertices};
+use crate::pose::{current_normal, current_vertices, rest_normal};
 
 /// All fragments of a subdivided mesh.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -210,8 +210,7 @@ impl Fragments {
 
     /// Unit rest normal `n_i` from the winding.
     pub fn rest_normal(&self, i: usize) -> Vec3 {
-        let [a, b, c] = self.rest_vertices(i);
-        (b - a).cross(c - a).normalize_or_zero()
+        rest_normal(&self.rest_vertices(i))
     }
 
     /// Current unit normal: the rest normal in paper mode (fragments only translate),

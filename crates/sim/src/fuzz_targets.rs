@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::error::Result;
 use crate::mesh::{LoadOptions, load_gltf_bytes, load_obj_bytes};
 use crate::scene::Scene;
-use crate::subdivide::subdivide;
+use crate::subdivide::{SubdivisionPlan, subdivide};
 
 /// Separates a glTF input from the one external file it may bring along: every file the
 /// glTF names reads as the bytes after the marker (or is missing without one).
@@ -57,7 +57,7 @@ pub fn subdivision(bytes: &[u8]) -> Result<usize> {
         load_gltf_bytes(model, &options, &|_: &Path| file.map(<[u8]>::to_vec))?
     };
     mesh.normalize();
-    let fragments = subdivide(&mesh, n);
+    let fragments = subdivide(&mesh, &SubdivisionPlan::uniform(mesh.triangles.len(), n));
     Ok(fragments.len())
 }
 

@@ -195,11 +195,17 @@ pub fn current_vertices(rest: &[Vec3; 3], x: Vec3, q: Option<[f32; 4]>) -> [Vec3
 /// The current unit normal: the rest normal `normalize((r1 − r0) × (r2 − r0))`, turned
 /// by `R(q̂)` and normalised again with orientation `q` (docs/model.md §4 on rotated fragments).
 pub fn current_normal(rest: &[Vec3; 3], q: Option<[f32; 4]>) -> Vec3 {
-    let n = (rest[1] - rest[0])
-        .cross(rest[2] - rest[0])
-        .normalize_or_zero();
+    let n = rest_normal(rest);
     match q {
         None => n,
         Some(q) => vec3(mat_vec(&rotation(unit(q)), v3(n))).normalize_or_zero(),
     }
+}
+
+/// The unit rest normal `normalize((r1 − r0) × (r2 − r0))` from the winding (zero for a
+/// degenerate triangle).
+pub fn rest_normal(rest: &[Vec3; 3]) -> Vec3 {
+    (rest[1] - rest[0])
+        .cross(rest[2] - rest[0])
+        .normalize_or_zero()
 }

@@ -2,6 +2,7 @@
 //! texture coordinates and normals with the same barycentric weights ([`look`]).
 
 pub mod look;
+pub mod plan;
 
 use std::ops::{Add, Mul};
 
@@ -11,6 +12,7 @@ use crate::fragments::Fragments;
 use crate::mesh::Mesh;
 
 pub use look::{Look, MaterialRun, subdivide_look};
+pub use plan::SubdivisionPlan;
 
 /// The weights `(a/n, b/n, (n−a−b)/n)` of the lattice point `P(a, b)` of docs/model.md §1.
 pub fn lattice_weights(n: u32, a: u32, b: u32) -> [f32; 3] {
@@ -56,13 +58,13 @@ pub fn subdivide_triangle(t: &[Vec3; 3], n: u32, mut out: impl FnMut([Vec3; 3]))
     });
 }
 
-/// Subdivides every triangle of `mesh` at level `n ≥ 1`, in triangle order.
-pub fn subdivide(mesh: &Mesh, n: u32) -> Fragments {
-    let n = n.max(1);
-    let mut tris = Vec::with_capacity(mesh.triangles.len() * (n * n) as usize);
-    for t in &mesh.triangles {
-        let t = t.map(|i| mesh.positions[i as usize]);
-        subdivide_triangle(&t, n, |f| tris.push(f));
+/// Subdivides every triangle `t` of `mesh` at its level in `plan`, in triangle order
+/// (`plan` has one level per triangle of `mesh`).
+pub fn subdivide(mesh: &Mesh, plan: &SubdivisionPlan) -> Fragments {
+    let mut tris = Vec::with_capacity(plan.fragment_count());
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let p = tri.map(|i| mesh.positions[i as usize]);
+        subdivide_triangle(&p, plan.level(t), |f| tris.push(f));
     }
     Fragments::from_triangles(&tris)
 }

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use exploder_sim::mesh::{Material, NO_MATERIAL, Surface};
-use exploder_sim::subdivide::{Look, subdivide, subdivide_look};
+use exploder_sim::subdivide::{Look, SubdivisionPlan, subdivide, subdivide_look};
 use exploder_sim::{LoadedScene, Mesh};
 use glam::{Mat3, Vec2, Vec3};
 
@@ -66,8 +66,8 @@ fn mesh() -> Mesh {
 fn corner_attributes_use_the_weights_of_the_positions() {
     let mesh = mesh();
     for n in [1u32, 2, 3, 5, 8] {
-        let frags = subdivide(&mesh, n);
-        let look = subdivide_look(&mesh, n).unwrap();
+        let frags = subdivide(&mesh, &uniform(&mesh, n));
+        let look = subdivide_look(&mesh, &uniform(&mesh, n)).unwrap();
         let (uv, normal) = (look.uv.as_ref().unwrap(), look.normal.as_ref().unwrap());
         assert_eq!(uv.len(), frags.len() * 3, "n={n}");
         assert_eq!(normal.len(), frags.len() * 3, "n={n}");
@@ -102,14 +102,36 @@ fn corner_attributes_use_the_weights_of_the_positions() {
 }
 
 #[test]
+fn per_triangle_levels_give_each_triangle_its_own_corners_and_material_run() {
+    let mesh = mesh();
+    let plan = SubdivisionPlan::per_triangle(vec![3, 2]);
+    let frags = subdivide(&mesh, &plan);
+    let look = subdivide_look(&mesh, &plan).unwrap();
+    let uv = look.uv.as_ref().unwrap();
+    assert_eq!(uv.len(), 3 * (9 + 4));
+    for f in 0..frags.len() {
+        for (j, p) in frags.rest_vertices(f).into_iter().enumerate() {
+            let got = Vec2::from_array(uv[3 * f + j]);
+            assert!((got - uv_of(p)).length() < 2e-6, "fragment {f}");
+        }
+    }
+    // Triangle 0's nine fragments are "red", triangle 1's four have none.
+    assert_eq!(look.runs.len(), 2);
+    assert_eq!(look.runs[0].fragments, 0..9);
+    assert_eq!(look.runs[1].fragments, 9..13);
+    assert_eq!(look.material_of(8).unwrap().name, "red");
+    assert!(look.material_of(9).is_none());
+}
+
+#[test]
 fn a_plain_mesh_has_no_look_and_only_what_the_source_has_is_stored() {
     let mut m = mesh();
     m.surface = Surface::default();
-    assert_eq!(subdivide_look(&m, 3), None);
+    assert_eq!(subdivide_look(&m, &uniform(&m, 3)), None);
     let mut m = mesh();
     m.surface.normal = None;
     m.surface.material = None;
-    let look: Look = subdivide_look(&m, 2).unwrap();
+    let look: Look = subdivide_look(&m, &uniform(&m, 2)).unwrap();
     assert!(look.uv.is_some() && look.normal.is_none() && look.runs.is_empty());
 }
 
@@ -117,8 +139,8 @@ fn a_plain_mesh_has_no_look_and_only_what_the_source_has_is_stored() {
 fn a_zero_source_normal_takes_the_face_normal() {
     let mut m = mesh();
     m.surface.normal = Some(vec![[Vec3::ZERO; 3]; 2]);
-    let look = subdivide_look(&m, 2).unwrap();
-    let frags = subdivide(&m, 2);
+    let look = subdivide_look(&m, &uniform(&m, 2)).unwrap();
+    let frags = subdivide(&m, &uniform(&m, 2));
     for f in 0..frags.len() {
         let n = Vec3::from_array(look.normal.as_ref().unwrap()[3 * f]);
         assert!((n - frags.normal(f)).length() < 1e-5, "fragment {f}: {n}");
@@ -305,4 +327,9 @@ fn the_textured_scene_builds_a_look_for_every_fragment() {
     // The bunny has none of it: no look, nothing stored.
     let plain = LoadedScene::load(&repo().join("assets/scenes/two_bombs.toml")).unwrap();
     assert!(plain.build().unwrap().look.is_none());
+}
+
+/// Every triangle of `mesh` at level `n`.
+fn uniform(mesh: &Mesh, n: u32) -> SubdivisionPlan {
+    SubdivisionPlan::uniform(mesh.triangles.len(), n)
 }

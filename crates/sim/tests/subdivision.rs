@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_sim::Mesh;
-use exploder_sim::subdivide::subdivide;
+use exploder_sim::subdivide::{SubdivisionPlan, subdivide};
 use glam::Vec3;
 
 fn area(t: &[Vec3; 3]) -> Vec3 {
@@ -22,7 +22,7 @@ fn n_squared_fragments_areas_sum_winding_kept() {
         ..Mesh::default()
     };
     for n in 1..=8u32 {
-        let frags = subdivide(&mesh, n);
+        let frags = subdivide(&mesh, &uniform(&mesh, n));
         let per = (n * n) as usize;
         assert_eq!(frags.len(), mesh.triangles.len() * per, "n={n}");
         for (ti, t) in mesh.triangles.iter().enumerate() {
@@ -62,8 +62,59 @@ fn first_level_is_the_triangle_itself() {
         triangles: vec![[0, 1, 2]],
         ..Mesh::default()
     };
-    let f = subdivide(&mesh, 1);
+    let f = subdivide(&mesh, &uniform(&mesh, 1));
     // P(0,0) = C, P(1,0) = A, P(0,1) = B: the same triangle, rotated, same winding.
     assert_eq!(f.rest_vertices(0), [Vec3::Y, Vec3::ZERO, Vec3::X]);
     assert_eq!(f.normal(0), Vec3::Z);
+}
+
+/// Every triangle of `mesh` at level `n`.
+fn uniform(mesh: &Mesh, n: u32) -> SubdivisionPlan {
+    SubdivisionPlan::uniform(mesh.triangles.len(), n)
+}
+
+#[test]
+fn a_uniform_plan_is_n_squared_fragments_per_triangle_in_triangle_order() {
+    let plan = SubdivisionPlan::uniform(5, 3);
+    assert_eq!(plan.fragment_count(), 45);
+    assert_eq!(plan.uniform_level(), Some(3));
+    assert_eq!(plan.fragments_of(2), 18..27);
+    assert_eq!(plan.triangle_of(26), 2);
+    assert_eq!(plan.triangle_of(27), 3);
+    // Level 0 means the triangle itself.
+    assert_eq!(SubdivisionPlan::uniform(4, 0).fragment_count(), 4);
+}
+
+#[test]
+fn per_triangle_levels_cut_each_triangle_at_its_own_level() {
+    let mesh = Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(1.0, 1.0, 0.0)],
+        triangles: vec![[0, 1, 2], [1, 3, 2], [0, 1, 3]],
+        ..Mesh::default()
+    };
+    let plan = SubdivisionPlan::per_triangle(vec![2, 1, 3]);
+    assert_eq!(plan.uniform_level(), None);
+    assert_eq!(plan.fragment_count(), 4 + 1 + 9);
+    assert_eq!(
+        (0..3).map(|t| plan.fragments_of(t)).collect::<Vec<_>>(),
+        [0..4, 4..5, 5..14]
+    );
+    let owners: Vec<usize> = (0..14).map(|i| plan.triangle_of(i)).collect();
+    assert_eq!(owners, [0, 0, 0, 0, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2]);
+    // Each triangle's fragments are that triangle cut alone at its level, in order.
+    let frags = subdivide(&mesh, &plan);
+    assert_eq!(frags.len(), 14);
+    for t in 0..3 {
+        let alone = Mesh {
+            triangles: vec![mesh.triangles[t]],
+            ..mesh.clone()
+        };
+        let cut = subdivide(&alone, &uniform(&alone, plan.level(t)));
+        for (k, f) in plan.fragments_of(t).enumerate() {
+            assert_eq!(frags.rest_vertices(f), cut.rest_vertices(k), "triangle {t}");
+        }
+    }
+    // A plan equal to the uniform one cuts the same fragments.
+    let same = subdivide(&mesh, &SubdivisionPlan::per_triangle(vec![2, 2, 2]));
+    assert_eq!(same, subdivide(&mesh, &uniform(&mesh, 2)));
 }

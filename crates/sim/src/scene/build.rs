@@ -15,7 +15,7 @@ use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
 use crate::spatial_order;
 use crate::subdivide::look::look_bytes_per_fragment;
-use crate::subdivide::{Look, fragments_per_triangle, subdivide, subdivide_look};
+use crate::subdivide::{Look, SubdivisionPlan, fragments_per_triangle, subdivide, subdivide_look};
 
 /// The default of `simulation.memory_limit_mib`: 4 GiB of fragment state
 /// (about 70 million fragments).
@@ -35,6 +35,9 @@ pub struct BuiltScene {
     /// The source's look per fragment corner (texture coordinates, normals, materials)
     /// for renderers and exporters; `None` when the mesh has none of them.
     pub look: Option<Arc<Look>>,
+    /// How each mesh triangle was cut: its level and its fragments (the fragment →
+    /// triangle map, [`SubdivisionPlan::triangle_of`]).
+    pub plan: SubdivisionPlan,
 }
 
 pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<BuiltScene> {
@@ -65,8 +68,10 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
     if scene.mesh.normalize {
         mesh.normalize();
     }
-    let frags = subdivide(&mesh, scene.mesh.subdivision);
-    let look = subdivide_look(&mesh, scene.mesh.subdivision).map(Arc::new);
+    // The scene format has one level for every triangle (docs/model.md §1).
+    let plan = SubdivisionPlan::uniform(mesh.triangles.len(), scene.mesh.subdivision);
+    let frags = subdivide(&mesh, &plan);
+    let look = subdivide_look(&mesh, &plan).map(Arc::new);
     let (bombs, ball) = scene.dynamics();
     Ok(BuiltScene {
         mesh,
@@ -75,6 +80,7 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         simulation: Simulation::new(frags, bombs, ball, scene.step_size())
             .with_physics(scene.physics()),
         look,
+        plan,
     })
 }
 

@@ -7,6 +7,7 @@ use std::ops::Range;
 
 use glam::Vec3;
 
+use super::plan::SubdivisionPlan;
 use super::{fragment_lattice, interpolate, lattice_weights};
 use crate::mesh::{Material, Mesh, NO_MATERIAL};
 
@@ -51,21 +52,21 @@ impl Look {
     }
 }
 
-/// The look of `subdivide(mesh, n)`'s fragments, or `None` when the mesh's source had
+/// The look of `subdivide(mesh, plan)`'s fragments, or `None` when the mesh's source had
 /// no texture coordinates, normals or materials.
-pub fn subdivide_look(mesh: &Mesh, n: u32) -> Option<Look> {
+pub fn subdivide_look(mesh: &Mesh, plan: &SubdivisionPlan) -> Option<Look> {
     let s = &mesh.surface;
     if s.is_empty() {
         return None;
     }
-    let n = n.max(1);
-    let corners = mesh.triangles.len() * (n * n) as usize * 3;
+    let corners = plan.fragment_count() * 3;
     let mut uv = s.uv.as_ref().map(|_| Vec::with_capacity(corners));
     let mut normal = s.normal.as_ref().map(|_| Vec::with_capacity(corners));
     for (t, tri) in mesh.triangles.iter().enumerate() {
         let p = tri.map(|i| mesh.positions[i as usize]);
         let tri_uv = s.uv.as_ref().and_then(|v| v.get(t));
         let tri_n = s.normal.as_ref().and_then(|v| v.get(t));
+        let n = plan.level(t);
         fragment_lattice(n, |lattice| {
             let w = lattice.map(|(a, b)| lattice_weights(n, a, b));
             if let (Some(out), Some(t_uv)) = (uv.as_mut(), tri_uv) {
@@ -81,7 +82,7 @@ pub fn subdivide_look(mesh: &Mesh, n: u32) -> Option<Look> {
     let runs = s
         .material
         .as_ref()
-        .map(|m| material_runs(m, (n * n) as usize, s.materials.len()))
+        .map(|m| material_runs(m, plan, s.materials.len()))
         .unwrap_or_default();
     Some(Look {
         uv,
@@ -91,13 +92,18 @@ pub fn subdivide_look(mesh: &Mesh, n: u32) -> Option<Look> {
     })
 }
 
-/// Runs of equal material over the fragments of triangles with `per_triangle(t)`
-/// material; an index past `materials` (never made by the loaders) reads as none.
-fn material_runs(per_triangle: &[u32], per: usize, materials: usize) -> Vec<MaterialRun> {
+/// Runs of equal material over the fragments ([`SubdivisionPlan::fragments_of`]) of
+/// triangles with `per_triangle(t)` material; an index past `materials` (never made by
+/// the loaders) reads as none.
+fn material_runs(
+    per_triangle: &[u32],
+    plan: &SubdivisionPlan,
+    materials: usize,
+) -> Vec<MaterialRun> {
     let mut runs: Vec<MaterialRun> = Vec::new();
     for (t, &m) in per_triangle.iter().enumerate() {
         let material = (m != NO_MATERIAL && (m as usize) < materials).then_some(m as usize);
-        let fragments = t * per..(t + 1) * per;
+        let fragments = plan.fragments_of(t);
         match runs.last_mut() {
             Some(last) if last.material == material => last.fragments.end = fragments.end,
             _ => runs.push(MaterialRun {

@@ -4,6 +4,7 @@
 
 use egui::{DragValue, RichText};
 use exploder_sim::scene::MeshSpec;
+use exploder_sim::subdivide::SubdivisionPlan;
 
 /// The mesh settings being edited, before they are applied.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,7 +53,8 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, triangles:
         ui.add(DragValue::new(&mut edit.subdivision).range(1..=64))
             .labelled_by(l.id);
         let same_file = edit.path == applied.path;
-        let count = triangles as u64 * u64::from(edit.subdivision).pow(2);
+        let plan = SubdivisionPlan::uniform(triangles, edit.subdivision);
+        let count = plan.fragment_count() as u64;
         let text = if same_file {
             format!("= {} fragments", group_digits(count))
         } else {
