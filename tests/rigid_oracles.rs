@@ -6,8 +6,8 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuOptions, GpuSimulation};
+use exploder_sim::diagnostics::kinetic_energy;
 use exploder_sim::fragments::Fragments;
-use exploder_sim::physics::kinetic_energy;
 use exploder_sim::synthetic::{
     oracle_bomb, oracle_fade_exact, oracle_fade_tolerance, oracle_simulation,
 };

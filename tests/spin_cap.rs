@@ -8,8 +8,8 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use exploder_gpu::{GpuOptions, GpuSimulation};
+use exploder_sim::diagnostics::{angular_velocity_f64, orientation_f64};
 use exploder_sim::fragments::Fragments;
-use exploder_sim::physics::{angular_velocity_f64, orientation_f64};
 use exploder_sim::{Ground, Mass, Physics, Simulation};
 use exploder_tests::gpu::{GpuLock, gpu, ground_parity};
 use exploder_tests::random_scene::random_scene;
