@@ -59,11 +59,7 @@ fn link_paper() {
         link(&format!("package::sim::{pass}"), pass, &[]);
     }
     link("package::sim::cull_sort", "cull_sort", &[]);
-    link(
-        "package::sim::rk4_step_culled",
-        "rk4_step_culled",
-        &["culled"],
-    );
+    link("package::sim::rk4_step", "rk4_step_culled", &["culled"]);
     link(
         "package::sim::ball_contact_count",
         "ball_contact_count",

@@ -28,7 +28,8 @@ pub mod sim {
     pub const CULL_SCATTER: &str = linked!("cull_scatter");
     /// `cull_sort`: puts each cell of the filled reach grid in bomb order.
     pub const CULL_SORT: &str = linked!("cull_sort");
-    /// `rk4_step_culled`: `rk4_step` over the bombs the reach grid says can push.
+    /// `rk4_step_culled`: `rk4_step` (WESL feature `culled`) over the bombs the reach
+    /// grid says can push.
     pub const RK4_STEP_CULLED: &str = linked!("rk4_step_culled");
     /// `ball_contact_count`: step 1 of a contact pass.
     pub const BALL_CONTACT_COUNT: &str = linked!("ball_contact_count");
@@ -144,7 +145,7 @@ pub fn all() -> Vec<Linked> {
         plain("cull_scan", sim::CULL_SCAN),
         plain("cull_scatter", sim::CULL_SCATTER),
         plain("cull_sort", sim::CULL_SORT),
-        plain("rk4_step_culled", sim::RK4_STEP_CULLED),
+        plain("rk4_step", sim::RK4_STEP_CULLED),
         plain("ball_contact_count", sim::BALL_CONTACT_COUNT),
         plain("ball_contact_scatter", sim::BALL_CONTACT_SCATTER),
         plain("spawn_scan", sim::SPAWN_SCAN),

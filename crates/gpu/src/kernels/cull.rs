@@ -1,7 +1,7 @@
 //! The culled ball step's pipelines (issue 12): the grid build (`cull_clear`,
 //! `cull_count`, `cull_scan`, `cull_scatter`, then `cull_sort`) and `rk4_step_culled`.
 
-use super::{STEP_SLOT, module, pipeline, storage, uniform};
+use super::{STEP_SLOT, labelled_pipeline, module, pipeline, storage, uniform};
 use exploder_shaders::sim;
 
 /// The bindings of a culled step (`rk4_step_culled`, and `rigid_step_culled` before
@@ -61,11 +61,14 @@ impl CullKernels {
         .map(|(name, source)| pipeline(device, &grid_layout, &module(device, name, source), name));
         let sort_module = module(device, "cull_sort", sim::CULL_SORT);
         let sort = pipeline(device, &grid_layout, &sort_module, "cull_sort");
-        let step = pipeline(
+        let step_module = module(device, "rk4_step_culled", sim::RK4_STEP_CULLED);
+        let step = labelled_pipeline(
             device,
             &step_layout,
-            &module(device, "rk4_step_culled", sim::RK4_STEP_CULLED),
+            &step_module,
+            "rk4_step",
             "rk4_step_culled",
+            &[],
         );
         Self {
             grid_layout,
