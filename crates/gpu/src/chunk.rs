@@ -4,14 +4,14 @@ use wgpu::util::DeviceExt;
 
 use exploder_sim::fragments::{BodyBlock, Fragments, RestBlock, SpinBlock, StateBlock};
 
+use crate::bindings::Layout;
 use crate::kernels::Kernels;
-use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, StepParams, WORKGROUP};
-use crate::plan::PLAN_BYTES;
+use crate::layout::{ChunkInfo, LANES, REST_BLOCK_BYTES, STATE_BLOCK_BYTES, WORKGROUP};
 
 mod rigid;
 
-use rigid::{Common, RigidBinds, RigidChunk};
-pub(crate) use rigid::{RigidShared, culled_bind};
+pub(crate) use rigid::RigidShared;
+use rigid::{RigidBinds, tail};
 
 /// One run of whole fragment blocks with its own buffers, in the CPU's AoSoA layout:
 /// fragment `first_fragment + i` is block `i / 8`, lane `i % 8` of `rest` and `state`.
@@ -140,31 +140,6 @@ pub(crate) fn upload_chunks(
         .collect()
 }
 
-/// All of `buffer`.
-pub(crate) fn entire(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: buffer.as_entire_binding(),
-    }
-}
-
-/// The first `size` bytes of `buffer` (one slot of a buffer of slots: the step
-/// parameters at a dynamic offset, a plan).
-pub(crate) fn first_bytes(
-    binding: u32,
-    buffer: &wgpu::Buffer,
-    size: u64,
-) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-            buffer,
-            offset: 0,
-            size: wgpu::BufferSize::new(size),
-        }),
-    }
-}
-
 /// A chunk's own buffers besides those the renderer reads, before they are bound.
 struct ChunkBuffers {
     rest: wgpu::Buffer,
@@ -268,100 +243,28 @@ struct PaperBinds {
 }
 
 impl ChunkBuffers {
-    /// Binds the chunk to the rigid kernels of `r` (with its spin and body blocks).
-    fn bind_rigid(
-        &self,
-        device: &wgpu::Device,
-        shared: &Shared<'_>,
-        r: &RigidShared<'_>,
-        spin: Option<&wgpu::Buffer>,
-        body: Option<&wgpu::Buffer>,
-    ) -> RigidBinds {
-        let chunk = RigidChunk {
-            rest: &self.rest,
-            state: &self.state,
-            spin,
-            body,
-            info: &self.info,
-            hit: &self.hit,
-            masks: &self.masks,
-            groups: &self.groups,
-        };
-        let common = Common {
-            bombs: shared.bombs,
-            control: shared.control,
-            params: shared.params,
-            plans: shared.plans,
-            gpu_plan: shared.gpu_plan,
-            ball: shared.ball,
-            fused: shared.fused,
-        };
-        chunk.bind(device, r, &common)
-    }
-
     /// Binds the chunk to the paper kernels.
     fn bind_paper(&self, device: &wgpu::Device, shared: &Shared<'_>) -> PaperBinds {
-        let step = |binding| first_bytes(binding, shared.params, size_of::<StepParams>() as u64);
-        let group = |label, layout, entries: &[wgpu::BindGroupEntry<'_>]| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout,
-                entries,
-            })
-        };
         let k = shared.kernels;
-        let rk4 = group(
-            "rk4_step",
-            &k.rk4_layout,
-            &[
-                entire(0, &self.rest),
-                entire(1, &self.state),
-                entire(2, shared.bombs),
-                entire(3, shared.control),
-                step(4),
-                entire(5, &self.info),
-            ],
-        );
-        let steps_on = |plans: &wgpu::Buffer| {
-            group(
-                "rk4_window",
-                &k.window_layout,
-                &[
-                    entire(0, &self.rest),
-                    entire(1, &self.state),
-                    entire(5, &self.info),
-                    first_bytes(6, plans, PLAN_BYTES),
-                ],
-            )
+        let (_, _, chunk) = self.own();
+        let rk4 = k.rk4_layout.bind(device, &self.step(shared));
+        // `rk4_window` reads the blocks a vec4 at a time.
+        let steps_on = |plans| {
+            let quads = ("rest_quads", &self.rest);
+            let named = [quads, ("state_quads", &self.state), chunk, ("plan", plans)];
+            k.window.layout.bind(device, &named)
         };
         let steps = shared
             .fused
             .then(|| (steps_on(shared.plans), steps_on(shared.gpu_plan)));
-        let contact = group(
-            "ball_contact",
-            &k.contact_layout,
-            &[
-                entire(0, &self.rest),
-                entire(1, &self.state),
-                entire(2, &self.hit),
-                entire(3, shared.bombs),
-                entire(4, &self.masks),
-                entire(5, &self.groups),
-                step(6),
-                entire(7, &self.info),
-                entire(8, shared.ball),
-                entire(9, &self.strength),
-            ],
-        );
-        let scan = group(
-            "spawn_scan",
-            &k.scan_layout,
-            &[
-                entire(0, &self.groups),
-                entire(1, shared.control),
-                entire(2, &self.info),
-            ],
-        );
+        let strength = ("strength", &self.strength);
+        let contact = k
+            .contact_layout
+            .bind(device, &self.contact(shared, strength));
+        let groups = ("groups", &self.groups);
+        let scan = k
+            .scan_layout
+            .bind(device, &[groups, ("control", shared.control), chunk]);
         PaperBinds {
             rk4,
             steps,
@@ -369,6 +272,81 @@ impl ChunkBuffers {
             scan,
         }
     }
+
+    /// What every kernel binds of the chunk: rest, state, chunk info.
+    fn own(&self) -> (Named<'_>, Named<'_>, Named<'_>) {
+        (
+            ("rest", &self.rest),
+            ("state", &self.state),
+            ("chunk", &self.info),
+        )
+    }
+
+    /// What `rk4_step` and `rigid_step` bind (before the rigid tail): the chunk's
+    /// buffers, the bombs, their count and the step parameters.
+    fn step<'a>(&'a self, shared: &Shared<'a>) -> [Named<'a>; 6] {
+        let (rest, state, chunk) = self.own();
+        [
+            rest,
+            state,
+            ("bombs", shared.bombs),
+            ("control", shared.control),
+            ("step", shared.params),
+            chunk,
+        ]
+    }
+
+    /// The contact kernels' buffers: the chunk's, the shared bombs, step parameters and
+    /// ball, then `last` (the spawn strengths, or with rotation the spin blocks).
+    fn contact<'a>(&'a self, shared: &Shared<'a>, last: Named<'a>) -> [Named<'a>; 10] {
+        let (rest, state, chunk) = self.own();
+        [
+            rest,
+            state,
+            ("hit", &self.hit),
+            ("bombs", shared.bombs),
+            ("masks", &self.masks),
+            ("groups", &self.groups),
+            ("step", shared.params),
+            chunk,
+            ("ball", shared.ball),
+            last,
+        ]
+    }
+}
+
+/// A buffer given by the WGSL name it binds to ([`crate::bindings::Layout::bind`]).
+pub(crate) type Named<'a> = (&'static str, &'a wgpu::Buffer);
+
+/// The culled step's bind group of `chunk` (issue 12) under `layout`: `rk4_step`'s
+/// buffers less the bomb count, the reach grid's `lists`, `starts` and `entries`
+/// (`grid`), then with §5 extensions (`rigid_step_culled`) the rigid tail.
+pub(crate) fn culled_bind<'a>(
+    device: &wgpu::Device,
+    layout: &Layout,
+    chunk: &'a FragmentChunk,
+    rigid: Option<&RigidShared<'a>>,
+    bombs: &'a wgpu::Buffer,
+    params: &'a wgpu::Buffer,
+    grid: [Named<'a>; 3],
+) -> wgpu::BindGroup {
+    let mut named = vec![
+        ("rest", &chunk.rest),
+        ("state", &chunk.state),
+        ("bombs", bombs),
+        ("step", params),
+        ("chunk", &chunk.info),
+    ];
+    named.extend(grid);
+    if let Some(r) = rigid {
+        named.extend(tail(
+            chunk.spin.as_ref(),
+            chunk.body.as_ref(),
+            r,
+            r.physics_step,
+        ));
+    }
+    layout.bind(device, &named)
 }
 
 impl FragmentChunk {

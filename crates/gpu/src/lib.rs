@@ -14,6 +14,7 @@
 //! steps follow each other without a CPU round trip.
 
 pub mod bench;
+pub mod bindings;
 pub mod chunk;
 pub mod context;
 pub mod error;

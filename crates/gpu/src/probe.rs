@@ -9,6 +9,7 @@ use exploder_sim::Bomb;
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
+use crate::kernels::alone;
 use crate::readback::read_pod;
 
 /// Keep in sync with `struct ProbeParams` in shaders/probe/accel_probe.wesl.
@@ -75,18 +76,7 @@ fn dispatch_probe(
     groups: u32,
 ) -> wgpu::Buffer {
     let device = &ctx.device;
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("accel_probe"),
-        source: wgpu::ShaderSource::Wgsl(exploder_shaders::ACCEL_PROBE.into()),
-    });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("accel_probe"),
-        layout: None,
-        module: &module,
-        entry_point: Some("accel_probe"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let (layout, pipeline) = alone(device, exploder_shaders::ACCEL_PROBE);
     let storage = wgpu::BufferUsages::STORAGE;
     let init = |label, contents: &[u8], usage| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -108,22 +98,15 @@ fn dispatch_probe(
         usage: storage | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
-        wgpu::BindGroupEntry {
-            binding,
-            resource: buffer.as_entire_binding(),
-        }
-    }
-    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("accel_probe"),
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            entry(0, &tris),
-            entry(1, &out),
-            entry(2, &bomb_buf),
-            entry(3, &uniform),
+    let bind = layout.bind(
+        device,
+        &[
+            ("tris", &tris),
+            ("out", &out),
+            ("bombs", &bomb_buf),
+            ("params", &uniform),
         ],
-    });
+    );
     let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("accel_probe"),
     });

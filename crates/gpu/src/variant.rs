@@ -66,14 +66,14 @@ impl KernelVariant {
         }
     }
 
-    /// The linked WGSL of `rk4_window` in this variant.
-    pub fn rk4_window_source(self) -> &'static str {
+    /// `rk4_window` as linked in this variant.
+    pub fn rk4_window(self) -> exploder_shaders::Kernel {
         exploder_shaders::sim::rk4_window(self.sums == RK4Variant::Subgroup, self.four_lanes)
     }
 
-    /// The linked WGSL of `rigid_window` in this variant, with rotation or without (one
+    /// `rigid_window` as linked in this variant, with rotation or without (one
     /// fragment lane per thread in every variant).
-    pub fn rigid_window_source(self, rotation: bool) -> &'static str {
+    pub fn rigid_window(self, rotation: bool) -> exploder_shaders::Kernel {
         exploder_shaders::sim::rigid_window(rotation, self.sums == RK4Variant::Subgroup)
     }
 }
@@ -126,7 +126,7 @@ mod tests {
     fn each_variant_links_its_own_rk4_window() {
         for sums in [RK4Variant::Plain, RK4Variant::Subgroup] {
             for four_lanes in [false, true] {
-                let src = KernelVariant { sums, four_lanes }.rk4_window_source();
+                let src = KernelVariant { sums, four_lanes }.rk4_window().wgsl;
                 assert_eq!(
                     src.contains("subgroupBroadcast"),
                     sums == RK4Variant::Subgroup
@@ -134,7 +134,9 @@ mod tests {
                 assert_eq!(src.contains("fn load_quad"), four_lanes);
                 assert!(src.contains("fn rk4_window("));
                 for rotation in [false, true] {
-                    let rigid = KernelVariant { sums, four_lanes }.rigid_window_source(rotation);
+                    let rigid = KernelVariant { sums, four_lanes }
+                        .rigid_window(rotation)
+                        .wgsl;
                     assert_eq!(rigid.contains("subgroupAny"), sums == RK4Variant::Subgroup);
                     assert!(rigid.contains("fn rigid_window("));
                 }

@@ -66,10 +66,10 @@ fn every_linked_module_and_variant_validates() {
 
 #[test]
 fn kernels_structs_match_the_host() {
-    let linked = |source: &'static str| {
+    let linked = |kernel: exploder_shaders::Kernel| {
         let l = exploder_shaders::all()
             .into_iter()
-            .find(|l| l.source == source)
+            .find(|l| l.source == kernel.wgsl)
             .unwrap();
         validate_linked(&l)
     };
@@ -134,10 +134,10 @@ fn member_offset(module: &naga::Module, name: &str, member: &str) -> u32 {
 #[test]
 fn cull_structs_match_the_host() {
     use exploder_gpu::layout::{CULL_ALL, CULL_GRID, CULL_OFF, CullHeader, CullParams};
-    let plan = naga::front::wgsl::parse_str(sim::WINDOW_PLAN).unwrap();
-    let step = naga::front::wgsl::parse_str(sim::RK4_STEP_CULLED).unwrap();
-    let scan = naga::front::wgsl::parse_str(sim::CULL_SCAN).unwrap();
-    let count = naga::front::wgsl::parse_str(sim::CULL_COUNT).unwrap();
+    let plan = naga::front::wgsl::parse_str(sim::WINDOW_PLAN.wgsl).unwrap();
+    let step = naga::front::wgsl::parse_str(sim::RK4_STEP_CULLED.wgsl).unwrap();
+    let scan = naga::front::wgsl::parse_str(sim::CULL_SCAN.wgsl).unwrap();
+    let count = naga::front::wgsl::parse_str(sim::CULL_COUNT.wgsl).unwrap();
     for m in [&plan, &step, &scan, &count] {
         assert_eq!(
             member_offset(m, "CullLists", "items") as usize,
@@ -189,7 +189,7 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
             ("rigid_window", sim::rigid_window(rotation, true), subgroup),
             ("ground_contact", sim::ground_contact(rotation), none),
         ] {
-            let m = validate_with(name, source, caps);
+            let m = validate_with(name, source.wgsl, caps);
             assert_eq!(
                 struct_size(&m, "PhysicsParams") as usize,
                 size_of::<PhysicsParams>(),
@@ -220,7 +220,7 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
     // The rotated contact kernels read the spin blocks.
     let m = validate_with(
         "ball_contact_count",
-        sim::BALL_CONTACT_COUNT_ROTATION,
+        sim::BALL_CONTACT_COUNT_ROTATION.wgsl,
         naga::valid::Capabilities::empty(),
     );
     assert_eq!(const_u32(&m, "SPIN_FLOATS"), floats(size_of::<SpinBlock>()));
@@ -230,7 +230,7 @@ fn rigid_kernels_structs_and_blocks_match_the_host() {
         sim::BALL_CONTACT_COUNT,
         sim::BALL_CONTACT_SCATTER,
     ] {
-        assert!(!src.contains("spin") && !src.contains("PhysicsParams"));
+        assert!(!src.wgsl.contains("spin") && !src.wgsl.contains("PhysicsParams"));
     }
 }
 

@@ -1,16 +1,15 @@
 //! A chunk's buffers and bind groups for the rigid extensions (docs/model.md §5): the spin
 //! blocks (with rotation), the body blocks (with rotation or mass ∝ area) and the bind
 //! groups of `rigid_step`, `rigid_window`, `ground_contact` and the rotated contact
-//! kernels, and of `rigid_step_culled` (made with the reach grid, `culled_bind`).
+//! kernels (`rigid_step_culled`'s is made with the reach grid: `super::culled_bind`).
 
 use wgpu::util::DeviceExt;
 
 use exploder_sim::fragments::{BodyBlock, SpinBlock};
 
-use super::{FragmentChunk, entire, first_bytes};
-use crate::kernels::{BODY_BINDING, PHYSICS_BINDING, RigidKernels, SPIN_BINDING};
-use crate::layout::StepParams;
-use crate::plan::PLAN_BYTES;
+use super::{ChunkBuffers, Named, Shared};
+use crate::bindings::Layout;
+use crate::kernels::RigidKernels;
 
 /// What every chunk's rigid bind groups share.
 pub(crate) struct RigidShared<'a> {
@@ -59,171 +58,57 @@ pub(crate) fn upload(
     )
 }
 
-/// The chunk buffers the rigid bind groups take.
-pub(crate) struct RigidChunk<'a> {
-    pub rest: &'a wgpu::Buffer,
-    pub state: &'a wgpu::Buffer,
-    pub spin: Option<&'a wgpu::Buffer>,
-    pub body: Option<&'a wgpu::Buffer>,
-    pub info: &'a wgpu::Buffer,
-    /// The contact kernels' buffers: hit, masks, groups (bound as in the paper's).
-    pub hit: &'a wgpu::Buffer,
-    pub masks: &'a wgpu::Buffer,
-    pub groups: &'a wgpu::Buffer,
-}
-
-/// What the shared buffers of the paper's bind groups hold (bombs, control, step
-/// parameters, plans, ball).
-pub(crate) struct Common<'a> {
-    pub bombs: &'a wgpu::Buffer,
-    pub control: &'a wgpu::Buffer,
-    pub params: &'a wgpu::Buffer,
-    pub plans: &'a wgpu::Buffer,
-    pub gpu_plan: &'a wgpu::Buffer,
-    pub ball: &'a wgpu::Buffer,
-    pub fused: bool,
-}
-
-/// A bind group of `entries` followed by the rigid `tail`.
-fn make_group<'b>(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::BindGroupLayout,
-    mut entries: Vec<wgpu::BindGroupEntry<'b>>,
-    tail: Vec<wgpu::BindGroupEntry<'b>>,
-) -> wgpu::BindGroup {
-    entries.extend(tail);
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(label),
-        layout,
-        entries: &entries,
-    })
-}
-
-/// The spin, body and physics entries of a rigid bind group.
-fn tail<'a>(
+/// The rigid buffers every rigid bind group ends with: the spin blocks (with rotation),
+/// the body blocks (or the unit block) and `physics`.
+pub(super) fn tail<'a>(
     spin: Option<&'a wgpu::Buffer>,
     body: Option<&'a wgpu::Buffer>,
     r: &RigidShared<'a>,
     physics: &'a wgpu::Buffer,
-) -> Vec<wgpu::BindGroupEntry<'a>> {
+) -> Vec<Named<'a>> {
     let mut e = Vec::new();
     if r.kernels.rotation
         && let Some(spin) = spin
     {
-        e.push(entire(SPIN_BINDING, spin));
+        e.push(("spin", spin));
     }
-    e.push(entire(BODY_BINDING, body.unwrap_or(r.unit_body)));
-    e.push(entire(PHYSICS_BINDING, physics));
+    e.push(("body", body.unwrap_or(r.unit_body)));
+    e.push(("physics", physics));
     e
 }
 
-/// `rigid_step_culled`'s bind group of `chunk` (issue 12): `rigid_step`'s entries less
-/// the bomb count, then the reach grid's `lists`, `starts` and `entries` (6–8).
-pub(crate) fn culled_bind(
-    device: &wgpu::Device,
-    chunk: &FragmentChunk,
-    r: &RigidShared<'_>,
-    bombs: &wgpu::Buffer,
-    params: &wgpu::Buffer,
-    grid: [&wgpu::Buffer; 3],
-) -> wgpu::BindGroup {
-    let [lists, starts, entries] = grid;
-    make_group(
-        device,
-        "rigid_step_culled",
-        &r.kernels.culled(device).0,
-        vec![
-            entire(0, &chunk.rest),
-            entire(1, &chunk.state),
-            entire(2, bombs),
-            first_bytes(4, params, size_of::<StepParams>() as u64),
-            entire(5, &chunk.info),
-            entire(6, lists),
-            entire(7, starts),
-            entire(8, entries),
-        ],
-        tail(chunk.spin.as_ref(), chunk.body.as_ref(), r, r.physics_step),
-    )
-}
-
-impl<'a> RigidChunk<'a> {
-    /// The spin, body and physics entries of a rigid bind group.
-    fn tail(
-        &self,
+impl ChunkBuffers {
+    /// Binds the chunk to the rigid kernels of `r` (with its spin and body blocks).
+    pub(super) fn bind_rigid<'a>(
+        &'a self,
+        device: &wgpu::Device,
+        shared: &Shared<'a>,
         r: &RigidShared<'a>,
-        physics: &'a wgpu::Buffer,
-    ) -> Vec<wgpu::BindGroupEntry<'a>> {
-        tail(self.spin, self.body, r, physics)
-    }
-
-    /// Binds the chunk to the rigid kernels.
-    pub fn bind(&self, device: &wgpu::Device, r: &RigidShared<'a>, c: &Common<'a>) -> RigidBinds {
+        spin: Option<&'a wgpu::Buffer>,
+        body: Option<&'a wgpu::Buffer>,
+    ) -> RigidBinds {
         let k = r.kernels;
-        let step_slot = |binding| first_bytes(binding, c.params, size_of::<StepParams>() as u64);
-        let group = |label: &str, layout, entries, physics| {
-            make_group(device, label, layout, entries, self.tail(r, physics))
+        let bind = |layout: &Layout, mut named: Vec<Named<'a>>, physics| {
+            named.extend(tail(spin, body, r, physics));
+            layout.bind(device, &named)
         };
-        let step = group(
-            "rigid_step",
-            &k.step_layout,
-            vec![
-                entire(0, self.rest),
-                entire(1, self.state),
-                entire(2, c.bombs),
-                entire(3, c.control),
-                step_slot(4),
-                entire(5, self.info),
-            ],
-            r.physics_step,
-        );
+        let (rest, state, chunk) = self.own();
+        let step = bind(&k.step_layout, self.step(shared).to_vec(), r.physics_step);
         let window_on = |plans, physics| {
-            group(
-                "rigid_window",
-                &k.window_layout,
-                vec![
-                    entire(0, self.rest),
-                    entire(1, self.state),
-                    entire(5, self.info),
-                    first_bytes(6, plans, PLAN_BYTES),
-                ],
-                physics,
-            )
+            let named = vec![rest, state, chunk, ("plan", plans)];
+            bind(&k.window.layout, named, physics)
         };
-        let windows = c.fused.then(|| {
+        let windows = shared.fused.then(|| {
             (
-                window_on(c.plans, r.physics_window),
-                window_on(c.gpu_plan, r.physics_step),
+                window_on(shared.plans, r.physics_window),
+                window_on(shared.gpu_plan, r.physics_step),
             )
         });
-        let ground = group(
-            "ground_contact",
-            &k.ground_layout,
-            vec![
-                entire(0, self.rest),
-                entire(1, self.state),
-                entire(5, self.info),
-            ],
-            r.physics_step,
-        );
-        let contact = match (&k.contact, self.spin) {
+        let ground = bind(&k.ground_layout, vec![rest, state, chunk], r.physics_step);
+        let contact = match (&k.contact, spin) {
             (Some((layout, _, _)), Some(spin)) => {
-                Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("ball_contact rotated"),
-                    layout,
-                    entries: &[
-                        entire(0, self.rest),
-                        entire(1, self.state),
-                        entire(2, self.hit),
-                        entire(3, c.bombs),
-                        entire(4, self.masks),
-                        entire(5, self.groups),
-                        step_slot(6),
-                        entire(7, self.info),
-                        entire(8, c.ball),
-                        entire(SPIN_BINDING, spin),
-                    ],
-                }))
+                let named = self.contact(shared, ("spin", spin));
+                Some(layout.bind(device, &named))
             }
             _ => None,
         };

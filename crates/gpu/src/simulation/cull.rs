@@ -5,9 +5,9 @@
 use wgpu::util::DeviceExt;
 
 use super::options::CULL_ENTRIES_PER_BOMB;
-use crate::chunk::{FragmentChunk, RigidShared, culled_bind, entire, first_bytes};
+use crate::chunk::{FragmentChunk, RigidShared, culled_bind};
 use crate::kernels::Kernels;
-use crate::layout::{CullHeader, CullParams, StepParams};
+use crate::layout::{CullHeader, CullParams};
 
 /// Grid cells per bomb the buffers hold (plus a floor), and the most cells, so memory
 /// stays linear in the bomb capacity.
@@ -100,38 +100,38 @@ impl CullBuffers {
             let entries = storage("cull cell entries", u64::from(params.max_entries) * 4);
             cells_out = Some((starts.clone(), entries.clone()));
             let kernels = input.kernels.cull(device);
-            let grid = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cull fill"),
-                layout: &kernels.grid_layout,
-                entries: &[
-                    entire(0, &lists),
-                    entire(2, &starts),
-                    entire(3, &fill),
-                    entire(4, &entries),
+            let grid = kernels.grid_layout.bind(
+                device,
+                &[
+                    ("lists", &lists),
+                    ("starts", &starts),
+                    ("fill", &fill),
+                    ("entries", &entries),
                 ],
-            });
+            );
+            // `rigid_step_culled` with §5 extensions, else `rk4_step_culled`.
+            let layout = match input.rigid {
+                Some(r) => &r.kernels.culled(device).0,
+                None => &kernels.step_layout,
+            };
+            let cells = [
+                ("lists", &lists),
+                ("starts", &starts),
+                ("entries", &entries),
+            ];
             let steps = input
                 .chunks
                 .iter()
                 .map(|c| {
-                    if let Some(r) = input.rigid {
-                        let grid = [&lists, &starts, &entries];
-                        return culled_bind(device, c, r, input.bombs, input.params, grid);
-                    }
-                    device.create_bind_group(&wgpu::BindGroupDescriptor {
-                        label: Some("rk4_step_culled"),
-                        layout: &kernels.step_layout,
-                        entries: &[
-                            entire(0, &c.rest),
-                            entire(1, &c.state),
-                            entire(2, input.bombs),
-                            first_bytes(4, input.params, size_of::<StepParams>() as u64),
-                            entire(5, &c.info),
-                            entire(6, &lists),
-                            entire(7, &starts),
-                            entire(8, &entries),
-                        ],
-                    })
+                    culled_bind(
+                        device,
+                        layout,
+                        c,
+                        input.rigid,
+                        input.bombs,
+                        input.params,
+                        cells,
+                    )
                 })
                 .collect();
             (grid, steps)

@@ -13,9 +13,10 @@ use crate::layout::{
 };
 use crate::plan::{PLAN_BYTES, PLAN_MAX_STEPS};
 
-/// Storage buffers one kernel binds at most (`rigid_step_culled` with rotation: rest,
-/// state, bombs, the reach grid's lists, starts and entries, spin, body).
-pub const STORAGE_BUFFERS_NEEDED: u32 = 8;
+/// Storage buffers one kernel binds at most, from the reflected tables
+/// (`rigid_step_culled` with rotation: rest, state, bombs, the reach grid's lists,
+/// starts and entries, spin, body).
+pub const STORAGE_BUFFERS_NEEDED: u32 = exploder_shaders::MOST_STORAGE_BUFFERS as u32;
 
 /// What of a scene decides the limits: how much there is to hold, not what it is.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

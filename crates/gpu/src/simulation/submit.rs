@@ -152,7 +152,7 @@ impl GpuSimulation {
     /// ground contact after each step, with §5 extensions).
     fn record_plan(&self, pass: &mut wgpu::ComputePass<'_>, plan: &StepPlan, offset: u32) {
         if let Some(rigid) = self.rigid() {
-            pass.set_pipeline(rigid.window(&self.device, plan.unrolled()));
+            pass.set_pipeline(rigid.window.pipeline(&self.device, plan.unrolled()));
             for c in &self.buffers.chunks {
                 if let Some((host_plans, _)) = c.rigid.as_ref().and_then(|r| r.windows.as_ref()) {
                     pass.set_bind_group(0, host_plans, &[offset]);
@@ -162,7 +162,7 @@ impl GpuSimulation {
             }
             return;
         }
-        pass.set_pipeline(self.kernels.rk4_window(&self.device, plan.unrolled()));
+        pass.set_pipeline(self.kernels.window.pipeline(&self.device, plan.unrolled()));
         // Plans exist only when `max_fused_steps > 0`, and then so do the bind groups.
         for c in &self.buffers.chunks {
             if let Some((host_plans, _)) = &c.steps_bind {
@@ -193,7 +193,7 @@ impl GpuSimulation {
                 let culled = self
                     .record_grid(pass)
                     .map(|steps| (&self.kernels.cull(&self.device).step, steps));
-                let fused = self.kernels.rk4_window(&self.device, None);
+                let fused = self.kernels.window.pipeline(&self.device, None);
                 for (i, c) in self.buffers.chunks.iter().enumerate() {
                     let args = ARGS_PER_CHUNK * i as u64;
                     if let Some((step, binds)) = culled {
@@ -292,7 +292,7 @@ impl GpuSimulation {
                 let culled = self
                     .record_grid(pass)
                     .map(|steps| (&rigid.culled(&self.device).1, steps));
-                let fused = rigid.window(&self.device, None);
+                let fused = rigid.window.pipeline(&self.device, None);
                 for (i, _, binds) in chunks {
                     let args = ARGS_PER_CHUNK * i as u64;
                     if let Some((step, culled_binds)) = culled {

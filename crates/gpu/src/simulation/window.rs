@@ -4,9 +4,8 @@
 use wgpu::util::DeviceExt;
 
 use super::cull::CullBuffers;
-use crate::chunk::{FragmentChunk, dispatch_dims, entire, first_bytes};
+use crate::chunk::{FragmentChunk, dispatch_dims};
 use crate::kernels::Kernels;
-use crate::layout::StepParams;
 
 /// What `window_plan` binds that the simulation already has.
 pub(super) struct WindowPlanner<'a> {
@@ -56,20 +55,19 @@ impl WindowPlanner<'_> {
             mapped_at_creation: false,
         });
         let window_bind = enabled.then(|| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("window_plan"),
-                layout: &self.kernels.plan_layout,
-                entries: &[
-                    entire(0, self.bombs),
-                    entire(1, self.control),
-                    first_bytes(2, self.params, size_of::<StepParams>() as u64),
-                    entire(3, self.gpu_plan),
-                    entire(4, &window_args),
-                    entire(5, &dims),
-                    entire(6, &self.cull.params),
-                    entire(7, &self.cull.lists),
+            self.kernels.plan_layout.bind(
+                device,
+                &[
+                    ("bombs", self.bombs),
+                    ("control", self.control),
+                    ("step", self.params),
+                    ("plan", self.gpu_plan),
+                    ("args", &window_args),
+                    ("dims", &dims),
+                    ("cull", &self.cull.params),
+                    ("lists", &self.cull.lists),
                 ],
-            })
+            )
         });
         (window_bind, window_args)
     }
