@@ -12,7 +12,7 @@ mod rigid;
 
 pub use crate::variant::{KernelVariant, RK4Variant};
 pub use cull::CullKernels;
-pub use rigid::RigidKernels;
+pub use rigid::{RigidKernels, RotatedContact};
 
 /// A shader module of `kernel`'s linked WGSL, labelled with its artifact.
 fn module(device: &wgpu::Device, kernel: &Kernel) -> wgpu::ShaderModule {

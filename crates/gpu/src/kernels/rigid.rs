@@ -27,11 +27,14 @@ pub struct RigidKernels {
     pub ground_layout: Layout,
     /// `ground_contact`.
     pub ground: wgpu::ComputePipeline,
-    /// With rotation: the contact kernels' layout (the spin blocks where the paper's
-    /// bind the host's spawn strengths), `ball_contact_count` and
-    /// `ball_contact_scatter` on the rotated triangle.
-    pub contact: Option<(Layout, wgpu::ComputePipeline, wgpu::ComputePipeline)>,
+    /// The contact kernels on the rotated triangle, with rotation.
+    pub contact: Option<RotatedContact>,
 }
+
+/// The contact kernels' layout on the rotated triangle (the spin blocks where the
+/// paper's bind the host's spawn strengths), `ball_contact_count` and
+/// `ball_contact_scatter`.
+pub type RotatedContact = (Layout, wgpu::ComputePipeline, wgpu::ComputePipeline);
 
 impl RigidKernels {
     /// Compiles the rigid kernels (`rigid_window` per window size on first use, as

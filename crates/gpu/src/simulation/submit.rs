@@ -4,8 +4,8 @@ use super::GpuSimulation;
 use super::buffers::PLAN_SLOTS;
 use super::window::ARGS_PER_CHUNK;
 
-use crate::chunk::dispatch_dims;
-use crate::kernels::RigidKernels;
+use crate::chunk::{FragmentChunk, dispatch_dims};
+use crate::kernels::{Kernels, RigidKernels, RotatedContact, WindowKernel};
 use crate::layout::StepParams;
 use crate::plan::StepPlan;
 
@@ -143,46 +143,43 @@ impl GpuSimulation {
         offsets
     }
 
-    /// The rigid kernels, with any §5 extension on.
-    fn rigid(&self) -> Option<&RigidKernels> {
-        (!self.physics.is_paper()).then(|| self.kernels.rigid(&self.device, self.physics.rotation))
+    /// The kernels of a step: the paper's, or with any §5 extension on the rigid ones.
+    fn step_kernels(&self) -> StepKernels<'_> {
+        StepKernels {
+            kernels: &self.kernels,
+            rigid: (!self.physics.is_paper())
+                .then(|| self.kernels.rigid(&self.device, self.physics.rotation)),
+        }
     }
 
-    /// `rk4_window` over a host-made plan, chunk by chunk (`rigid_window`, with the
-    /// ground contact after each step, with §5 extensions).
+    /// The windowed kernel over a host-made plan, chunk by chunk (`rigid_window`, with
+    /// the ground contact after each step, with §5 extensions).
     fn record_plan(&self, pass: &mut wgpu::ComputePass<'_>, plan: &StepPlan, offset: u32) {
-        if let Some(rigid) = self.rigid() {
-            pass.set_pipeline(rigid.window.pipeline(&self.device, plan.unrolled()));
-            for c in &self.buffers.chunks {
-                if let Some((host_plans, _)) = c.rigid.as_ref().and_then(|r| r.windows.as_ref()) {
-                    pass.set_bind_group(0, host_plans, &[offset]);
-                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-            }
-            return;
-        }
-        pass.set_pipeline(self.kernels.window.pipeline(&self.device, plan.unrolled()));
+        let k = self.step_kernels();
+        pass.set_pipeline(k.window().pipeline(&self.device, plan.unrolled()));
         // Plans exist only when `max_fused_steps > 0`, and then so do the bind groups.
         for c in &self.buffers.chunks {
-            if let Some((host_plans, _)) = &c.steps_bind {
+            if let Some((_, Some((host_plans, _)))) = k.binds(c) {
                 pass.set_bind_group(0, host_plans, &[offset]);
-                let (x, y) = dispatch_dims(
-                    c.window_groups(self.kernels.variant.four_lanes),
-                    self.limits.max_dim,
-                );
+                let (x, y) = dispatch_dims(c.window_groups(k.four_lanes()), self.limits.max_dim);
                 pass.dispatch_workgroups(x, y, 1);
             }
         }
     }
 
-    /// One step: RK4 for every chunk (planned on the GPU where it can), then the
-    /// contact pass when the ball is on, then (§5.5) the ground contact.
+    /// One step: the step kernel for every chunk (planned on the GPU where it can: the
+    /// windowed kernel over the GPU's plan, or the culled step), then the contact pass
+    /// when the ball is on (on the rotated triangle with rotation), then with a ground
+    /// (§5.5) the ground contact.
     fn record_step(&self, pass: &mut wgpu::ComputePass<'_>, p: &StepParams, offset: u32) {
-        if let Some(rigid) = self.rigid() {
-            self.record_rigid_step(pass, rigid, p, offset);
-            return;
-        }
+        let k = self.step_kernels();
+        // Indexed among all chunks, as `window_args` and the culled bind groups are.
+        let chunks = self
+            .buffers
+            .chunks
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| Some((i, c, k.binds(c)?)));
         match &self.buffers.window_bind {
             Some(window) if p.step_index != u32::MAX => {
                 // The GPU plans the step over every bomb it holds, then each chunk runs
@@ -192,36 +189,41 @@ impl GpuSimulation {
                 pass.dispatch_workgroups(1, 1, 1);
                 let culled = self
                     .record_grid(pass)
-                    .map(|steps| (&self.kernels.cull(&self.device).step, steps));
-                let fused = self.kernels.window.pipeline(&self.device, None);
-                for (i, c) in self.buffers.chunks.iter().enumerate() {
+                    .map(|steps| (k.culled(&self.device), steps));
+                let fused = k.window().pipeline(&self.device, None);
+                for (i, _, (step, windows)) in chunks {
                     let args = ARGS_PER_CHUNK * i as u64;
-                    if let Some((step, binds)) = culled {
-                        pass.set_pipeline(step);
+                    if let Some((culled, binds)) = culled {
+                        pass.set_pipeline(culled);
                         pass.set_bind_group(0, &binds[i], &[offset]);
                         pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 24);
                     }
-                    if let Some((_, gpu_plan)) = &c.steps_bind {
+                    if let Some((_, gpu_plan)) = windows {
                         pass.set_pipeline(fused);
                         pass.set_bind_group(0, gpu_plan, &[0]);
                         pass.dispatch_workgroups_indirect(&self.buffers.window_args, args);
                     }
-                    pass.set_pipeline(&self.kernels.rk4);
-                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                    pass.set_pipeline(k.step());
+                    pass.set_bind_group(0, step, &[offset]);
                     pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 12);
                 }
             }
             _ => {
-                pass.set_pipeline(&self.kernels.rk4);
-                for c in &self.buffers.chunks {
-                    pass.set_bind_group(0, &c.rk4_bind, &[offset]);
+                pass.set_pipeline(k.step());
+                for (_, c, (step, _)) in chunks {
+                    pass.set_bind_group(0, step, &[offset]);
                     let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
                     pass.dispatch_workgroups(x, y, 1);
                 }
             }
         }
         if p.ball_on != 0 {
-            self.record_contact(pass, offset);
+            self.record_contact(pass, k, offset);
+        }
+        if let Some(rigid) = k.rigid
+            && self.physics.ground.is_some()
+        {
+            self.record_ground(pass, rigid);
         }
     }
 
@@ -250,105 +252,10 @@ impl GpuSimulation {
 
     /// The contact pass chunk by chunk, so the scan of chunk k starts from the count
     /// that chunks 0..k left: bombs come out in global fragment order.
-    fn record_contact(&self, pass: &mut wgpu::ComputePass<'_>, offset: u32) {
+    fn record_contact(&self, pass: &mut wgpu::ComputePass<'_>, k: StepKernels<'_>, offset: u32) {
+        let (count, scatter) = k.contact();
         for c in &self.buffers.chunks {
-            let (x, y) = dispatch_dims(c.contact_groups(), self.limits.max_dim);
-            pass.set_pipeline(&self.kernels.count);
-            pass.set_bind_group(0, &c.contact_bind, &[offset]);
-            pass.dispatch_workgroups(x, y, 1);
-            pass.set_pipeline(&self.kernels.scan);
-            pass.set_bind_group(0, &c.scan_bind, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-            pass.set_pipeline(&self.kernels.scatter);
-            pass.set_bind_group(0, &c.contact_bind, &[offset]);
-            pass.dispatch_workgroups(x, y, 1);
-        }
-    }
-}
-
-impl GpuSimulation {
-    /// One step with §5 extensions: `rigid_window` over the GPU's plan, `rigid_step` or
-    /// (culled ball steps) `rigid_step_culled`, then the contact pass (on the rotated
-    /// triangle with rotation), then `ground_contact` with a ground.
-    fn record_rigid_step(
-        &self,
-        pass: &mut wgpu::ComputePass<'_>,
-        rigid: &RigidKernels,
-        p: &StepParams,
-        offset: u32,
-    ) {
-        // Indexed among all chunks, as `window_args` and the culled bind groups are.
-        let chunks = self
-            .buffers
-            .chunks
-            .iter()
-            .enumerate()
-            .filter_map(|(i, c)| Some((i, c, c.rigid.as_ref()?)));
-        match &self.buffers.window_bind {
-            Some(window) if p.step_index != u32::MAX => {
-                pass.set_pipeline(&self.kernels.window_plan);
-                pass.set_bind_group(0, window, &[offset]);
-                pass.dispatch_workgroups(1, 1, 1);
-                let culled = self
-                    .record_grid(pass)
-                    .map(|steps| (&rigid.culled(&self.device).1, steps));
-                let fused = rigid.window.pipeline(&self.device, None);
-                for (i, _, binds) in chunks {
-                    let args = ARGS_PER_CHUNK * i as u64;
-                    if let Some((step, culled_binds)) = culled {
-                        pass.set_pipeline(step);
-                        pass.set_bind_group(0, &culled_binds[i], &[offset]);
-                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 24);
-                    }
-                    if let Some((_, gpu_plan)) = &binds.windows {
-                        pass.set_pipeline(fused);
-                        pass.set_bind_group(0, gpu_plan, &[0]);
-                        pass.dispatch_workgroups_indirect(&self.buffers.window_args, args);
-                    }
-                    pass.set_pipeline(&rigid.step);
-                    pass.set_bind_group(0, &binds.step, &[offset]);
-                    pass.dispatch_workgroups_indirect(&self.buffers.window_args, args + 12);
-                }
-            }
-            _ => {
-                pass.set_pipeline(&rigid.step);
-                for (_, c, binds) in chunks {
-                    pass.set_bind_group(0, &binds.step, &[offset]);
-                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-            }
-        }
-        if p.ball_on != 0 {
-            match &rigid.contact {
-                Some((_, count, scatter)) => {
-                    self.record_rotated_contact(pass, count, scatter, offset)
-                }
-                None => self.record_contact(pass, offset),
-            }
-        }
-        if self.physics.ground.is_some() {
-            pass.set_pipeline(&rigid.ground);
-            for c in &self.buffers.chunks {
-                if let Some(binds) = &c.rigid {
-                    pass.set_bind_group(0, &binds.ground, &[]);
-                    let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-            }
-        }
-    }
-
-    /// The contact pass on the rotated triangle, as [`Self::record_contact`].
-    fn record_rotated_contact(
-        &self,
-        pass: &mut wgpu::ComputePass<'_>,
-        count: &wgpu::ComputePipeline,
-        scatter: &wgpu::ComputePipeline,
-        offset: u32,
-    ) {
-        for c in &self.buffers.chunks {
-            let Some(bind) = c.rigid.as_ref().and_then(|r| r.contact.as_ref()) else {
+            let Some(bind) = k.contact_bind(c) else {
                 continue;
             };
             let (x, y) = dispatch_dims(c.contact_groups(), self.limits.max_dim);
@@ -361,6 +268,89 @@ impl GpuSimulation {
             pass.set_pipeline(scatter);
             pass.set_bind_group(0, bind, &[offset]);
             pass.dispatch_workgroups(x, y, 1);
+        }
+    }
+
+    /// `ground_contact` (docs/model.md §5.5) over every chunk.
+    fn record_ground(&self, pass: &mut wgpu::ComputePass<'_>, rigid: &RigidKernels) {
+        pass.set_pipeline(&rigid.ground);
+        for c in &self.buffers.chunks {
+            if let Some(binds) = &c.rigid {
+                pass.set_bind_group(0, &binds.ground, &[]);
+                let (x, y) = dispatch_dims(c.rk4_groups(), self.limits.max_dim);
+                pass.dispatch_workgroups(x, y, 1);
+            }
+        }
+    }
+}
+
+/// The kernels a step runs and which of each chunk's bind groups they take: the
+/// paper's, or the rigid twins with any §5 extension on (`rigid`).
+#[derive(Clone, Copy)]
+struct StepKernels<'a> {
+    kernels: &'a Kernels,
+    rigid: Option<&'a RigidKernels>,
+}
+
+/// A chunk's bind groups of the step kernel and of the windowed kernel (over the host's
+/// plans, then over the GPU's; `None` when no window may run).
+type StepBinds<'a> = (
+    &'a wgpu::BindGroup,
+    Option<&'a (wgpu::BindGroup, wgpu::BindGroup)>,
+);
+
+impl<'a> StepKernels<'a> {
+    /// `rk4_step` or `rigid_step`.
+    fn step(self) -> &'a wgpu::ComputePipeline {
+        self.rigid.map_or(&self.kernels.rk4, |r| &r.step)
+    }
+
+    /// `rk4_window` or `rigid_window`.
+    fn window(self) -> &'a WindowKernel {
+        self.rigid.map_or(&self.kernels.window, |r| &r.window)
+    }
+
+    /// Whether the windowed kernel takes four fragment lanes per thread (the rigid
+    /// kernels take one).
+    fn four_lanes(self) -> bool {
+        self.rigid.is_none() && self.kernels.variant.four_lanes
+    }
+
+    /// `rk4_step_culled` or `rigid_step_culled`, compiled the first time it is asked for.
+    fn culled(self, device: &wgpu::Device) -> &'a wgpu::ComputePipeline {
+        match self.rigid {
+            Some(r) => &r.culled(device).1,
+            None => &self.kernels.cull(device).step,
+        }
+    }
+
+    /// `c`'s bind groups of [`Self::step`] and [`Self::window`]; `None` where it has no
+    /// rigid ones.
+    fn binds(self, c: &'a FragmentChunk) -> Option<StepBinds<'a>> {
+        match self.rigid {
+            Some(_) => c.rigid.as_ref().map(|r| (&r.step, r.windows.as_ref())),
+            None => Some((&c.rk4_bind, c.steps_bind.as_ref())),
+        }
+    }
+
+    /// The contact kernels on the rotated triangle, with rotation on.
+    fn rotated(self) -> Option<&'a RotatedContact> {
+        self.rigid.and_then(|r| r.contact.as_ref())
+    }
+
+    /// `ball_contact_count` and `ball_contact_scatter`.
+    fn contact(self) -> (&'a wgpu::ComputePipeline, &'a wgpu::ComputePipeline) {
+        match self.rotated() {
+            Some((_, count, scatter)) => (count, scatter),
+            None => (&self.kernels.count, &self.kernels.scatter),
+        }
+    }
+
+    /// `c`'s bind group of [`Self::contact`].
+    fn contact_bind(self, c: &'a FragmentChunk) -> Option<&'a wgpu::BindGroup> {
+        match self.rotated() {
+            Some(_) => c.rigid.as_ref()?.contact.as_ref(),
+            None => Some(&c.contact_bind),
         }
     }
 }
