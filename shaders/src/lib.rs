@@ -223,8 +223,8 @@ pub fn all() -> Vec<Linked> {
     let kernels = KERNELS.iter().map(|k| Linked {
         name: k.entry,
         source: k.wgsl,
-        // build.rs names every variant with subgroup window sums so.
-        subgroups: k.artifact.ends_with("_subgroup_sums") || k.artifact.contains("_subgroup_sums_"),
+        // build.rs names every variant with WESL feature `subgroup_sums` after it.
+        subgroups: k.artifact.contains("_subgroup_sums"),
     });
     let render = [
         ("render_fragments", render::FRAGMENTS),
