@@ -41,60 +41,15 @@ fn rigid_scene(tables: &str) -> String {
     format!("[mesh]\npath = \"x.obj\"\n{tables}")
 }
 
-const RIGID_TABLES: &str = "[physics]\nrotation = true\nmass = \"area\"\n\
-    gravity = [0.0, -9.81, 0.0]\ndrag = 0.1\nangular_drag = 0.2\nmax_angular_speed = 30.0\n\
-    [ground]\nheight = -1.0\nrestitution = 0.3\nfriction = 0.5\n";
+/// The §5 tables with every key set, and each bad value of them with what its error must
+/// name: the list crates/sim/tests/scene.rs checks the library against.
+const RIGID_TABLES: &str = include_str!("../crates/sim/tests/fixtures/rigid.toml");
+const BAD_RIGID: &[(&str, &str, &str)] = include!("../crates/sim/tests/fixtures/bad_rigid.rs");
 
 #[test]
 fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
-    let cases: &[(&str, &str, &str)] = &[
-        (
-            "restitution = 0.3",
-            "restitution = 1.5",
-            "ground.restitution",
-        ),
-        (
-            "restitution = 0.3",
-            "restitution = -0.1",
-            "ground.restitution",
-        ),
-        ("friction = 0.5", "friction = -0.5", "ground.friction"),
-        ("drag = 0.1", "drag = -0.1", "physics.drag"),
-        (
-            "angular_drag = 0.2",
-            "angular_drag = -2.0",
-            "physics.angular_drag",
-        ),
-        (
-            "gravity = [0.0, -9.81, 0.0]",
-            "gravity = [0.0, nan, 0.0]",
-            "physics.gravity",
-        ),
-        (
-            "gravity = [0.0, -9.81, 0.0]",
-            "gravity = [inf, 0.0, 0.0]",
-            "physics.gravity",
-        ),
-        (
-            "mass = \"area\"",
-            "mass = \"heavy\"",
-            "expected `uniform` or `area`",
-        ),
-        (
-            "max_angular_speed = 30.0",
-            "max_angular_speed = 0.0",
-            "physics.max_angular_speed",
-        ),
-        (
-            "max_angular_speed = 30.0",
-            "max_angular_speed = nan",
-            "physics.max_angular_speed",
-        ),
-        ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
-        ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
-    ];
     let dir = tempfile::tempdir().unwrap();
-    for (i, (from, to, what)) in cases.iter().enumerate() {
+    for (i, (from, to, what)) in BAD_RIGID.iter().enumerate() {
         assert!(RIGID_TABLES.contains(from), "{from}");
         let path = dir.path().join(format!("bad_rigid_{i}.toml"));
         std::fs::write(&path, rigid_scene(&RIGID_TABLES.replacen(from, to, 1))).unwrap();

@@ -1,15 +1,17 @@
 //! `exploder bench`: CPU and GPU fragment-steps per second on a synthetic scene (or on
 //! a scene file, [`crate::bench_scene`]), in the same process.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use exploder_sim::Simulation;
 use exploder_sim::synthetic::{bench_rigid_physics, bench_simulation};
 
 use exploder_engine::{Engine, EngineKind, open_context};
-use exploder_gpu::AdapterSummary;
+use exploder_gpu::{AdapterSummary, GpuContext};
 
-use crate::usage::{UsageError, backend_choice};
+use crate::engine_args::BackendArgs;
+use crate::usage::UsageError;
 
 /// Arguments of `exploder bench`.
 #[derive(clap::Args, Debug)]
@@ -36,9 +38,9 @@ pub struct BenchArgs {
     /// are the medians (a shared machine's noise hits both engines alike; default 5).
     #[arg(long)]
     pub repeat: Option<usize>,
-    /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
-    #[arg(long)]
-    pub backend: Option<String>,
+    /// `--backend`.
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// The physics of the synthetic scene: `paper` (docs/model.md §2–4) or `rigid` (docs/model.md §5:
     /// rotation from torque, mass ∝ area, gravity −9.81 in y, drag and angular drag
     /// 0.1 /s, a ground at y = −1 with restitution 0.3 and friction 0.5).
@@ -163,15 +165,7 @@ fn warm_engines(
         let _ = cpu.run_steps(1);
         cpu
     });
-    let choice = backend_choice(args.backend.as_deref())?;
-    let ctx = match open_context(gpu_kind(args), choice) {
-        Ok(ctx) => ctx,
-        Err(e) => {
-            eprintln!("note: timing the CPU engine only: {e}");
-            None
-        }
-    };
-    let gpu = match ctx {
+    let gpu = match gpu_context(args)? {
         Some(ctx) => {
             let mut gpu = Engine::with_context(Some(ctx), sim)?;
             // The first step compiles pipelines and finishes the upload: not timed.
@@ -211,13 +205,18 @@ fn timed_rates(
     Ok((cpu_runs, gpu_runs))
 }
 
-/// The engine kind whose context the GPU side opens: none with `--cpu-only`.
-pub(crate) fn gpu_kind(args: &BenchArgs) -> EngineKind {
-    if args.cpu_only {
-        EngineKind::Cpu
-    } else {
-        EngineKind::Gpu
-    }
+/// The GPU context to time the GPU engine on (any adapter, software ones too): none
+/// with `--cpu-only`, or, with a note, when none opens.
+pub(crate) fn gpu_context(args: &BenchArgs) -> Result<Option<Arc<GpuContext>>, UsageError> {
+    let kind = match args.cpu_only {
+        true => EngineKind::Cpu,
+        false => EngineKind::Gpu,
+    };
+    let choice = args.backend.choice()?;
+    Ok(open_context(kind, choice).unwrap_or_else(|e| {
+        eprintln!("note: timing the CPU engine only: {e}");
+        None
+    }))
 }
 
 /// The `adapter` line of both benches' text report.

@@ -6,13 +6,12 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use exploder_engine::{Engine, open_context};
+use exploder_engine::Engine;
 use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_sim::term_counts::TermCounts;
 use exploder_sim::{LoadedScene, Simulation};
 
-use crate::bench::{BenchArgs, gpu_kind, median, print_adapter};
-use crate::usage::backend_choice;
+use crate::bench::{BenchArgs, gpu_context, median, print_adapter};
 
 /// Runs the scene benchmark and prints the figures.
 pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
@@ -24,15 +23,7 @@ pub fn run(args: &BenchArgs, scene: &Path) -> anyhow::Result<()> {
         .steps
         .unwrap_or_else(|| loaded.scene.steps_until(loaded.scene.simulation.duration));
     let repeat = args.repeat.unwrap_or(1);
-
-    let choice = backend_choice(args.backend.as_deref())?;
-    let ctx = match open_context(gpu_kind(args), choice) {
-        Ok(ctx) => ctx,
-        Err(e) => {
-            eprintln!("note: timing the CPU engine only: {e}");
-            None
-        }
-    };
+    let ctx = gpu_context(args)?;
     let runs = timed_runs(args, &sim, ctx.as_ref(), steps, repeat)?;
     let figures = Figures {
         scene,

@@ -17,14 +17,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Context as _;
-use exploder_engine::{Engine, EngineKind};
+use exploder_engine::Engine;
 use exploder_gpu::GpuError;
-use exploder_render::frame_loop::{DEFAULT_MAX_FRAMES, Existing, Interrupt, check_frame_count};
+use exploder_render::frame_loop::{DEFAULT_MAX_FRAMES, Existing, Interrupt};
 use exploder_sim::LoadedScene;
-use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::frames::{FrameRangeArgs, fps, frame_count};
-use crate::usage::{UsageError, backend_choice};
+use crate::engine_args::{BackendArgs, EngineArgs};
+use crate::frames::{FrameRangeArgs, TimingArgs, progress_bar};
 use bin::Bin;
 use document::Geometry;
 use files::{Outputs, Pending};
@@ -37,6 +36,17 @@ pub const DEFAULT_MAX_SIZE_MIB: u64 = 2048;
 
 /// Arguments of `exploder export`.
 #[derive(clap::Args, Debug)]
+#[command(
+    // An export's frames are keys of one file, not images.
+    mut_arg("frames", |a| a.help("Number of frames in the run (frame k at time k / fps)")),
+    mut_arg("duration", |a| a.help(
+        "Seconds of the run: frames 0 ..= duration · fps (default: the scene's duration)"
+    )),
+    mut_arg("fps", |a| a.help(
+        "Keys per second (default: the scene's fps; the simulation keeps its step)"
+    )),
+    mut_arg("engine", |a| a.help("Which engine runs the simulation")),
+)]
 pub struct ExportArgs {
     /// Scene file (.toml).
     pub scene: PathBuf,
@@ -46,21 +56,15 @@ pub struct ExportArgs {
     /// Write JSON (FILE.gltf) plus its buffer (FILE.bin) instead of one .glb.
     #[arg(long)]
     pub gltf: bool,
-    /// Number of frames in the run (frame k at time k / fps).
-    #[arg(long, value_name = "N", conflicts_with = "duration")]
-    pub frames: Option<u64>,
-    /// Seconds of the run: frames 0 ..= duration · fps (default: the scene's duration).
-    #[arg(long, value_name = "SECONDS")]
-    pub duration: Option<f32>,
-    /// Keys per second (default: the scene's fps; the simulation keeps its step).
-    #[arg(long, value_name = "F")]
-    pub fps: Option<f32>,
+    /// `--frames`, `--duration`, `--fps`.
+    #[command(flatten)]
+    pub timing: TimingArgs,
     /// Which frames of the run to export (their times stay k / fps).
     #[command(flatten)]
     pub range: FrameRangeArgs,
-    /// Which engine runs the simulation.
-    #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
-    pub engine: EngineKind,
+    /// `--engine`.
+    #[command(flatten)]
+    pub engine: EngineArgs,
     /// Replace the output files if they exist.
     #[arg(long)]
     pub overwrite: bool,
@@ -70,15 +74,15 @@ pub struct ExportArgs {
     /// Refuse to start a run of more frames than this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
     pub max_frames: u64,
-    /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
-    #[arg(long)]
-    pub backend: Option<String>,
+    /// `--backend`.
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// How meshes are read (`--allow-outside-paths`).
     #[command(flatten)]
     pub load: crate::load_args::LoadArgs,
 }
 
-/// Why an export failed (besides bad input, which is a [`UsageError`] or the
+/// Why an export failed (besides bad input, which is a [`crate::usage::UsageError`] or the
 /// scene's `SimError`).
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
@@ -161,11 +165,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         .all()
         .map(Pending::create)
         .collect::<Result<_, _>>()?;
-    let mut engine = Engine::new(
-        args.engine,
-        backend_choice(args.backend.as_deref())?,
-        &built.simulation,
-    )?;
+    let mut engine = args.engine.open(&args.backend, &built.simulation)?;
     let mut bin = Bin::new(layout, &geometry, &times);
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     simulate(&mut engine, &mut bin, range.clone(), steps, &interrupt)?;
@@ -203,14 +203,9 @@ fn frames_and_outputs(
     args: &ExportArgs,
     loaded: &LoadedScene,
 ) -> anyhow::Result<(f32, std::ops::Range<u64>, Outputs)> {
-    let fps = fps(args.fps, &loaded.scene)?;
-    let total = frame_count(args.frames, args.duration, fps, &loaded.scene)?;
-    check_frame_count(total, args.max_frames).map_err(|e| {
-        UsageError(format!(
-            "{e}; pass --max-frames {total} (or more) to export them"
-        ))
-    })?;
-    let range = args.range.resolve(total)?;
+    let (fps, range) =
+        args.timing
+            .resolve(&loaded.scene, &args.range, args.max_frames, "export")?;
     let outputs = Outputs::new(args.out.as_deref(), &args.scene, args.gltf)?;
     let existing = match args.overwrite {
         true => Existing::Replace,
@@ -231,7 +226,7 @@ fn simulate(
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
-    let bar = progress_bar(range.end);
+    let bar = progress_bar(range.end, "frames simulated");
     for k in 0..range.end {
         if let Some(s) = interrupt.signal() {
             bar.finish_and_clear();
@@ -280,14 +275,4 @@ fn write(pending: Vec<Pending>, json: &[u8], bin: &[u8]) -> Result<(), ExportErr
             glb.to_writer(w).map_err(|e| e.to_string())
         }),
     }
-}
-
-fn progress_bar(frames: u64) -> ProgressBar {
-    let bar = ProgressBar::new(frames);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{bar:40.cyan/blue} {pos}/{len} frames simulated  {per_sec}  ETA {eta}  {elapsed_precise}",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
 }

@@ -4,39 +4,86 @@
 
 use std::ops::Range;
 
+use exploder_render::frame_loop::check_frame_count;
 use exploder_sim::Scene;
+use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::usage::UsageError;
 
-/// The frame rate of the output: `--fps`, else the scene's.
-pub fn fps(arg: Option<f32>, scene: &Scene) -> Result<f32, UsageError> {
-    let fps = arg.unwrap_or(scene.simulation.fps);
-    if !fps.is_finite() || fps <= 0.0 {
-        return Err(UsageError(format!(
-            "--fps: must be a positive number, got {fps}"
-        )));
-    }
-    Ok(fps)
+/// `--frames`, `--duration` and `--fps` (flattened into `render` and `export`; the
+/// wording is `render`'s, `export` says it with `mut_arg`).
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct TimingArgs {
+    /// Number of frames to render (frame k at time k / fps).
+    #[arg(long, value_name = "N", conflicts_with = "duration")]
+    pub frames: Option<u64>,
+    /// Seconds to render: frames 0 ..= duration · fps (default: the scene's duration).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f32>,
+    /// Frames per second of the output (default: the scene's fps; the simulation keeps
+    /// the scene's step).
+    #[arg(long, value_name = "F")]
+    pub fps: Option<f32>,
 }
 
-/// Frames of the whole run: `--frames N`, else `duration · fps + 1` (frame 0 at t = 0
-/// and the last at `duration`), the duration being `--duration` or the scene's.
-pub fn frame_count(
-    frames: Option<u64>,
-    duration: Option<f32>,
-    fps: f32,
-    scene: &Scene,
-) -> Result<u64, UsageError> {
-    match (frames, duration) {
-        (Some(0), _) => Err(UsageError("--frames: must be at least 1".into())),
-        (Some(n), _) => Ok(n),
-        (None, Some(d)) if !d.is_finite() || d < 0.0 => Err(UsageError(format!(
-            "--duration: must be a time ≥ 0 in seconds, got {d}"
-        ))),
-        (None, d) => {
-            Ok((d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1)
+impl TimingArgs {
+    /// The output's frame rate and the frames of the run this call produces (`range`
+    /// of the whole run); a run of more than `max_frames` frames is refused, with a
+    /// hint that ends "to `verb` them".
+    pub fn resolve(
+        &self,
+        scene: &Scene,
+        range: &FrameRangeArgs,
+        max_frames: u64,
+        verb: &str,
+    ) -> Result<(f32, Range<u64>), UsageError> {
+        let fps = self.fps(scene)?;
+        let total = self.frame_count(fps, scene)?;
+        check_frame_count(total, max_frames).map_err(|e| {
+            UsageError(format!(
+                "{e}; pass --max-frames {total} (or more) to {verb} them"
+            ))
+        })?;
+        Ok((fps, range.resolve(total)?))
+    }
+
+    /// The frame rate of the output: `--fps`, else the scene's.
+    fn fps(&self, scene: &Scene) -> Result<f32, UsageError> {
+        let fps = self.fps.unwrap_or(scene.simulation.fps);
+        if !fps.is_finite() || fps <= 0.0 {
+            return Err(UsageError(format!(
+                "--fps: must be a positive number, got {fps}"
+            )));
+        }
+        Ok(fps)
+    }
+
+    /// Frames of the whole run: `--frames N`, else `duration · fps + 1` (frame 0 at
+    /// t = 0 and the last at `duration`), the duration being `--duration` or the
+    /// scene's.
+    fn frame_count(&self, fps: f32, scene: &Scene) -> Result<u64, UsageError> {
+        match (self.frames, self.duration) {
+            (Some(0), _) => Err(UsageError("--frames: must be at least 1".into())),
+            (Some(n), _) => Ok(n),
+            (None, Some(d)) if !d.is_finite() || d < 0.0 => Err(UsageError(format!(
+                "--duration: must be a time ≥ 0 in seconds, got {d}"
+            ))),
+            (None, d) => {
+                Ok((d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1)
+            }
         }
     }
+}
+
+/// The progress bar of a run of `frames` frames, each counted as `what` ("frames").
+pub fn progress_bar(frames: u64, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(frames);
+    if let Ok(style) = ProgressStyle::with_template(&format!(
+        "{{bar:40.cyan/blue}} {{pos}}/{{len}} {what}  {{per_sec}}  ETA {{eta}}  {{elapsed_precise}}"
+    )) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
 }
 
 /// `--start-frame` and `--end-frame` (flattened into `render` and `export`).

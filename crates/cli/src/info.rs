@@ -48,10 +48,10 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
                 b.position,
                 b.start,
                 b.duration,
-                b.a,
-                b.b,
-                b.c,
-                b.expansion
+                b.falloff.a,
+                b.falloff.b,
+                b.falloff.c,
+                b.falloff.expansion
             );
         }
         match &s.ball {

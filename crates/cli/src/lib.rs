@@ -11,6 +11,7 @@
 pub mod out;
 pub mod bench;
 pub mod bench_scene;
+pub mod engine_args;
 pub mod export;
 pub mod frames;
 pub mod info;
@@ -150,4 +151,16 @@ fn is_user_error(e: &anyhow::Error) -> bool {
                 Some(export::ExportError::TooLarge { .. })
             )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory as _;
+
+    /// clap's own checks of every subcommand, the `mut_arg` wordings of the shared
+    /// option groups included (a name that matches no option panics here).
+    #[test]
+    fn the_command_line_is_well_formed() {
+        super::Cli::command().debug_assert();
+    }
 }

@@ -8,47 +8,51 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
-use exploder_engine::{Engine, EngineKind, select_context};
+use exploder_engine::Engine;
 use exploder_gpu::GpuContext;
 use exploder_render::View;
 use exploder_render::frame_loop::{
     DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, Interrupt, Rendered,
-    check_frame_count, check_outputs, render_frames,
+    check_outputs, render_frames,
 };
 use exploder_render::sink::GifOptions;
 use exploder_sim::LoadedScene;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 
-use crate::usage::{UsageError, backend_choice};
+use crate::engine_args::{BackendArgs, EngineArgs};
+use crate::frames::{FrameRangeArgs, TimingArgs, progress_bar};
+use crate::usage::UsageError;
 
 /// Widest GIF written; frames are shrunk by an integer factor to fit.
 const GIF_MAX_WIDTH: usize = 480;
 
 /// Arguments of `exploder render`.
 #[derive(clap::Args, Debug)]
+#[command(
+    // The renderer shares the engine's adapter, and the CPU engine the rasteriser's cores.
+    mut_arg("engine", |a| a.help(
+        "Which engine runs the simulation (auto: the GPU engine on a hardware GPU, the \
+         CPU engine on a software adapter, which shares the cores with the rasteriser)"
+    )),
+    mut_arg("backend", |a| a.help(
+        "Graphics backend: vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best)"
+    )),
+)]
 pub struct RenderArgs {
     /// Scene file (.toml).
     pub scene: PathBuf,
     /// Folder for the frames (default: out/<scene file stem>/).
     #[arg(short = 'o', long = "out", value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Number of frames to render (frame k at time k / fps).
-    #[arg(long, value_name = "N", conflicts_with = "duration")]
-    pub frames: Option<u64>,
-    /// Seconds to render: frames 0 ..= duration · fps (default: the scene's duration).
-    #[arg(long, value_name = "SECONDS")]
-    pub duration: Option<f32>,
-    /// Frames per second of the output (default: the scene's fps; the simulation keeps
-    /// the scene's step).
-    #[arg(long, value_name = "F")]
-    pub fps: Option<f32>,
+    /// `--frames`, `--duration`, `--fps`.
+    #[command(flatten)]
+    pub timing: TimingArgs,
     /// Image size, e.g. 1280x720 (default: the scene's [render] size).
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
-    /// Which engine runs the simulation (auto: the GPU engine on a hardware GPU, the
-    /// CPU engine on a software adapter, which shares the cores with the rasteriser).
-    #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
-    pub engine: EngineKind,
+    /// `--engine`.
+    #[command(flatten)]
+    pub engine: EngineArgs,
     /// Multisample anti-aliasing: 4 (default, when the adapter supports it) or 1 (off;
     /// much faster on software rasterisers).
     #[arg(long, value_name = "N", default_value_t = 4, value_parser = parse_samples)]
@@ -70,13 +74,13 @@ pub struct RenderArgs {
     pub max_frames: u64,
     /// Which frames of the run to render (a render farm's chunk; no --gif).
     #[command(flatten)]
-    pub range: crate::frames::FrameRangeArgs,
+    pub range: FrameRangeArgs,
     /// Print where the time went: simulate, render, readback, encode.
     #[arg(long)]
     pub profile: bool,
-    /// Graphics backend: vulkan, gl, metal or dx12 (default: WGPU_BACKEND, else the best).
-    #[arg(long)]
-    pub backend: Option<String>,
+    /// `--backend` (also the renderer's).
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// How meshes are read (`--allow-outside-paths`).
     #[command(flatten)]
     pub load: crate::load_args::LoadArgs,
@@ -128,14 +132,9 @@ impl Plan {
 
 fn plan(args: &RenderArgs, loaded: &LoadedScene) -> anyhow::Result<Plan> {
     let scene = &loaded.scene;
-    let fps = crate::frames::fps(args.fps, scene)?;
-    let frames = crate::frames::frame_count(args.frames, args.duration, fps, scene)?;
-    check_frame_count(frames, args.max_frames).map_err(|e| {
-        UsageError(format!(
-            "{e}; pass --max-frames {frames} (or more) to render them"
-        ))
-    })?;
-    let range = args.range.resolve(frames)?;
+    let (fps, range) = args
+        .timing
+        .resolve(scene, &args.range, args.max_frames, "render")?;
     if args.range.is_set() && args.gif.is_some() {
         return Err(UsageError(
             "--gif: a GIF needs the whole run, not a chunk of frames (--start-frame, \
@@ -262,10 +261,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let built = loaded.build_with(&args.load.options())?;
     crate::load_args::print_warnings(&built.report);
     let ctx = Arc::new(
-        GpuContext::new(backend_choice(args.backend.as_deref())?)
-            .context("the renderer needs a GPU adapter")?,
+        GpuContext::new(args.backend.choice()?).context("the renderer needs a GPU adapter")?,
     );
-    let mut engine = Engine::with_context(select_context(args.engine, &ctx), &built.simulation)?;
+    let mut engine = args.engine.open_on(&ctx, &built.simulation)?;
     if let Some(i) = stopped(0, 0, plan.count(), &plan.dir) {
         return Err(i.into());
     }
@@ -291,7 +289,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         max_frames: args.max_frames,
         profile: args.profile,
     };
-    let mut bar = Bar(progress_bar(plan.count()), interrupt.clone());
+    let mut bar = Bar(progress_bar(plan.count(), "frames"), interrupt.clone());
     let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
     bar.0.finish_and_clear();
     let rendered = rendered.map_err(loop_error)?;
@@ -359,16 +357,6 @@ fn print_summary(
     if args.profile {
         print_profile(r, plan.count());
     }
-}
-
-fn progress_bar(frames: u64) -> ProgressBar {
-    let bar = ProgressBar::new(frames);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{bar:40.cyan/blue} {pos}/{len} frames  {per_sec}  ETA {eta}  {elapsed_precise}",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
 }
 
 fn print_profile(r: &Rendered, frames: u64) {

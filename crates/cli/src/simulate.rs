@@ -3,10 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use exploder_engine::{Engine, EngineKind};
+use exploder_engine::Engine;
 use exploder_sim::LoadedScene;
 
-use crate::usage::{UsageError, backend_choice};
+use crate::engine_args::{BackendArgs, EngineArgs};
+use crate::usage::UsageError;
 
 /// Arguments of `exploder simulate`.
 #[derive(clap::Args, Debug)]
@@ -16,13 +17,12 @@ pub struct SimulateArgs {
     /// Simulate up to this time in seconds (default: the scene's duration).
     #[arg(long, value_name = "SECONDS")]
     pub until: Option<f32>,
-    /// Which engine runs the simulation (auto: the GPU engine on a hardware GPU, the
-    /// CPU engine on a software adapter or none).
-    #[arg(long, value_enum, default_value_t = EngineKind::Auto)]
-    pub engine: EngineKind,
-    /// Graphics backend for the GPU engine: vulkan, gl, metal or dx12.
-    #[arg(long)]
-    pub backend: Option<String>,
+    /// `--engine`.
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// `--backend`.
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// Write the fragments at the final time as OBJ (3 `v` + 1 `f` per fragment).
     #[arg(long, value_name = "FILE")]
     pub dump_obj: Option<PathBuf>,
@@ -47,11 +47,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let built = loaded.build_with(&args.load.options())?;
     crate::load_args::print_warnings(&built.report);
     let steps = loaded.scene.steps_until(until);
-    let mut engine = Engine::new(
-        args.engine,
-        backend_choice(args.backend.as_deref())?,
-        &built.simulation,
-    )?;
+    let mut engine = args.engine.open(&args.backend, &built.simulation)?;
     let fragments = built.simulation.fragments.len();
     let start = Instant::now();
     engine.run_steps(steps)?;

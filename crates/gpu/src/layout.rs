@@ -208,7 +208,7 @@ pub struct BallParams {
 }
 
 impl BallParams {
-    /// The constants of `ball`, with `|v|` and `v̂` computed as `Ball::spawned_bomb` does.
+    /// The constants of `ball`, with `|v|` and `v̂` computed as `Ball::spawn_strength` does.
     pub fn of(ball: &Ball) -> Self {
         let speed = ball.velocity.length();
         let vhat = if speed == 0.0 {
@@ -232,24 +232,15 @@ impl BallParams {
     }
 }
 
-/// `l = |v̂·n̂_i|^k · |v|` of every fragment lane (padding included), 0 where the ball
-/// spawns no bomb (`l` is 0 or not finite, or `v = 0`). It only depends on the rest
-/// normal, so it is computed once here, with the host's correctly rounded-ish `powf`:
+/// [`Ball::spawn_strength`] `l = |v̂·n̂_i|^k · |v|` of every fragment lane (padding
+/// included), 0 where the ball spawns no bomb. It only depends on the rest normal, so it is computed once here, with the host's correctly rounded-ish `powf`:
 /// GPU `pow` is not, and an ulp in a spawned bomb's `p` flips front-arrival ties.
 pub fn spawn_strengths(frags: &exploder_sim::Fragments, ball: &Ball) -> Vec<f32> {
-    let speed = ball.velocity.length();
     let mut out = vec![0.0f32; frags.rest.len() * LANES as usize];
-    if speed == 0.0 {
-        return out;
-    }
-    let vhat = ball.velocity / speed;
     for (i, slot) in out.iter_mut().enumerate().take(frags.len()) {
         let [a, b, c] = frags.rest_vertices(i);
         let n = (b - a).cross(c - a).normalize_or_zero();
-        let l = vhat.dot(n).abs().powf(ball.k) * speed;
-        if l != 0.0 && l.is_finite() {
-            *slot = l;
-        }
+        *slot = ball.spawn_strength(n).unwrap_or(0.0);
     }
     out
 }

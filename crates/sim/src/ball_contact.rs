@@ -41,18 +41,23 @@ impl Ball {
         (t >= self.start).then(|| self.position + self.velocity * (t - self.start))
     }
 
-    /// The bomb a contact at `q` with a fragment of normal `n` spawns at time `t`, or
-    /// `None` when `l = |v̂·n̂|^k · |v|` is 0.
-    pub fn spawned_bomb(&self, q: Vec3, n: Vec3, t: f32) -> Option<Bomb> {
+    /// The strength `l = |v̂·n̂|^k · |v|` of the bomb a contact with a fragment of unit
+    /// normal `n` spawns, or `None` when it spawns none (`v = 0`, or `l` is 0 or not
+    /// finite). The GPU engine's host side uses it too: the engines agree bit for bit.
+    pub fn spawn_strength(&self, n: Vec3) -> Option<f32> {
         let speed = self.velocity.length();
         if speed == 0.0 {
             return None;
         }
         let vhat = self.velocity / speed;
         let l = vhat.dot(n).abs().powf(self.k) * speed;
-        if l == 0.0 || !l.is_finite() {
-            return None;
-        }
+        (l != 0.0 && l.is_finite()).then_some(l)
+    }
+
+    /// The bomb a contact at `q` with a fragment of normal `n` spawns at time `t`, or
+    /// `None` when [`Ball::spawn_strength`] says it spawns none.
+    pub fn spawned_bomb(&self, q: Vec3, n: Vec3, t: f32) -> Option<Bomb> {
+        let l = self.spawn_strength(n)?;
         let [a0, b0, c0] = self.abc;
         Some(Bomb {
             origin: q.to_array(),

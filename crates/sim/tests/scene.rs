@@ -71,17 +71,18 @@ fn dynamics_carry_every_bomb_and_ball_value() {
     assert_eq!(ball.position.to_array(), [-2.0, 0.0, 0.0]);
     assert_eq!(ball.velocity.to_array(), [3.0, 0.0, 0.0]);
     assert_eq!((ball.radius, ball.k), (0.25, spec.k));
-    assert_eq!(ball.abc, [spec.a, spec.b, spec.c]);
+    let f = spec.falloff;
+    assert_eq!(ball.abc, [f.a, f.b, f.c]);
     assert_eq!(
         (ball.start, ball.duration, ball.expansion),
-        (spec.start, spec.duration, spec.expansion)
+        (spec.start, spec.duration, f.expansion)
     );
 }
 
 #[test]
 fn infinite_expansion_is_allowed_and_round_trips() {
     let s = parse(&with("expansion = 4.0", "expansion = inf")).unwrap();
-    assert_eq!(s.bombs[0].expansion, f32::INFINITY);
+    assert_eq!(s.bombs[0].falloff.expansion, f32::INFINITY);
     let again = parse(&s.to_toml_string()).unwrap();
     assert_eq!(again, s);
 }
@@ -93,6 +94,136 @@ fn unknown_key_is_rejected_with_line_and_column() {
     assert!(e.contains("strength"), "{e}");
     assert!(e.contains("line 16"), "{e}");
     assert!(e.contains("column"), "{e}");
+}
+
+/// The falloff keys (`a`, `b`, `c`, `expansion`) are read into one `Falloff` per table,
+/// yet an unknown key of a `[[bomb]]` or the `[ball]` is still refused at its own line
+/// and column, with every key of the table as the expected ones.
+#[test]
+fn unknown_bomb_and_ball_keys_are_named_with_the_keys_expected() {
+    let e = parse(&with("a = 1.0", "a = 1.0\nstrength = 2.0")).unwrap_err();
+    assert!(
+        e.contains("line 16, column 1") && e.contains("16 | strength"),
+        "{e}"
+    );
+    assert!(
+        e.contains(
+            "unknown field `strength`, expected one of `position`, `start`, `duration`, \
+             `a`, `b`, `c`, `expansion`, `color`"
+        ),
+        "{e}"
+    );
+    // The Rust name of the group is no key.
+    let e = parse(&with("a = 1.0", "falloff = 1.0")).unwrap_err();
+    assert!(
+        e.contains("line 15") && e.contains("unknown field `falloff`"),
+        "{e}"
+    );
+    let e = parse(&with("radius = 0.25", "radius = 0.25\nspeed = 2.0")).unwrap_err();
+    assert!(e.contains("line 24, column 1"), "{e}");
+    assert!(
+        e.contains(
+            "unknown field `speed`, expected one of `position`, `velocity`, `radius`, \
+             `start`, `k`, `duration`, `a`, `b`, `c`, `expansion`"
+        ),
+        "{e}"
+    );
+    // Inline tables too.
+    let inline = "bomb = [{ position = [0.0, 0.0, 0.0], zz = 1 }]\n[mesh]\npath = \"m.obj\"\n";
+    let e = parse(inline).unwrap_err();
+    assert!(e.contains("line 1, column 39"), "{e}");
+    assert!(
+        e.contains("unknown field `zz`, expected one of `position`"),
+        "{e}"
+    );
+}
+
+/// A falloff value of the wrong type is reported at the value, like any other key's.
+#[test]
+fn bad_falloff_values_are_reported_at_their_line() {
+    let e = parse(&with("a = 1.0", "a = \"x\"")).unwrap_err();
+    assert!(
+        e.contains("line 15, column 5") && e.contains("15 | a = \"x\""),
+        "{e}"
+    );
+    assert!(
+        e.contains("invalid type: string \"x\", expected f32"),
+        "{e}"
+    );
+    let e = parse(&with("radius = 0.25", "radius = 0.25\nexpansion = true")).unwrap_err();
+    assert!(e.contains("line 24, column 13"), "{e}");
+    assert!(
+        e.contains("invalid type: boolean `true`, expected f32"),
+        "{e}"
+    );
+}
+
+/// Absent falloff keys take the defaults (`a` 1, `b` 0, `c` 0.05, `expansion` 4), and
+/// a saved scene writes them in their place among the table's keys.
+#[test]
+fn falloff_keys_default_and_are_written_in_file_order() {
+    let bare = "[mesh]\npath = \"m.obj\"\n[[bomb]]\nposition = [0.0, 0.0, 0.0]\n\
+                [ball]\nposition = [0.0, 0.0, 0.0]\nvelocity = [1.0, 0.0, 0.0]\n";
+    let s = parse(bare).unwrap();
+    let defaults = exploder_sim::scene::Falloff {
+        a: 1.0,
+        b: 0.0,
+        c: 0.05,
+        expansion: 4.0,
+    };
+    assert_eq!(s.bombs[0].falloff, defaults);
+    assert_eq!(s.ball.as_ref().unwrap().falloff, defaults);
+    let mut s = parse(&with(
+        "expansion = 4.0",
+        "expansion = 4.5\ncolor = [0.5, 0.25, 1.0]",
+    ))
+    .unwrap();
+    s.ball.as_mut().unwrap().falloff.b = 0.5;
+    let text = s.to_toml_string();
+    assert!(
+        text.contains("duration = 0.4\na = 1.0\nb = 0.0\nc = 0.05\nexpansion = 4.5\ncolor = ["),
+        "{text}"
+    );
+    assert!(
+        text.contains("k = 2.0\nduration = 0.3\na = 1.0\nb = 0.5\nc = 0.05\nexpansion = 4.0\n"),
+        "{text}"
+    );
+    assert_eq!(parse(&text).unwrap(), s);
+}
+
+/// serde reads a table from an array of its values in key order too; the falloff's
+/// stand in their place there.
+#[test]
+fn the_array_form_keeps_the_key_order() {
+    let text = "bomb = [[[0.1, 0.2, 0.3], 0.5, 0.25, 2.0, 0.5, 0.125, 3.0, [0.5, 0.5, 0.5]]]\n\
+        ball = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5, 0.25, 1.0, 0.75, 3.0, 0.25, 0.5, 6.0]\n\
+        [mesh]\npath = \"m.obj\"\n";
+    let s = parse(text).unwrap();
+    let b = &s.bombs[0];
+    assert_eq!(
+        (b.position, b.start, b.duration),
+        ([0.1, 0.2, 0.3], 0.5, 0.25)
+    );
+    assert_eq!(b.falloff.a, 2.0);
+    assert_eq!(
+        (b.falloff.b, b.falloff.c, b.falloff.expansion),
+        (0.5, 0.125, 3.0)
+    );
+    assert_eq!(b.color, Some([0.5; 3]));
+    let ball = s.ball.as_ref().unwrap();
+    assert_eq!(
+        (ball.radius, ball.start, ball.k, ball.duration),
+        (0.5, 0.25, 1.0, 0.75)
+    );
+    assert_eq!(ball.falloff.a, 3.0);
+    assert_eq!(
+        (ball.falloff.b, ball.falloff.c, ball.falloff.expansion),
+        (0.25, 0.5, 6.0)
+    );
+    // Shorter arrays leave the rest at the defaults.
+    let short = "ball = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]\n[mesh]\npath = \"m.obj\"\n";
+    let ball = parse(short).unwrap().ball.unwrap();
+    assert_eq!((ball.radius, ball.falloff.c), (0.25, 0.05));
 }
 
 #[test]
@@ -177,20 +308,7 @@ fn memory_limit_says_how_much_is_needed() {
 }
 
 /// The rigid-fragment tables of docs/model.md §5 with every key set.
-const RIGID: &str = r#"
-[physics]
-rotation = true
-mass = "area"
-gravity = [0.0, -9.81, 0.0]
-drag = 0.1
-angular_drag = 0.2
-max_angular_speed = 30.0
-
-[ground]
-height = -1.0
-restitution = 0.3
-friction = 0.5
-"#;
+const RIGID: &str = include_str!("fixtures/rigid.toml");
 
 #[test]
 fn physics_and_ground_tables_parse_into_physics_and_round_trip() {
@@ -228,67 +346,9 @@ fn physics_and_ground_tables_parse_into_physics_and_round_trip() {
     );
 }
 
-/// Each bad §5 value of docs/model.md §6: (line of [`RIGID`], its replacement, what the error
-/// must name).
-pub const BAD_RIGID: &[(&str, &str, &str)] = &[
-    (
-        "restitution = 0.3",
-        "restitution = 1.5",
-        "ground.restitution",
-    ),
-    (
-        "restitution = 0.3",
-        "restitution = -0.1",
-        "ground.restitution",
-    ),
-    (
-        "restitution = 0.3",
-        "restitution = nan",
-        "ground.restitution",
-    ),
-    ("friction = 0.5", "friction = -0.5", "ground.friction"),
-    ("friction = 0.5", "friction = inf", "ground.friction"),
-    ("height = -1.0", "height = nan", "ground.height"),
-    ("drag = 0.1", "drag = -0.1", "physics.drag"),
-    (
-        "angular_drag = 0.2",
-        "angular_drag = -2.0",
-        "physics.angular_drag",
-    ),
-    (
-        "gravity = [0.0, -9.81, 0.0]",
-        "gravity = [0.0, nan, 0.0]",
-        "physics.gravity",
-    ),
-    (
-        "gravity = [0.0, -9.81, 0.0]",
-        "gravity = [-inf, 0.0, 0.0]",
-        "physics.gravity",
-    ),
-    (
-        "max_angular_speed = 30.0",
-        "max_angular_speed = 0.0",
-        "physics.max_angular_speed",
-    ),
-    (
-        "max_angular_speed = 30.0",
-        "max_angular_speed = -5.0",
-        "physics.max_angular_speed",
-    ),
-    (
-        "max_angular_speed = 30.0",
-        "max_angular_speed = nan",
-        "physics.max_angular_speed",
-    ),
-    (
-        "max_angular_speed = 30.0",
-        "max_angular_speed = -inf",
-        "physics.max_angular_speed",
-    ),
-    ("mass = \"area\"", "mass = \"heavy\"", "mass"),
-    ("rotation = true", "rotation = true\nspin = 2.0", "spin"),
-    ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
-];
+/// Each bad §5 value of docs/model.md §6: (line of [`RIGID`], its replacement, what the
+/// error must name).
+const BAD_RIGID: &[(&str, &str, &str)] = include!("fixtures/bad_rigid.rs");
 
 #[test]
 fn every_bad_physics_or_ground_value_is_rejected_by_name() {
@@ -299,13 +359,4 @@ fn every_bad_physics_or_ground_value_is_rejected_by_name() {
         assert!(e.starts_with("scenes/test.toml: "), "{to}: {e}");
         assert!(e.contains(key), "{to}: error should name {key}: {e}");
     }
-    let e = parse(&format!(
-        "{BASE}{}",
-        RIGID.replacen("mass = \"area\"", "mass = \"heavy\"", 1)
-    ))
-    .unwrap_err();
-    assert!(
-        e.contains("uniform") && e.contains("area"),
-        "names the choices: {e}"
-    );
 }

@@ -135,10 +135,10 @@ impl BombSpec {
             origin: self.position,
             start: self.start,
             duration: self.duration,
-            a: self.a,
-            b: self.b,
-            c: self.c,
-            expansion: self.expansion,
+            a: self.falloff.a,
+            b: self.falloff.b,
+            c: self.falloff.c,
+            expansion: self.falloff.expansion,
         }
     }
 }
@@ -164,8 +164,8 @@ impl BallSpec {
             start: self.start,
             k: self.k,
             duration: self.duration,
-            abc: [self.a, self.b, self.c],
-            expansion: self.expansion,
+            abc: [self.falloff.a, self.falloff.b, self.falloff.c],
+            expansion: self.falloff.expansion,
         }
     }
 }

@@ -7,6 +7,7 @@
 //! their line and column.
 
 mod build;
+mod falloff;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -14,6 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
+pub use falloff::Falloff;
 
 use crate::error::{Result, SimError};
 use crate::mesh::LoadOptions;
@@ -96,7 +98,8 @@ impl Default for SimulationSpec {
 
 /// `[[bomb]]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+// The derives as plain functions: `falloff_table!` below reads the falloff keys with them.
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct BombSpec {
     /// Centre `o`.
     pub position: [f32; 3],
@@ -106,18 +109,9 @@ pub struct BombSpec {
     /// Active duration `ε`.
     #[serde(default = "default_bomb_duration")]
     pub duration: f32,
-    /// Quadratic attenuation `a`.
-    #[serde(default = "default_a")]
-    pub a: f32,
-    /// Linear attenuation `b`.
-    #[serde(default)]
-    pub b: f32,
-    /// Constant attenuation `c`.
-    #[serde(default = "default_c")]
-    pub c: f32,
-    /// Expansion rate `p` (TOML's `inf` allowed).
-    #[serde(default = "default_expansion")]
-    pub expansion: f32,
+    /// Attenuation `a`, `b`, `c` and expansion rate `p`.
+    #[serde(flatten, skip_deserializing)]
+    pub falloff: Falloff,
     /// Marker colour; the default palette when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<[f32; 3]>,
@@ -129,18 +123,30 @@ impl Default for BombSpec {
             position: [0.0; 3],
             start: 0.0,
             duration: default_bomb_duration(),
-            a: default_a(),
-            b: 0.0,
-            c: default_c(),
-            expansion: default_expansion(),
+            falloff: Falloff::default(),
             color: None,
         }
     }
 }
 
+falloff::falloff_table!(
+    BombSpec,
+    [
+        "position",
+        "start",
+        "duration",
+        "a",
+        "b",
+        "c",
+        "expansion",
+        "color",
+    ]
+);
+
 /// `[ball]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+// The derives as plain functions: `falloff_table!` below reads the falloff keys with them.
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct BallSpec {
     /// Centre `C_0` at `start`.
     pub position: [f32; 3],
@@ -158,18 +164,9 @@ pub struct BallSpec {
     /// Duration `ε_c` of spawned bombs.
     #[serde(default = "default_contact_duration")]
     pub duration: f32,
-    /// `a₀`.
-    #[serde(default = "default_a")]
-    pub a: f32,
-    /// `b₀`.
-    #[serde(default)]
-    pub b: f32,
-    /// `c₀`.
-    #[serde(default = "default_c")]
-    pub c: f32,
-    /// `p₀`.
-    #[serde(default = "default_expansion")]
-    pub expansion: f32,
+    /// `a₀`, `b₀`, `c₀` and `p₀` of spawned bombs.
+    #[serde(flatten, skip_deserializing)]
+    pub falloff: Falloff,
 }
 
 impl Default for BallSpec {
@@ -181,13 +178,26 @@ impl Default for BallSpec {
             start: 0.0,
             k: default_k(),
             duration: default_contact_duration(),
-            a: default_a(),
-            b: 0.0,
-            c: default_c(),
-            expansion: default_expansion(),
+            falloff: Falloff::default(),
         }
     }
 }
+
+falloff::falloff_table!(
+    BallSpec,
+    [
+        "position",
+        "velocity",
+        "radius",
+        "start",
+        "k",
+        "duration",
+        "a",
+        "b",
+        "c",
+        "expansion",
+    ]
+);
 
 /// `[physics]` (docs/model.md §5): every key optional, the defaults are paper mode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -348,15 +358,6 @@ fn default_memory_limit() -> u64 {
 }
 fn default_bomb_duration() -> f32 {
     0.4
-}
-fn default_a() -> f32 {
-    1.0
-}
-fn default_c() -> f32 {
-    0.05
-}
-fn default_expansion() -> f32 {
-    4.0
 }
 fn default_radius() -> f32 {
     0.25

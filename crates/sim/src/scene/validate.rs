@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::Scene;
+use super::{Falloff, Scene};
 use crate::error::{Result, SimError};
 
 struct Check<'a> {
@@ -60,17 +60,18 @@ impl Check<'_> {
         self.positive(key, v)
     }
 
-    fn attenuation(&self, key: &str, a: f32, b: f32, c: f32) -> Result<()> {
-        self.non_negative(&format!("{key}.a"), a)?;
-        self.non_negative(&format!("{key}.b"), b)?;
-        self.non_negative(&format!("{key}.c"), c)?;
-        if c == 0.0 {
+    /// The falloff of table `key` (`bomb[1]`, `ball`).
+    fn falloff(&self, key: &str, f: &Falloff) -> Result<()> {
+        self.non_negative(&format!("{key}.a"), f.a)?;
+        self.non_negative(&format!("{key}.b"), f.b)?;
+        self.non_negative(&format!("{key}.c"), f.c)?;
+        if f.c == 0.0 {
             return Err(self.err(
                 &format!("{key}.c"),
                 "must be > 0 (the denominator a·d² + b·d + c would vanish at the centre)",
             ));
         }
-        Ok(())
+        self.positive_or_inf(&format!("{key}.expansion"), f.expansion)
     }
 
     fn color(&self, key: &str, v: [f32; 3]) -> Result<()> {
@@ -104,8 +105,7 @@ impl Scene {
             ck.finite3(&format!("{key}.position"), b.position)?;
             ck.finite(&format!("{key}.start"), b.start)?;
             ck.positive(&format!("{key}.duration"), b.duration)?;
-            ck.attenuation(&key, b.a, b.b, b.c)?;
-            ck.positive_or_inf(&format!("{key}.expansion"), b.expansion)?;
+            ck.falloff(&key, &b.falloff)?;
             if let Some(c) = b.color {
                 ck.color(&format!("{key}.color"), c)?;
             }
@@ -117,8 +117,7 @@ impl Scene {
             ck.finite("ball.start", ball.start)?;
             ck.non_negative("ball.k", ball.k)?;
             ck.positive("ball.duration", ball.duration)?;
-            ck.attenuation("ball", ball.a, ball.b, ball.c)?;
-            ck.positive_or_inf("ball.expansion", ball.expansion)?;
+            ck.falloff("ball", &ball.falloff)?;
         }
         if let Some(p) = &self.physics {
             ck.finite3("physics.gravity", p.gravity)?;

@@ -47,21 +47,12 @@ pub fn ui(ui: &mut egui::Ui, scene: &mut Scene) -> bool {
     changed |= Param::linear("k", "Exponent k of |v·n|^k (v, n: unit velocity and normal): higher k makes glancing hits weaker than head-on ones", 0.0..=8.0)
         .limits(0.0, 1e3)
         .show(ui, &mut ball.k);
-    let BallSpec {
-        duration,
-        a,
-        b,
-        c,
-        expansion,
-        ..
-    } = ball;
     changed |= blast_edit(
         ui,
         "₀",
         BlastParams {
-            duration,
-            abc: [a, b, c],
-            expansion,
+            duration: &mut ball.duration,
+            falloff: &mut ball.falloff,
         },
     );
     changed

@@ -3,7 +3,7 @@
 
 use egui::{Color32, RichText};
 use exploder_sim::Scene;
-use exploder_sim::scene::BombSpec;
+use exploder_sim::scene::{BombSpec, Falloff};
 
 use super::{BlastParams, Param, blast_edit, vec3_edit};
 
@@ -14,10 +14,12 @@ pub fn default_bomb(position: [f32; 3], start: f32) -> BombSpec {
         position,
         start,
         duration: 0.5,
-        a: 0.6,
-        b: 0.0,
-        c: 0.03,
-        expansion: 3.0,
+        falloff: Falloff {
+            a: 0.6,
+            b: 0.0,
+            c: 0.03,
+            expansion: 3.0,
+        },
         color: None,
     }
 }
@@ -156,21 +158,12 @@ fn bomb_edit(ui: &mut egui::Ui, b: &mut BombSpec, index: usize) -> bool {
         .limits(-1e4, 1e4)
         .suffix(" s")
         .show(ui, &mut b.start);
-    let BombSpec {
-        duration,
-        a,
-        b: lin,
-        c,
-        expansion,
-        ..
-    } = b;
     changed |= blast_edit(
         ui,
         "",
         BlastParams {
-            duration,
-            abc: [a, lin, c],
-            expansion,
+            duration: &mut b.duration,
+            falloff: &mut b.falloff,
         },
     );
     ui.horizontal(|ui| {

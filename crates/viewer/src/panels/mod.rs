@@ -171,10 +171,8 @@ pub fn infinite_or(
 pub struct BlastParams<'a> {
     /// Active duration `ε`.
     pub duration: &'a mut f32,
-    /// Attenuation `a, b, c`.
-    pub abc: [&'a mut f32; 3],
-    /// Expansion `p`.
-    pub expansion: &'a mut f32,
+    /// Attenuation `a, b, c` and expansion `p`.
+    pub falloff: &'a mut exploder_sim::scene::Falloff,
 }
 
 /// Shows `ε, a, b, c, p` with labels suffixed by `sub` (e.g. "₀" for the ball);
@@ -204,7 +202,7 @@ pub fn blast_edit(ui: &mut egui::Ui, sub: &'static str, p: BlastParams<'_>) -> b
     .limits(1e-4, 1e4)
     .suffix(" s")
     .show(ui, p.duration);
-    let [a, b, c] = p.abc;
+    let exploder_sim::scene::Falloff { a, b, c, expansion } = p.falloff;
     changed |= Param::log(
         labels[1],
         "Quadratic attenuation: the push falls off as 1 / (a·d² + b·d + c)",
@@ -230,7 +228,7 @@ pub fn blast_edit(ui: &mut egui::Ui, sub: &'static str, p: BlastParams<'_>) -> b
         ui,
         labels[4],
         "How fast the blast front spreads (units per second); fragments beyond it are not pushed yet",
-        p.expansion,
+        expansion,
     );
     changed
 }
