@@ -41,10 +41,48 @@ fn rigid_scene(tables: &str) -> String {
     format!("[mesh]\npath = \"x.obj\"\n{tables}")
 }
 
-/// The §5 tables with every key set, and each bad value of them with what its error must
-/// name: the list crates/sim/tests/scene.rs checks the library against.
-const RIGID_TABLES: &str = include_str!("../crates/sim/tests/fixtures/rigid.toml");
-const BAD_RIGID: &[(&str, &str, &str)] = include!("../crates/sim/tests/fixtures/bad_rigid.rs");
+/// The §5 tables with every key set.
+const RIGID_TABLES: &str = "[physics]
+rotation = true
+mass = \"area\"
+gravity = [0.0, -9.81, 0.0]
+drag = 0.1
+angular_drag = 0.2
+max_angular_speed = 30.0
+
+[ground]
+height = -1.0
+restitution = 0.3
+friction = 0.5
+";
+
+/// One bad value of each kind (out of range, NaN, infinite, bad word, unknown key) and what
+/// its error must name. The library's tests (crates/sim/tests/scene.rs) check every bad
+/// value; these check that the command line reports them as user errors.
+const BAD_RIGID: &[(&str, &str, &str)] = &[
+    (
+        "restitution = 0.3",
+        "restitution = 1.5",
+        "ground.restitution",
+    ),
+    ("height = -1.0", "height = nan", "ground.height"),
+    (
+        "gravity = [0.0, -9.81, 0.0]",
+        "gravity = [inf, 0.0, 0.0]",
+        "physics.gravity",
+    ),
+    (
+        "max_angular_speed = 30.0",
+        "max_angular_speed = 0.0",
+        "physics.max_angular_speed",
+    ),
+    (
+        "mass = \"area\"",
+        "mass = \"heavy\"",
+        "expected `uniform` or `area`",
+    ),
+    ("friction = 0.5", "friction = 0.5\nbounce = 0.2", "bounce"),
+];
 
 #[test]
 fn every_bad_physics_or_ground_value_gives_a_clear_error_and_exit_code_2() {
