@@ -28,6 +28,25 @@ fn reach_limit(delta: f32, p: f32) -> f32 {
     return select(delta * p, EVERYWHERE, is_inf(p));
 }
 
+// A bomb's envelope at time `t` (docs/model.md §2), `δ = t − t_k`: `on` (active) while
+// `0 ≤ δ < ε`, `pushes` while also its reach is not 0 (`p = ∞` or `δ·p ≠ 0`), the
+// `fade` `1 − δ/ε` and the reach `limit`. Written once for the bomb buffer's sums, the
+// window's fades and the GPU's plan. `δ` is never NaN (start and `ε` are finite,
+// docs/model.md §6), so `!on` is exactly `δ < 0 || δ ≥ ε`.
+struct Envelope {
+    on: bool,
+    pushes: bool,
+    fade: f32,
+    limit: f32,
+}
+
+fn bomb_envelope(start: f32, duration: f32, p: f32, t: f32) -> Envelope {
+    let delta = t - start;
+    let on = delta >= 0.0 && delta < duration;
+    let pushes = on && (is_inf(p) || delta * p != 0.0);
+    return Envelope(on, pushes, 1.0 - delta / duration, reach_limit(delta, p));
+}
+
 // `g_k(t, q)` at one vertex: `diff · fade/(d·denom)`, `denom = a·d² + b·d + c`, where
 // `0 < d ≤ limit`, else 0 (`keep_where_in`, crates/sim/src/lanes.rs). A bomb that does
 // not push (fade 0, or skipped) adds ±0, which leaves a sum's bits unchanged.

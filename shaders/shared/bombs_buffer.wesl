@@ -2,7 +2,7 @@
 // (which the ball may have grown on the GPU) and tested for activity here. Twin of
 // `bomb_acceleration`'s bomb loop (crates/sim/src/rk4_step.rs).
 
-import package::shared::bomb::{Bomb, VertexSums, add_bomb, is_inf, reach_limit};
+import package::shared::bomb::{Bomb, VertexSums, add_bomb, bomb_envelope};
 
 @group(0) @binding(2) var<storage, read> bombs: array<Bomb>;
 
@@ -26,18 +26,14 @@ fn bomb_sums(stage: Stage, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> Verte
     return s;
 }
 
-// `s` plus the terms of `bomb` at time `t`, when it pushes then (also the culled
-// source's, `bombs_culled.wesl`).
+// `s` plus the terms of `bomb` at time `t`, when it pushes then (`bomb_envelope`; also
+// the culled source's, `bombs_culled.wesl`).
 fn add_if_active(s: VertexSums, t: f32, bomb: Bomb, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> VertexSums {
-    let delta = t - bomb.start;
+    let env = bomb_envelope(bomb.start, bomb.duration, bomb.expansion, t);
     // Uniform across the dispatch in `bomb_sums`: every thread skips the same bombs.
-    if (delta < 0.0 || delta >= bomb.duration) {
+    if (!env.pushes) {
         return s;
     }
-    if (!is_inf(bomb.expansion) && delta * bomb.expansion == 0.0) {
-        return s;
-    }
-    let fade = 1.0 - delta / bomb.duration;
     let o = vec3<f32>(bomb.ox, bomb.oy, bomb.oz);
-    return add_bomb(s, q0, q1, q2, o, bomb.a, bomb.b, bomb.c, fade, reach_limit(delta, bomb.expansion));
+    return add_bomb(s, q0, q1, q2, o, bomb.a, bomb.b, bomb.c, env.fade, env.limit);
 }

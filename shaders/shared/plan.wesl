@@ -1,7 +1,7 @@
 // The plan of an `rk4_window` dispatch (crates/gpu/src/plan.rs): its steps and its
 // window of bombs, written by the host or by the `window_plan` kernel.
 
-import package::shared::bomb::reach_limit;
+import package::shared::bomb::bomb_envelope;
 
 // Keep in sync with `WindowBomb` in crates/gpu/src/plan.rs: a `Bomb` in vec4s, since
 // uniform arrays need a 16-byte stride.
@@ -28,10 +28,9 @@ struct StepPlan {
 }
 
 // Fade `1 − δ/ε` (0 while the bomb is not active at `t`) and reach limit of a window's
-// bomb at time `t`.
+// bomb at time `t` (`bomb_envelope`). A bomb active with reach 0 keeps its fade: its
+// weight is 0 at every distance.
 fn bomb_fade(bomb: WindowBomb, t: f32) -> vec2<f32> {
-    let duration = bomb.duration_abc.x;
-    let delta = t - bomb.origin_start.w;
-    let on = delta >= 0.0 && delta < duration;
-    return vec2<f32>(select(0.0, 1.0 - delta / duration, on), reach_limit(delta, bomb.expansion.x));
+    let env = bomb_envelope(bomb.origin_start.w, bomb.duration_abc.x, bomb.expansion.x, t);
+    return vec2<f32>(select(0.0, env.fade, env.on), env.limit);
 }

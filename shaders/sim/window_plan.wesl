@@ -12,7 +12,7 @@
 // which the fill passes (`cull_fill.wesl`) then fill. Rigid scenes read the same
 // arguments for `rigid_window`, `rigid_step` and `rigid_step_culled`.
 
-import package::shared::bomb::{Bomb, is_inf, reach_limit};
+import package::shared::bomb::{Bomb, Envelope, bomb_envelope, is_inf};
 import package::shared::cull::{CULL_ALL, CULL_GRID, CULL_OFF, CullLists, CullParams, bounded3, cell_of, global_at, gridded_at, sphere_ext, spheres_at};
 import package::shared::plan::{PLAN_MAX_BOMBS, StepPlan, WindowBomb};
 import package::shared::step::{Control, StepParams};
@@ -30,13 +30,9 @@ import package::shared::step::{Control, StepParams};
 @group(0) @binding(6) var<uniform> cull: CullParams;
 @group(0) @binding(7) var<storage, read_write> lists: CullLists;
 
-// Whether `bomb` pushes at time `t` (`pushes_during` in plan.rs).
-fn pushes(bomb: Bomb, t: f32) -> bool {
-    let delta = t - bomb.start;
-    if (!(delta >= 0.0 && delta < bomb.duration)) {
-        return false;
-    }
-    return is_inf(bomb.expansion) || delta * bomb.expansion != 0.0;
+// The envelope of `bomb` at time `t` (`pushes`: `pushes_during` in plan.rs).
+fn envelope_at(bomb: Bomb, t: f32) -> Envelope {
+    return bomb_envelope(bomb.start, bomb.duration, bomb.expansion, t);
 }
 
 // The largest reach of `bomb` at the stage times where it pushes.
@@ -44,8 +40,9 @@ fn step_reach(bomb: Bomb) -> f32 {
     var r = 0.0;
     for (var i = 0u; i < 3u; i++) {
         let t = select(select(step.t1, step.t_half, i == 1u), step.t0, i == 0u);
-        if (pushes(bomb, t)) {
-            r = max(r, reach_limit(t - bomb.start, bomb.expansion));
+        let env = envelope_at(bomb, t);
+        if (env.pushes) {
+            r = max(r, env.limit);
         }
     }
     return r;
@@ -60,7 +57,7 @@ fn window_plan() {
     var count = 0u;
     for (var k = 0u; k < n; k++) {
         let b = bombs[k];
-        if (!(pushes(b, step.t0) || pushes(b, step.t_half) || pushes(b, step.t1))) {
+        if (!(envelope_at(b, step.t0).pushes || envelope_at(b, step.t_half).pushes || envelope_at(b, step.t1).pushes)) {
             continue;
         }
         if (count < PLAN_MAX_BOMBS) {
