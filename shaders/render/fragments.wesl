@@ -5,8 +5,10 @@
 // drawn rotated about its centroid.
 
 import package::render::common::{frame, shade};
-import package::shared::fragments::{LANES, SPIN_FLOATS, rest_vertex, state_rows};
-@if(rotation) import package::shared::pose::{pose_of, rest_centroid, rot_mul};
+import package::shared::fragments::{LANES, rest_vertex, state_rows};
+@if(rotation) import package::shared::fragments::SPIN_FLOATS;
+import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
+@if(rotation) import package::shared::pose::rot_mul;
 
 // Flat shading, all in the vertex shader: the colour depends only on the fragment's
 // plane (normal, side facing the camera) and its centroid, so the three vertices compute
@@ -17,42 +19,14 @@ struct FragmentOut {
     @location(0) @interpolate(flat, either) color: vec3<f32>,
 };
 
-// Paper mode: fragments only translate, so the rest normal is the current one. (Kept
-// as it was before docs/model.md §5, so paper-mode pictures stay bit for bit.)
-// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i.
-@if(!rotation)
-@vertex
-fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
-    let f = vi / 3u;
-    let j = vi % 3u;
-    let b = f / LANES;
-    let lane = f % LANES;
-    let r0 = rest_vertex(b, lane, 0u);
-    let r1 = rest_vertex(b, lane, 1u);
-    let r2 = rest_vertex(b, lane, 2u);
-    let x = state_rows(b, lane, 0u);
-    let c = cross(r1 - r0, r2 - r0);
-    let len = length(c);
-    let n = select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
-    var r = r0;
-    if j == 1u {
-        r = r1;
-    } else if j == 2u {
-        r = r2;
-    }
-    var out: FragmentOut;
-    let centroid = (r0 + r1 + r2) * (1.0 / 3.0) + x;
-    out.color = shade(frame.fragment_color.rgb, n, centroid, frame.fragment_color.a);
-    out.clip = frame.view_proj * vec4<f32>(r + x, 1.0);
-    return out;
-}
-
 // The chunk's spin blocks, in the layout of shared/fragments.wesl (`SPIN_FLOATS` per
 // block: q.x, q.y, q.z, q.w rows, then ℓ, unused here). Named apart from the kernels'
 // `spin` binding, which lives in group 0.
 @if(rotation) @group(1) @binding(2) var<storage, read> render_spin: array<f32>;
 
-// The stored quaternion of lane `l` of block `b` (x, y, z, w; normalised by `pose_of`).
+// The stored quaternion of lane `l` of block `b` (x, y, z, w; normalised by
+// `placed_fragment`). Paper mode: fragments only translate, and `placed_fragment` does
+// not read it.
 @if(rotation)
 fn render_quat(b: u32, l: u32) -> vec4<f32> {
     let base = b * SPIN_FLOATS + l;
@@ -64,33 +38,77 @@ fn render_quat(b: u32, l: u32) -> vec4<f32> {
     );
 }
 
-// Rigid fragments: corner j at c + R(q̂)(r_j − m), lit by the rotated normal R(q̂)·n_rest.
-@if(rotation)
-@vertex
-fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
-    let f = vi / 3u;
-    let j = vi % 3u;
+@if(!rotation)
+fn render_quat(b: u32, l: u32) -> vec4<f32> {
+    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+}
+
+// The drawn fragment `f` of the chunk: its rest shape placed as the simulation places it
+// (`placed_fragment`: corner j at `c + R(q̂)(r_j − m)`, or `r_j + x` in paper mode), and
+// its face normal.
+struct Drawn {
+    pl: Placed,
+    face: vec3<f32>,
+}
+
+fn drawn_fragment(f: u32) -> Drawn {
     let b = f / LANES;
     let lane = f % LANES;
-    let r0 = rest_vertex(b, lane, 0u);
-    let r1 = rest_vertex(b, lane, 1u);
-    let r2 = rest_vertex(b, lane, 2u);
-    let x = state_rows(b, lane, 0u);
+    let s = shape_of(rest_vertex(b, lane, 0u), rest_vertex(b, lane, 1u), rest_vertex(b, lane, 2u));
+    let pl = placed_fragment(s, state_rows(b, lane, 0u), render_quat(b, lane));
+    return Drawn(pl, face_normal(s.r0, s.r1, s.r2));
+}
+
+// The rest face normal for lighting, `(0, 1, 0)` for a degenerate triangle (the render's
+// own, with the WGSL builtins: pictures are not the physics' bits).
+fn face_normal(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
     let c = cross(r1 - r0, r2 - r0);
     let len = length(c);
-    let n_rest = select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
-    var r = r0;
+    return select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
+}
+
+// Corner `j` of the current vertices.
+fn drawn_corner(v: Vertices, j: u32) -> vec3<f32> {
+    var p = v.p0;
     if j == 1u {
-        r = r1;
+        p = v.p1;
     } else if j == 2u {
-        r = r2;
+        p = v.p2;
     }
-    let m = rest_centroid(r0, r1, r2);
-    let pose = pose_of(m, r0 - m, r1 - m, r2 - m, x, render_quat(b, lane));
+    return p;
+}
+
+// `n` turned with the fragment: `R(q̂)·n`; paper mode, `n` itself.
+@if(rotation)
+fn turned(d: Drawn, n: vec3<f32>) -> vec3<f32> {
+    return rot_mul(d.pl.pose.rot, n);
+}
+
+@if(!rotation)
+fn turned(d: Drawn, n: vec3<f32>) -> vec3<f32> {
+    return n;
+}
+
+// The face normal turned with the fragment, unit: `normalize(R(q̂)·n_rest)`; paper mode
+// (as before docs/model.md §5, so paper-mode pictures stay bit for bit), `n_rest`.
+@if(rotation)
+fn turned_face(d: Drawn) -> vec3<f32> {
+    return normalize(turned(d, d.face));
+}
+
+@if(!rotation)
+fn turned_face(d: Drawn) -> vec3<f32> {
+    return d.face;
+}
+
+// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i, lit at the
+// centroid `c` (`m + x` in paper mode).
+@vertex
+fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
+    let d = drawn_fragment(vi / 3u);
     var out: FragmentOut;
-    let n = normalize(rot_mul(pose.rot, n_rest));
-    out.color = shade(frame.fragment_color.rgb, n, pose.c, frame.fragment_color.a);
-    out.clip = frame.view_proj * vec4<f32>(pose.c + rot_mul(pose.rot, r - m), 1.0);
+    out.color = shade(frame.fragment_color.rgb, turned_face(d), d.pl.pose.c, frame.fragment_color.a);
+    out.clip = frame.view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
     return out;
 }
 

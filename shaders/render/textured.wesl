@@ -5,9 +5,7 @@
 // `Look` (corner j of local fragment i at index 3i + j, the draw's vertex index).
 
 import package::render::common::{frame, light};
-import package::shared::fragments::{LANES, rest_vertex, state_rows};
-@if(rotation) import package::shared::pose::{pose_of, rest_centroid, rot_mul};
-@if(rotation) import package::render::fragments::render_quat;
+import package::render::fragments::{drawn_corner, drawn_fragment, turned, turned_face};
 
 // Keep in sync with `MaterialUniform` in crates/render/src/look.rs.
 struct Material {
@@ -37,51 +35,16 @@ struct LookOut {
 };
 
 // A corner placed in the world: its position, the face normal and `n_src` turned with
-// the fragment.
-struct Placed {
+// the fragment (shared with render/fragments.wesl: `drawn_fragment`).
+struct LookCorner {
     world: vec3<f32>,
     face: vec3<f32>,
     normal: vec3<f32>,
 };
 
-fn face_normal(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
-    let c = cross(r1 - r0, r2 - r0);
-    let len = length(c);
-    return select(vec3<f32>(0.0, 1.0, 0.0), c / len, len > 0.0);
-}
-
-fn corner(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, j: u32) -> vec3<f32> {
-    var r = r0;
-    if j == 1u {
-        r = r1;
-    } else if j == 2u {
-        r = r2;
-    }
-    return r;
-}
-
-// Paper mode: fragments only translate.
-@if(!rotation)
-fn place(b: u32, lane: u32, j: u32, n_src: vec3<f32>) -> Placed {
-    let r0 = rest_vertex(b, lane, 0u);
-    let r1 = rest_vertex(b, lane, 1u);
-    let r2 = rest_vertex(b, lane, 2u);
-    let x = state_rows(b, lane, 0u);
-    return Placed(corner(r0, r1, r2, j) + x, face_normal(r0, r1, r2), n_src);
-}
-
-// Rigid fragments: corner j at c + R(q̂)(r_j − m), normals turned by R(q̂).
-@if(rotation)
-fn place(b: u32, lane: u32, j: u32, n_src: vec3<f32>) -> Placed {
-    let r0 = rest_vertex(b, lane, 0u);
-    let r1 = rest_vertex(b, lane, 1u);
-    let r2 = rest_vertex(b, lane, 2u);
-    let x = state_rows(b, lane, 0u);
-    let m = rest_centroid(r0, r1, r2);
-    let pose = pose_of(m, r0 - m, r1 - m, r2 - m, x, render_quat(b, lane));
-    let world = pose.c + rot_mul(pose.rot, corner(r0, r1, r2, j) - m);
-    let face = normalize(rot_mul(pose.rot, face_normal(r0, r1, r2)));
-    return Placed(world, face, rot_mul(pose.rot, n_src));
+fn look_corner(f: u32, j: u32, n_src: vec3<f32>) -> LookCorner {
+    let d = drawn_fragment(f);
+    return LookCorner(drawn_corner(d.pl.v, j), turned_face(d), turned(d, n_src));
 }
 
 @vertex
@@ -91,7 +54,7 @@ fn vs_textured(@builtin(vertex_index) vi: u32) -> LookOut {
     if material.flags.y > 0.5 {
         n_src = vec3<f32>(look_normal[3u * vi], look_normal[3u * vi + 1u], look_normal[3u * vi + 2u]);
     }
-    let p = place(f / LANES, f % LANES, vi % 3u, n_src);
+    let p = look_corner(f, vi % 3u, n_src);
     var out: LookOut;
     out.clip = frame.view_proj * vec4<f32>(p.world, 1.0);
     out.world = p.world;

@@ -21,8 +21,9 @@
 
 import package::shared::bomb::{Bomb, is_inf};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
-@if(rotation) import package::shared::fragments::{SPIN_FLOATS, spin};
-@if(rotation) import package::shared::pose::{pose_of, pose_vertices, rest_centroid, rot_mul};
+@if(rotation) import package::shared::fragments::load_spin;
+import package::shared::pose::{Placed, Shape, placed_fragment, shape_of};
+@if(rotation) import package::shared::pose::rot_mul;
 import package::shared::step::{ChunkInfo, StepParams};
 import package::shared::vec3::{cross3, dot3};
 
@@ -76,32 +77,42 @@ struct Triangle {
     n: vec3<f32>,
 }
 
-// Paper mode: the fragment only translates, so its normal is the rest normal.
-@if(!rotation)
-fn current_triangle(b: u32, l: u32) -> Triangle {
-    let r0 = rest_vertex(b, l, 0u);
-    let r1 = rest_vertex(b, l, 1u);
-    let r2 = rest_vertex(b, l, 2u);
-    let n = normalize_or_zero(cross3(r1 - r0, r2 - r0));
-    let x = state_rows(b, l, 0u);
-    return Triangle(r0 + x, r1 + x, r2 + x, n);
+// The unit rest normal `normalize((r1 − r0) × (r2 − r0))` (0 for a degenerate triangle), as
+// the CPU's `rest_normal`.
+fn rest_normal(s: Shape) -> vec3<f32> {
+    return normalize_or_zero(cross3(s.r1 - s.r0, s.r2 - s.r0));
 }
 
-// The rotated triangle `c + R(q̂)ρ_j` and normal `normalize(R(q̂)·n_rest)`
-// (`current_vertices`, `current_normal` of crates/sim/src/rigid_step.rs).
+// The orientation of fragment (b, l); rotation off, `placed_fragment` does not read it.
 @if(rotation)
+fn stored_quat(b: u32, l: u32) -> vec4<f32> {
+    return load_spin(b * LANES + l).q;
+}
+
+@if(!rotation)
+fn stored_quat(b: u32, l: u32) -> vec4<f32> {
+    return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+}
+
+// The current unit normal `normalize(R(q̂)·n_rest)` (`current_normal` of
+// crates/sim/src/rigid_step.rs); paper mode: the fragment only translates, so its
+// normal is the rest normal.
+@if(rotation)
+fn current_normal(pl: Placed, n_rest: vec3<f32>) -> vec3<f32> {
+    return normalize_or_zero(rot_mul(pl.pose.rot, n_rest));
+}
+
+@if(!rotation)
+fn current_normal(pl: Placed, n_rest: vec3<f32>) -> vec3<f32> {
+    return n_rest;
+}
+
+// The current triangle (`placed_fragment`: `r_j + x`, or `c + R(q̂)ρ_j` with rotation)
+// and unit normal of fragment (b, l).
 fn current_triangle(b: u32, l: u32) -> Triangle {
-    let r0 = rest_vertex(b, l, 0u);
-    let r1 = rest_vertex(b, l, 1u);
-    let r2 = rest_vertex(b, l, 2u);
-    let n = normalize_or_zero(cross3(r1 - r0, r2 - r0));
-    let x = state_rows(b, l, 0u);
-    let base = b * SPIN_FLOATS + l;
-    let q = vec4<f32>(spin[base], spin[base + LANES], spin[base + 2u * LANES], spin[base + 3u * LANES]);
-    let m = rest_centroid(r0, r1, r2);
-    let p = pose_of(m, r0 - m, r1 - m, r2 - m, x, q);
-    let v = pose_vertices(p);
-    return Triangle(v.p0, v.p1, v.p2, normalize_or_zero(rot_mul(p.rot, n)));
+    let s = shape_of(rest_vertex(b, l, 0u), rest_vertex(b, l, 1u), rest_vertex(b, l, 2u));
+    let pl = placed_fragment(s, state_rows(b, l, 0u), stored_quat(b, l));
+    return Triangle(pl.v.p0, pl.v.p1, pl.v.p2, current_normal(pl, rest_normal(s)));
 }
 
 // `l = |v̂·n̂|^k · |v|` of fragment (b, l) whose current normal is `n`; 0 when it spawns

@@ -6,12 +6,10 @@
 // `rk4_step` and `accel_probe`.
 
 import package::shared::bomb::VertexSums;
+import package::shared::vec3::mean3;
 @publish @if(window) import package::shared::bombs_window::{Stage, bomb_sums};
 @publish @if(culled) import package::shared::bombs_culled::{Stage, bomb_sums};
 @publish @if(!window && !culled) import package::shared::bombs_buffer::{Stage, bomb_sums};
-
-// The f32 nearest 1/3, as the CPU's `1.0 / 3.0`.
-const ONE_THIRD: f32 = 0.333333343267;
 
 // `G_i0`, `G_i1`, `G_i2`: every force's terms at the vertices `q0`, `q1`, `q2` at
 // `stage`, summed per vertex. A new force adds its per-vertex terms here.
@@ -24,5 +22,5 @@ fn vertex_sums(stage: Stage, q0: vec3<f32>, q1: vec3<f32>, q2: vec3<f32>) -> Ver
 // identical bombs give exactly twice the push of one, docs/model.md §3 "sum").
 fn acceleration(stage: Stage, r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, x: vec3<f32>) -> vec3<f32> {
     let g = vertex_sums(stage, r0 + x, r1 + x, r2 + x);
-    return ((g.g0 + g.g1) + g.g2) * ONE_THIRD;
+    return mean3(g.g0, g.g1, g.g2);
 }

@@ -5,36 +5,14 @@
 // crates/sim/src/ground_contact.rs.
 
 import package::shared::physics::PhysicsParams;
-import package::shared::pose::{Rot, cap_spin, pose_of, pose_vertices, world_inverse};
-import package::shared::rigid::{Body, Rigid};
+import package::shared::pose::{Placed, cap_spin, world_inverse};
+import package::shared::rigid::{Body, Rigid, place};
 import package::shared::vec3::{cross3, dot3};
-
-// The current vertices, centroid and rotation of `y`.
-struct Placed {
-    p0: vec3<f32>,
-    p1: vec3<f32>,
-    p2: vec3<f32>,
-    c: vec3<f32>,
-    rot: Rot,
-}
-
-@if(rotation)
-fn placed(b: Body, y: Rigid) -> Placed {
-    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
-    let v = pose_vertices(p);
-    return Placed(v.p0, v.p1, v.p2, p.c, p.rot);
-}
-
-@if(!rotation)
-fn placed(b: Body, y: Rigid) -> Placed {
-    let id = Rot(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
-    return Placed(b.r0 + y.x, b.r1 + y.x, b.r2 + y.x, b.m + y.x, id);
-}
 
 // `W·v` (0 without rotation).
 @if(rotation)
 fn w_times(pl: Placed, b: Body, v: vec3<f32>) -> vec3<f32> {
-    return world_inverse(pl.rot, b.k.jd, b.k.jo, v);
+    return world_inverse(pl.pose.rot, b.k.jd, b.k.jo, v);
 }
 
 @if(!rotation)
@@ -49,7 +27,7 @@ fn inverse_mass(pl: Placed, b: Body, r: vec3<f32>, d: vec3<f32>) -> f32 {
 
 // The deepest penetration below the plane `yg` of the three vertices (0 when none is).
 fn depth_below(pl: Placed, yg: f32) -> f32 {
-    return max(max(max(yg - pl.p0.y, yg - pl.p1.y), yg - pl.p2.y), 0.0);
+    return max(max(max(yg - pl.v.p0.y, yg - pl.v.p1.y), yg - pl.v.p2.y), 0.0);
 }
 
 // Vertex `p` touches the plane `yg` after the push-out `d`: it was below, or it is within
@@ -70,20 +48,20 @@ fn touching(acc: Touching, p: vec3<f32>, yg: f32, d: f32, touch: f32) -> Touchin
 // contact of ARCHITECTURE.md (touching vertices in the contact point, the resting rule).
 fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
     let yg = ph.ground_height;
-    let pl = placed(b, y);
-    if (!(pl.p0.y < yg) && !(pl.p1.y < yg) && !(pl.p2.y < yg)) {
+    let pl = place(b, y);
+    if (!(pl.v.p0.y < yg) && !(pl.v.p1.y < yg) && !(pl.v.p2.y < yg)) {
         return y;
     }
     let bounce = 2.0 * ph.gravity.w * ph.h;
     let touch = 2.0 * bounce * ph.h;
     let d = depth_below(pl, yg);
     var acc = Touching(0u, vec3<f32>(0.0));
-    acc = touching(acc, pl.p0, yg, d, touch);
-    acc = touching(acc, pl.p1, yg, d, touch);
-    acc = touching(acc, pl.p2, yg, d, touch);
+    acc = touching(acc, pl.v.p0, yg, d, touch);
+    acc = touching(acc, pl.v.p1, yg, d, touch);
+    acc = touching(acc, pl.v.p2, yg, d, touch);
     var out = y;
     out.x.y += d;
-    let r = acc.sum / f32(acc.n) - pl.c;
+    let r = acc.sum / f32(acc.n) - pl.pose.c;
     let vp = y.u + cross3(w_times(pl, b, y.l), r);
     let vn = vp.y;
     if (!(vn < 0.0)) {
@@ -116,11 +94,12 @@ fn touch_ground(b: Body, y: Rigid, ph: PhysicsParams) -> Rigid {
 // The resting rule: the fragment lies flat (its vertices' heights within `touch`) and
 // every vertex moves slower than `bounce`.
 fn rests(pl: Placed, b: Body, y: Rigid, bounce: f32, touch: f32) -> bool {
-    let high = max(max(pl.p0.y, pl.p1.y), pl.p2.y);
-    let low = min(min(pl.p0.y, pl.p1.y), pl.p2.y);
+    let high = max(max(pl.v.p0.y, pl.v.p1.y), pl.v.p2.y);
+    let low = min(min(pl.v.p0.y, pl.v.p1.y), pl.v.p2.y);
     let omega = w_times(pl, b, y.l);
-    return high - low <= touch && slow(y.u, omega, pl.p0 - pl.c, bounce)
-        && slow(y.u, omega, pl.p1 - pl.c, bounce) && slow(y.u, omega, pl.p2 - pl.c, bounce);
+    let c = pl.pose.c;
+    return high - low <= touch && slow(y.u, omega, pl.v.p0 - c, bounce)
+        && slow(y.u, omega, pl.v.p1 - c, bounce) && slow(y.u, omega, pl.v.p2 - c, bounce);
 }
 
 fn slow(u: vec3<f32>, omega: vec3<f32>, r: vec3<f32>, bounce: f32) -> bool {
@@ -131,13 +110,10 @@ fn slow(u: vec3<f32>, omega: vec3<f32>, r: vec3<f32>, bounce: f32) -> bool {
 // `ℓ + r × Δ` with rotation, capped (docs/model.md §5.6) and counted; `y` unchanged without.
 @if(rotation)
 fn add_spin(pl: Placed, b: Body, y: Rigid, r: vec3<f32>, delta: vec3<f32>, cap: f32) -> Rigid {
-    let c = cap_spin(pl.rot, b.k.jd, b.k.jo, y.l + cross3(r, delta), cap);
+    let c = cap_spin(pl.pose.rot, b.k.jd, b.k.jo, y.l + cross3(r, delta), cap);
     var out = y;
-    out.l = y.l + cross3(r, delta);
-    // Where the cap does not act, `ℓ` itself, not `ℓ·1`: a multiply the compiler may fuse
-    // differently per kernel variant.
-    out.l = select(out.l, c.xyz, c.w < 1.0);
-    out.capped = y.capped + select(0.0, 1.0, c.w < 1.0);
+    out.l = c.l;
+    out.capped = y.capped + select(0.0, 1.0, c.capped);
     return out;
 }
 

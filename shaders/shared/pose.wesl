@@ -1,13 +1,11 @@
 // Where a rigid fragment is (docs/model.md §5.1, §5.3): `q̂`, `R(q̂)`, the rest centroid and the
-// current vertices `p_j = c + R(q̂)·ρ_j`. No bindings, so the render shaders may import
-// it too. GPU twin of `unit`, `rotation`, `mat_vec`, `mat_t_vec`,
+// current vertices `p_j = c + R(q̂)·ρ_j`, written once as `placed_fragment` for the
+// kernels (RK4, ground and ball contact) and the render shaders (no bindings here, so
+// they may import it). GPU twin of `unit`, `rotation`, `mat_vec`, `mat_t_vec`,
 // `world_inverse_inertia` and `Pose` (crates/sim/src/rigid_step.rs), in their
-// operation order.
+// operation order. WESL feature `rotation`: off, fragments only translate.
 
-import package::shared::vec3::{cross3, dot3};
-
-// The f32 nearest 1/3, as the CPU's `1.0 / 3.0`.
-const THIRD: f32 = 0.333333343267;
+import package::shared::vec3::{dot3, mean3};
 
 // `q·(1/|q|)` with `|q|² = ((x² + y²) + z²) + w²`.
 fn unit_quat(q: vec4<f32>) -> vec4<f32> {
@@ -56,11 +54,19 @@ fn world_inverse(r: Rot, jd: vec3<f32>, jo: vec3<f32>, v: vec3<f32>) -> vec3<f32
     return rot_mul(r, jb);
 }
 
-// The angular speed cap of docs/model.md §5.6: `ℓ·f` (xyz) and `f` = `cap_factor` of
-// `W ℓ` (w), `f < 1` where it capped. GPU twin of `cap_spin` (crates/sim/src/rigid_step.rs).
-fn cap_spin(r: Rot, jd: vec3<f32>, jo: vec3<f32>, l: vec3<f32>, cap: f32) -> vec4<f32> {
+// The angular speed cap of docs/model.md §5.6 on `ℓ`: `ℓ·f` with `f` = `cap_factor` of
+// `W ℓ` where `f < 1` (`capped`), else `ℓ` itself. GPU twin of `cap_spin`
+// (crates/sim/src/rigid_step.rs).
+struct Capped {
+    l: vec3<f32>,
+    capped: bool,
+}
+
+// Not `ℓ·1` where the cap does not act: a multiply the compiler may fuse differently
+// per kernel variant, which must give the same bits.
+fn cap_spin(r: Rot, jd: vec3<f32>, jo: vec3<f32>, l: vec3<f32>, cap: f32) -> Capped {
     let f = cap_factor(world_inverse(r, jd, jo, l), cap);
-    return vec4<f32>(l * f, f);
+    return Capped(select(l, l * f, f < 1.0), f < 1.0);
 }
 
 // `min(cap/|ω|, 1)` where `|ω|² > cap²`, else exactly 1 (at rest too: no division by 0).
@@ -93,9 +99,21 @@ fn limit_turn(q0: vec4<f32>, q1: vec4<f32>, cos_lim: f32, sin_lim: f32) -> Turne
     return Turned(select(q1, q0 * cos_lim + (r * inv) * sin_lim, limited), limited);
 }
 
-// The rest centroid `m = ((r0 + r1) + r2)·(1/3)`.
-fn rest_centroid(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> vec3<f32> {
-    return ((r0 + r1) + r2) * THIRD;
+// A fragment's rest shape: rest vertices `r_j`, rest centroid `m = ((r0 + r1) + r2)·(1/3)`
+// and body offsets `ρ_j = r_j − m` (docs/model.md §5.1).
+struct Shape {
+    r0: vec3<f32>,
+    r1: vec3<f32>,
+    r2: vec3<f32>,
+    m: vec3<f32>,
+    rho0: vec3<f32>,
+    rho1: vec3<f32>,
+    rho2: vec3<f32>,
+}
+
+fn shape_of(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>) -> Shape {
+    let m = mean3(r0, r1, r2);
+    return Shape(r0, r1, r2, m, r0 - m, r1 - m, r2 - m);
 }
 
 // A fragment's pose: `R(q̂)`, the centroid `c = m + x` and the offsets `d_j = R·ρ_j`.
@@ -125,4 +143,27 @@ struct Vertices {
 
 fn pose_vertices(p: Pose) -> Vertices {
     return Vertices(p.c + p.d0, p.c + p.d1, p.c + p.d2);
+}
+
+// Where a fragment is: its pose and its current vertices.
+struct Placed {
+    pose: Pose,
+    v: Vertices,
+}
+
+// Fragment `s` at displacement `x` and orientation `q` (not necessarily unit): `c = m + x`,
+// `p_j = c + R(q̂)·ρ_j` (docs/model.md §5.1).
+@if(rotation)
+fn placed_fragment(s: Shape, x: vec3<f32>, q: vec4<f32>) -> Placed {
+    let p = pose_of(s.m, s.rho0, s.rho1, s.rho2, x, q);
+    return Placed(p, pose_vertices(p));
+}
+
+// Rotation off, `q` is not read: `R = I`, `c = m + x` and the vertices are `r_j + x`
+// (docs/model.md §2), not `c + ρ_j`, which rounds otherwise.
+@if(!rotation)
+fn placed_fragment(s: Shape, x: vec3<f32>, q: vec4<f32>) -> Placed {
+    let id = Rot(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+    let p = Pose(vec4<f32>(0.0, 0.0, 0.0, 1.0), id, s.m + x, s.rho0, s.rho1, s.rho2);
+    return Placed(p, Vertices(s.r0 + x, s.r1 + x, s.r2 + x));
 }

@@ -4,10 +4,11 @@
 // exactly `r_j + x` (docs/model.md §2) and `u' = (s·A + g) − k_d·u`. GPU twin of `rigid_rates`,
 // `rigid_fragment` and `moving_fragment` (crates/sim/src/rigid_step.rs).
 
-import package::shared::forces::{ONE_THIRD, Stage, vertex_sums};
+import package::shared::bomb::VertexSums;
+import package::shared::forces::{Stage, vertex_sums};
 import package::shared::fragments::{BodyConsts, Lane, Spin, load_spin, store_spin, store_state};
-import package::shared::pose::{Pose, Vertices, cap_spin, limit_turn, pose_of, pose_vertices, rest_centroid, rotation, unit_quat, world_inverse};
-import package::shared::vec3::{cross3, dot3};
+import package::shared::pose::{Placed, Pose, Shape, cap_spin, limit_turn, placed_fragment, rotation, shape_of, unit_quat, world_inverse};
+import package::shared::vec3::{cross3, dot3, mean3};
 
 // The state of a rigid fragment, or its derivative. Without rotation `q` and `l` stay
 // at their start values. `capped` counts the cap's applications (docs/model.md §5.6); it is
@@ -20,22 +21,14 @@ struct Rigid {
     capped: f32,
 }
 
-// What the derivative reads of a fragment: rest vertices, rest centroid `m`, body
-// offsets `ρ_j = r_j − m`, and the per-fragment constants.
+// What the derivative reads of a fragment: its rest shape and its constants.
 struct Body {
-    r0: vec3<f32>,
-    r1: vec3<f32>,
-    r2: vec3<f32>,
-    m: vec3<f32>,
-    rho0: vec3<f32>,
-    rho1: vec3<f32>,
-    rho2: vec3<f32>,
+    shape: Shape,
     k: BodyConsts,
 }
 
 fn body_of(f: Lane, k: BodyConsts) -> Body {
-    let m = rest_centroid(f.r0, f.r1, f.r2);
-    return Body(f.r0, f.r1, f.r2, m, f.r0 - m, f.r1 - m, f.r2 - m, k);
+    return Body(shape_of(f.r0, f.r1, f.r2), k);
 }
 
 // The forces on the fragment as a whole (docs/model.md §5.4), and the angular speed cap and
@@ -50,63 +43,49 @@ struct Whole {
     turn_sin: f32,
 }
 
-// `((G0 + G1) + G2)·(1/3)`.
-fn mean3(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
-    return ((a + b) + c) * ONE_THIRD;
-}
-
 // `u' = (s·a + g) − k_d·u`.
 fn centroid_rate(a: vec3<f32>, u: vec3<f32>, s: f32, w: Whole) -> vec3<f32> {
     return (a * s + w.g) - u * w.kd;
 }
 
-@if(rotation)
 fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
-    return rigid_rates_at(st, b, w, y, place(b, y).pose);
+    return rigid_rates_at(st, b, w, y, place(b, y));
 }
 
-// The derivative at `y` whose pose `p` is `place(b, y).pose`.
+// The derivative at `y` whose placement `pl` is `place(b, y)`.
+fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, pl: Placed) -> Rigid {
+    let g = vertex_sums(st, pl.v.p0, pl.v.p1, pl.v.p2);
+    let turn = spin_rates(b, w, y, pl.pose, g);
+    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), turn.dq, turn.dl, 0.0);
+}
+
+// `q'` and `ℓ'` of docs/model.md §5.3 at pose `p` from the vertex sums `g`: the torque
+// `mean_j(d_j × G_j)` scaled by `s`, less `k_a·ℓ`; `q' = ½ (ω, 0) ⊗ q̂`.
+struct SpinRates {
+    dq: vec4<f32>,
+    dl: vec3<f32>,
+}
+
 @if(rotation)
-fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
-    let v = pose_vertices(p);
-    let g = vertex_sums(st, v.p0, v.p1, v.p2);
+fn spin_rates(b: Body, w: Whole, y: Rigid, p: Pose, g: VertexSums) -> SpinRates {
     let torque = mean3(cross3(p.d0, g.g0), cross3(p.d1, g.g1), cross3(p.d2, g.g2));
     let l_rate = torque * b.k.s - y.l * w.ka;
     let omega = world_inverse(p.rot, b.k.jd, b.k.jo, y.l);
     let qv = p.qhat.xyz;
     let dq = (omega * p.qhat.w + cross3(omega, qv)) * 0.5;
-    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(dq, dot3(omega, qv) * -0.5), l_rate, 0.0);
+    return SpinRates(vec4<f32>(dq, dot3(omega, qv) * -0.5), l_rate);
 }
 
+// Rotation off, `q` and `ℓ` keep their start values.
 @if(!rotation)
-fn rigid_rates(st: Stage, b: Body, w: Whole, y: Rigid) -> Rigid {
-    let g = vertex_sums(st, b.r0 + y.x, b.r1 + y.x, b.r2 + y.x);
-    return Rigid(y.u, centroid_rate(mean3(g.g0, g.g1, g.g2), y.u, b.k.s, w), vec4<f32>(0.0), vec3<f32>(0.0), 0.0);
+fn spin_rates(b: Body, w: Whole, y: Rigid, p: Pose, g: VertexSums) -> SpinRates {
+    return SpinRates(vec4<f32>(0.0), vec3<f32>(0.0));
 }
 
-// Rotation off, the pose is not used: the vertices are `r_j + x`.
-@if(!rotation)
-fn rigid_rates_at(st: Stage, b: Body, w: Whole, y: Rigid, p: Pose) -> Rigid {
-    return rigid_rates(st, b, w, y);
-}
-
-// Where fragment `b` in state `y` is: its pose (with rotation) and its current vertices,
-// each computed as the derivative and the ground contact compute them.
-struct Placement {
-    pose: Pose,
-    v: Vertices,
-}
-
-@if(rotation)
-fn place(b: Body, y: Rigid) -> Placement {
-    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
-    return Placement(p, pose_vertices(p));
-}
-
-@if(!rotation)
-fn place(b: Body, y: Rigid) -> Placement {
-    let p = pose_of(b.m, b.rho0, b.rho1, b.rho2, y.x, y.q);
-    return Placement(p, Vertices(b.r0 + y.x, b.r1 + y.x, b.r2 + y.x));
+// Where fragment `b` in state `y` is (`placed_fragment`): for the derivative, the ground
+// contact and the software variant's ground test alike.
+fn place(b: Body, y: Rigid) -> Placed {
+    return placed_fragment(b.shape, y.x, y.q);
 }
 
 // `y + k·h` on every number.
@@ -129,9 +108,7 @@ fn rigid_finish(b: Body, w: Whole, y: Rigid, k1: Rigid, k2: Rigid, k3: Rigid, k4
 fn rigid_normalised(b: Body, w: Whole, start: vec4<f32>, y: Rigid) -> Rigid {
     let t = limit_turn(start, unit_quat(y.q), w.turn_cos, w.turn_sin);
     let c = cap_spin(rotation(t.q), b.k.jd, b.k.jo, y.l, w.cap);
-    // Where the cap does not act, `ℓ` itself, not `ℓ·1`: a multiply the compiler may fuse
-    // differently per kernel variant, which must give the same bits.
-    return Rigid(y.x, y.u, t.q, select(y.l, c.xyz, c.w < 1.0), y.capped + select(0.0, 1.0, c.w < 1.0 || t.limited));
+    return Rigid(y.x, y.u, t.q, c.l, y.capped + select(0.0, 1.0, c.capped || t.limited));
 }
 
 @if(!rotation)
@@ -142,12 +119,12 @@ fn rigid_normalised(b: Body, w: Whole, start: vec4<f32>, y: Rigid) -> Rigid {
 // One RK4 step (docs/model.md §3's stages) of fragment `b` in state `y`; `s0`, `sh`, `s1` are the
 // bombs at t0, t0 + h/2 (stages 2 and 3) and t0 + h.
 fn rigid_stages(b: Body, w: Whole, y: Rigid, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
-    return rigid_stages_at(b, w, y, place(b, y).pose, h, hh, h6, s0, sh, s1);
+    return rigid_stages_at(b, w, y, place(b, y), h, hh, h6, s0, sh, s1);
 }
 
-// `rigid_stages` with stage 1's pose `p1 = place(b, y).pose` given (shared with a
+// `rigid_stages` with stage 1's placement `p1 = place(b, y)` given (shared with a
 // ground test at the end of the step before).
-fn rigid_stages_at(b: Body, w: Whole, y: Rigid, p1: Pose, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
+fn rigid_stages_at(b: Body, w: Whole, y: Rigid, p1: Placed, h: f32, hh: f32, h6: f32, s0: Stage, sh: Stage, s1: Stage) -> Rigid {
     let k1 = rigid_rates_at(s0, b, w, y, p1);
     let k2 = rigid_rates(sh, b, w, rigid_axpy(y, k1, hh));
     let k3 = rigid_rates(sh, b, w, rigid_axpy(y, k2, hh));

@@ -7,7 +7,8 @@ import package::shared::bombs_window::{Stage, stage_fade, window_lane};
 import package::shared::fragments::{LANES, load_body, load_lane};
 import package::shared::ground::touch_ground;
 import package::shared::physics::{PhysicsParams, physics};
-import package::shared::rigid::{Body, Rigid, Whole, body_of, load_rigid, Placement, place, rigid_stages, rigid_stages_at, store_rigid};
+import package::shared::pose::Placed;
+import package::shared::rigid::{Body, Rigid, Whole, body_of, load_rigid, place, rigid_stages, rigid_stages_at, store_rigid};
 import package::shared::step::{ChunkInfo, WORKGROUP, thread_index};
 import package::shared::window::{BOMBS, DYNAMIC_COUNT, Window, load_window, plan};
 
@@ -56,7 +57,7 @@ fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
 // ground contact only after a step where a vertex of some fragment in the subgroup may
 // be below the plane. CPU drivers run both sides of every branch under a mask and jump
 // only at the end of a loop, so the contact runs outside the inner loop, which the
-// whole subgroup leaves together (`subgroupAny`). Stage 1 reuses the pose of the test.
+// whole subgroup leaves together (`subgroupAny`). Stage 1 reuses the placement of the test.
 // Same bits as the plain kernel: a skipped contact would have returned `y` unchanged.
 @if(subgroup_sums)
 fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
@@ -77,7 +78,7 @@ fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
             let s0 = Stage(w, run.n, t0, f0, run.lane);
             let sh = Stage(w, run.n, t_half, fh, run.lane);
             let s1 = Stage(w, run.n, t1, f1, run.lane);
-            y = rigid_stages_at(b, run.whole, y, p.pose, run.h, run.hh, run.h6, s0, sh, s1);
+            y = rigid_stages_at(b, run.whole, y, p, run.h, run.hh, run.h6, s0, sh, s1);
             p = place(b, y);
             t0 = t1;
             f0 = f1;
@@ -99,7 +100,7 @@ fn rigid_steps(run: Run, w: Window, b: Body, start: Rigid) -> Rigid {
 // of the vertex heights, so that `touch_ground` is called wherever it would act. Keep
 // it a superset of the test in `touch_ground` (shared/ground.wesl).
 @if(subgroup_sums)
-fn near_ground(p: Placement, yg: f32) -> bool {
+fn near_ground(p: Placed, yg: f32) -> bool {
     let lim = yg + (abs(yg) + abs(p.v.p0.y) + 1.0) * 1e-4;
     return p.v.p0.y < lim || p.v.p1.y < lim || p.v.p2.y < lim;
 }
