@@ -171,7 +171,7 @@ fn model(c: &Case, rotation: bool) -> Outcome {
 fn probe(ctx: &GpuContext, rotation: bool, cases: &[Case]) -> Vec<[f32; 10]> {
     let src = format!(
         "{}\n{}",
-        exploder_shaders::sim::ground_contact(rotation),
+        exploder_shaders::sim::ground_contact(rotation).wgsl,
         include_str!("contact_probe.wgsl")
     );
     let data: Vec<f32> = cases.iter().flat_map(|c| c.floats()).collect();

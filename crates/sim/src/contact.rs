@@ -23,6 +23,9 @@ pub struct ContactLaw {
     /// `(2·|g|)·h`: a contact point must move into the surface faster than this to
     /// bounce (no micro-bounces at rest).
     pub bounce_speed: f32,
+    /// `τ = 2·((2·|g|)·h)·h`: a vertex this close to the surface touches it, and a
+    /// fragment whose vertices' heights along `n` are this close lies flat.
+    pub touch: f32,
     /// `ω_cap` (docs/model.md §5.6): the impulse's new `ℓ` is capped like a step's.
     pub spin_cap: f32,
 }
@@ -58,22 +61,23 @@ impl<'a> Turning<'a> {
 pub struct Resolved {
     /// The angular speed cap scaled `ℓ` after the impulse.
     pub capped: bool,
-    /// The point moved into the surface, and the impulse neither bounced it nor let it
-    /// slide: where a resting rule may stop the fragment.
-    pub settled: bool,
+    /// The resting rule stopped the fragment.
+    pub rested: bool,
 }
 
-/// docs/model.md §5.5 at the contact point `c + r` of a fragment turning as `turning`:
-/// `x += n·depth`, and where `v_n = (u + ω×r)·n < 0` the normal impulse
-/// `j_n = −(1 + e)·v_n / (1 + n·((W(r×n))×r))` and the friction impulse
-/// `j_t = min(μ·j_n, |v_t| / (1 + t̂·((W(r×t̂))×r)))` against the tangential velocity
-/// `v_t`, applied to `u` and (with rotation, then capped) to `ℓ`.
+/// docs/model.md §5.5 for `placed` (`jinv` with rotation) touching a surface at `c + r`,
+/// `depth` deep along the unit normal `n`: `x += n·depth`, and where
+/// `v_n = (u + ω×r)·n < 0` the normal impulse `j_n = −(1 + e)·v_n / (1 + n·((W(r×n))×r))`
+/// and the friction impulse `j_t = min(μ·j_n, |v_t| / (1 + t̂·((W(r×t̂))×r)))` against
+/// the tangential velocity `v_t`, applied to `u` and (with rotation, then capped) to
+/// `ℓ`; then the resting rule ([`rests`]).
 #[expect(
     clippy::too_many_arguments,
     reason = "the contact's inputs as docs/model.md §5.5 names them"
 )]
 pub fn resolve_contact(
-    turning: Option<Turning<'_>>,
+    placed: &Placed<f32>,
+    jinv: Option<&[f32; 6]>,
     r: Vec3,
     n: Vec3,
     depth: f32,
@@ -83,6 +87,7 @@ pub fn resolve_contact(
     l: &mut Vec3,
 ) -> Resolved {
     *x += n * depth;
+    let turning = Turning::of(placed, jinv);
     let w = |v: Vec3| Turning::apply(turning, v);
     let vp = *u + w(*l).cross(r);
     let vn = vp.dot(n);
@@ -110,8 +115,29 @@ pub fn resolve_contact(
         *l = vec3(lc);
         capped = f < 1.0;
     }
-    Resolved {
-        capped,
-        settled: !bounces && held,
+    let rested = !bounces && held && rests(law, placed, n, *u, w(*l));
+    if rested {
+        *u = Vec3::ZERO;
+        *l = Vec3::ZERO;
     }
+    Resolved { capped, rested }
+}
+
+/// The resting rule (beyond docs/model.md §5.5's formulas, docs/decisions.md): after a
+/// contact that neither bounced nor slid, a fragment that lies flat (its vertices'
+/// heights along `n`, before the push-out, within `touch`) and whose every vertex moves
+/// slower than `bounce_speed` stops. Without it, and without touching vertices in the
+/// contact point, a fragment rocks on alternating vertices for ever, the push-out feeding
+/// it about `g·d` a step.
+pub fn rests(law: &ContactLaw, placed: &Placed<f32>, n: Vec3, u: Vec3, omega: Vec3) -> bool {
+    let p = placed.vertices.map(vec3);
+    let c = vec3(placed.centroid);
+    let (low, high) = p
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), q| {
+            let h = q.dot(n);
+            (lo.min(h), hi.max(h))
+        });
+    let slow = |q: &Vec3| (u + omega.cross(*q - c)).length() <= law.bounce_speed;
+    high - low <= law.touch && p.iter().all(slow)
 }

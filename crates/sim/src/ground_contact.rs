@@ -12,7 +12,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::blocks::{BodyBlock, RestBlock, SpinBlock, StateBlock};
-use crate::contact::{ContactLaw, Turning, resolve_contact};
+use crate::contact::{ContactLaw, resolve_contact};
 use crate::fragments::Fragments;
 use crate::lanes::{LANES, LaneVec3};
 use crate::physics::{Ground, Physics};
@@ -24,11 +24,8 @@ use crate::pose::{Placed, vec3};
 pub struct GroundStep {
     /// `y_g`.
     pub height: f32,
-    /// `e`, `μ`, the bounce speed `(2·|g|)·h` and `ω_cap`.
+    /// `e`, `μ`, the bounce speed `(2·|g|)·h`, the touch distance and `ω_cap`.
     pub law: ContactLaw,
-    /// `τ = 2·((2·|g|)·h)·h`: a vertex this close above the plane touches it, and a
-    /// fragment whose vertices' heights are this close lies flat (resting contact).
-    pub touch: f32,
 }
 
 impl GroundStep {
@@ -47,9 +44,9 @@ impl GroundStep {
                         restitution,
                         friction,
                         bounce_speed,
+                        touch: 2.0 * bounce_speed * h,
                         spin_cap: physics.spin_cap(h),
                     },
-                    touch: 2.0 * bounce_speed * h,
                 }
             },
         )
@@ -65,9 +62,9 @@ pub struct Touch {
     pub capped: bool,
 }
 
-/// docs/model.md §5.5 for one placed fragment: pushes `x` out of the ground and applies
-/// the contact impulse ([`resolve_contact`]) at the mean of the vertices that touch the
-/// plane, then the resting rule. `jinv` with rotation (`placed` then has `R(q̂)`).
+/// docs/model.md §5.5 for one placed fragment: the depth of its lowest vertex below the
+/// ground and the mean of the vertices that touch the plane, handed to
+/// [`resolve_contact`]. `jinv` with rotation (`placed` then has `R(q̂)`).
 pub fn ground_fragment(
     gs: &GroundStep,
     placed: &Placed<f32>,
@@ -89,38 +86,17 @@ pub fn ground_fragment(
     // push-out, not only of those that were below it.
     let (mut sum, mut count) = (Vec3::ZERO, 0u32);
     for q in &p {
-        if below(q) || q.y + depth < gs.height + gs.touch {
+        if below(q) || q.y + depth < gs.height + gs.law.touch {
             sum += *q;
             count += 1;
         }
     }
-    let c = vec3(placed.centroid);
-    let r = sum / count as f32 - c;
-    let turning = Turning::of(placed, jinv);
-    let done = resolve_contact(turning, r, Vec3::Y, depth, &gs.law, x, u, l);
-    if done.settled && rests(gs, &p, c, *u, Turning::apply(turning, *l)) {
-        *u = Vec3::ZERO;
-        *l = Vec3::ZERO;
-    }
+    let r = sum / count as f32 - vec3(placed.centroid);
+    let done = resolve_contact(placed, jinv, r, Vec3::Y, depth, &gs.law, x, u, l);
     Touch {
         below: true,
         capped: done.capped,
     }
-}
-
-/// The resting rule (beyond docs/model.md §5.5's formulas, see ARCHITECTURE.md): after a contact
-/// that neither bounced nor slid, a fragment that lies flat (its vertices' heights
-/// within `touch`) and whose every vertex moves slower than `bounce_speed` stops.
-/// Without it, and without touching vertices in the contact point, a fragment rocks
-/// on alternating vertices for ever, the push-out feeding it about `g·d` a step.
-fn rests(gs: &GroundStep, p: &[Vec3; 3], c: Vec3, u: Vec3, omega: Vec3) -> bool {
-    let (low, high) = p
-        .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), q| {
-            (lo.min(q.y), hi.max(q.y))
-        });
-    let slow = |q: &Vec3| (u + omega.cross(*q - c)).length() <= gs.law.bounce_speed;
-    high - low <= gs.touch && p.iter().all(slow)
 }
 
 /// [`ground_fragment`] for lane `lane` of a block, reading and writing the block's

@@ -1,9 +1,10 @@
 //! docs/model.md §5.5's contact resolution for any surface: the frictionless bounce and the
-//! sticking contact against a tilted normal, a point moving away untouched, and the
+//! sticking contact (and the resting rule) against a tilted normal, a point moving away
+//! untouched, and the
 //! response turning with the scene (a rotated contact is the rotated response).
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use exploder_sim::contact::{ContactLaw, Resolved, Turning, resolve_contact};
+use exploder_sim::contact::{ContactLaw, Resolved, resolve_contact};
 use exploder_sim::inertia::inverse_inertia;
 use exploder_sim::pose::{Placed, v3, vec3};
 use glam::{Quat, Vec3};
@@ -13,8 +14,16 @@ fn law(restitution: f32, friction: f32) -> ContactLaw {
         restitution,
         friction,
         bounce_speed: 0.1,
+        touch: 1e-3,
         spin_cap: f32::INFINITY,
     }
+}
+
+/// A small triangle lying in the plane through the origin with normal `n`, not rotating.
+fn lying_in(n: Vec3) -> Placed<f32> {
+    let a = n.cross(Vec3::X).normalize() * 0.1;
+    let b = n.cross(a).normalize() * 0.1;
+    Placed::new(&[a, b, -a - b].map(v3), v3(Vec3::ZERO), None)
 }
 
 fn tilted() -> Vec3 {
@@ -28,28 +37,35 @@ fn a_frictionless_bounce_reflects_the_normal_velocity_times_e() {
     let u0 = Vec3::new(0.7, -2.0, 0.4);
     let mut u = u0;
     let r = Vec3::new(0.1, -0.2, 0.05);
-    let done = resolve_contact(None, r, n, 0.25, &law(0.5, 0.0), &mut x, &mut u, &mut l);
+    let placed = lying_in(n);
+    let done = resolve_contact(
+        &placed,
+        None,
+        r,
+        n,
+        0.25,
+        &law(0.5, 0.0),
+        &mut x,
+        &mut u,
+        &mut l,
+    );
     assert!((x - (Vec3::new(1.0, 2.0, 3.0) + n * 0.25)).length() < 1e-6);
     let expected = u0 - n * (1.5 * u0.dot(n));
     assert!((u - expected).length() < 1e-5, "{u} vs {expected}");
     // It bounced, so no resting rule applies.
-    assert_eq!(
-        done,
-        Resolved {
-            capped: false,
-            settled: false
-        }
-    );
+    assert_eq!(done, Resolved::default());
 }
 
 #[test]
-fn enough_friction_holds_a_sliding_point_and_settles_it() {
+fn enough_friction_holds_a_sliding_flat_fragment_and_it_comes_to_rest() {
     let n = tilted();
     let (mut x, mut l) = (Vec3::ZERO, Vec3::ZERO);
     // Slow into the surface (no bounce), sliding along it.
     let tangent = n.cross(Vec3::X).normalize();
     let mut u = n * -0.05 + tangent * 0.02;
+    let placed = lying_in(n);
     let done = resolve_contact(
+        &placed,
         None,
         Vec3::ZERO,
         n,
@@ -59,8 +75,9 @@ fn enough_friction_holds_a_sliding_point_and_settles_it() {
         &mut u,
         &mut l,
     );
-    assert!(u.length() < 1e-7, "{u}");
-    assert!(done.settled);
+    // Held, flat along `n` and slow: the resting rule stops it.
+    assert_eq!(u, Vec3::ZERO);
+    assert!(done.rested);
 }
 
 #[test]
@@ -68,7 +85,9 @@ fn a_point_moving_away_is_only_pushed_out() {
     let n = tilted();
     let (mut x, mut l) = (Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
     let mut u = n * 0.5;
+    let placed = lying_in(n);
     let done = resolve_contact(
+        &placed,
         None,
         Vec3::X,
         n,
@@ -105,10 +124,19 @@ fn a_turned_contact_gives_the_turned_response() {
         // Turning the scene about the origin: c' = turn·c, q' = turn·q, so p' = turn·p.
         let x = frame * (m + x0) - m;
         let placed = Placed::new(&rest.map(v3), v3(x), Some((frame * q).to_array()));
-        let turning = Turning::of(&placed, Some(&jinv));
         let r = vec3(placed.vertices[0]) - vec3(placed.centroid);
         let (mut x, mut u, mut l) = (x, frame * u0, frame * l0);
-        let done = resolve_contact(turning, r, n, 0.01, &law(0.4, 0.3), &mut x, &mut u, &mut l);
+        let done = resolve_contact(
+            &placed,
+            Some(&jinv),
+            r,
+            n,
+            0.01,
+            &law(0.4, 0.3),
+            &mut x,
+            &mut u,
+            &mut l,
+        );
         let back = frame.inverse();
         outcome.push((back * (x + m) - m, back * u, back * l, done));
     }
