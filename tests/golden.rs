@@ -246,7 +246,7 @@ fn frame_zero_equals_the_unsubdivided_mesh() {
     let ctx: &GpuContext = &lock;
     let mut fx = fixture("two_bombs");
     assert!(
-        fx.loaded.scene.mesh.subdivision > 1,
+        fx.loaded.scene.mesh.subdivision.uniform_level() > Some(1),
         "the scene must subdivide for this test to mean something"
     );
     let mut off = fx.offscreen(ctx);

@@ -401,7 +401,7 @@ fn reach_grid_cells_are_ascending_and_complete_at_n2() {
     let Some(ctx) = gpu() else { return };
     let mut loaded =
         LoadedScene::load(&repo_root().join("assets/scenes/ball_collision.toml")).unwrap();
-    loaded.scene.mesh.subdivision = 2;
+    loaded.scene.mesh.subdivision = 2.into();
     let mut sim = loaded.build().unwrap().simulation;
     let given = sim.bombs().len();
     // The grid as it was when the bug showed: spheres up to 16 times the mean `R + M`

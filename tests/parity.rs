@@ -65,6 +65,11 @@ fn two_bombs_scene_matches_cpu() {
 }
 
 #[test]
+fn two_bombs_adaptive_scene_matches_cpu() {
+    shipped("two_bombs_adaptive.toml");
+}
+
+#[test]
 fn ball_collision_scene_matches_cpu() {
     shipped("ball_collision.toml");
 }

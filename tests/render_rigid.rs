@@ -33,7 +33,7 @@ fn scene(
     ground: Option<GroundSpec>,
 ) -> (LoadedScene, Simulation, (Vec3, Vec3)) {
     let mut loaded = LoadedScene::load(&repo_root().join("assets/scenes/two_bombs.toml")).unwrap();
-    loaded.scene.mesh.subdivision = 1;
+    loaded.scene.mesh.subdivision = 1.into();
     loaded.scene.physics = physics;
     loaded.scene.ground = ground;
     let built = loaded.build().unwrap();

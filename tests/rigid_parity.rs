@@ -10,7 +10,7 @@ use exploder_gpu::kernels::RK4Variant;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::{Ground, Mass, Physics};
 use exploder_tests::gpu::{
-    check_parity_with, gpu, ground_parity, in_ci, wide_lavapipe, with_state,
+    check_parity_with, gpu, ground_parity, in_ci, repo_root, wide_lavapipe, with_state,
 };
 use exploder_tests::random_scene::random_scene;
 
@@ -137,6 +137,32 @@ fn translation_with_gravity_drag_and_area_mass_matches_cpu() {
             ..rigid_ground()
         },
         1,
+    );
+}
+
+#[test]
+fn adaptive_two_bombs_with_rotation_matches_cpu() {
+    // Per-triangle levels (docs/model.md §7): fragments of many sizes, so area masses
+    // and inertias differ from fragment to fragment.
+    let Some(ctx) = gpu() else { return };
+    let path = repo_root().join("assets/scenes/two_bombs_adaptive.toml");
+    let loaded = exploder_sim::LoadedScene::load(&path).unwrap();
+    let built = loaded.build().unwrap();
+    assert!(built.plan.uniform_level().is_none());
+    let sim = built.simulation.with_physics(rigid());
+    let steps = loaded.scene.steps_until(1.0);
+    let p = check_parity_with(
+        &ctx,
+        "adaptive-rigid",
+        &sim,
+        steps,
+        REL_TOL,
+        GpuOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "adaptive rigid: worst relative vertex error {:e}",
+        p.worst_relative_error
     );
 }
 

@@ -31,7 +31,15 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         let mesh_path = loaded.mesh_path();
         let (mesh, report) = Mesh::load_with(&mesh_path, &args.load.options())?;
         outln!("scene        {}", args.file.display());
-        print_mesh(&mesh_path, &mesh, &report, s.mesh.subdivision);
+        let mut placed = mesh.clone();
+        if s.mesh.normalize {
+            placed.normalize();
+        }
+        let (plan, warning) = s.plan(&placed);
+        print_mesh(&mesh_path, &mesh, &report, &plan);
+        if let Some(w) = warning {
+            eprintln!("warning: {w}");
+        }
         outln!("normalize    {}", s.mesh.normalize);
         outln!(
             "simulation   {} fps × {} substeps, {} s ({} steps, {} frames)",
@@ -66,19 +74,24 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             ),
             None => outln!("ball         none"),
         }
-        let plan = SubdivisionPlan::uniform(report.triangles, s.mesh.subdivision);
         let fragments = plan.fragment_count() as u64;
         print_physics(&s.physics(), s.step_size());
         print_memory(s.bytes_per_fragment(), fragments);
         print_gpu_memory(&s.physics(), s.ball.is_some(), fragments);
     } else {
         let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
-        print_mesh(&args.file, &mesh, &report, args.subdivision.max(1));
+        let plan = SubdivisionPlan::uniform(report.triangles, args.subdivision.max(1));
+        print_mesh(&args.file, &mesh, &report, &plan);
     }
     Ok(())
 }
 
-fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadReport, n: u32) {
+fn print_mesh(
+    path: &std::path::Path,
+    mesh: &Mesh,
+    report: &exploder_sim::LoadReport,
+    plan: &SubdivisionPlan,
+) {
     let (lo, hi) = report.bounds;
     outln!("mesh         {}", path.display());
     outln!("objects      {}", report.objects);
@@ -87,10 +100,7 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
     outln!("degenerate   {} dropped", report.degenerate_dropped);
     outln!("bounds       min {lo} max {hi}");
     outln!("radius       {}", mesh.bounding_radius());
-    outln!(
-        "fragments    {} at n = {n}",
-        SubdivisionPlan::uniform(report.triangles, n).fragment_count()
-    );
+    print_fragments(plan);
     let s = &mesh.surface;
     if !s.is_empty() {
         let textured = s
@@ -106,6 +116,26 @@ fn print_mesh(path: &std::path::Path, mesh: &Mesh, report: &exploder_sim::LoadRe
         );
     }
     crate::load_args::print_warnings(report);
+}
+
+/// The fragment count, and for an adaptive plan (docs/model.md §7) how many triangles
+/// have each level `n_T`.
+fn print_fragments(plan: &SubdivisionPlan) {
+    if let Some(n) = plan.uniform_level() {
+        outln!("fragments    {} at n = {n}", plan.fragment_count());
+        return;
+    }
+    outln!("fragments    {} adaptive", plan.fragment_count());
+    let mut histogram = std::collections::BTreeMap::<u32, usize>::new();
+    for t in 0..plan.triangles() {
+        *histogram.entry(plan.level(t)).or_default() += 1;
+    }
+    for (n, triangles) in histogram {
+        outln!(
+            "  n_T = {n:<4} {triangles} triangles, {} fragments",
+            triangles * (n as usize).pow(2)
+        );
+    }
 }
 
 /// The §5 extensions of a scene and its ground; `h` is the step (the spin cap).

@@ -66,7 +66,7 @@ pub enum SimError {
     },
     /// The fragments would need more memory than the configured limit.
     #[error(
-        "{}: {fragments} fragments would need {needed_mib:.1} MiB, over the limit of {limit_mib} MiB (raise simulation.memory_limit_mib or lower mesh.subdivision)",
+        "{}: {fragments} fragments would need {needed_mib:.1} MiB, over the limit of {limit_mib} MiB (raise simulation.memory_limit_mib or lower {lower})",
         path.display()
     )]
     MemoryLimit {
@@ -78,6 +78,9 @@ pub enum SimError {
         needed_mib: f64,
         /// The configured limit.
         limit_mib: u64,
+        /// The key that sets the fragment count: `mesh.subdivision` or
+        /// `mesh.max_fragments`.
+        lower: &'static str,
     },
 }
 

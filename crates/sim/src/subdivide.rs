@@ -1,6 +1,7 @@
 //! Subdivision of triangles into `n²` fragments, exactly as docs/model.md §1, and of their
 //! texture coordinates and normals with the same barycentric weights ([`look`]).
 
+pub mod adaptive;
 pub mod look;
 pub mod plan;
 
@@ -11,6 +12,7 @@ use glam::Vec3;
 use crate::fragments::Fragments;
 use crate::mesh::Mesh;
 
+pub use adaptive::{AdaptiveParams, AdaptivePlan, plan_adaptive};
 pub use look::{Look, MaterialRun, subdivide_look};
 pub use plan::SubdivisionPlan;
 

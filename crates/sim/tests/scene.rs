@@ -49,7 +49,10 @@ fn with(key_line: &str, replacement: &str) -> String {
 #[test]
 fn base_scene_parses_with_defaults() {
     let s = parse(BASE).unwrap();
-    assert_eq!(s.mesh.subdivision, 2);
+    assert_eq!(
+        s.mesh.subdivision,
+        exploder_sim::scene::Subdivision::Uniform(2)
+    );
     assert!(s.mesh.normalize);
     assert_eq!(s.bombs.len(), 1);
     assert_eq!(s.ball.as_ref().unwrap().k, 2.0);

@@ -35,7 +35,7 @@ fn main() -> Result<(), String> {
     };
     println!("threads: {}", rayon::current_num_threads());
     for n in levels {
-        loaded.scene.mesh.subdivision = n;
+        loaded.scene.mesh.subdivision = n.into();
         let Ok(built) = loaded.build() else {
             eprintln!("cannot build n = {n}");
             return Ok(());

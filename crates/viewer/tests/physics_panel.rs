@@ -18,7 +18,7 @@ use support::*;
 /// little drag, so it opens with the Physics section in view (first and open).
 fn small_two_bombs() -> LoadedScene {
     let mut loaded = two_bombs();
-    loaded.scene.mesh.subdivision = 1;
+    loaded.scene.mesh.subdivision = 1.into();
     loaded.scene.physics = Some(PhysicsSpec {
         drag: 0.2,
         ..PhysicsSpec::default()

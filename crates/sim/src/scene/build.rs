@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use super::{BallSpec, BombSpec, GroundSpec, LoadedScene, MassSpec, PhysicsSpec, Scene};
+use super::{
+    BallSpec, BombSpec, GroundSpec, LoadedScene, MassSpec, PhysicsSpec, Scene, Subdivision,
+};
 use crate::ball_contact::Ball;
 use crate::bomb::Bomb;
 use crate::error::{Result, SimError};
@@ -15,7 +17,9 @@ use crate::physics::{Ground, Mass, Physics};
 use crate::simulation::Simulation;
 use crate::spatial_order;
 use crate::subdivide::look::look_bytes_per_fragment;
-use crate::subdivide::{Look, SubdivisionPlan, fragments_per_triangle, subdivide, subdivide_look};
+use crate::subdivide::{
+    Look, SubdivisionPlan, fragments_per_triangle, plan_adaptive, subdivide, subdivide_look,
+};
 
 /// The default of `simulation.memory_limit_mib`: 4 GiB of fragment state
 /// (about 70 million fragments).
@@ -45,7 +49,13 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
     let mesh_path = loaded.mesh_path();
     let mut budget = MemoryBudget {
         scene: loaded,
-        per_triangle: fragments_per_triangle(scene.mesh.subdivision),
+        // An adaptive plan cuts every triangle at least once (docs/model.md §7); its
+        // exact count is checked once planned, before any fragment is built.
+        per_triangle: scene
+            .mesh
+            .subdivision
+            .uniform_level()
+            .map_or(1, fragments_per_triangle),
         look_per_fragment: 0.0,
     };
     let triangles = budget.max_triangles();
@@ -53,7 +63,7 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
         max_triangles: options.max_triangles.min(triangles),
         ..options.clone()
     };
-    let (mut mesh, report) = match Mesh::load_with(&mesh_path, &options) {
+    let (mut mesh, mut report) = match Mesh::load_with(&mesh_path, &options) {
         Err(SimError::TriangleLimit { at_least, .. }) if at_least > triangles => {
             return Err(budget.error(at_least));
         }
@@ -68,8 +78,12 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
     if scene.mesh.normalize {
         mesh.normalize();
     }
-    // The scene format has one level for every triangle (docs/model.md §1).
-    let plan = SubdivisionPlan::uniform(mesh.triangles.len(), scene.mesh.subdivision);
+    let (plan, warning) = scene.plan(&mesh);
+    let fragments = plan.fragment_count() as u64;
+    if !budget.fits_fragments(fragments) {
+        return Err(budget.fragments_error(fragments));
+    }
+    report.warnings.extend(warning);
     let frags = subdivide(&mesh, &plan);
     let look = subdivide_look(&mesh, &plan).map(Arc::new);
     let (bombs, ball) = scene.dynamics();
@@ -84,11 +98,27 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
     })
 }
 
+impl Scene {
+    /// How `mesh` (normalised as the scene asks) is cut: every triangle at `n`, or the
+    /// adaptive plan of docs/model.md §7 from the scene's `[[bomb]]`s (a ball's bombs
+    /// do not exist yet), with its warning when the mesh alone is over the budget.
+    pub fn plan(&self, mesh: &Mesh) -> (SubdivisionPlan, Option<String>) {
+        let Some(params) = self.mesh.adaptive() else {
+            let n = self.mesh.subdivision.uniform_level().unwrap_or(1);
+            return (SubdivisionPlan::uniform(mesh.triangles.len(), n), None);
+        };
+        let bombs: Vec<Bomb> = self.bombs.iter().map(BombSpec::to_bomb).collect();
+        let planned = plan_adaptive(mesh, &bombs, &params);
+        let warning = planned.warning(&params);
+        (planned.plan, warning)
+    }
+}
+
 /// The fragments' share of `simulation.memory_limit_mib`, counted in mesh triangles so
 /// that a mesh too big for it is refused before it is decoded and subdivided.
 struct MemoryBudget<'a> {
     scene: &'a LoadedScene,
-    /// Fragments per triangle, `n²`.
+    /// Fragments per triangle before planning: `n²`, or 1 for an adaptive scene.
     per_triangle: u64,
     /// Host bytes per fragment of the look (known once the mesh is loaded).
     look_per_fragment: f64,
@@ -104,11 +134,19 @@ impl MemoryBudget<'_> {
     }
 
     fn needed_bytes(&self, triangles: u64) -> f64 {
-        triangles.saturating_mul(self.per_triangle) as f64 * self.per_fragment()
+        self.fragment_bytes(triangles.saturating_mul(self.per_triangle))
+    }
+
+    fn fragment_bytes(&self, fragments: u64) -> f64 {
+        fragments as f64 * self.per_fragment()
     }
 
     fn fits(&self, triangles: u64) -> bool {
         self.needed_bytes(triangles) <= self.limit_bytes()
+    }
+
+    fn fits_fragments(&self, fragments: u64) -> bool {
+        self.fragment_bytes(fragments) <= self.limit_bytes()
     }
 
     /// The most triangles that fit, by the same sum as [`MemoryBudget::fits`].
@@ -125,11 +163,20 @@ impl MemoryBudget<'_> {
     }
 
     fn error(&self, triangles: u64) -> SimError {
+        self.fragments_error(triangles.saturating_mul(self.per_triangle))
+    }
+
+    fn fragments_error(&self, fragments: u64) -> SimError {
+        let scene = &self.scene.scene;
         SimError::MemoryLimit {
             path: self.scene.path.clone(),
-            fragments: triangles.saturating_mul(self.per_triangle),
-            needed_mib: self.needed_bytes(triangles) / (1024.0 * 1024.0),
-            limit_mib: self.scene.scene.simulation.memory_limit_mib,
+            fragments,
+            needed_mib: self.fragment_bytes(fragments) / (1024.0 * 1024.0),
+            limit_mib: scene.simulation.memory_limit_mib,
+            lower: match scene.mesh.subdivision {
+                Subdivision::Uniform(_) => "mesh.subdivision",
+                Subdivision::Adaptive => "mesh.max_fragments",
+            },
         }
     }
 }

@@ -7,6 +7,7 @@
 //! their line and column.
 
 mod build;
+mod subdivision;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -14,6 +15,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
+pub use subdivision::{
+    DEFAULT_ADAPTIVE_EXPONENT, DEFAULT_MAX_FRAGMENTS, DEFAULT_MAX_SUBDIVISION, Subdivision,
+};
 
 use crate::error::{Result, SimError};
 use crate::mesh::LoadOptions;
@@ -57,12 +61,21 @@ pub struct Scene {
 pub struct MeshSpec {
     /// `.obj`, `.gltf` or `.glb`, relative to the scene file.
     pub path: PathBuf,
-    /// `n`: each triangle becomes `n²` fragments.
-    #[serde(default = "one")]
-    pub subdivision: u32,
+    /// `n` (each triangle becomes `n²` fragments) or `"adaptive"` (docs/model.md §7).
+    #[serde(default)]
+    pub subdivision: Subdivision,
     /// Centre at the origin and scale to bounding radius 1.
     #[serde(default = "yes")]
     pub normalize: bool,
+    /// `N`, the fragment budget of adaptive subdivision.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_fragments: Option<u64>,
+    /// `n_max`, the highest level of one triangle under adaptive subdivision.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_subdivision: Option<u32>,
+    /// `γ`, the weight of bomb strength against area under adaptive subdivision.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adaptive_exponent: Option<f64>,
 }
 
 /// `[simulation]`.
@@ -328,9 +341,6 @@ pub fn default_bomb_color(i: usize) -> [f32; 3] {
     PALETTE[i % PALETTE.len()]
 }
 
-fn one() -> u32 {
-    1
-}
 fn yes() -> bool {
     true
 }

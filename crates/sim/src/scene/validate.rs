@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::Scene;
+use super::{Scene, Subdivision};
 use crate::error::{Result, SimError};
 
 struct Check<'a> {
@@ -83,13 +83,44 @@ impl Check<'_> {
 }
 
 impl Scene {
+    /// `mesh.subdivision` and the adaptive keys (docs/model.md §7), which only an
+    /// adaptive scene may set.
+    fn validate_subdivision(&self, ck: &Check) -> Result<()> {
+        let mesh = &self.mesh;
+        if mesh.subdivision == Subdivision::Uniform(0) {
+            return Err(ck.err("mesh.subdivision", "must be ≥ 1, got 0"));
+        }
+        if mesh.subdivision != Subdivision::Adaptive {
+            if let Some(key) = mesh.adaptive_keys_set().first() {
+                return Err(ck.err(key, "needs mesh.subdivision = \"adaptive\""));
+            }
+            return Ok(());
+        }
+        if mesh.max_fragments == Some(0) {
+            return Err(ck.err("mesh.max_fragments", "must be ≥ 1, got 0"));
+        }
+        if mesh.max_subdivision == Some(0) {
+            return Err(ck.err("mesh.max_subdivision", "must be ≥ 1, got 0"));
+        }
+        if let Some(g) = mesh.adaptive_exponent {
+            if !g.is_finite() {
+                return Err(ck.err(
+                    "mesh.adaptive_exponent",
+                    format!("must be a finite number, got {g}"),
+                ));
+            }
+            if g < 0.0 {
+                return Err(ck.err("mesh.adaptive_exponent", format!("must be ≥ 0, got {g}")));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every value against docs/model.md §6; the error names the key, e.g.
     /// `bomb[1].duration` (bombs counted from 0, in file order).
     pub fn validate(&self, path: &Path) -> Result<()> {
         let ck = Check { path };
-        if self.mesh.subdivision == 0 {
-            return Err(ck.err("mesh.subdivision", "must be ≥ 1, got 0"));
-        }
+        self.validate_subdivision(&ck)?;
         let sim = &self.simulation;
         ck.positive("simulation.fps", sim.fps)?;
         if sim.substeps == 0 {

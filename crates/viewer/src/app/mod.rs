@@ -335,11 +335,12 @@ impl ExploderApp {
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)
             .show(ui, |ui| {
+                let facts = self.applied.mesh_facts(&self.doc.scene);
                 if crate::panels::mesh::ui(
                     ui,
                     &mut self.mesh_edit,
                     &self.applied.mesh_edit(),
-                    self.applied.triangles,
+                    facts,
                 ) {
                     self.apply_mesh_edit();
                 }

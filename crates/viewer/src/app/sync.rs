@@ -8,14 +8,14 @@ use std::time::{Duration, Instant};
 use exploder_engine::{EngineKind, decide};
 use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_render::look::LookRef;
-use exploder_sim::scene::{MeshSpec, SimulationSpec};
+use exploder_sim::scene::{MeshSpec, SimulationSpec, Subdivision};
 use exploder_sim::{Ball, Bomb, LoadedScene, Physics, Scene, Simulation};
 use glam::Vec3;
 
 use super::ExploderApp;
 use crate::camera::OrbitCamera;
 use crate::document::{absolute_lexical, with_mesh};
-use crate::panels::mesh::MeshEdit;
+use crate::panels::mesh::{MeshEdit, MeshFacts};
 use crate::timeline::Timeline;
 
 /// What the engine was built from: compared with the edited scene every frame.
@@ -27,6 +27,11 @@ pub struct Applied {
     pub mesh_file: PathBuf,
     /// Triangles of the mesh (before subdivision).
     pub triangles: usize,
+    /// Fragments the mesh was cut into.
+    pub fragments: usize,
+    /// The scene's bombs when the mesh was cut: an adaptive plan (docs/model.md §7)
+    /// follows them, so moving one makes the plan stale until Apply.
+    pub planned_bombs: Vec<Bomb>,
     /// Bounds of the rest mesh.
     pub bounds: (Vec3, Vec3),
     /// Frame rate, substeps, duration.
@@ -43,6 +48,16 @@ impl Applied {
     /// The mesh panel's view of these settings.
     pub fn mesh_edit(&self) -> MeshEdit {
         MeshEdit::of(&self.mesh, &self.mesh_file)
+    }
+
+    /// What the mesh panel shows of the mesh in use, with `scene`'s current bombs.
+    pub fn mesh_facts(&self, scene: &Scene) -> MeshFacts {
+        MeshFacts {
+            triangles: self.triangles,
+            fragments: self.fragments,
+            stale_plan: self.mesh.subdivision == Subdivision::Adaptive
+                && scene.dynamics().0 != self.planned_bombs,
+        }
     }
 }
 
@@ -101,6 +116,8 @@ pub(super) fn build(
         mesh: scene.mesh.clone(),
         mesh_file: absolute_lexical(&built.mesh_path),
         triangles: built.report.triangles,
+        fragments: built.plan.fragment_count(),
+        planned_bombs: scene.dynamics().0,
         bounds: built.mesh.bounds(),
         simulation: scene.simulation.clone(),
         dynamics: scene.dynamics(),
@@ -307,8 +324,7 @@ impl ExploderApp {
         } else {
             with_mesh(&self.doc, std::path::Path::new(edit.path.trim()))
         };
-        candidate.scene.mesh.subdivision = edit.subdivision;
-        candidate.scene.mesh.normalize = edit.normalize;
+        edit.apply_to(&mut candidate.scene.mesh);
         let new_file = edit.path != self.applied.mesh_edit().path;
         if !self.try_replace(candidate, &format!("mesh {}", edit.path.trim()), new_file) {
             // Keep the edit so it can be corrected.

@@ -1,9 +1,10 @@
-//! "Mesh": which file, how finely it is cut into fragments, whether it is normalised.
-//! Changes wait for "Apply" (reloading and subdividing can take a moment), and the
-//! resulting fragment count is shown before.
+//! "Mesh": which file, how finely it is cut into fragments (uniform `n`, or adaptive
+//! under a budget, docs/model.md §7), whether it is normalised. Changes wait for
+//! "Apply" (reloading and subdividing can take a moment), and the resulting fragment
+//! count is shown before (an adaptive count once applied: it depends on the bombs).
 
 use egui::{DragValue, RichText};
-use exploder_sim::scene::MeshSpec;
+use exploder_sim::scene::{DEFAULT_MAX_FRAGMENTS, MeshSpec, Subdivision};
 use exploder_sim::subdivide::SubdivisionPlan;
 
 /// The mesh settings being edited, before they are applied.
@@ -11,8 +12,12 @@ use exploder_sim::subdivide::SubdivisionPlan;
 pub struct MeshEdit {
     /// Mesh file as typed (relative to the current folder, or absolute).
     pub path: String,
-    /// Subdivision `n`.
+    /// Subdivision `n` (uniform).
     pub subdivision: u32,
+    /// Adaptive subdivision under `budget` fragments instead of `n`.
+    pub adaptive: bool,
+    /// `max_fragments` of adaptive subdivision.
+    pub budget: u64,
     /// Normalise to the unit sphere.
     pub normalize: bool,
 }
@@ -27,15 +32,43 @@ impl MeshEdit {
         };
         MeshEdit {
             path: shown.display().to_string(),
-            subdivision: spec.subdivision,
+            subdivision: spec.subdivision.uniform_level().unwrap_or(1),
+            adaptive: spec.subdivision == Subdivision::Adaptive,
+            budget: spec.max_fragments.unwrap_or(DEFAULT_MAX_FRAGMENTS),
             normalize: spec.normalize,
+        }
+    }
+
+    /// Sets `spec`'s subdivision keys from this edit; uniform drops the adaptive keys
+    /// (a uniform scene must not set them).
+    pub fn apply_to(&self, spec: &mut MeshSpec) {
+        spec.normalize = self.normalize;
+        if self.adaptive {
+            spec.subdivision = Subdivision::Adaptive;
+            spec.max_fragments = Some(self.budget);
+        } else {
+            spec.subdivision = Subdivision::Uniform(self.subdivision);
+            spec.max_fragments = None;
+            spec.max_subdivision = None;
+            spec.adaptive_exponent = None;
         }
     }
 }
 
-/// Shows the section. `applied` is the edit of the mesh in use, `triangles` its
-/// triangle count. Returns true when "Apply" was pressed.
-pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, triangles: usize) -> bool {
+/// What the panel shows of the mesh in use.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshFacts {
+    /// Triangles of the mesh.
+    pub triangles: usize,
+    /// Fragments it was cut into.
+    pub fragments: usize,
+    /// An adaptive plan made for bombs that have moved since: Apply re-cuts.
+    pub stale_plan: bool,
+}
+
+/// Shows the section. `applied` is the edit of the mesh in use. Returns true when
+/// "Apply" was pressed.
+pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: MeshFacts) -> bool {
     let mut apply = false;
     ui.horizontal(|ui| {
         let l = ui
@@ -46,25 +79,10 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, triangles:
             .labelled_by(l.id);
         apply |= r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
     });
-    ui.horizontal(|ui| {
-        let l = ui
-            .label("subdivision n")
-            .on_hover_text("Each triangle is cut into n² fragments");
-        ui.add(DragValue::new(&mut edit.subdivision).range(1..=64))
-            .labelled_by(l.id);
-        let same_file = edit.path == applied.path;
-        let plan = SubdivisionPlan::uniform(triangles, edit.subdivision);
-        let count = plan.fragment_count() as u64;
-        let text = if same_file {
-            format!("= {} fragments", group_digits(count))
-        } else {
-            "(count after Apply)".to_string()
-        };
-        ui.label(text);
-    });
+    subdivision_rows(ui, edit, applied, facts);
     ui.checkbox(&mut edit.normalize, "normalise")
         .on_hover_text("Centre the mesh and scale it to fit a sphere of radius 1 (bomb positions are in that space)");
-    let pending = edit != applied;
+    let pending = edit != applied || facts.stale_plan;
     ui.horizontal(|ui| {
         let label = if pending {
             RichText::new("Apply").strong()
@@ -75,11 +93,50 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, triangles:
             .add_enabled(pending, egui::Button::new(label))
             .on_hover_text("Reload and subdivide the mesh with these settings")
             .clicked();
-        if pending && ui.button("Revert").clicked() {
+        if edit != applied && ui.button("Revert").clicked() {
             *edit = applied.clone();
+        }
+        if facts.stale_plan {
+            ui.label("bombs moved: Apply re-cuts");
         }
     });
     apply && pending
+}
+
+/// "uniform n" with its count, and "adaptive, budget N".
+fn subdivision_rows(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: MeshFacts) {
+    let same_file = edit.path == applied.path;
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut edit.adaptive, false, "uniform n")
+            .on_hover_text("Each triangle is cut into n² fragments");
+        ui.add_enabled(
+            !edit.adaptive,
+            DragValue::new(&mut edit.subdivision).range(1..=64),
+        );
+        if !edit.adaptive {
+            let plan = SubdivisionPlan::uniform(facts.triangles, edit.subdivision);
+            ui.label(if same_file {
+                format!("= {} fragments", group_digits(plan.fragment_count() as u64))
+            } else {
+                "(count after Apply)".to_string()
+            });
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut edit.adaptive, true, "adaptive, budget N")
+            .on_hover_text("Finer near the bombs and on large faces, at most N fragments in all");
+        ui.add_enabled(
+            edit.adaptive,
+            DragValue::new(&mut edit.budget).range(1..=100_000_000),
+        );
+        if edit.adaptive {
+            ui.label(if *edit == *applied && !facts.stale_plan {
+                format!("= {} fragments", group_digits(facts.fragments as u64))
+            } else {
+                "(count after Apply)".to_string()
+            });
+        }
+    });
 }
 
 /// `1234567` as `1 234 567`.
