@@ -1,7 +1,7 @@
 //! docs/model.md §7 adaptive planning: the budget, determinism, monotonicity in bomb
 //! strength, γ = 0, tiling, and the edge cases (no bombs, a budget below the triangle
 //! count, a bomb at a centroid).
-#![allow(clippy::unwrap_used, missing_docs)]
+#![allow(clippy::unwrap_used, clippy::needless_range_loop, missing_docs)]
 
 use exploder_sim::subdivide::adaptive::{areas, lambda_star, strengths, weights};
 use exploder_sim::subdivide::{AdaptiveParams, SubdivisionPlan, plan_adaptive, subdivide};

@@ -103,39 +103,43 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: Mes
     apply && pending
 }
 
-/// "uniform n" with its count, and "adaptive, budget N".
+/// One row: "uniform n" or "adaptive, budget N", its number, and the fragment count.
 fn subdivision_rows(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: MeshFacts) {
     let same_file = edit.path == applied.path;
     ui.horizontal(|ui| {
-        ui.radio_value(&mut edit.adaptive, false, "uniform n")
-            .on_hover_text("Each triangle is cut into n² fragments");
-        ui.add_enabled(
-            !edit.adaptive,
-            DragValue::new(&mut edit.subdivision).range(1..=64),
-        );
-        if !edit.adaptive {
+        let l = ui
+            .label("cut")
+            .on_hover_text("How the triangles are cut into fragments");
+        let mode = egui::ComboBox::from_id_salt("subdivision mode")
+            .selected_text(if edit.adaptive {
+                "adaptive, budget N"
+            } else {
+                "uniform n"
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut edit.adaptive, false, "uniform n")
+                    .on_hover_text("Each triangle is cut into n² fragments");
+                ui.selectable_value(&mut edit.adaptive, true, "adaptive, budget N")
+                    .on_hover_text(
+                        "Finer near the bombs and on large faces, at most N fragments in all",
+                    );
+            })
+            .response
+            .labelled_by(l.id);
+        let count = if edit.adaptive {
+            ui.add(DragValue::new(&mut edit.budget).range(1..=100_000_000))
+                .labelled_by(l.id);
+            (*edit == *applied && !facts.stale_plan).then_some(facts.fragments as u64)
+        } else {
+            ui.add(DragValue::new(&mut edit.subdivision).range(1..=64))
+                .labelled_by(l.id);
             let plan = SubdivisionPlan::uniform(facts.triangles, edit.subdivision);
-            ui.label(if same_file {
-                format!("= {} fragments", group_digits(plan.fragment_count() as u64))
-            } else {
-                "(count after Apply)".to_string()
-            });
-        }
-    });
-    ui.horizontal(|ui| {
-        ui.radio_value(&mut edit.adaptive, true, "adaptive, budget N")
-            .on_hover_text("Finer near the bombs and on large faces, at most N fragments in all");
-        ui.add_enabled(
-            edit.adaptive,
-            DragValue::new(&mut edit.budget).range(1..=100_000_000),
-        );
-        if edit.adaptive {
-            ui.label(if *edit == *applied && !facts.stale_plan {
-                format!("= {} fragments", group_digits(facts.fragments as u64))
-            } else {
-                "(count after Apply)".to_string()
-            });
-        }
+            same_file.then_some(plan.fragment_count() as u64)
+        };
+        ui.label(match count {
+            Some(n) => format!("= {} fragments", group_digits(n)),
+            None => "(count after Apply)".to_string(),
+        });
     });
 }
 
