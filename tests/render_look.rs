@@ -1,7 +1,9 @@
 //! The source's look in the renderer: the checker-textured sphere shows both checker
 //! colours at rest (CPU upload in-process, and the GPU engine's own buffers through
 //! `exploder render`), and its interpolated normals shade it smoothly where flat shading
-//! shows its facets. Scenes without a look keep their pictures (`golden.rs`).
+//! shows its facets. Scenes without a look keep their pictures (`golden.rs`). With
+//! `[render] color_by = "size"` a fragment's colour follows its rest area up the ramp
+//! (small dark blue, large yellow-green) and replaces the texture.
 //!
 //! Rendering needs a GPU adapter: without one these tests print a notice and pass,
 //! except in CI (`CI=true`).
@@ -13,7 +15,7 @@ use exploder_gpu::GpuContext;
 use exploder_render::output::read_png;
 use exploder_render::{CpuFragments, Image, Offscreen, View};
 use exploder_sim::LoadedScene;
-use exploder_sim::scene::BuiltScene;
+use exploder_sim::scene::{BuiltScene, ColorBy};
 use exploder_tests::gpu::{gpu, repo_root};
 
 const WIDTH: u32 = 320;
@@ -27,12 +29,11 @@ fn textured() -> (LoadedScene, BuiltScene) {
 
 /// The frame at rest, drawn from a CPU upload, with the scene's look when `look`.
 fn draw(ctx: &GpuContext, loaded: &LoadedScene, built: &BuiltScene, look: bool) -> Image {
-    let view = View::for_scene(
-        &loaded.scene,
-        built.mesh.bounds(),
-        WIDTH as f32 / HEIGHT as f32,
-    )
-    .with_look(built.look.clone().filter(|_| look));
+    let view = View::for_built(&loaded.scene, built, WIDTH as f32 / HEIGHT as f32);
+    let view = View {
+        look: view.look.filter(|_| look),
+        ..view
+    };
     let mut off = Offscreen::new(&ctx.adapter, &ctx.device, WIDTH, HEIGHT, view, 1).unwrap();
     let mut frags = CpuFragments::new(&ctx.device, &off.renderer, &built.simulation.fragments);
     if let Some(l) = &off.view.look {
@@ -146,4 +147,96 @@ fn exploder_render_draws_the_look_from_the_gpu_engine() {
     let (orange, blue) = checker_pixels(&img.rgba);
     let total = (WIDTH * HEIGHT) as usize;
     assert!(orange > total / 40 && blue > total / 40, "{orange}, {blue}");
+}
+
+/// Two triangles facing the camera, area 2 left of `x = -0.4` and 1/8 right of it: the
+/// mean fragment area is 17/16, so the ramp puts the large one at t ≈ 0.73 and the small
+/// one below Ā/4, at t = 0.
+const TWO_SIZES_OBJ: &str = "v -2.5 -1 0\nv -0.5 -1 0\nv -1.5 1 0\n\
+    v 0.5 -0.25 0\nv 1.0 -0.25 0\nv 0.75 0.25 0\nf 1 2 3\nf 4 5 6\n";
+
+fn two_sizes(dir: &std::path::Path, color_by: &str) -> (LoadedScene, BuiltScene) {
+    std::fs::write(dir.join("two.obj"), TWO_SIZES_OBJ).unwrap();
+    let scene = format!(
+        "[mesh]\npath = \"two.obj\"\nnormalize = false\n\
+         [camera]\neye = [-0.4, 0.0, 3.2]\ntarget = [-0.4, 0.0, 0.0]\nfov_y_degrees = 45.0\n\
+         [render]\nbackground = [0.0, 0.0, 0.0]\ncolor_by = \"{color_by}\"\n"
+    );
+    let path = dir.join(format!("two_{color_by}.toml"));
+    std::fs::write(&path, scene).unwrap();
+    let loaded = LoadedScene::load(&path).unwrap();
+    let built = loaded.build().unwrap();
+    (loaded, built)
+}
+
+/// The most frequent non-black colour of the image's left and right halves: each half
+/// holds one flat-shaded triangle (its edge pixels, blended with black, are rarer).
+fn half_colours(img: &Image) -> [[u8; 3]; 2] {
+    let mut counts = [
+        std::collections::HashMap::new(),
+        std::collections::HashMap::new(),
+    ];
+    for (i, p) in img.rgba.chunks_exact(4).enumerate() {
+        let x = i as u32 % img.width;
+        if p[..3] != [0, 0, 0] {
+            *counts[usize::from(x >= img.width / 2)]
+                .entry([p[0], p[1], p[2]])
+                .or_insert(0usize) += 1;
+        }
+    }
+    counts.map(|c| {
+        let (colour, n) = c.into_iter().max_by_key(|&(_, n)| n).unwrap();
+        assert!(n > 100, "{n} pixels of {colour:?}");
+        colour
+    })
+}
+
+#[test]
+fn color_by_size_puts_the_small_fragment_low_and_the_large_one_high_on_the_ramp() {
+    let Some(lock) = gpu() else { return };
+    let ctx: &GpuContext = &lock;
+    let tmp = tempfile::tempdir().unwrap();
+    let (loaded, built) = two_sizes(tmp.path(), "size");
+    assert_eq!(
+        loaded.scene.render.as_ref().unwrap().color_by,
+        ColorBy::Size
+    );
+    assert!((built.mean_fragment_area() - 17.0 / 16.0).abs() < 1e-4);
+    let [large, small] = half_colours(&draw(ctx, &loaded, &built, false)).map(|c| c.map(i32::from));
+    // Viridis: the bottom (71, 1, 85 in sRGB) is violet, blue over red over green; at
+    // t ≈ 0.73 it is green (78, 196, 105), green well over blue and red. The lighting
+    // (about 0.6 here) scales the channels alike.
+    assert!(
+        small[2] > small[0] && small[0] > small[1] + 20,
+        "small: {small:?}"
+    );
+    assert!(
+        large[1] > large[2] + 40 && large[1] > large[0] + 40,
+        "large: {large:?}"
+    );
+    assert!(large[1] > small[1] + 100, "{large:?} vs {small:?}");
+    // The default colours both in the scene's colour: only their size told them apart.
+    let (loaded, built) = two_sizes(tmp.path(), "material");
+    let [a, b] = half_colours(&draw(ctx, &loaded, &built, false)).map(|c| c.map(i32::from));
+    assert!((0..3).all(|k| (a[k] - b[k]).abs() <= 3), "{a:?} vs {b:?}");
+}
+
+#[test]
+fn color_by_size_replaces_the_texture() {
+    let Some(lock) = gpu() else { return };
+    let ctx: &GpuContext = &lock;
+    let (mut loaded, built) = textured();
+    let textured_picture = draw(ctx, &loaded, &built, true);
+    loaded.scene.render.as_mut().unwrap().color_by = ColorBy::Size;
+    let by_size = draw(ctx, &loaded, &built, true);
+    // The same picture without texture coordinates or materials: the ramp ignores them.
+    let mut plain = built.clone();
+    let look = std::sync::Arc::make_mut(plain.look.as_mut().unwrap());
+    look.uv = None;
+    look.runs.clear();
+    let untextured = draw(ctx, &loaded, &plain, true);
+    assert!(by_size.rgba == untextured.rgba, "the texture shows through");
+    let (orange, blue) = checker_pixels(&textured_picture.rgba);
+    assert!(orange > 0 && blue > 0);
+    assert!(by_size.rgba != textured_picture.rgba);
 }

@@ -25,6 +25,9 @@ struct Frame {
     ground_color: vec4<f32>,
     // x: grid line spacing; y: line strength; z: line brightness relative to the ground.
     ground_params: vec4<f32>,
+    // x: 1 to colour fragments by rest area (`[render] color_by = "size"`), 0 by
+    // material; y: log2 of the ramp's middle area; z: ramp per unit of log2 area.
+    color_by: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -49,4 +52,39 @@ fn light(base: vec3<f32>, n: vec3<f32>, v: vec3<f32>, specular: f32) -> vec3<f32
     let h = normalize(frame.key_light.xyz + v);
     let spec = select(0.0, pow(max(dot(n, h), 0.0), 40.0) * specular, key_dot > 0.0);
     return base * (frame.ambient.rgb + vec3<f32>(key + fill)) + vec3<f32>(spec);
+}
+
+// True when fragments take the size ramp's colour instead of their material's.
+fn by_size() -> bool {
+    return frame.color_by.x > 0.5;
+}
+
+// The base colour of a fragment of rest area `area` (world units²) under
+// `color_by = "size"`: viridis at t = 0.5 + z·(log2(area) − y), clamped to [0, 1], so
+// small fragments are dark blue and large ones yellow. Linear RGB, as every base colour.
+fn size_color(area: f32) -> vec3<f32> {
+    // A degenerate fragment (area 0) sits at the small end instead of log2(0).
+    let t = clamp(0.5 + (log2(max(area, 1e-30)) - frame.color_by.y) * frame.color_by.z, 0.0, 1.0);
+    return srgb_to_linear(viridis(t));
+}
+
+// Viridis (matplotlib's perceptually uniform ramp) as sRGB, from the degree-6 polynomial
+// fit of Matt Zucker (CC0), within about 0.01 of the table.
+fn viridis(t: f32) -> vec3<f32> {
+    let c0 = vec3<f32>(0.2777273272234177, 0.005407344544966578, 0.3340998053353061);
+    let c1 = vec3<f32>(0.1050930431085774, 1.404613529898575, 1.384590162594685);
+    let c2 = vec3<f32>(-0.3308618287255563, 0.214847559468213, 0.09509516302823659);
+    let c3 = vec3<f32>(-4.634230498983486, -5.799100973351585, -19.33244095627987);
+    let c4 = vec3<f32>(6.228269936347081, 14.17993336680509, 56.69055260068105);
+    let c5 = vec3<f32>(4.776384997670288, -13.74514537774601, -65.35303263337234);
+    let c6 = vec3<f32>(-5.435455855934631, 4.645852612178535, 26.3124352495832);
+    let c = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * (c5 + t * c6)))));
+    return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+// The sRGB transfer function undone: the target encodes linear colour as sRGB.
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    let lo = c / 12.92;
+    let hi = pow((c + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
+    return select(hi, lo, c <= vec3<f32>(0.04045));
 }

@@ -4,7 +4,7 @@
 // fragments, docs/model.md §5.3) the chunk's spin blocks are bound too and every fragment is
 // drawn rotated about its centroid.
 
-import package::render::common::{frame, shade};
+import package::render::common::{by_size, frame, shade, size_color};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
 @if(rotation) import package::shared::fragments::SPIN_FLOATS;
 import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
@@ -45,10 +45,11 @@ fn render_quat(b: u32, l: u32) -> vec4<f32> {
 
 // The drawn fragment `f` of the chunk: its rest shape placed as the simulation places it
 // (`placed_fragment`: corner j at `c + R(q̂)(r_j − m)`, or `r_j + x` in paper mode), and
-// its face normal.
+// its face normal and rest area.
 struct Drawn {
     pl: Placed,
     face: vec3<f32>,
+    area: f32,
 }
 
 fn drawn_fragment(f: u32) -> Drawn {
@@ -56,7 +57,7 @@ fn drawn_fragment(f: u32) -> Drawn {
     let lane = f % LANES;
     let s = shape_of(rest_vertex(b, lane, 0u), rest_vertex(b, lane, 1u), rest_vertex(b, lane, 2u));
     let pl = placed_fragment(s, state_rows(b, lane, 0u), render_quat(b, lane));
-    return Drawn(pl, face_normal(s.r0, s.r1, s.r2));
+    return Drawn(pl, face_normal(s.r0, s.r1, s.r2), 0.5 * length(cross(s.r1 - s.r0, s.r2 - s.r0)));
 }
 
 // The rest face normal for lighting, `(0, 1, 0)` for a degenerate triangle (the render's
@@ -102,12 +103,16 @@ fn turned_face(d: Drawn) -> vec3<f32> {
 }
 
 // Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i, lit at the
-// centroid `c` (`m + x` in paper mode).
+// centroid `c` (`m + x` in paper mode), in the scene's colour or the size ramp's.
 @vertex
 fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
     let d = drawn_fragment(vi / 3u);
+    var base = frame.fragment_color.rgb;
+    if by_size() {
+        base = size_color(d.area);
+    }
     var out: FragmentOut;
-    out.color = shade(frame.fragment_color.rgb, turned_face(d), d.pl.pose.c, frame.fragment_color.a);
+    out.color = shade(base, turned_face(d), d.pl.pose.c, frame.fragment_color.a);
     out.clip = frame.view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
     return out;
 }

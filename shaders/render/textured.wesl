@@ -2,9 +2,10 @@
 // interpolated UV, lit per pixel by the source's interpolated normals (rotated with the
 // fragment with WESL feature `rotation`). Positions are placed exactly as in
 // render/fragments.wesl. The per-corner attributes are one chunk's slices of the host's
-// `Look` (corner j of local fragment i at index 3i + j, the draw's vertex index).
+// `Look` (corner j of local fragment i at index 3i + j, the draw's vertex index). Under
+// `[render] color_by = "size"` the size ramp replaces the material and texture.
 
-import package::render::common::{frame, light};
+import package::render::common::{by_size, frame, light, size_color};
 import package::render::fragments::{drawn_corner, drawn_fragment, turned, turned_face};
 
 // Keep in sync with `MaterialUniform` in crates/render/src/look.rs.
@@ -32,6 +33,8 @@ struct LookOut {
     @location(2) normal: vec3<f32>,
     // The fragment's own plane normal, rotated.
     @location(3) @interpolate(flat, either) face: vec3<f32>,
+    // The size ramp's colour of the fragment (used only with `by_size()`).
+    @location(4) @interpolate(flat, either) size: vec3<f32>,
 };
 
 // A corner placed in the world: its position, the face normal and `n_src` turned with
@@ -40,11 +43,12 @@ struct LookCorner {
     world: vec3<f32>,
     face: vec3<f32>,
     normal: vec3<f32>,
+    area: f32,
 };
 
 fn look_corner(f: u32, j: u32, n_src: vec3<f32>) -> LookCorner {
     let d = drawn_fragment(f);
-    return LookCorner(drawn_corner(d.pl.v, j), turned_face(d), turned(d, n_src));
+    return LookCorner(drawn_corner(d.pl.v, j), turned_face(d), turned(d, n_src), d.area);
 }
 
 @vertex
@@ -61,6 +65,7 @@ fn vs_textured(@builtin(vertex_index) vi: u32) -> LookOut {
     out.uv = select(vec2<f32>(0.0), look_uv[vi], material.flags.x > 0.5);
     out.normal = p.normal;
     out.face = p.face;
+    out.size = size_color(p.area);
     return out;
 }
 
@@ -70,7 +75,10 @@ fn vs_textured(@builtin(vertex_index) vi: u32) -> LookOut {
 @fragment
 fn fs_textured(in: LookOut) -> @location(0) vec4<f32> {
     let texel = textureSample(base_color, base_sampler, in.uv);
-    let base = select(material.factor.rgb * texel.rgb, frame.fragment_color.rgb, material.flags.z > 0.5);
+    var base = select(material.factor.rgb * texel.rgb, frame.fragment_color.rgb, material.flags.z > 0.5);
+    if by_size() {
+        base = in.size;
+    }
     let v = normalize(frame.eye.xyz - in.world);
     var n = in.face;
     let len = length(in.normal);

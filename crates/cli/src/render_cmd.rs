@@ -275,12 +275,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         scene: loaded.scene.clone(),
         size: (plan.width, plan.height),
         samples: args.samples,
-        view: View::for_scene(
+        view: View::for_built(
             &loaded.scene,
-            built.mesh.bounds(),
+            &built,
             plan.width as f32 / plan.height as f32,
-        )
-        .with_look(built.look.clone()),
+        ),
         gif: args
             .gif
             .as_ref()

@@ -20,7 +20,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n: u32 = args.next().ok_or(usage)?.parse()?;
     let built = loaded.build()?;
     let ctx = GpuContext::new(BackendChoice::Auto)?;
-    let view = View::for_scene(&loaded.scene, built.mesh.bounds(), w as f32 / h as f32);
+    let view = View {
+        fragment_area: built.mean_fragment_area(),
+        ..View::for_scene(&loaded.scene, built.mesh.bounds(), w as f32 / h as f32)
+    };
     let mut off = match std::env::var("SAMPLES").ok().and_then(|s| s.parse().ok()) {
         Some(samples) => Offscreen::with_samples(&ctx.device, samples, w, h, view, 1)?,
         None => Offscreen::new(&ctx.adapter, &ctx.device, w, h, view, 1)?,

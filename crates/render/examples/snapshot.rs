@@ -24,7 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ctx = GpuContext::new(BackendChoice::Auto)?;
     println!("adapter {}", ctx.summary);
     let bounds = built.mesh.bounds();
-    let view = View::for_scene(&loaded.scene, bounds, w as f32 / h as f32);
+    let view = View {
+        fragment_area: built.mean_fragment_area(),
+        ..View::for_scene(&loaded.scene, bounds, w as f32 / h as f32)
+    };
     let mut off = Offscreen::new(&ctx.adapter, &ctx.device, w, h, view, 1)?;
     let mut sim = built.simulation;
     let frags = CpuFragments::new(&ctx.device, &off.renderer, &sim.fragments);

@@ -33,6 +33,9 @@ pub struct View {
     /// The source's look (texture coordinates, normals, materials), when it has one;
     /// chunks are given it with [`Renderer::attach_look`].
     pub look: Option<LookRef>,
+    /// The mean rest area of a fragment ([`exploder_sim::scene::BuiltScene::mean_fragment_area`]):
+    /// the middle of the size ramp (`[render] color_by = "size"`); 0 when not known.
+    pub fragment_area: f32,
 }
 
 impl View {
@@ -44,6 +47,20 @@ impl View {
             style: Style::of_scene(scene),
             bounds,
             look: None,
+            fragment_area: 0.0,
+        }
+    }
+
+    /// The view of a built scene: [`View::for_scene`] with its rest bounds, its look
+    /// and its mean fragment area.
+    pub fn for_built(
+        scene: &exploder_sim::Scene,
+        built: &exploder_sim::scene::BuiltScene,
+        aspect: f32,
+    ) -> View {
+        View {
+            fragment_area: built.mean_fragment_area(),
+            ..View::for_scene(scene, built.mesh.bounds(), aspect).with_look(built.look.clone())
         }
     }
 
@@ -172,7 +189,7 @@ impl Renderer {
         spheres: &[Sphere],
         aspect: f32,
     ) {
-        let u = FrameUniforms::new(&view.camera, &view.style, view.bounds, aspect);
+        let u = FrameUniforms::new(view, aspect);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let [r, g, b] = view.style.background;
         self.clear = wgpu::Color {

@@ -1,15 +1,18 @@
 //! What the picture looks like: colours from the scene's `[render]`, lights, marker sizes.
 
 use exploder_sim::Scene;
-use exploder_sim::scene::RenderSpec;
+use exploder_sim::scene::{ColorBy, RenderSpec};
 
 /// Colours and sizes of everything drawn. Colours are linear RGB in 0–1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Style {
     /// Clear colour.
     pub background: [f32; 3],
-    /// Colour of every fragment.
+    /// Colour of every fragment without a material.
     pub fragment_color: [f32; 3],
+    /// Fragments in their material's colour, or by rest area on the size ramp (which
+    /// replaces materials and textures).
+    pub color_by: ColorBy,
     /// Draw the ground grid under the mesh.
     pub grid: bool,
     /// Colour of the grid lines.
@@ -55,6 +58,7 @@ impl Style {
         Style {
             background: spec.background,
             fragment_color: spec.color,
+            color_by: spec.color_by,
             grid: spec.grid,
             grid_color: [0.55, 0.57, 0.62],
             ground: None,

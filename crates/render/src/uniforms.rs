@@ -3,9 +3,10 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use crate::camera::Camera;
+use exploder_sim::scene::ColorBy;
+
 use crate::grid::{grid_placement, ground_placement};
-use crate::style::Style;
+use crate::renderer::View;
 
 /// Keep in sync with `struct Frame` in `shaders/render/common.wesl`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -35,12 +36,22 @@ pub struct FrameUniforms {
     pub ground_color: [f32; 4],
     /// x: grid line spacing on the ground; y: line strength; z: line brightness.
     pub ground_params: [f32; 4],
+    /// x: 1 to colour fragments by rest area; y: log2 of the ramp's middle area; z: ramp
+    /// per unit of log2 area.
+    pub color_by: [f32; 4],
 }
 
+/// The size ramp (`color_by = "size"`) spans this many factors of 2 in area either side
+/// of the mean fragment: one level of subdivision (n doubled or halved) each way, wide
+/// enough for an adaptive cut's gradation and a uniform cut's spread of triangle sizes.
+pub const SIZE_RAMP_OCTAVES: f32 = 2.0;
+
 impl FrameUniforms {
-    /// The uniforms for `camera` and `style` on an image of `aspect` = width / height,
-    /// with the grid under `bounds` (the rest mesh's min and max).
-    pub fn new(camera: &Camera, style: &Style, bounds: (Vec3, Vec3), aspect: f32) -> FrameUniforms {
+    /// The uniforms for `view` on an image of `aspect` = width / height: its camera and
+    /// style, the grid under its bounds (the rest mesh's min and max), the size ramp
+    /// centred on its mean fragment area (on area 1 when that is not positive).
+    pub fn new(view: &View, aspect: f32) -> FrameUniforms {
+        let (camera, style, bounds) = (&view.camera, &view.style, view.bounds);
         // Lights are placed relative to the camera, so every camera sees a lit front:
         // the key from the upper left, the fill from the lower right and behind.
         let forward = (camera.target - camera.eye).normalize_or_zero();
@@ -69,6 +80,16 @@ impl FrameUniforms {
             ground: [g_centre.x, g_centre.y, g_centre.z, g_half],
             ground_color: [sr, sg, sb, 1.0],
             ground_params: [g_spacing, 0.6, 1.6, 0.0],
+            color_by: [
+                f32::from(u8::from(style.color_by == ColorBy::Size)),
+                if view.fragment_area > 0.0 && view.fragment_area.is_finite() {
+                    view.fragment_area.log2()
+                } else {
+                    0.0
+                },
+                0.5 / SIZE_RAMP_OCTAVES,
+                0.0,
+            ],
         }
     }
 }
@@ -80,6 +101,6 @@ mod tests {
     #[test]
     fn uniform_block_is_sixteen_byte_aligned() {
         assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 11 * 16);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 12 * 16);
     }
 }

@@ -363,3 +363,42 @@ fn every_bad_physics_or_ground_value_is_rejected_by_name() {
         assert!(e.contains(key), "{to}: error should name {key}: {e}");
     }
 }
+
+/// `[render] color_by`: `"material"` (the default, never written) or `"size"`; any
+/// other value names the key and the values allowed, and a misspelt key stays unknown.
+#[test]
+fn color_by_is_material_or_size_and_anything_else_is_named() {
+    use exploder_sim::scene::ColorBy;
+    let render = |s: &Scene| s.render.as_ref().unwrap().color_by;
+    let plain = parse(BASE).unwrap();
+    assert_eq!(render(&plain), ColorBy::Material);
+    assert!(!plain.to_toml_string().contains("color_by"));
+    let explicit = parse(&with(
+        "height = 240",
+        "height = 240\ncolor_by = \"material\"",
+    ))
+    .unwrap();
+    assert_eq!(explicit, plain);
+    let size = parse(&with("height = 240", "height = 240\ncolor_by = \"size\"")).unwrap();
+    assert_eq!(render(&size), ColorBy::Size);
+    assert!(size.to_toml_string().contains("color_by = \"size\""));
+    assert_eq!(parse(&size.to_toml_string()).unwrap(), size);
+    for bad in ["\"area\"", "\"Size\"", "\"\""] {
+        let e = parse(&with(
+            "height = 240",
+            &format!("height = 240\ncolor_by = {bad}"),
+        ))
+        .unwrap_err();
+        assert!(e.starts_with("scenes/test.toml: "), "{bad}: {e}");
+        assert!(e.contains("render.color_by"), "{bad}: {e}");
+        assert!(e.contains("\"material\", \"size\""), "{bad}: {e}");
+        assert!(e.contains("line 31"), "{bad}: {e}");
+    }
+    let e = parse(&with("height = 240", "height = 240\ncolor_by = 2")).unwrap_err();
+    assert!(e.contains("color_by = 2") && e.contains("string"), "{e}");
+    let e = parse(&with("height = 240", "height = 240\ncolour_by = \"size\"")).unwrap_err();
+    assert!(
+        e.contains("unknown field `colour_by`") && e.contains("`color_by`"),
+        "{e}"
+    );
+}

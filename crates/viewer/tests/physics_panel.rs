@@ -1,6 +1,7 @@
 //! The Physics panel (docs/model.md §5) driven through its widgets with `egui_kittest`: its
 //! edits land in the scene's `[physics]` and `[ground]` tables (and in a saved file),
-//! and the timeline re-simulates from time 0 with them, bit for bit a fresh run.
+//! and the timeline re-simulates from time 0 with them, bit for bit a fresh run. Also
+//! the Mesh panel's "colour by size", a look that changes the picture and nothing else.
 //!
 //! Without any GPU adapter these tests are skipped, except under `CI=true`, where a
 //! missing adapter is a failure.
@@ -10,7 +11,7 @@ mod support;
 
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
-use exploder_sim::scene::PhysicsSpec;
+use exploder_sim::scene::{ColorBy, PhysicsSpec};
 use exploder_sim::{Ground, LoadedScene, Mass};
 use support::*;
 
@@ -119,4 +120,35 @@ fn saving_writes_the_physics_and_ground_tables() {
     assert!(h.state().scene().physics().is_paper());
     assert!(h.state().scene().physics.is_none() && h.state().scene().ground.is_none());
     assert!(!h.state().engine().simulation().fragments.rotates());
+}
+
+/// "colour by size" sets `[render] color_by` at once (no Apply, no re-simulation) and
+/// recolours the view; a second click gives back the scene as it was.
+#[test]
+fn colour_by_size_recolours_the_view_and_toggles_back() {
+    if !have_adapter() {
+        return;
+    }
+    let mut h = harness(small_two_bombs());
+    let before = h.state().scene().clone();
+    let plain = h.render().unwrap();
+    h.get_by_label("colour by size").click();
+    settle(&mut h);
+    let render = h.state().scene().render.clone().unwrap();
+    assert_eq!(render.color_by, ColorBy::Size);
+    let sized = h.render().unwrap();
+    let rect = h.state().viewport().rect();
+    let ppp = plain.width() as f32 / h.ctx.content_rect().width();
+    let (xs, ys) = (
+        (rect.min.x * ppp) as u32..((rect.max.x * ppp) as u32).min(plain.width()),
+        (rect.min.y * ppp) as u32..((rect.max.y * ppp) as u32).min(plain.height()),
+    );
+    let changed = ys
+        .flat_map(|y| xs.clone().map(move |x| (x, y)))
+        .filter(|&(x, y)| plain.get_pixel(x, y) != sized.get_pixel(x, y))
+        .count();
+    assert!(changed > 5000, "{changed} viewport pixels changed");
+    h.get_by_label("colour by size").click();
+    settle(&mut h);
+    assert_eq!(*h.state().scene(), before);
 }

@@ -44,6 +44,20 @@ pub struct BuiltScene {
     pub plan: SubdivisionPlan,
 }
 
+impl BuiltScene {
+    /// The mean rest area of a fragment: the mesh's area over the fragment count (a
+    /// triangle's fragments add up to its area), 0 without fragments. The renderer's
+    /// size ramp (`[render] color_by = "size"`) is centred on it, so two cuts of one
+    /// mesh with the same count colour alike.
+    pub fn mean_fragment_area(&self) -> f32 {
+        let area: f64 = crate::subdivide::adaptive::areas(&self.mesh).iter().sum();
+        match self.plan.fragment_count() {
+            0 => 0.0,
+            n => (area / n as f64) as f32,
+        }
+    }
+}
+
 pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<BuiltScene> {
     let scene = &loaded.scene;
     let mesh_path = loaded.mesh_path();

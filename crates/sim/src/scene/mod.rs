@@ -8,6 +8,7 @@
 
 mod build;
 mod falloff;
+mod render_spec;
 mod subdivision;
 mod validate;
 
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
 pub use falloff::Falloff;
+pub use render_spec::{ColorBy, RenderSpec};
 pub use subdivision::{
     DEFAULT_ADAPTIVE_EXPONENT, DEFAULT_MAX_FRAGMENTS, DEFAULT_MAX_SUBDIVISION, Subdivision,
 };
@@ -304,39 +306,6 @@ pub struct CameraSpec {
     pub fov_y_degrees: f32,
 }
 
-/// `[render]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RenderSpec {
-    /// Image width in pixels.
-    #[serde(default = "default_width")]
-    pub width: u32,
-    /// Image height in pixels.
-    #[serde(default = "default_height")]
-    pub height: u32,
-    /// Background colour (linear RGB, 0–1).
-    #[serde(default = "default_background")]
-    pub background: [f32; 3],
-    /// Fragment colour (linear RGB, 0–1).
-    #[serde(default = "default_color")]
-    pub color: [f32; 3],
-    /// Draw a ground grid under the mesh.
-    #[serde(default)]
-    pub grid: bool,
-}
-
-impl Default for RenderSpec {
-    fn default() -> Self {
-        Self {
-            width: default_width(),
-            height: default_height(),
-            background: default_background(),
-            color: default_color(),
-            grid: false,
-        }
-    }
-}
-
 /// The marker colour of bomb `i` when the scene gives none: red, green, then others
 /// (as in the paper's figure 3).
 pub fn default_bomb_color(i: usize) -> [f32; 3] {
@@ -389,18 +358,6 @@ fn default_friction() -> f32 {
 }
 fn default_fov() -> f32 {
     40.0
-}
-fn default_width() -> u32 {
-    1280
-}
-fn default_height() -> u32 {
-    720
-}
-fn default_background() -> [f32; 3] {
-    [0.08, 0.08, 0.1]
-}
-fn default_color() -> [f32; 3] {
-    [0.85, 0.8, 0.7]
 }
 
 /// A scene with the file it came from (mesh paths are relative to it).

@@ -181,6 +181,7 @@ impl ExploderApp {
             },
             bounds,
             look: self.applied.look.clone(),
+            fragment_area: self.applied.fragment_area,
         };
         let mut start = self.engine.start().clone();
         start.reset();
@@ -223,6 +224,7 @@ impl ExploderApp {
             style: Style::of_scene(scene),
             bounds,
             look: self.applied.look.clone(),
+            fragment_area: self.applied.fragment_area,
         };
         let time = self.engine.frame() as f32 / scene.simulation.fps;
         let (given, ball) = &self.applied.dynamics;

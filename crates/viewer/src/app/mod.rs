@@ -341,6 +341,7 @@ impl ExploderApp {
                     &mut self.mesh_edit,
                     &self.applied.mesh_edit(),
                     facts,
+                    &mut self.doc.scene.render,
                 ) {
                     self.apply_mesh_edit();
                 }

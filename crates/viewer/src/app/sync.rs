@@ -34,6 +34,8 @@ pub struct Applied {
     pub planned_bombs: Vec<Bomb>,
     /// Bounds of the rest mesh.
     pub bounds: (Vec3, Vec3),
+    /// The mean rest area of a fragment (the size ramp's middle).
+    pub fragment_area: f32,
     /// Frame rate, substeps, duration.
     pub simulation: SimulationSpec,
     /// Bombs and ball as simulated.
@@ -119,6 +121,7 @@ pub(super) fn build(
         fragments: built.plan.fragment_count(),
         planned_bombs: scene.dynamics().0,
         bounds: built.mesh.bounds(),
+        fragment_area: built.mean_fragment_area(),
         simulation: scene.simulation.clone(),
         dynamics: scene.dynamics(),
         physics: scene.physics(),

@@ -2,9 +2,10 @@
 //! under a budget, docs/model.md §7), whether it is normalised. Changes wait for
 //! "Apply" (reloading and subdividing can take a moment), and the resulting fragment
 //! count is shown before (an adaptive count once applied: it depends on the bombs).
+//! "colour by size" (`[render] color_by`) is a look, not a cut: it shows at once.
 
 use egui::{DragValue, RichText};
-use exploder_sim::scene::{DEFAULT_MAX_FRAGMENTS, MeshSpec, Subdivision};
+use exploder_sim::scene::{ColorBy, DEFAULT_MAX_FRAGMENTS, MeshSpec, RenderSpec, Subdivision};
 use exploder_sim::subdivide::SubdivisionPlan;
 
 /// The mesh settings being edited, before they are applied.
@@ -66,9 +67,16 @@ pub struct MeshFacts {
     pub stale_plan: bool,
 }
 
-/// Shows the section. `applied` is the edit of the mesh in use. Returns true when
-/// "Apply" was pressed.
-pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: MeshFacts) -> bool {
+/// Shows the section. `applied` is the edit of the mesh in use; `render` is the scene's
+/// `[render]`, whose `color_by` the size toggle sets. Returns true when "Apply" was
+/// pressed.
+pub fn ui(
+    ui: &mut egui::Ui,
+    edit: &mut MeshEdit,
+    applied: &MeshEdit,
+    facts: MeshFacts,
+    render: &mut Option<RenderSpec>,
+) -> bool {
     let mut apply = false;
     ui.horizontal(|ui| {
         let l = ui
@@ -80,8 +88,12 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: Mes
         apply |= r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
     });
     subdivision_rows(ui, edit, applied, facts);
-    ui.checkbox(&mut edit.normalize, "normalise")
-        .on_hover_text("Centre the mesh and scale it to fit a sphere of radius 1 (bomb positions are in that space)");
+    // One row for both, so the panel keeps its height.
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut edit.normalize, "normalise")
+            .on_hover_text("Centre the mesh and scale it to fit a sphere of radius 1 (bomb positions are in that space)");
+        size_toggle(ui, render);
+    });
     let pending = edit != applied || facts.stale_plan;
     ui.horizontal(|ui| {
         let label = if pending {
@@ -101,6 +113,23 @@ pub fn ui(ui: &mut egui::Ui, edit: &mut MeshEdit, applied: &MeshEdit, facts: Mes
         }
     });
     apply && pending
+}
+
+/// "colour by size": `render.color_by = "size"` or the default; a `[render]` left at
+/// its defaults is dropped again, so a scene without one saves without one.
+fn size_toggle(ui: &mut egui::Ui, render: &mut Option<RenderSpec>) {
+    let mut on = render.as_ref().is_some_and(|r| r.color_by == ColorBy::Size);
+    let r = ui.checkbox(&mut on, "colour by size").on_hover_text(
+        "Colour each fragment by its rest area, small dark blue to large yellow, over any \
+         material (the scene's [render] color_by = \"size\")",
+    );
+    if r.changed() {
+        let spec = render.get_or_insert_with(RenderSpec::default);
+        spec.color_by = if on { ColorBy::Size } else { ColorBy::Material };
+        if *spec == RenderSpec::default() {
+            *render = None;
+        }
+    }
 }
 
 /// One row: "uniform n" or "adaptive, budget N", its number, and the fragment count.

@@ -1,0 +1,91 @@
+//! `[render]`: image size, colours, the grid, and what colours the fragments
+//! (`color_by`). Read by the renderer only; the simulation never looks at it.
+
+use serde::{Deserialize, Serialize};
+
+/// `[render]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSpec {
+    /// Image width in pixels.
+    #[serde(default = "default_width")]
+    pub width: u32,
+    /// Image height in pixels.
+    #[serde(default = "default_height")]
+    pub height: u32,
+    /// Background colour (linear RGB, 0–1).
+    #[serde(default = "default_background")]
+    pub background: [f32; 3],
+    /// Fragment colour (linear RGB, 0–1).
+    #[serde(default = "default_color")]
+    pub color: [f32; 3],
+    /// Draw a ground grid under the mesh.
+    #[serde(default)]
+    pub grid: bool,
+    /// What gives each fragment its base colour; written only when not the default, so
+    /// saved scenes stay as they were.
+    #[serde(default, skip_serializing_if = "ColorBy::is_material")]
+    pub color_by: ColorBy,
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        Self {
+            width: default_width(),
+            height: default_height(),
+            background: default_background(),
+            color: default_color(),
+            grid: false,
+            color_by: ColorBy::default(),
+        }
+    }
+}
+
+/// `render.color_by`: the base colour of a fragment, lit the same way in either case.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", try_from = "String")]
+pub enum ColorBy {
+    /// Its material's colour and texture, `render.color` where it has none.
+    #[default]
+    Material,
+    /// Its rest area on a colour ramp (small dark blue, large yellow), over any material.
+    Size,
+}
+
+impl ColorBy {
+    /// Every value, as written in a scene.
+    pub const NAMES: [&'static str; 2] = ["material", "size"];
+
+    fn is_material(&self) -> bool {
+        *self == ColorBy::Material
+    }
+}
+
+impl TryFrom<String> for ColorBy {
+    type Error = String;
+
+    /// The message names the key and the values allowed (TOML adds the line).
+    fn try_from(name: String) -> Result<ColorBy, String> {
+        match name.as_str() {
+            "material" => Ok(ColorBy::Material),
+            "size" => Ok(ColorBy::Size),
+            _ => Err(format!(
+                "render.color_by: unknown value {name:?}, expected one of \"{}\"",
+                ColorBy::NAMES.join("\", \"")
+            )),
+        }
+    }
+}
+
+fn default_width() -> u32 {
+    1280
+}
+fn default_height() -> u32 {
+    720
+}
+fn default_background() -> [f32; 3] {
+    [0.08, 0.08, 0.1]
+}
+fn default_color() -> [f32; 3] {
+    [0.85, 0.8, 0.7]
+}
