@@ -49,6 +49,30 @@ fn paper_scene(dir: &Path) -> String {
     path.display().to_string()
 }
 
+/// [`paper_scene`] cut adaptively (docs/model.md §7): finer near the bombs, at most 6000
+/// fragments, so triangles have different fragment counts.
+fn adaptive_scene(dir: &Path) -> String {
+    let uniform = std::fs::read_to_string(paper_scene(dir)).unwrap();
+    let path = dir.join("adaptive.toml");
+    let adaptive = uniform.replace(
+        "subdivision = 1\n",
+        "subdivision = \"adaptive\"\nmax_fragments = 6000\n",
+    );
+    assert_ne!(adaptive, uniform);
+    std::fs::write(&path, adaptive).unwrap();
+    path.display().to_string()
+}
+
+/// The fragments `simulate` reports for `scene`.
+fn fragment_count(scene: &str) -> u64 {
+    let o = exploder(&[
+        "simulate", scene, "--until", "0", "--engine", "cpu", "--json",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    v["fragments"].as_u64().unwrap()
+}
+
 fn export(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
     let out = out.display().to_string();
     let mut args = vec!["export", scene, "-o", &out, "--engine", engine];
@@ -112,6 +136,11 @@ fn between(k: u32, alpha: f64, a: &Path, b: &Path) -> serde_json::Value {
 /// Exports 40 frames of `scene` on `engine` and has three.js play them: at frames 0,
 /// 20, 21 and 39, between 20 and 21, and past the end (clamped at the last frame).
 fn three_js_matches_the_simulation(scene: &str, engine: &str) {
+    three_js_plays(scene, engine, 3674);
+}
+
+/// [`three_js_matches_the_simulation`] for a scene of `fragments` fragments.
+fn three_js_plays(scene: &str, engine: &str, fragments: u64) {
     let tmp = tempfile::tempdir().unwrap();
     let glb = tmp.path().join("x.glb");
     exported(scene, &glb, engine, &["--frames", "40"]);
@@ -129,7 +158,7 @@ fn three_js_matches_the_simulation(scene: &str, engine: &str) {
     let o = three_check(&glb, &f0, checks, tmp.path());
     assert!(o.status.success(), "{engine}: {}", text(&o));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(report["fragments"], 3674, "{report}");
+    assert_eq!(report["fragments"], fragments, "{report}");
     // The check can fail: between frames the state is not frame 20's.
     let o = three_check(
         &glb,
@@ -152,6 +181,16 @@ fn three_js_plays_the_rigid_debris_as_the_cpu_engine_simulates_it() {
 fn three_js_plays_a_paper_mode_scene_as_the_cpu_engine_simulates_it() {
     let tmp = tempfile::tempdir().unwrap();
     three_js_matches_the_simulation(&paper_scene(tmp.path()), "cpu");
+}
+
+#[test]
+fn three_js_plays_an_adaptively_cut_scene_as_the_cpu_engine_simulates_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = adaptive_scene(tmp.path());
+    let fragments = fragment_count(&scene);
+    // Adaptive: more than one fragment per triangle somewhere, within the budget.
+    assert!(fragments > 3674 && fragments <= 6000, "{fragments}");
+    three_js_plays(&scene, "cpu", fragments);
 }
 
 #[test]
