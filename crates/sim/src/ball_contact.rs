@@ -11,7 +11,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::blocks::SpinBlock;
-use crate::bomb::Bomb;
+use crate::bomb::{Bomb, SpawnLaw};
 use crate::fragments::Fragments;
 use crate::geometry::closest_point_on_triangle;
 use crate::lanes::LANES;
@@ -44,33 +44,26 @@ impl Ball {
         (t >= self.start).then(|| self.position + self.velocity * (t - self.start))
     }
 
-    /// The strength `l = |v̂·n̂|^k · |v|` of the bomb a contact with a fragment of unit
-    /// normal `n` spawns, or `None` when it spawns none (`v = 0`, or `l` is 0 or not
-    /// finite). The GPU engine's host side uses it too: the engines agree bit for bit.
-    pub fn spawn_strength(&self, n: Vec3) -> Option<f32> {
-        let speed = self.velocity.length();
-        if speed == 0.0 {
-            return None;
+    /// How its contacts spawn bombs.
+    pub fn spawn_law(&self) -> SpawnLaw {
+        SpawnLaw {
+            velocity: self.velocity,
+            k: self.k,
+            duration: self.duration,
+            abc: self.abc,
+            expansion: self.expansion,
         }
-        let vhat = self.velocity / speed;
-        let l = vhat.dot(n).abs().powf(self.k) * speed;
-        (l != 0.0 && l.is_finite()).then_some(l)
+    }
+
+    /// [`SpawnLaw::strength`] of this ball.
+    pub fn spawn_strength(&self, n: Vec3) -> Option<f32> {
+        self.spawn_law().strength(n)
     }
 
     /// The bomb a contact at `q` with a fragment of normal `n` spawns at time `t`, or
-    /// `None` when [`Ball::spawn_strength`] says it spawns none.
+    /// `None` when it spawns none ([`SpawnLaw::spawned`]).
     pub fn spawned_bomb(&self, q: Vec3, n: Vec3, t: f32) -> Option<Bomb> {
-        let l = self.spawn_strength(n)?;
-        let [a0, b0, c0] = self.abc;
-        Some(Bomb {
-            origin: q.to_array(),
-            start: t,
-            duration: self.duration,
-            a: a0 / l,
-            b: b0 / l,
-            c: c0 / l,
-            expansion: self.expansion * l,
-        })
+        self.spawn_law().spawned(q, n, t)
     }
 }
 

@@ -128,3 +128,56 @@ pub fn active_bombs(bombs: &[Bomb], t: f32, out: &mut Vec<ActiveBomb>) {
         });
     }
 }
+
+/// How a moving contact (the ball of docs/model.md §4, a collider of §8) spawns bombs:
+/// its velocity `v`, exponent `k`, duration `ε_c`, base attenuation `a_0, b_0, c_0` and
+/// base expansion `p_0`. The one definition of `l` and of the spawned bomb.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpawnLaw {
+    /// Velocity `v` of the contact.
+    pub velocity: Vec3,
+    /// Exponent `k` of `|v̂·n̂|^k`.
+    pub k: f32,
+    /// Duration `ε_c` of the spawned bombs.
+    pub duration: f32,
+    /// `a_0, b_0, c_0`.
+    pub abc: [f32; 3],
+    /// `p_0`.
+    pub expansion: f32,
+}
+
+impl SpawnLaw {
+    /// The strength `l = |v̂·n̂|^k · |v|` of the bomb a contact with a fragment of unit
+    /// normal `n` spawns, or `None` when it spawns none (`v = 0`, or `l` is 0 or not
+    /// finite). The GPU engine's host side uses it too: the engines agree bit for bit.
+    pub fn strength(&self, n: Vec3) -> Option<f32> {
+        let speed = self.velocity.length();
+        if speed == 0.0 {
+            return None;
+        }
+        let vhat = self.velocity / speed;
+        let l = vhat.dot(n).abs().powf(self.k) * speed;
+        (l != 0.0 && l.is_finite()).then_some(l)
+    }
+
+    /// The bomb of strength `l` spawned at `o` at time `t`: `a_0/l, b_0/l, c_0/l` and
+    /// `p_0·l`.
+    pub fn bomb(&self, o: Vec3, l: f32, t: f32) -> Bomb {
+        let [a0, b0, c0] = self.abc;
+        Bomb {
+            origin: o.to_array(),
+            start: t,
+            duration: self.duration,
+            a: a0 / l,
+            b: b0 / l,
+            c: c0 / l,
+            expansion: self.expansion * l,
+        }
+    }
+
+    /// The bomb a contact at `o` with a fragment of normal `n` spawns at `t`, or `None`
+    /// when [`SpawnLaw::strength`] says it spawns none.
+    pub fn spawned(&self, o: Vec3, n: Vec3, t: f32) -> Option<Bomb> {
+        Some(self.bomb(o, self.strength(n)?, t))
+    }
+}

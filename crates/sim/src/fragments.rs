@@ -230,7 +230,7 @@ impl Fragments {
 
 /// Hit flags with nothing hit, except the padding lanes of the last block, which count
 /// as already hit so they never collide.
-fn fresh_hit_flags(len: usize) -> Vec<u8> {
+pub(crate) fn fresh_hit_flags(len: usize) -> Vec<u8> {
     let blocks = len.div_ceil(LANES);
     let mut hit = vec![0u8; blocks];
     if let Some(last) = hit.last_mut() {

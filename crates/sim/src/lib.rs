@@ -5,7 +5,8 @@
 //! `n²` rigid fragments per triangle ([`subdivide`]), pushed by point bombs
 //! ([`bomb`], [`forces`]) through a classical RK4 integrator ([`rk4_step`], run over
 //! every fragment by [`rk4_window`] with the bombs of [`window_plan`]) and hit by a ball
-//! that spawns explosions where it touches ([`ball_contact`]). Scenes are TOML files
+//! that spawns explosions where it touches ([`ball_contact`]) or by a moving mesh
+//! ([`collider`], [`collider_contact`]). Scenes are TOML files
 //! ([`scene`]).
 //!
 //! Every module that has a WGSL kernel in `shaders/` carries the kernel's name and is
@@ -15,6 +16,8 @@
 pub mod ball_contact;
 pub mod blocks;
 pub mod bomb;
+pub mod collider;
+pub mod collider_contact;
 pub mod contact;
 pub mod diagnostics;
 pub mod error;
@@ -45,6 +48,7 @@ pub mod window_plan;
 
 pub use ball_contact::Ball;
 pub use bomb::Bomb;
+pub use collider::Collider;
 pub use error::{Result, SimError};
 pub use fragments::Fragments;
 pub use mesh::{LoadReport, Mesh};

@@ -3,6 +3,8 @@
 
 use crate::ball_contact::{Ball, ball_contact};
 use crate::bomb::Bomb;
+use crate::collider::Collider;
+use crate::collider_contact::{ColliderState, PassCounts, collider_contact};
 use crate::fragments::Fragments;
 use crate::ground_contact::{GroundStep, ground_contact};
 use crate::physics::Physics;
@@ -21,6 +23,10 @@ pub struct Simulation {
     bombs: Vec<Bomb>,
     given_bombs: usize,
     ball: Option<Ball>,
+    /// Colliders of any shape (docs/model.md §8), each with its hit flags.
+    colliders: Vec<ColliderState>,
+    /// What the collider passes have done since time 0.
+    collider_counts: PassCounts,
     step_size: f32,
     steps: u64,
     stage: StageBombs,
@@ -40,6 +46,8 @@ impl Simulation {
             given_bombs: bombs.len(),
             bombs,
             ball,
+            colliders: Vec::new(),
+            collider_counts: PassCounts::default(),
             step_size,
             steps: 0,
             stage: StageBombs::default(),
@@ -47,6 +55,34 @@ impl Simulation {
             cull: true,
             spatial: None,
         }
+    }
+
+    /// This simulation with `colliders` (docs/model.md §8), back at time 0.
+    pub fn with_colliders(mut self, colliders: Vec<Collider>) -> Self {
+        let n = self.fragments.len();
+        self.colliders = colliders
+            .into_iter()
+            .map(|c| ColliderState::new(c, n))
+            .collect();
+        self.reset();
+        self
+    }
+
+    /// The colliders with their hit flags, in scene order.
+    pub fn colliders(&self) -> &[ColliderState] {
+        &self.colliders
+    }
+
+    /// What the collider passes have done since time 0 (tests, BVH nodes visited, hits,
+    /// spawned bombs), summed over colliders.
+    pub fn collider_counts(&self) -> PassCounts {
+        self.collider_counts
+    }
+
+    /// Whether anything can spawn bombs during the run (a ball or a collider): then
+    /// steps are taken one at a time.
+    pub fn has_contacts(&self) -> bool {
+        self.ball.is_some() || !self.colliders.is_empty()
     }
 
     /// Whether each block of fragments sums only the bombs whose reach can contain one
@@ -120,14 +156,15 @@ impl Simulation {
     }
 
     /// One step from `t` to `t + h`: RK4 for every fragment, then the ball contact pass,
-    /// then (docs/model.md §5.5) the ground contact. Returns the number of bombs spawned in this
+    /// then each collider's (docs/model.md §8), then (§5.5) the ground contact. Returns the number of bombs spawned in this
     /// step. Paper mode takes the §3–4 path unchanged.
     pub fn step(&mut self) -> usize {
         let st = StageTimes::of_step(self.steps, self.step_size);
         self.stage.prepare_culled(&self.bombs, &st, self.cull);
         let ground = GroundStep::of(&self.physics, st.h);
-        // Without a ball the ground contact follows each block's RK4 in registers.
-        let fused = if self.ball.is_none() { ground } else { None };
+        // Without contacts the ground contact follows each block's RK4 in registers.
+        let contacts = self.has_contacts();
+        let fused = if contacts { None } else { ground };
         let (stage, physics) = (&self.stage, &self.physics);
         let window = |frags: &mut Fragments| {
             if physics.is_paper() {
@@ -141,11 +178,20 @@ impl Simulation {
         } else {
             window(&mut self.fragments);
         }
-        let spawned = match &self.ball {
+        let mut spawned = match &self.ball {
             Some(ball) => ball_contact(&mut self.fragments, ball, st.t1, &mut self.bombs),
             None => 0,
         };
-        if let (Some(gs), Some(_)) = (&ground, &self.ball) {
+        for c in &mut self.colliders {
+            let counts = collider_contact(&mut self.fragments, c, &st, &mut self.bombs);
+            spawned += counts.spawned as usize;
+            let total = &mut self.collider_counts;
+            total.tests += counts.tests;
+            total.nodes += counts.nodes;
+            total.hits += counts.hits;
+            total.spawned += counts.spawned;
+        }
+        if let (Some(gs), true) = (&ground, contacts) {
             ground_contact(&mut self.fragments, gs);
         }
         self.steps += 1;
@@ -187,9 +233,19 @@ impl Simulation {
         self.steps = steps;
     }
 
+    /// Replaces the hit flags of collider `k` (the GPU engine's readback).
+    pub fn overwrite_collider_hits(&mut self, k: usize, hit: &[u8]) {
+        self.colliders[k].hit.copy_from_slice(hit);
+    }
+
     /// Back to time 0: state zero, nothing hit, spawned bombs forgotten.
     pub fn reset(&mut self) {
         self.fragments.reset_state();
+        let n = self.fragments.len();
+        for c in &mut self.colliders {
+            c.reset(n);
+        }
+        self.collider_counts = PassCounts::default();
         self.bombs.truncate(self.given_bombs);
         self.steps = 0;
     }

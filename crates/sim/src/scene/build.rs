@@ -101,11 +101,13 @@ pub(super) fn build(loaded: &LoadedScene, options: &LoadOptions) -> Result<Built
     let frags = subdivide(&mesh, &plan);
     let look = subdivide_look(&mesh, &plan).map(Arc::new);
     let (bombs, ball) = scene.dynamics();
+    let colliders = loaded.colliders(&options)?;
     Ok(BuiltScene {
         mesh,
         report,
         mesh_path,
         simulation: Simulation::new(frags, bombs, ball, scene.step_size())
+            .with_colliders(colliders)
             .with_physics(scene.physics()),
         look,
         plan,
@@ -291,7 +293,10 @@ impl Scene {
     /// physics needs, and, where steps can be culled, their spatially ordered copy.
     pub fn bytes_per_fragment(&self) -> f64 {
         let physics = self.physics();
-        let copy = if spatial_order::may_cull(self.bombs.len(), self.ball.is_some()) {
+        let copy = if spatial_order::may_cull(
+            self.bombs.len(),
+            self.ball.is_some() || !self.colliders.is_empty(),
+        ) {
             spatial_order::bytes_per_fragment(&physics)
         } else {
             0.0

@@ -7,6 +7,7 @@
 //! their line and column.
 
 mod build;
+mod collider_spec;
 mod falloff;
 mod render_spec;
 mod subdivision;
@@ -17,6 +18,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
+pub use collider_spec::{ColliderSpec, DEFAULT_COLLIDER_COLOR, load_collider_shape};
 pub use falloff::Falloff;
 pub use render_spec::{ColorBy, RenderSpec};
 pub use subdivision::{
@@ -45,6 +47,9 @@ pub struct Scene {
     /// The optional ball (`[ball]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ball: Option<BallSpec>,
+    /// Colliders of any shape, any number (`[[collider]]`, docs/model.md §8).
+    #[serde(default, rename = "collider", skip_serializing_if = "Vec::is_empty")]
+    pub colliders: Vec<ColliderSpec>,
     /// Rigid-fragment physics (`[physics]`, docs/model.md §5); paper mode when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub physics: Option<PhysicsSpec>,
@@ -341,10 +346,10 @@ fn default_bomb_duration() -> f32 {
 fn default_radius() -> f32 {
     0.25
 }
-fn default_k() -> f32 {
+pub(crate) fn default_k() -> f32 {
     2.0
 }
-fn default_contact_duration() -> f32 {
+pub(crate) fn default_contact_duration() -> f32 {
     0.3
 }
 fn default_ground_height() -> f32 {
