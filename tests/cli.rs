@@ -211,6 +211,48 @@ fn bad_input_gives_a_clear_error_and_exit_code_2() {
 }
 
 #[test]
+fn a_bad_collider_mesh_is_a_clear_error_naming_it_and_nothing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(root().join("assets/bunny.obj"), d.join("bunny.obj")).unwrap();
+    let scene = |name: &str, collider: &str| {
+        let path = d.join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "[mesh]\npath = \"bunny.obj\"\n[[collider]]\npath = \"{collider}\"\n\
+                 position = [-2, 0, 0]\nvelocity = [3, 0, 0]\n"
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let missing = scene("missing.toml", "nowhere.obj");
+    let flat = d.join("flat.obj");
+    // Only a degenerate triangle: no collider triangles at all.
+    std::fs::write(&flat, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n").unwrap();
+    let empty = scene("empty.toml", "flat.obj");
+    let out = d.join("out.glb");
+    for (scene, mesh, what) in [
+        (&missing, d.join("nowhere.obj"), "No such file"),
+        (&empty, flat.clone(), "no non-degenerate triangles"),
+    ] {
+        for engine in ["cpu", "auto"] {
+            let o = exploder(&["simulate", scene.to_str().unwrap(), "--engine", engine]);
+            assert_user_error(&o, mesh.to_str().unwrap(), what);
+        }
+        let o = exploder(&[
+            "export",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_user_error(&o, mesh.to_str().unwrap(), what);
+        assert!(!out.exists(), "nothing is written");
+    }
+}
+
+#[test]
 fn every_subcommand_has_help() {
     for sub in ["simulate", "render", "view", "bench", "info"] {
         let o = exploder(&[sub, "--help"]);
