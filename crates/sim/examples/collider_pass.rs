@@ -43,14 +43,14 @@ fn main() {
         frags.len(),
         rayon::current_num_threads()
     );
-    let mut dense = cloud(frags.len());
     println!(
-        "| triangles | split | build ms | depth | nodes | bunny: tests/s (M) | nodes/test | hits | cloud: tests/s (M) | nodes/test |"
+        "| triangles | split | build ms | depth | nodes | bunny: tests/s (M) | nodes/test | hits | shell: tests/s (M) | nodes/test |"
     );
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for level in [3, 5, 6, 7] {
         let (v, f) = rock_indexed(level, 0x2026_1224, 0.35);
         let tris: Vec<[Vec3; 3]> = f.iter().map(|t| t.map(|i| v[i as usize] * 0.35)).collect();
+        let mut shell = shell(&tris, frags.len());
         for split in [
             Split::Binned(8),
             Split::Binned(16),
@@ -69,7 +69,7 @@ fn main() {
             let shape = Arc::new(shape);
             let path: Vec<f32> = (0..16).map(|k| -1.2 + 2.4 * k as f32 / 15.0).collect();
             let (rate, per_test, hits) = pass_rate(&mut frags, &shape, &path);
-            let (dense_rate, dense_per_test, _) = pass_rate(&mut dense, &shape, &[0.0; 4]);
+            let (dense_rate, dense_per_test, _) = pass_rate(&mut shell, &shape, &[0.0; 4]);
             println!(
                 "| {} | {split:?} | {build_ms:.1} | {depth} | {nodes} | {rate:.1} | {per_test:.2} | {hits} | {dense_rate:.1} | {dense_per_test:.1} |",
                 tris.len()
@@ -78,23 +78,33 @@ fn main() {
     }
 }
 
-/// `n` small fragments scattered in the rock's bounding box (the rock at the origin),
-/// where every test walks past the root: the walk's cost alone.
-fn cloud(n: usize) -> exploder_sim::Fragments {
+/// `n` small fragments whose centroids lie on the rock's surface, shifted by up to one
+/// step of its motion (the rock at the origin): every test walks down to leaves, the
+/// walk's worst case.
+fn shell(rock: &[[Vec3; 3]], n: usize) -> exploder_sim::Fragments {
     let mut s = 0x5eed_u64;
     let mut rnd = || {
         s = s
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        ((s >> 40) as f32) / (1u64 << 24) as f32 - 0.5
+        ((s >> 40) as f32) / (1u64 << 24) as f32
     };
     let tris: Vec<[Vec3; 3]> = (0..n)
         .map(|_| {
-            let c = Vec3::new(rnd() * 0.8, rnd() * 0.6, rnd() * 0.7 + 0.05);
+            let t = rock[(rnd() * rock.len() as f32) as usize % rock.len()];
+            let (u, w) = (rnd(), rnd());
+            let (u, w) = if u + w > 1.0 {
+                (1.0 - u, 1.0 - w)
+            } else {
+                (u, w)
+            };
+            let p = t[0] + (t[1] - t[0]) * u + (t[2] - t[0]) * w;
+            let c = p + Vec3::new(6.0 * H * (rnd() * 2.0 - 1.0), 0.0, 0.0);
+            let e = 0.002;
             [
-                c,
-                c + Vec3::new(0.005, 0.0, 0.0),
-                c + Vec3::new(0.0, 0.005, 0.0),
+                c + Vec3::new(-e, -e, 0.0),
+                c + Vec3::new(e, -e, 0.0),
+                c + Vec3::new(0.0, 2.0 * e, 0.0),
             ]
         })
         .collect();

@@ -3,7 +3,7 @@
 //!
 //! After the RK4 advance of a step from `t` to `t + h` (and the ball's pass), each
 //! fragment this collider has not hit yet is tested: in the collider's frame its
-//! current centroid `c` moves along `o + σ·d`, `o = c − X(t)`, `d = X(t) − X(t + h)`.
+//! current centroid `c = m + x` ([`crate::pose::centroid`]) moves along `o + σ·d`, `o = c − X(t)`, `d = X(t) − X(t + h)`.
 //! At the first front-face entry `σ` ([`crate::collider::bvh::Bvh::first_entry`]) a bomb
 //! is spawned at `c` (at `t + h`, strength from the current normal), the fragment is
 //! marked hit and moved along `v` by `(1 − σ)·|v|·h`, onto the collider's surface.
@@ -12,12 +12,11 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::blocks::SpinBlock;
 use crate::bomb::Bomb;
 use crate::collider::Collider;
 use crate::fragments::{Fragments, fresh_hit_flags};
 use crate::lanes::LANES;
-use crate::pose::{Placed, current_normal, rest_normal, v3, vec3};
+use crate::pose::{centroid, current_normal, rest_normal, v3, vec3};
 use crate::stage::StageTimes;
 
 /// One fragment a collider entered in a step.
@@ -93,10 +92,8 @@ pub fn collider_contact(
     let Fragments {
         rest,
         state: blocks,
-        spin,
         ..
     } = frags;
-    let spin: &[SpinBlock] = spin;
     let v = collider.velocity;
     let bvh = &collider.shape.bvh;
     let per_block: Vec<(Vec<ColliderHit>, PassCounts)> = rest
@@ -118,11 +115,7 @@ pub fn collider_contact(
                 let rest =
                     |j: usize| Vec3::new(rb.r[3 * j][l], rb.r[3 * j + 1][l], rb.r[3 * j + 2][l]);
                 let r = [rest(0), rest(1), rest(2)].map(v3);
-                let q = rotates.then(|| {
-                    let q = spin[bi].q;
-                    [q[0][l], q[1][l], q[2][l], q[3][l]]
-                });
-                let c = vec3(Placed::new(&r, v3(x), q).centroid);
+                let c = vec3(centroid(&r, v3(x)));
                 let (entry, nodes) = bvh.first_entry(c - sweep.from, &sweep.shear);
                 counts.tests += 1;
                 counts.nodes += u64::from(nodes);

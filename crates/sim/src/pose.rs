@@ -170,7 +170,7 @@ impl<R: Real> Placed<R> {
         match q {
             None => Self {
                 vertices: [rest[0] + x, rest[1] + x, rest[2] + x],
-                centroid: vertex_mean(*rest) + x,
+                centroid: centroid(rest, x),
                 rot: None,
             },
             Some(q) => {
@@ -184,6 +184,14 @@ impl<R: Real> Placed<R> {
             }
         }
     }
+}
+
+/// The current centroid `c = m + x` of a fragment with rest vertices `rest` and
+/// displacement `x`, `m = ((r_0 + r_1) + r_2)·(1/3)`: what [`Placed`] and [`Pose`] hold,
+/// with or without an orientation (a rotation about the centroid does not move it).
+#[inline(always)]
+pub fn centroid<R: Real>(rest: &[V3<R>; 3], x: V3<R>) -> V3<R> {
+    vertex_mean(*rest) + x
 }
 
 /// The current vertices of a fragment with rest vertices `rest` and displacement `x`:

@@ -100,18 +100,18 @@ fn run_sweep_oracle(physics: Physics) {
     );
     let sigma = -x0 / (x1 - x0);
     let moved = (1.0 - sigma) * 2.0 * H as f64;
-    for i in 0..tris.len() {
+    for (i, &r) in rest.iter().enumerate() {
         let c = sim.fragments.centroid(i);
-        if inside(rest[i]) {
+        if inside(r) {
             assert!(
                 (c.x as f64 - x1).abs() < 1e-6,
                 "fragment {i} at x = {} off the plane at {x1}",
                 c.x
             );
             assert!((c.x as f64 - moved).abs() < 1e-6);
-            assert_eq!((c.y, c.z), (rest[i].y, rest[i].z), "moved along v only");
+            assert_eq!((c.y, c.z), (r.y, r.z), "moved along v only");
         } else {
-            assert_eq!(c, rest[i], "fragment {i} is not swept and does not move");
+            assert_eq!(c, r, "fragment {i} is not swept and does not move");
         }
     }
     // One bomb per hit, at the centroid before the move, spawned at t + h, in order.
