@@ -129,6 +129,105 @@ fn info_reports_the_mesh_and_the_scene() {
     assert!(out.contains("bombs        2"), "{out}");
 }
 
+#[test]
+fn info_lists_each_collider_with_its_bvh() {
+    let o = exploder(&["info", "tests/scenes/two_colliders.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("colliders    2"), "{out}");
+    let shape = exploder_sim::scene::load_collider_shape(
+        &root().join("assets/meshes/rock.obj"),
+        0.35,
+        &Default::default(),
+    )
+    .expect("the shipped rock loads");
+    let line = format!(
+        "rock.obj: {} triangles, BVH {} nodes, depth {}",
+        shape.triangles.len(),
+        shape.bvh.nodes.len(),
+        shape.bvh.depth
+    );
+    let first = out.lines().find(|l| l.contains("collider[0] "));
+    assert!(first.is_some_and(|l| l.ends_with(&line)), "{out}");
+    assert!(out.contains("collider[1] "), "{out}");
+    assert!(out.contains("t₀ = 1"), "{out}");
+    assert!(!out.contains("inside out"), "{out}");
+
+    // A tetrahedron wound inward is turned, and info says so.
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n";
+    std::fs::write(dir.path().join("inward.obj"), tet).expect("write the mesh");
+    let bunny = root().join("assets/bunny.obj");
+    let scene = dir.path().join("inward.toml");
+    let text = format!(
+        "[mesh]\npath = {:?}\n[[collider]]\npath = \"inward.obj\"\nposition = [0, 0, 0]\nvelocity = [1, 0, 0]\n",
+        bunny.to_str().expect("a UTF-8 path")
+    );
+    std::fs::write(&scene, text).expect("write the scene");
+    let o = exploder(&["info", scene.to_str().expect("a UTF-8 path")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("inward.obj: 4 triangles, BVH ") && out.contains(", turned inside out"),
+        "{out}"
+    );
+
+    // A collider mesh that is not there is the user's error, naming the file.
+    std::fs::remove_file(dir.path().join("inward.obj")).expect("remove the mesh");
+    let o = exploder(&["info", scene.to_str().expect("a UTF-8 path")]);
+    let missing = dir.path().join("inward.obj");
+    assert_user_error(&o, missing.to_str().expect("a UTF-8 path"), "No such file");
+}
+
+#[test]
+fn dump_obj_notes_each_colliders_centre() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let obj = dir.path().join("colliders.obj");
+    let dump = |until: &str| {
+        let o = exploder(&[
+            "simulate",
+            "tests/scenes/two_colliders.toml",
+            "--until",
+            until,
+            "--engine",
+            "cpu",
+            "--dump-obj",
+            obj.to_str().expect("a UTF-8 path"),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read_to_string(&obj).expect("the OBJ is written")
+    };
+    let centre = |text: &str, i: usize| -> [f32; 3] {
+        let prefix = format!("# collider {i} centre ");
+        let line = text
+            .lines()
+            .find_map(|l| l.strip_prefix(&prefix))
+            .unwrap_or_else(|| panic!("no centre of collider {i}:\n{}", &text[..400]));
+        let p: Vec<f32> = line
+            .split_whitespace()
+            .map(|x| x.parse().expect("a number"))
+            .collect();
+        [p[0], p[1], p[2]]
+    };
+    let text = dump("0.5");
+    let [x, y, z] = centre(&text, 0);
+    assert!(
+        (x - 1.5).abs() < 1e-4 && y == 0.0 && z == 0.05,
+        "{x} {y} {z}"
+    );
+    assert!(
+        text.contains("# collider 1 not yet (starts at 1 s)"),
+        "{}",
+        &text[..400]
+    );
+    let text = dump("1.25");
+    let [x, y, z] = centre(&text, 1);
+    assert!(
+        x == 0.0 && (y - 1.0).abs() < 1e-4 && z == 0.0,
+        "{x} {y} {z}"
+    );
+}
+
 /// `exploder info scene | head -1`: the reader is gone before the first line. The
 /// program must end as `cat` would (killed by SIGPIPE), not panic.
 #[cfg(unix)]

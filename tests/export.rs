@@ -420,3 +420,91 @@ fn debris_str() -> &'static str {
     static S: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     S.get_or_init(debris)
 }
+
+/// Each collider of `tests/scenes/two_colliders.toml` is a node of its own beside
+/// `explosion`: its mesh holds its triangles in its colour, and its translation keys
+/// are its centre at every frame (where it will appear before its start).
+#[test]
+fn colliders_are_mesh_nodes_moved_by_translation_keys() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let glb = tmp.path().join("colliders.glb");
+    let scene = repo_root().join("tests/scenes/two_colliders.toml");
+    exported(scene.to_str().expect("UTF-8"), &glb, "cpu", &[]);
+    let (doc, bin) = glb_chunks(&std::fs::read(&glb).expect("the GLB"));
+    let f32s = |accessor: &serde_json::Value| -> Vec<f32> {
+        let view = &doc["bufferViews"][accessor["bufferView"].as_u64().expect("a view") as usize];
+        let at = (view["byteOffset"].as_u64().unwrap_or(0)
+            + accessor["byteOffset"].as_u64().unwrap_or(0)) as usize;
+        let n = accessor["count"].as_u64().expect("a count") as usize
+            * if accessor["type"] == "VEC3" { 3 } else { 1 };
+        bin[at..at + 4 * n]
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().expect("4 bytes")))
+            .collect()
+    };
+    let scene_nodes = doc["scenes"][0]["nodes"].as_array().expect("scene nodes");
+    assert_eq!(scene_nodes.len(), 3, "explosion and two colliders");
+    let rock = exploder_sim::scene::load_collider_shape(
+        &repo_root().join("assets/meshes/rock.obj"),
+        0.35,
+        &Default::default(),
+    )
+    .expect("the rock loads");
+    let animation = &doc["animations"][0];
+    let colours = [exploder_sim::scene::DEFAULT_COLLIDER_COLOR, [0.9, 0.1, 0.1]];
+    let paths = [
+        |t: f32| [-1.5 + 6.0 * t, 0.0, 0.05],
+        |t: f32| [0.0, 2.0 - 4.0 * (t - 1.0).max(0.0), 0.0],
+    ];
+    for (i, n) in scene_nodes[1..].iter().enumerate() {
+        let k = n.as_u64().expect("a node index");
+        let node = &doc["nodes"][k as usize];
+        assert_eq!(node["name"], format!("collider_{i}"));
+        let mesh = &doc["meshes"][node["mesh"].as_u64().expect("a mesh") as usize];
+        let primitive = &mesh["primitives"][0];
+        let positions = &doc["accessors"][primitive["attributes"]["POSITION"]
+            .as_u64()
+            .expect("POSITION") as usize];
+        if i == 0 {
+            let first: Vec<f32> = rock.triangles[0]
+                .iter()
+                .flat_map(|p| p.to_array())
+                .collect();
+            assert_eq!(f32s(positions)[..9], first[..]);
+            assert_eq!(positions["count"], 3 * rock.triangles.len());
+        }
+        let material =
+            &doc["materials"][primitive["material"].as_u64().expect("a material") as usize];
+        let [r, g, b] = colours[i];
+        let factor: Vec<f32> = material["pbrMetallicRoughness"]["baseColorFactor"]
+            .as_array()
+            .expect("a colour")
+            .iter()
+            .map(|v| v.as_f64().expect("a number") as f32)
+            .collect();
+        assert_eq!(factor, [r, g, b, 1.0]);
+        let channel = animation["channels"]
+            .as_array()
+            .expect("channels")
+            .iter()
+            .find(|c| c["target"]["node"] == k)
+            .expect("the collider's channel");
+        assert_eq!(channel["target"]["path"], "translation");
+        let sampler =
+            &animation["samplers"][channel["sampler"].as_u64().expect("a sampler") as usize];
+        let times = f32s(&doc["accessors"][sampler["input"].as_u64().expect("input") as usize]);
+        let keys = f32s(&doc["accessors"][sampler["output"].as_u64().expect("output") as usize]);
+        assert_eq!(times.len(), 46, "1.5 s at 30 fps, both ends");
+        for (j, &t) in times.iter().enumerate() {
+            let want = paths[i](t);
+            for c in 0..3 {
+                assert!(
+                    (keys[3 * j + c] - want[c]).abs() < 1e-4,
+                    "collider {i} at {t}: {:?}",
+                    &keys[3 * j..3 * j + 3]
+                );
+            }
+        }
+    }
+    validates_cleanly(&[glb]);
+}

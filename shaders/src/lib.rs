@@ -205,6 +205,8 @@ pub mod render {
     pub const SPHERES: &str = linked!("render_spheres");
     /// `vs_grid`, `fs_grid`.
     pub const GRID: &str = linked!("render_grid");
+    /// `vs_colliders`, `fs_colliders`: colliders' triangles (docs/model.md §8).
+    pub const COLLIDERS: &str = linked!("render_colliders");
 }
 
 /// One linked module, for validation.
@@ -234,6 +236,7 @@ pub fn all() -> Vec<Linked> {
         ("render_ground", render::GROUND),
         ("render_spheres", render::SPHERES),
         ("render_grid", render::GRID),
+        ("render_colliders", render::COLLIDERS),
     ]
     .map(|(name, source)| Linked {
         name,

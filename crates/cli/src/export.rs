@@ -1,13 +1,15 @@
 //! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per
 //! fragment with its triangle in its rest frame and LINEAR translation (and, with
 //! docs/model.md §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
-//! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
+//! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`). Each
+//! collider is a mesh node of its own with translation keys ([`colliders`]).
 //!
 //! The document is built and its size checked against `--max-size` before anything
 //! is simulated; the outputs are opened under temporary names first (an unwritable
 //! path fails at once) and renamed into place when complete.
 
 pub mod bin;
+pub mod colliders;
 pub mod document;
 pub mod files;
 pub mod layout;
@@ -148,9 +150,13 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         corners: geometry.kinds(),
     };
     let times: Vec<f32> = range.clone().map(|k| k as f32 / fps).collect();
-    let layout = Layout::new(shape, &geometry.materials.image_lens())
+    let tracks = colliders::tracks(built.simulation.colliders(), &times, |i| {
+        loaded.scene.collider_color(i)
+    });
+    let counts = colliders::triangle_counts(&tracks);
+    let layout = Layout::new(shape, &counts, &geometry.materials.image_lens())
         .ok_or_else(|| too_large(u64::MAX, args, shape))?;
-    let root = document::build(&geometry, &layout, &times, outputs.bin_uri());
+    let root = document::build(&geometry, &tracks, &layout, &times, outputs.bin_uri());
     let json = root
         .to_vec()
         .map_err(|e| ExportError::Json(e.to_string()))?;
@@ -166,7 +172,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         .map(Pending::create)
         .collect::<Result<_, _>>()?;
     let mut engine = args.engine.open(&args.backend, &built.simulation)?;
-    let mut bin = Bin::new(layout, &geometry, &times);
+    let mut bin = Bin::new(layout, &geometry, &tracks, &times);
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     simulate(&mut engine, &mut bin, range.clone(), steps, &interrupt)?;
     write(pending, &json, &bin.bytes)?;
@@ -192,6 +198,9 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         "size        {:.1} MiB ({keys})",
         bytes as f64 / (1u64 << 20) as f64
     );
+    if !tracks.is_empty() {
+        outln!("colliders   {} (a node each)", tracks.len());
+    }
     outln!("engine      {}", engine.name());
     outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
     Ok(())

@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 
 use exploder_gpu::simulation::{GRID_BYTES_PER_SLOT, device_bytes_per_fragment};
+use exploder_sim::mesh::LoadOptions;
+use exploder_sim::scene::load_collider_shape;
 use exploder_sim::subdivide::SubdivisionPlan;
 use exploder_sim::{LoadedScene, Mass, Mesh, Physics};
 
@@ -74,6 +76,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
             ),
             None => outln!("ball         none"),
         }
+        print_colliders(&loaded, &args.load.options())?;
         let fragments = plan.fragment_count() as u64;
         print_physics(&s.physics(), s.step_size());
         print_memory(s.bytes_per_fragment(), fragments);
@@ -82,6 +85,39 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         let (mesh, report) = Mesh::load_with(&args.file, &args.load.options())?;
         let plan = SubdivisionPlan::uniform(report.triangles, args.subdivision.max(1));
         print_mesh(&args.file, &mesh, &report, &plan);
+    }
+    Ok(())
+}
+
+/// Each collider (docs/model.md §8): its file, its triangles and BVH, where it starts
+/// and how it moves. Loading it is what the simulation does, so its errors are the same.
+fn print_colliders(loaded: &LoadedScene, options: &LoadOptions) -> anyhow::Result<()> {
+    let colliders = &loaded.scene.colliders;
+    outln!("colliders    {}", colliders.len());
+    for (i, c) in colliders.iter().enumerate() {
+        let path = loaded.collider_path(i);
+        let shape = load_collider_shape(&path, c.radius, options)?;
+        let flipped = if shape.flipped {
+            ", turned inside out"
+        } else {
+            ""
+        };
+        outln!(
+            "  collider[{i}] {}: {} triangles, BVH {} nodes, depth {}{flipped}",
+            path.display(),
+            shape.triangles.len(),
+            shape.bvh.nodes.len(),
+            shape.bvh.depth
+        );
+        outln!(
+            "               R = {} from {:?} at {:?}/s, t₀ = {}, k = {}, ε_c = {}",
+            c.radius,
+            c.position,
+            c.velocity,
+            c.start,
+            c.k,
+            c.duration
+        );
     }
     Ok(())
 }

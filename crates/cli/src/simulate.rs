@@ -131,7 +131,8 @@ fn dump_obj(engine: &mut Engine, path: &Path, scene: &Path) -> anyhow::Result<()
         scene.display(),
         sim.time()
     );
-    crate::obj_dump::write_obj(path, &sim.fragments, &header)?;
+    let notes = crate::obj_dump::collider_comments(sim.colliders(), sim.time());
+    crate::obj_dump::write_obj(path, &sim.fragments, &header, &notes)?;
     Ok(())
 }
 

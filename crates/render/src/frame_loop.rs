@@ -22,8 +22,8 @@ use exploder_sim::{Bomb, Scene};
 use crate::readback::Pending;
 use crate::sink::{FrameSink, GifOptions, SinkStats};
 use crate::{
-    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_spheres, gpu_bindings,
-    supported_sample_count,
+    ChunkBinding, CpuFragments, Offscreen, Sphere, View, frame_colliders, frame_spheres,
+    gpu_bindings, supported_sample_count,
 };
 
 pub use files::{
@@ -306,6 +306,10 @@ impl Frames<'_> {
     ) -> Result<Pending, FrameLoopError> {
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
         let spheres = self.spheres(engine, off)?;
+        let t = engine.steps() as f32 * engine.cpu().step_size();
+        let colliders = engine.cpu().colliders().iter().map(|c| &c.collider);
+        let colliders = frame_colliders(t, colliders, |i| self.job.scene.collider_color(i));
+        off.renderer.set_colliders(device, queue, &colliders);
         if !off.can_submit()
             && let Some((j, pending)) = in_flight.pop_front()
         {

@@ -4,8 +4,9 @@
 //! straight from storage buffers in the simulation's AoSoA layout (the GPU
 //! simulation's own buffers, or uploads of the CPU state), flat shaded with each
 //! fragment's normal and lit from both sides, depth tested, 4× MSAA; bomb markers and
-//! the ball as spheres; an optional ground grid. Shared by `exploder render` (headless,
-//! to PNG / GIF) and the viewer (which shows [`RenderTarget::view`]).
+//! the ball as spheres; colliders' triangles in their colours; an optional ground grid.
+//! Shared by `exploder render` (headless, to PNG / GIF) and the viewer (which shows
+//! [`RenderTarget::view`]).
 //!
 //! Per frame: [`Renderer::prepare`] (uniforms and spheres), then [`Renderer::encode`]
 //! into a command encoder with the [`ChunkBinding`]s to draw. [`Offscreen`] adds
@@ -16,6 +17,7 @@
 //! | [`camera`] | scene camera or automatic framing |
 //! | [`style`] | colours, lights, marker sizes |
 //! | [`frame`] | markers and ball as spheres at a time |
+//! | [`colliders`] | colliders' triangles at a time, each shape uploaded once |
 //! | [`grid`] | the ground grid's lines |
 //! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
 //! | [`look`] | the source's look: corner attributes and materials on the GPU |
@@ -30,6 +32,7 @@
 //! Shaders: `shaders/render/*.wesl`, linked by `exploder-shaders`.
 
 pub mod camera;
+pub mod colliders;
 pub mod compare;
 pub mod error;
 pub mod frame;
@@ -49,6 +52,7 @@ pub mod target;
 pub mod uniforms;
 
 pub use camera::Camera;
+pub use colliders::{ColliderDraw, frame_colliders};
 pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
 pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_frames};
@@ -60,8 +64,13 @@ pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 
 /// The linked WGSL of the render pipelines, one module each (for shader validation
-/// tests): fragments, spheres, grid.
-pub fn shader_sources() -> [&'static str; 3] {
+/// tests): fragments, spheres, grid, colliders.
+pub fn shader_sources() -> [&'static str; 4] {
     use exploder_shaders::render;
-    [render::FRAGMENTS, render::SPHERES, render::GRID]
+    [
+        render::FRAGMENTS,
+        render::SPHERES,
+        render::GRID,
+        render::COLLIDERS,
+    ]
 }

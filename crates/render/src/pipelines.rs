@@ -29,6 +29,8 @@ pub struct Pipelines {
     pub hidden_spheres: wgpu::RenderPipeline,
     /// The ground grid.
     pub grid: wgpu::RenderPipeline,
+    /// The layout of the pipelines that bind only the frame uniforms.
+    pub frame_only: wgpu::PipelineLayout,
 }
 
 /// The pipelines of fragments with the source's look (`render_textured`), paper and
@@ -127,14 +129,18 @@ fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 }
 
 /// A shader module of linked WGSL.
-fn module(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
+pub(crate) fn module(
+    device: &wgpu::Device,
+    label: &str,
+    source: &'static str,
+) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(source.into()),
     })
 }
 
-fn pipeline_layout(
+pub(crate) fn pipeline_layout(
     device: &wgpu::Device,
     label: &str,
     groups: &[&wgpu::BindGroupLayout],
@@ -148,19 +154,19 @@ fn pipeline_layout(
 }
 
 /// What differs between the render pipelines.
-struct PipelineDesc<'a> {
-    label: &'static str,
-    layout: &'a wgpu::PipelineLayout,
-    module: &'a wgpu::ShaderModule,
-    vs: &'static str,
-    fs: &'static str,
-    buffers: &'a [wgpu::VertexBufferLayout<'a>],
-    blend: Option<wgpu::BlendState>,
-    raster: Raster,
+pub(crate) struct PipelineDesc<'a> {
+    pub label: &'static str,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub module: &'a wgpu::ShaderModule,
+    pub vs: &'static str,
+    pub fs: &'static str,
+    pub buffers: &'a [wgpu::VertexBufferLayout<'a>],
+    pub blend: Option<wgpu::BlendState>,
+    pub raster: Raster,
 }
 
 /// A pipeline drawing into the render target (`TARGET_FORMAT`, depth, `samples`).
-fn render_pipeline(
+pub(crate) fn render_pipeline(
     device: &wgpu::Device,
     samples: u32,
     p: &PipelineDesc<'_>,
@@ -230,16 +236,16 @@ fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 
 /// Topology, depth test, depth write and culling of a pipeline.
 #[derive(Clone, Copy)]
-struct Raster {
-    topology: wgpu::PrimitiveTopology,
-    write: bool,
-    compare: wgpu::CompareFunction,
-    cull: Option<wgpu::Face>,
+pub(crate) struct Raster {
+    pub topology: wgpu::PrimitiveTopology,
+    pub write: bool,
+    pub compare: wgpu::CompareFunction,
+    pub cull: Option<wgpu::Face>,
 }
 
 impl Raster {
     /// Triangles, nearest wins, depth written, nothing culled.
-    const OPAQUE: Raster = Raster {
+    pub const OPAQUE: Raster = Raster {
         topology: wgpu::PrimitiveTopology::TriangleList,
         write: true,
         compare: wgpu::CompareFunction::LessEqual,
@@ -314,6 +320,7 @@ impl Pipelines {
             spheres: overlays.spheres,
             hidden_spheres: overlays.hidden_spheres,
             grid: overlays.grid,
+            frame_only,
         }
     }
 }

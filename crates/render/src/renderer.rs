@@ -8,6 +8,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::camera::{Camera, bounds_radius};
+use crate::colliders::{ColliderDraw, ColliderMeshes};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
 use crate::look::{ChunkLook, LookRef};
@@ -103,6 +104,8 @@ pub struct Renderer {
     grid: Option<((Vec3, Vec3), wgpu::Buffer, u32)>,
     /// Draw the ground plane (its placement is in the uniforms).
     ground: bool,
+    /// The colliders of the frame (kept until [`Renderer::set_colliders`] changes them).
+    colliders: ColliderMeshes,
 }
 
 impl Renderer {
@@ -125,6 +128,7 @@ impl Renderer {
             }],
         });
         let instance_capacity = 64;
+        let colliders = ColliderMeshes::new(device, samples, &pipelines.frame_only);
         Renderer {
             samples,
             instances: Self::instance_buffer(device, instance_capacity),
@@ -139,6 +143,7 @@ impl Renderer {
             clear: wgpu::Color::BLACK,
             grid: None,
             ground: false,
+            colliders,
         }
     }
 
@@ -257,8 +262,19 @@ impl Renderer {
         }
     }
 
+    /// Makes `colliders` what the next frames draw (a queue write, like
+    /// [`Renderer::prepare`]'s; a shape's triangles are uploaded once).
+    pub fn set_colliders(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        colliders: &[ColliderDraw],
+    ) {
+        self.colliders.set(device, queue, colliders);
+    }
+
     /// Records the render pass: clear, fragments of every chunk (3 vertices each,
-    /// non-indexed), the ground or the grid, the hidden parts of spheres (faint), then
+    /// non-indexed), the colliders, the ground or the grid, the hidden parts of spheres (faint), then
     /// the spheres; resolves into `target`'s texture.
     pub fn encode(
         &self,
@@ -294,6 +310,8 @@ impl Renderer {
         });
         pass.set_bind_group(0, &self.frame_bind, &[]);
         self.draw_fragments(&mut pass, chunks);
+        // Opaque like the fragments: before the blended ground, grid and spheres.
+        self.colliders.draw(&mut pass);
         if self.ground {
             pass.set_pipeline(&self.pipelines.ground);
             pass.draw(0..6, 0..1);

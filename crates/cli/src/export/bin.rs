@@ -1,10 +1,11 @@
-//! The binary buffer itself, filled in place: the key times and the rest geometry at
-//! once (and the embedded images), then each sampled frame's poses into every
+//! The binary buffer itself, filled in place: the key times, the rest geometry and the
+//! colliders' meshes and keys at once (and the embedded images), then each sampled frame's poses into every
 //! fragment's tracks.
 
 use exploder_sim::Fragments;
 use rayon::prelude::*;
 
+use super::colliders::ColliderTrack;
 use super::document::Geometry;
 use super::layout::Layout;
 
@@ -17,7 +18,7 @@ pub struct Bin {
 }
 
 /// Writes `values` as little-endian f32 from `at`.
-fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
+pub(super) fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
     for (j, v) in values.iter().enumerate() {
         bytes[at + 4 * j..at + 4 * j + 4].copy_from_slice(&v.to_le_bytes());
     }
@@ -26,7 +27,12 @@ fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
 impl Bin {
     /// The buffer with its times and geometry written and every pose zero.
     /// `layout.len` must fit in memory (the size limit is checked before).
-    pub fn new(layout: Layout, geometry: &Geometry, times: &[f32]) -> Bin {
+    pub fn new(
+        layout: Layout,
+        geometry: &Geometry,
+        colliders: &[ColliderTrack],
+        times: &[f32],
+    ) -> Bin {
         let mut bytes = vec![0u8; layout.len as usize];
         put(&mut bytes, layout.times.start as usize, times);
         // Fragment `i`'s `n` floats of a per-corner region.
@@ -53,6 +59,7 @@ impl Bin {
                 );
             }
         }
+        super::colliders::write(&mut bytes, &layout, colliders);
         for (r, t) in layout.images.iter().zip(&geometry.materials.images) {
             bytes[r.start as usize..r.end as usize].copy_from_slice(&t.encoded);
         }

@@ -6,7 +6,8 @@
 //! triangle is stored once, in its rest frame relative to its rest centroid
 //! (`ρ_ij = r_ij − m_i`, docs/model.md §5), so the node's translation is the centroid
 //! `c_i = m_i + x_i` and its rotation `q̂_i`: the node puts the corners at
-//! `c_i + R(q̂_i)·ρ_ij`, docs/model.md §5.1's current vertices.
+//! `c_i + R(q̂_i)·ρ_ij`, docs/model.md §5.1's current vertices. Colliders are top-level
+//! nodes of their own beside `explosion` ([`super::colliders`]).
 
 use std::collections::BTreeMap;
 
@@ -20,6 +21,7 @@ use json::validation::Checked::Valid;
 use json::validation::USize64;
 use json::{Index, Root};
 
+use super::colliders::ColliderTrack;
 use super::layout::{CornerKinds, Layout};
 use super::look::Materials;
 
@@ -79,7 +81,7 @@ impl Geometry {
 }
 
 /// An accessor of `count` f32 elements of `type_` at `offset` in `view`.
-fn accessor(
+pub(super) fn accessor(
     view: Index<json::buffer::View>,
     offset: u64,
     count: u64,
@@ -108,7 +110,7 @@ fn accessor(
 
 /// A buffer view over `range` of buffer 0. Vertex attributes (`vertex`: the element
 /// size) need a stride, since every fragment's accessor shares the view.
-fn view(
+pub(super) fn view(
     root: &mut Root,
     range: &std::ops::Range<u64>,
     vertex: Option<usize>,
@@ -127,7 +129,9 @@ fn view(
 
 /// Componentwise bounds of `points` (glTF requires them on `POSITION` and on
 /// animation inputs, exactly equal to the stored values).
-fn bounds<const N: usize>(points: impl Iterator<Item = [f32; N]>) -> (Vec<f32>, Vec<f32>) {
+pub(super) fn bounds<const N: usize>(
+    points: impl Iterator<Item = [f32; N]>,
+) -> (Vec<f32>, Vec<f32>) {
     let (mut lo, mut hi) = ([f32::INFINITY; N], [f32::NEG_INFINITY; N]);
     for p in points {
         for c in 0..N {
@@ -138,9 +142,15 @@ fn bounds<const N: usize>(points: impl Iterator<Item = [f32; N]>) -> (Vec<f32>, 
     (lo.to_vec(), hi.to_vec())
 }
 
-/// The document: `geometry` laid out as `layout`, keys at `times`, the buffer at
-/// `bin_uri` (`None`: the GLB's own binary chunk).
-pub fn build(geometry: &Geometry, layout: &Layout, times: &[f32], bin_uri: Option<String>) -> Root {
+/// The document: `geometry` and `colliders` laid out as `layout`, keys at `times`, the
+/// buffer at `bin_uri` (`None`: the GLB's own binary chunk).
+pub fn build(
+    geometry: &Geometry,
+    colliders: &[ColliderTrack],
+    layout: &Layout,
+    times: &[f32],
+    bin_uri: Option<String>,
+) -> Root {
     let mut root = Root {
         asset: json::Asset {
             generator: Some(format!("exploder {}", env!("CARGO_PKG_VERSION"))),
@@ -192,6 +202,8 @@ pub fn build(geometry: &Geometry, layout: &Layout, times: &[f32], bin_uri: Optio
             channel(&mut animation, input, output, node, Property::Rotation);
         }
     }
+    let collider_nodes =
+        super::colliders::push(&mut root, layout, colliders, input, &mut animation);
     root.push(animation);
     let top = root.push(json::Node {
         children: Some(children),
@@ -202,7 +214,7 @@ pub fn build(geometry: &Geometry, layout: &Layout, times: &[f32], bin_uri: Optio
         extensions: None,
         extras: Default::default(),
         name: Some("exploder".into()),
-        nodes: vec![top],
+        nodes: std::iter::once(top).chain(collider_nodes).collect(),
     });
     root.scene = Some(scene);
     root
@@ -253,7 +265,7 @@ fn meshes(root: &mut Root, geometry: &Geometry, layout: &Layout) -> Vec<Index<js
 }
 
 /// Adds a LINEAR sampler from `input` to `output` and its channel on `node`.
-fn channel(
+pub(super) fn channel(
     animation: &mut json::Animation,
     input: Index<json::Accessor>,
     output: Index<json::Accessor>,

@@ -1,8 +1,8 @@
 //! The binary buffer of an export, laid out before anything is simulated so that its
 //! size is known (and refused when too large) up front: key times, then per fragment
 //! its three rest-frame corners (and any per-corner attributes), then per fragment its
-//! translations over all frames, then per fragment its rotations, then the encoded
-//! texture images (each from a multiple of 4 bytes). Animation outputs are
+//! translations over all frames, then per fragment its rotations, then per collider
+//! its corners and its translations over all frames, then the encoded texture images (each from a multiple of 4 bytes). Animation outputs are
 //! fragment-major because a glTF sampler's output accessor must be tightly packed.
 
 use std::ops::Range;
@@ -50,16 +50,27 @@ pub struct Layout {
     pub translations: Range<u64>,
     /// Per fragment `frames` × vec4 (x, y, z, w), with rotation.
     pub rotations: Option<Range<u64>>,
+    /// Per collider, its regions.
+    pub colliders: Vec<ColliderRegions>,
     /// The encoded bytes of each embedded image, as they were read.
     pub images: Vec<Range<u64>>,
     /// Total bytes.
     pub len: u64,
 }
 
+/// Where one collider's data is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ColliderRegions {
+    /// Its triangles' corners, 3 × vec3 each, in its frame.
+    pub positions: Range<u64>,
+    /// `frames` × vec3 centres.
+    pub translations: Range<u64>,
+}
+
 impl Layout {
-    /// Lays `shape` and images of `image_lens` bytes out; `None` when the size
-    /// overflows 64 bits.
-    pub fn new(shape: Shape, image_lens: &[u64]) -> Option<Layout> {
+    /// Lays `shape`, colliders of `collider_triangles` triangles and images of
+    /// `image_lens` bytes out; `None` when the size overflows 64 bits.
+    pub fn new(shape: Shape, collider_triangles: &[u64], image_lens: &[u64]) -> Option<Layout> {
         let Shape {
             fragments: n,
             frames: f,
@@ -86,6 +97,13 @@ impl Layout {
             true => Some(region(n.checked_mul(f)?.checked_mul(4 * F32))?),
             false => None,
         };
+        let mut colliders = Vec::with_capacity(collider_triangles.len());
+        for &t in collider_triangles {
+            colliders.push(ColliderRegions {
+                positions: region(t.checked_mul(9 * F32))?,
+                translations: region(f.checked_mul(3 * F32))?,
+            });
+        }
         let mut images = Vec::with_capacity(image_lens.len());
         for &bytes in image_lens {
             at = at.checked_next_multiple_of(F32)?;
@@ -101,6 +119,7 @@ impl Layout {
             texcoords,
             translations,
             rotations,
+            colliders,
             images,
             len: at,
         })
@@ -137,7 +156,7 @@ mod tests {
             rotation: true,
             corners: CornerKinds::default(),
         };
-        let l = Layout::new(shape, &[]).unwrap();
+        let l = Layout::new(shape, &[], &[]).unwrap();
         assert_eq!(l.times, 0..28);
         assert_eq!(l.positions, 28..28 + 360);
         assert_eq!(l.translations.start, l.positions.end);
@@ -149,6 +168,7 @@ mod tests {
                 rotation: false,
                 ..shape
             },
+            &[],
             &[],
         )
         .unwrap();
@@ -162,6 +182,7 @@ mod tests {
                 ..shape
             },
             &[],
+            &[],
         )
         .unwrap();
         assert_eq!(both.len, l.len + 360 + 240);
@@ -170,12 +191,20 @@ mod tests {
             fragments: u64::MAX / 2,
             ..shape
         };
-        assert_eq!(Layout::new(huge, &[]), None);
+        assert_eq!(Layout::new(huge, &[], &[]), None);
         // Images follow the keys, each from a multiple of 4 bytes, exactly their size.
-        let img = Layout::new(shape, &[5, 3]).unwrap();
+        let img = Layout::new(shape, &[], &[5, 3]).unwrap();
         assert_eq!(img.images, [l.len..l.len + 5, l.len + 8..l.len + 11]);
         assert_eq!(img.len, l.len + 11);
-        assert_eq!(Layout::new(shape, &[u64::MAX]), None);
+        assert_eq!(Layout::new(shape, &[], &[u64::MAX]), None);
+        // Colliders come after the fragments' keys: corners, then one key per frame.
+        let c = Layout::new(shape, &[2, 1], &[5]).unwrap();
+        let ends = [l.len, l.len + 72, l.len + 72 + 84, l.len + 72 + 84 + 36];
+        assert_eq!(c.colliders[0].positions, ends[0]..ends[1]);
+        assert_eq!(c.colliders[0].translations, ends[1]..ends[2]);
+        assert_eq!(c.colliders[1].positions, ends[2]..ends[3]);
+        assert_eq!(c.colliders[1].translations, ends[3]..ends[3] + 84);
+        assert_eq!(c.images, [ends[3] + 84..ends[3] + 89]);
         assert_eq!(glb_len(5, 6), 12 + 8 + 8 + 8 + 8);
     }
 }

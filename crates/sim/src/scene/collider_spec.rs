@@ -6,7 +6,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::{Falloff, LoadedScene, default_contact_duration, default_k};
+use super::{Falloff, LoadedScene, Scene, default_contact_duration, default_k};
 use crate::collider::{Collider, ColliderShape};
 use crate::error::{Result, SimError};
 use crate::mesh::{LoadOptions, Mesh};
@@ -115,6 +115,15 @@ pub fn load_collider_shape(
     let (mesh, _) = Mesh::load_with(path, options)?;
     ColliderShape::from_mesh(&mesh, radius)
         .map_err(|e| SimError::mesh(path, format!("as a collider, {e}")))
+}
+
+impl Scene {
+    /// The colour collider `i` is drawn in: its own or [`DEFAULT_COLLIDER_COLOR`].
+    pub fn collider_color(&self, i: usize) -> [f32; 3] {
+        self.colliders
+            .get(i)
+            .map_or(DEFAULT_COLLIDER_COLOR, ColliderSpec::draw_color)
+    }
 }
 
 impl LoadedScene {
