@@ -3,7 +3,8 @@
 //! `exploder render`), and its interpolated normals shade it smoothly where flat shading
 //! shows its facets. Scenes without a look keep their pictures (`golden.rs`). With
 //! `[render] color_by = "size"` a fragment's colour follows its rest area up the ramp
-//! (small dark blue, large yellow-green) and replaces the texture.
+//! (small dark blue, large yellow-green) and replaces the texture. Colliders are drawn
+//! in their own colours where they are (docs/model.md §8).
 //!
 //! Rendering needs a GPU adapter: without one these tests print a notice and pass,
 //! except in CI (`CI=true`).
@@ -13,10 +14,11 @@ use std::process::Command;
 
 use exploder_gpu::GpuContext;
 use exploder_render::output::read_png;
-use exploder_render::{CpuFragments, Image, Offscreen, View};
+use exploder_render::{Camera, CpuFragments, Image, Offscreen, View};
 use exploder_sim::LoadedScene;
-use exploder_sim::scene::{BuiltScene, ColorBy};
+use exploder_sim::scene::{BuiltScene, CameraSpec, ColorBy};
 use exploder_tests::gpu::{gpu, repo_root};
+use glam::Vec3;
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -239,4 +241,89 @@ fn color_by_size_replaces_the_texture() {
     let (orange, blue) = checker_pixels(&textured_picture.rgba);
     assert!(orange > 0 && blue > 0);
     assert!(by_size.rgba != textured_picture.rgba);
+}
+
+/// `tests/scenes/two_colliders.toml` seen from in front, its first collider green and
+/// its second (red, not started yet) where it will appear: a scene in `dir` naming the
+/// meshes by absolute path.
+fn green_and_red_colliders(dir: &std::path::Path) -> (std::path::PathBuf, [Vec3; 2]) {
+    let src = repo_root().join("tests/scenes/two_colliders.toml");
+    let mut scene = LoadedScene::load(&src).expect("the test scene loads").scene;
+    scene.mesh.path = repo_root().join("assets/bunny.obj");
+    for c in &mut scene.colliders {
+        c.path = repo_root().join("assets/meshes/rock.obj");
+    }
+    scene.colliders[0].color = Some([0.1, 0.8, 0.1]);
+    scene.camera = Some(CameraSpec {
+        eye: [0.0, 0.7, 6.0],
+        target: [0.0, 0.7, 0.0],
+        fov_y_degrees: 45.0,
+    });
+    let path = dir.join("colliders.toml");
+    let text = scene.to_toml_string();
+    std::fs::write(&path, text).expect("write the scene");
+    let at = scene.colliders.iter().map(|c| Vec3::from_array(c.position));
+    let at: Vec<Vec3> = at.collect();
+    (path, [at[0], at[1]])
+}
+
+/// The pixel of `img` that world point `p` projects to under the scene's camera.
+fn pixel_of(img: &Image, scene: &exploder_sim::Scene, p: Vec3) -> [u8; 3] {
+    let spec = scene.camera.as_ref().expect("a camera");
+    let aspect = img.width as f32 / img.height as f32;
+    let bounds = (Vec3::splat(-1.0), Vec3::splat(1.0));
+    let camera = Camera::looking_at(
+        spec.eye.into(),
+        spec.target.into(),
+        spec.fov_y_degrees,
+        bounds,
+    );
+    let clip = camera.view_projection(aspect) * p.extend(1.0);
+    let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+    let px = ((x * 0.5 + 0.5) * img.width as f32) as usize;
+    let py = ((0.5 - y * 0.5) * img.height as f32) as usize;
+    let i = (py * img.width as usize + px) * 4;
+    [img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]]
+}
+
+/// `exploder render` (the shared frame loop) draws each collider's triangles in its own
+/// colour, lit: the pixel at the centre of each is of its hue, and a frame of the same
+/// scene without colliders has no pixel of either hue.
+#[test]
+fn exploder_render_draws_colliders_in_their_colours() {
+    let Some(_gpu) = gpu() else { return };
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let (scene, [green_at, red_at]) = green_and_red_colliders(tmp.path());
+    let render = |scene: &std::path::Path, out: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+            .args(["render", &scene.display().to_string(), "-o"])
+            .arg(tmp.path().join(out))
+            .args(["--frames", "1", "--size", "320x180", "--engine", "cpu"])
+            .output()
+            .expect("run exploder");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        read_png(&tmp.path().join(out).join("frame_00000.png")).expect("the frame")
+    };
+    let img = render(&scene, "with");
+    let loaded = LoadedScene::load(&scene).expect("the scene loads");
+    let green = |p: [u8; 3]| p[1] > 60 && i32::from(p[1]) > 2 * i32::from(p[0].max(p[2]));
+    let red = |p: [u8; 3]| p[0] > 60 && i32::from(p[0]) > 2 * i32::from(p[1].max(p[2]));
+    let centre = pixel_of(&img, &loaded.scene, green_at);
+    assert!(green(centre), "the first collider's centre: {centre:?}");
+    let centre = pixel_of(&img, &loaded.scene, red_at);
+    assert!(red(centre), "the second, before its start: {centre:?}");
+    let count = |img: &Image, hue: &dyn Fn([u8; 3]) -> bool| {
+        img.rgba
+            .chunks_exact(4)
+            .filter(|p| hue([p[0], p[1], p[2]]))
+            .count()
+    };
+    // A rock of radius 0.35 six units away covers some hundreds of pixels.
+    assert!(count(&img, &green) > 300, "{} green", count(&img, &green));
+    let mut bare = loaded.scene.clone();
+    bare.colliders.clear();
+    let bare_path = tmp.path().join("bare.toml");
+    std::fs::write(&bare_path, bare.to_toml_string()).expect("write");
+    let img = render(&bare_path, "without");
+    assert_eq!((count(&img, &green), count(&img, &red)), (0, 0));
 }
