@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use std::sync::Arc;
 
 use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation};
-use exploder_sim::{Ball, Bomb, Fragments, Physics, Simulation};
+use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
 use crate::kind::{EngineKind, decide};
 
@@ -230,7 +230,20 @@ impl Engine {
         let mut fragments = std::mem::take(&mut self.cpu.fragments);
         fragments.reset_state();
         let physics = *self.cpu.physics();
-        self.cpu = Simulation::new(fragments, bombs, ball, h).with_physics(physics);
+        let colliders = self.cpu.collider_list();
+        self.cpu = Simulation::new(fragments, bombs, ball, h)
+            .with_colliders(colliders)
+            .with_physics(physics);
+        if let Some((ctx, g)) = &mut self.gpu {
+            *g = GpuSimulation::new(ctx, &self.cpu)?;
+            self.generation += 1;
+        }
+        Ok(())
+    }
+
+    /// New colliders (docs/model.md §8), back at time 0 with the same bombs and ball.
+    pub fn set_colliders(&mut self, colliders: Vec<Collider>) -> Result<(), GpuError> {
+        self.cpu.set_colliders(colliders);
         if let Some((ctx, g)) = &mut self.gpu {
             *g = GpuSimulation::new(ctx, &self.cpu)?;
             self.generation += 1;

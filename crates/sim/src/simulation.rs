@@ -59,13 +59,23 @@ impl Simulation {
 
     /// This simulation with `colliders` (docs/model.md §8), back at time 0.
     pub fn with_colliders(mut self, colliders: Vec<Collider>) -> Self {
+        self.set_colliders(colliders);
+        self
+    }
+
+    /// Replaces the colliders (the viewer's edits), back at time 0.
+    pub fn set_colliders(&mut self, colliders: Vec<Collider>) {
         let n = self.fragments.len();
         self.colliders = colliders
             .into_iter()
             .map(|c| ColliderState::new(c, n))
             .collect();
         self.reset();
-        self
+    }
+
+    /// The colliders without their hit flags (to carry them into a new simulation).
+    pub fn collider_list(&self) -> Vec<Collider> {
+        self.colliders.iter().map(|c| c.collider.clone()).collect()
     }
 
     /// The colliders with their hit flags, in scene order.

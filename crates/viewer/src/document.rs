@@ -4,7 +4,7 @@
 //! A [`LoadedScene`] keeps its mesh path relative to the scene file, exactly as the
 //! TOML stores it. Saving to another folder rewrites that path relative to the new
 //! file (absolute when the two share nothing but the root), so a saved scene loads
-//! back equal and finds the same mesh.
+//! back equal and finds the same mesh; the colliders' mesh paths likewise.
 
 use std::path::{Component, Path, PathBuf};
 
@@ -101,12 +101,21 @@ pub fn with_mesh(loaded: &LoadedScene, mesh: &Path) -> LoadedScene {
     out
 }
 
-/// A copy of `loaded` as it will be after saving to `path`: same scene, mesh path
-/// rewritten relative to the new file.
+/// Collider mesh `mesh` (a path as the user typed it, relative to the current folder)
+/// as `loaded`'s `[[collider]]` table names it: relative to the scene file.
+pub fn collider_path_in(loaded: &LoadedScene, mesh: &Path) -> PathBuf {
+    relative_to(mesh, &scene_dir(&loaded.path))
+}
+
+/// A copy of `loaded` as it will be after saving to `path`: same scene, mesh and
+/// collider paths rewritten relative to the new file.
 pub fn moved_to(loaded: &LoadedScene, path: &Path) -> LoadedScene {
     let mesh = loaded.mesh_path();
     let mut scene = loaded.scene.clone();
     scene.mesh.path = relative_to(&mesh, &scene_dir(path));
+    for (i, c) in scene.colliders.iter_mut().enumerate() {
+        c.path = relative_to(&loaded.collider_path(i), &scene_dir(path));
+    }
     LoadedScene {
         scene,
         path: path.to_owned(),

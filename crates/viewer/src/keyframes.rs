@@ -4,8 +4,8 @@
 //! can matter.
 //!
 //! A keyframe holds what changes during a run — fragment state (24 bytes per
-//! fragment), hit flags (one bit), the bombs spawned so far and the step count — but
-//! not the rest geometry nor the given bombs. It is put back with
+//! fragment), hit flags (the ball's and each collider's), the bombs spawned so far and
+//! the step count — but not the rest geometry nor the given bombs. It is put back with
 //! [`Simulation::overwrite`], into a simulation that may have *other* given bombs:
 //! that is what makes partial re-simulation possible. Keyframes before
 //! [`change_time`] of an edit are bitwise what a fresh run would compute.
@@ -27,6 +27,8 @@ pub struct Keyframe {
     pub spin: Vec<SpinBlock>,
     /// Hit flags by block.
     pub hit: Vec<u8>,
+    /// Each collider's hit flags (docs/model.md §8), in scene order.
+    pub collider_hits: Vec<Vec<u8>>,
     /// Bombs the ball had spawned.
     pub spawned: Vec<Bomb>,
     /// Steps taken.
@@ -40,6 +42,7 @@ impl Keyframe {
             state: sim.fragments.state.clone(),
             spin: sim.fragments.spin.clone(),
             hit: sim.fragments.hit.clone(),
+            collider_hits: sim.colliders().iter().map(|c| c.hit.clone()).collect(),
             spawned: sim.spawned_bombs().to_vec(),
             steps: sim.steps(),
         }
@@ -50,6 +53,7 @@ impl Keyframe {
         self.state.len() * size_of::<StateBlock>()
             + self.spin.len() * size_of::<SpinBlock>()
             + self.hit.len()
+            + self.collider_hits.iter().map(Vec::len).sum::<usize>()
             + self.spawned.len() * size_of::<Bomb>()
     }
 
@@ -62,6 +66,10 @@ impl Keyframe {
             &self.spawned,
             self.steps,
         );
+        // The same colliders as when it was taken: a collider edit drops every keyframe.
+        for (k, hit) in self.collider_hits.iter().enumerate() {
+            sim.overwrite_collider_hits(k, hit);
+        }
     }
 }
 

@@ -12,7 +12,7 @@ use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
 use exploder_engine::{Engine, EngineKind};
-use exploder_sim::{Ball, Bomb, Fragments, Physics, Simulation};
+use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
 use crate::keyframes::{Keyframe, Keyframes, change_time};
 
@@ -156,8 +156,11 @@ impl Timeline {
         }
         let h = self.start.step_size();
         let physics = *self.start.physics();
+        let colliders = self.start.collider_list();
         let fragments = std::mem::take(&mut self.start.fragments);
-        self.start = Simulation::new(fragments, bombs.clone(), ball, h).with_physics(physics);
+        self.start = Simulation::new(fragments, bombs.clone(), ball, h)
+            .with_colliders(colliders)
+            .with_physics(physics);
         self.engine.set_dynamics(bombs, ball).map_err(text)?;
         let was = std::mem::replace(&mut self.frame, 0);
         self.spawned_frame = None;
@@ -176,6 +179,19 @@ impl Timeline {
         }
         self.start.set_physics(physics);
         self.engine.set_physics(physics).map_err(text)?;
+        let budget = self.keyframes.budget();
+        self.keyframes = Keyframes::new(Keyframe::of(&self.start), self.frames, budget);
+        self.frame = 0;
+        self.spawned_frame = None;
+        Ok(0)
+    }
+
+    /// New colliders (docs/model.md §8). A keyframe holds each collider's hit flags, so
+    /// none of them fits the new list: every keyframe goes and the working simulation
+    /// goes back to frame 0 (as for [`Timeline::set_physics`]). Returns that frame.
+    pub fn set_colliders(&mut self, colliders: Vec<Collider>) -> Result<u64, String> {
+        self.start.set_colliders(colliders.clone());
+        self.engine.set_colliders(colliders).map_err(text)?;
         let budget = self.keyframes.budget();
         self.keyframes = Keyframes::new(Keyframe::of(&self.start), self.frames, budget);
         self.frame = 0;

@@ -9,7 +9,7 @@ use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
 use exploder_render::look::LookRef;
 use exploder_render::{
-    ChunkBinding, CpuFragments, RenderTarget, Renderer, Sphere, View, gpu_bindings,
+    ChunkBinding, ColliderDraw, CpuFragments, RenderTarget, Renderer, Sphere, View, gpu_bindings,
 };
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
@@ -85,7 +85,46 @@ struct Gpu {
     uploaded: Option<(u64, u64)>,
     /// The look the draw buffers were given.
     look: Option<LookRef>,
-    last: Option<(View, Vec<Sphere>, [u32; 2], u64)>,
+    last: Option<DrawKey>,
+}
+
+/// What is drawn besides the fragments: spheres (markers, ball) and colliders.
+#[derive(Clone, Copy, Debug)]
+pub struct Overlays<'a> {
+    /// Markers and ball.
+    pub spheres: &'a [Sphere],
+    /// Colliders at the frame's time.
+    pub colliders: &'a [ColliderDraw],
+}
+
+/// A collider as far as redrawing goes: its shape by address (comparing triangles
+/// every frame would cost more than drawing; the renderer holds the shapes it drew, so
+/// no new shape takes a drawn one's address), centre and colour.
+#[derive(Clone, Debug, PartialEq)]
+struct ColliderKey {
+    shape: usize,
+    centre: Vec3,
+    color: [f32; 3],
+}
+
+impl ColliderKey {
+    fn of(c: &ColliderDraw) -> ColliderKey {
+        ColliderKey {
+            shape: std::sync::Arc::as_ptr(&c.shape) as usize,
+            centre: c.centre,
+            color: c.color,
+        }
+    }
+}
+
+/// Everything a drawn frame depends on: the same key, the same picture.
+#[derive(Clone, Debug, PartialEq)]
+struct DrawKey {
+    view: View,
+    spheres: Vec<Sphere>,
+    colliders: Vec<ColliderKey>,
+    px: [u32; 2],
+    version: u64,
 }
 
 /// The 3D view with its camera.
@@ -209,13 +248,13 @@ impl Viewport {
     }
 
     /// Lays out the view in all of `ui`'s remaining space, handles the mouse and
-    /// draws. `markers` are the grabbable bombs; `view`, `spheres` and `source` say
+    /// draws. `markers` are the grabbable bombs; `view`, `scene` and `source` say
     /// what to draw.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         view: &View,
-        spheres: &[Sphere],
+        scene: Overlays<'_>,
         source: Option<DrawSource<'_>>,
         markers: &[Marker],
     ) -> Vec<ViewAction> {
@@ -223,7 +262,7 @@ impl Viewport {
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         self.rect = rect;
         let actions = self.handle_mouse(ui, &response, view.bounds, markers);
-        self.draw(ui, rect, view, spheres, source);
+        self.draw(ui, rect, view, scene, source);
         actions
     }
 
@@ -318,7 +357,7 @@ impl Viewport {
         ui: &egui::Ui,
         rect: Rect,
         view: &View,
-        spheres: &[Sphere],
+        scene: Overlays<'_>,
         source: Option<DrawSource<'_>>,
     ) {
         let painter = ui.painter_at(rect);
@@ -331,7 +370,7 @@ impl Viewport {
             ((rect.width() * ppp).round() as u32).max(1),
             ((rect.height() * ppp).round() as u32).max(1),
         ];
-        match gpu.render(view, spheres, px, source) {
+        match gpu.render(view, scene, px, source) {
             Ok(true) => self.renders += 1,
             Ok(false) => {}
             Err(e) => self.error = Some(e),
@@ -348,14 +387,20 @@ impl Gpu {
     fn render(
         &mut self,
         view: &View,
-        spheres: &[Sphere],
+        scene: Overlays<'_>,
         px: [u32; 2],
         source: Option<DrawSource<'_>>,
     ) -> Result<bool, String> {
         let device = self.state.device.clone();
         let queue = self.state.queue.clone();
         let version = self.sync_source(&device, &queue, source, view.look.as_ref());
-        let key = (view.clone(), spheres.to_vec(), px, version);
+        let key = DrawKey {
+            view: view.clone(),
+            spheres: scene.spheres.to_vec(),
+            colliders: scene.colliders.iter().map(ColliderKey::of).collect(),
+            px,
+            version,
+        };
         if self.last.as_ref() == Some(&key) {
             return Ok(false);
         }
@@ -392,7 +437,9 @@ impl Gpu {
             return Ok(false);
         };
         self.renderer
-            .prepare(&device, &queue, view, spheres, target.aspect());
+            .set_colliders(&device, &queue, scene.colliders);
+        self.renderer
+            .prepare(&device, &queue, view, scene.spheres, target.aspect());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("exploder viewer frame"),
         });

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use egui::{Color32, Key, Modifiers, Stroke};
 use exploder_gpu::GpuContext;
-use exploder_render::{Style, View, frame_spheres};
+use exploder_render::{Style, View, frame_colliders, frame_spheres};
 
 use super::ExploderApp;
 use crate::document::{FileKind, moved_to, with_mesh, write_scene};
@@ -13,7 +13,7 @@ use crate::export::{ExportJob, ExportSpec};
 use crate::panels::bombs::{add_bomb, color32, remove_bomb};
 use crate::panels::files::FileAction;
 use crate::pick::pick_fragment;
-use crate::viewport::{DrawSource, Marker, ViewAction};
+use crate::viewport::{DrawSource, Marker, Overlays, ViewAction};
 
 /// Pick radius of a marker, as a multiple of its drawn radius.
 const GRAB_SCALE: f32 = 1.8;
@@ -131,6 +131,10 @@ impl ExploderApp {
             .and_then(|()| write_scene(&moved));
         match result {
             Ok(()) => {
+                // The same colliders, their paths now relative to the new file.
+                if self.applied.colliders == self.doc.scene.colliders {
+                    self.applied.colliders = moved.scene.colliders.clone();
+                }
                 self.doc = moved;
                 self.files.save = path.display().to_string();
                 self.error = None;
@@ -261,9 +265,17 @@ impl ExploderApp {
                 version: self.version,
             },
         };
+        let colliders = self.engine.start().colliders().iter();
+        let colliders = frame_colliders(time, colliders.map(|c| &c.collider), |i| {
+            scene.collider_color(i)
+        });
+        let overlays = Overlays {
+            spheres: &spheres,
+            colliders: &colliders,
+        };
         let actions = self
             .viewport
-            .ui(ui, &view, &spheres, Some(source), &markers);
+            .ui(ui, &view, overlays, Some(source), &markers);
         self.overlay(ui, &markers);
         for a in actions {
             self.view_action(a);

@@ -5,6 +5,7 @@
 //! from and re-simulates what changed (see `sync.rs`). Nothing here needs a window:
 //! tests build the app with `egui_kittest` and drive it through its widgets.
 
+mod colliders;
 mod input;
 mod sync;
 mod timing;
@@ -104,6 +105,8 @@ pub struct ExploderApp {
     /// §5), or last and folded (paper scenes: the sections users need most stay in
     /// view). Set when a scene is opened, so the section never jumps while edited.
     physics_first: bool,
+    /// Colliders likewise: after Bombs when the opened scene has some, else last.
+    colliders_first: bool,
 }
 
 impl std::fmt::Debug for ExploderApp {
@@ -142,6 +145,7 @@ impl ExploderApp {
                 open: String::new(),
                 save: loaded.path.display().to_string(),
                 export_dir: "frames".into(),
+                collider: String::new(),
             },
             doc: loaded,
             applied: built.applied,
@@ -164,8 +168,10 @@ impl ExploderApp {
             shown: (0, 0, 0),
             spawned: Vec::new(),
             physics_first: false,
+            colliders_first: false,
         };
         app.physics_first = !app.applied.physics.is_paper();
+        app.colliders_first = !app.applied.colliders.is_empty();
         app.selected = (!app.doc.scene.bombs.is_empty()).then_some(0);
         Ok(app)
     }
@@ -332,6 +338,9 @@ impl ExploderApp {
         if self.physics_first {
             self.physics_section(ui);
         }
+        if self.colliders_first {
+            self.colliders_section(ui);
+        }
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)
             .show(ui, |ui| {
@@ -378,6 +387,9 @@ impl ExploderApp {
             });
         if !self.physics_first {
             self.physics_section(ui);
+        }
+        if !self.colliders_first {
+            self.colliders_section(ui);
         }
     }
 

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use exploder_engine::{EngineKind, decide};
 use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_render::look::LookRef;
-use exploder_sim::scene::{MeshSpec, SimulationSpec, Subdivision};
+use exploder_sim::scene::{ColliderSpec, MeshSpec, SimulationSpec, Subdivision};
 use exploder_sim::{Ball, Bomb, LoadedScene, Physics, Scene, Simulation};
 use glam::Vec3;
 
@@ -40,6 +40,8 @@ pub struct Applied {
     pub simulation: SimulationSpec,
     /// Bombs and ball as simulated.
     pub dynamics: (Vec<Bomb>, Option<Ball>),
+    /// The colliders as simulated (docs/model.md §8).
+    pub colliders: Vec<ColliderSpec>,
     /// The docs/model.md §5 extensions as simulated.
     pub physics: Physics,
     /// The mesh's look (texture coordinates, normals, materials), when it has one.
@@ -124,6 +126,7 @@ pub(super) fn build(
         fragment_area: built.mean_fragment_area(),
         simulation: scene.simulation.clone(),
         dynamics: scene.dynamics(),
+        colliders: scene.colliders.clone(),
         physics: scene.physics(),
         look: built.look.clone().map(LookRef),
     };
@@ -182,6 +185,7 @@ impl ExploderApp {
             self.set_target_frame(self.target);
         }
         self.sync_physics();
+        self.sync_colliders();
         let dynamics = self.doc.scene.dynamics();
         if dynamics != self.applied.dynamics {
             if let Err(e) = self.doc.scene.validate(&self.doc.path) {
@@ -227,6 +231,7 @@ impl ExploderApp {
         let mut fragments = self.engine.start().fragments.clone();
         fragments.reset_state();
         let start = Simulation::new(fragments, bombs, ball, scene.step_size())
+            .with_colliders(self.engine.start().collider_list())
             .with_physics(self.applied.physics);
         let rs = self.viewport.render_state().cloned();
         match make_engine(
@@ -301,6 +306,7 @@ impl ExploderApp {
                 self.engine = b.engine;
                 self.applied = b.applied;
                 self.physics_first = !self.applied.physics.is_paper();
+                self.colliders_first = !self.applied.colliders.is_empty();
                 self.mesh_edit = self.applied.mesh_edit();
                 self.scene_key += 1;
                 self.selected = self.selected.filter(|&s| s < self.doc.scene.bombs.len());

@@ -14,6 +14,8 @@ pub struct FileFields {
     pub save: String,
     /// Folder for exported frames.
     pub export_dir: String,
+    /// Mesh to add as a collider (the Colliders section's path field).
+    pub collider: String,
 }
 
 /// What the section asked for.
@@ -31,7 +33,9 @@ pub enum FileAction {
     CancelExport,
 }
 
-fn path_row(
+/// A labelled path field with its button; true when the button was clicked (or Enter
+/// pressed in the field) with a path in it.
+pub(crate) fn path_row(
     ui: &mut egui::Ui,
     label: &str,
     field: &mut String,

@@ -7,6 +7,7 @@
 
 pub mod ball;
 pub mod bombs;
+pub mod colliders;
 pub mod files;
 pub mod mesh;
 pub mod physics;

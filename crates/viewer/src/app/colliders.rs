@@ -1,0 +1,98 @@
+//! Colliders in the viewer (docs/model.md §8): the section, the edits it makes becoming
+//! the simulation's (each mesh loaded once per file and radius), and "Add collider…".
+
+use std::path::Path;
+use std::sync::Arc;
+
+use exploder_sim::Collider;
+use exploder_sim::mesh::LoadOptions;
+use exploder_sim::scene::{ColliderSpec, load_collider_shape};
+
+use super::ExploderApp;
+use crate::document::collider_path_in;
+use crate::panels::colliders::ColliderAction;
+
+impl ExploderApp {
+    /// "Colliders": open when the scene has some.
+    pub(super) fn colliders_section(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Colliders")
+            .default_open(!self.doc.scene.colliders.is_empty())
+            .show(ui, |ui| {
+                let action =
+                    crate::panels::colliders::ui(ui, &mut self.doc.scene, &mut self.files.collider);
+                if let Some(ColliderAction::Add(path)) = action {
+                    self.add_collider(&path);
+                }
+            });
+    }
+
+    /// Adds the mesh at `path` (as typed, relative to the current folder) as a new
+    /// collider: left of the mesh at its height, a third of its size, thrown through
+    /// its centre in half a second. The next sync loads it (or says why it cannot).
+    pub fn add_collider(&mut self, path: &Path) {
+        let (lo, hi) = self.applied.bounds;
+        let centre = (lo + hi) * 0.5;
+        let r = ((hi - lo) * 0.5).length().max(1e-3);
+        let from = centre - glam::Vec3::X * 2.0 * r;
+        let mut spec = ColliderSpec::new(
+            collider_path_in(&self.doc, path),
+            from.to_array(),
+            [4.0 * r, 0.0, 0.0],
+        );
+        spec.radius = r / 3.0;
+        self.doc.scene.colliders.push(spec);
+        self.info = Some(format!("Collider {} added", path.display()));
+    }
+
+    /// Makes the edited colliders the simulation's: the timeline re-simulates from
+    /// frame 0. A mesh that does not load is reported and the edit undone, so it is not
+    /// retried every frame.
+    pub(super) fn sync_colliders(&mut self) {
+        if self.doc.scene.colliders == self.applied.colliders {
+            return;
+        }
+        if let Err(e) = self.doc.scene.validate(&self.doc.path) {
+            self.error = Some(e.to_string());
+            return;
+        }
+        let colliders = match self.load_colliders() {
+            Ok(c) => c,
+            Err(e) => {
+                self.error = Some(format!("could not load the collider: {e}"));
+                self.doc.scene.colliders = self.applied.colliders.clone();
+                return;
+            }
+        };
+        match self.engine.set_colliders(colliders) {
+            Ok(_) => {
+                self.applied.colliders = self.doc.scene.colliders.clone();
+                self.epoch += 1;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// The edited colliders with their shapes: the shape in use for the same file and
+    /// radius is shared, others are loaded.
+    fn load_colliders(&self) -> Result<Vec<Collider>, String> {
+        let in_use = self.engine.start().colliders();
+        let specs = &self.doc.scene.colliders;
+        (0..specs.len())
+            .map(|i| {
+                let spec = &specs[i];
+                let same = |a: &&ColliderSpec| a.path == spec.path && a.radius == spec.radius;
+                let shared = self.applied.colliders.iter().position(|a| same(&a));
+                let shape = match shared.and_then(|k| in_use.get(k)) {
+                    Some(c) => c.collider.shape.clone(),
+                    None => {
+                        let path = self.doc.collider_path(i);
+                        let options = LoadOptions::default();
+                        let shape = load_collider_shape(&path, spec.radius, &options);
+                        Arc::new(shape.map_err(|e| e.to_string())?)
+                    }
+                };
+                Ok(spec.to_collider(shape))
+            })
+            .collect()
+    }
+}
