@@ -8,11 +8,14 @@
 use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
 use exploder_render::look::LookRef;
-use exploder_render::{
-    ChunkBinding, ColliderDraw, CpuFragments, RenderTarget, Renderer, Sphere, View, gpu_bindings,
-};
+use exploder_render::{ChunkBinding, CpuFragments, RenderTarget, Renderer, View, gpu_bindings};
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
+
+mod overlays;
+
+pub use overlays::Overlays;
+use overlays::{ColliderKey, DrawKey};
 
 use crate::camera::OrbitCamera;
 use crate::display::Display;
@@ -86,45 +89,6 @@ struct Gpu {
     /// The look the draw buffers were given.
     look: Option<LookRef>,
     last: Option<DrawKey>,
-}
-
-/// What is drawn besides the fragments: spheres (markers, ball) and colliders.
-#[derive(Clone, Copy, Debug)]
-pub struct Overlays<'a> {
-    /// Markers and ball.
-    pub spheres: &'a [Sphere],
-    /// Colliders at the frame's time.
-    pub colliders: &'a [ColliderDraw],
-}
-
-/// A collider as far as redrawing goes: its shape by address (comparing triangles
-/// every frame would cost more than drawing; the renderer holds the shapes it drew, so
-/// no new shape takes a drawn one's address), centre and colour.
-#[derive(Clone, Debug, PartialEq)]
-struct ColliderKey {
-    shape: usize,
-    centre: Vec3,
-    color: [f32; 3],
-}
-
-impl ColliderKey {
-    fn of(c: &ColliderDraw) -> ColliderKey {
-        ColliderKey {
-            shape: std::sync::Arc::as_ptr(&c.shape) as usize,
-            centre: c.centre,
-            color: c.color,
-        }
-    }
-}
-
-/// Everything a drawn frame depends on: the same key, the same picture.
-#[derive(Clone, Debug, PartialEq)]
-struct DrawKey {
-    view: View,
-    spheres: Vec<Sphere>,
-    colliders: Vec<ColliderKey>,
-    px: [u32; 2],
-    version: u64,
 }
 
 /// The 3D view with its camera.

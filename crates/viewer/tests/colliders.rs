@@ -1,7 +1,8 @@
 //! Colliders in the viewer (docs/model.md §8): the rock scene's snapshot (the rock drawn,
 //! its row in the Colliders section), an edit re-simulating with the new collider, save
 //! and open giving the same `[[collider]]` tables, and "Add collider…" (a mesh that
-//! loads is added and simulated; one that does not is refused with a message).
+//! loads is added and simulated; one that does not is refused with a message), and
+//! dragging a collider's marker moving its start position.
 //!
 //! Without any GPU adapter these tests are skipped, except under `CI=true`, where a
 //! missing adapter is a failure.
@@ -12,9 +13,11 @@ mod support;
 use std::path::Path;
 
 use egui::accesskit::Role;
+use egui::{Event, Modifiers, PointerButton};
 use egui_kittest::kittest::Queryable;
 use exploder_sim::LoadedScene;
 use exploder_viewer::document::absolute_lexical;
+use glam::Vec3;
 use support::*;
 
 fn rock_scene() -> LoadedScene {
@@ -125,4 +128,45 @@ fn add_collider_adds_a_mesh_that_loads_and_refuses_one_that_does_not() {
     assert!(error.contains("no/such/rock.obj"), "{error}");
     assert_eq!(app.scene().colliders.len(), 1, "and not added");
     assert_eq!(app.engine().start().colliders().len(), 1);
+}
+
+#[test]
+fn dragging_a_colliders_marker_moves_its_start_position() {
+    if !have_adapter() {
+        return;
+    }
+    let mut h = harness(rock_scene());
+    let bounds = h.state().mesh_bounds();
+    let old = Vec3::from_array(h.state().scene().colliders[0].position);
+    let from = h
+        .state()
+        .viewport()
+        .screen_pos(bounds, old)
+        .expect("in view");
+    let to = from + egui::vec2(0.0, -40.0);
+    h.event(Event::PointerMoved(from));
+    h.run_steps(1);
+    let press = |pressed, pos| Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::default(),
+    };
+    h.event(press(true, from));
+    h.run_steps(1);
+    for i in 1..=6 {
+        h.event(Event::PointerMoved(from + (to - from) * (i as f32 / 6.0)));
+        h.run_steps(1);
+    }
+    h.event(press(false, to));
+    h.run_steps(2);
+    settle(&mut h);
+    let app = h.state();
+    let new = Vec3::from_array(app.scene().colliders[0].position);
+    assert!(
+        new.y > old.y + 0.05,
+        "the rock starts higher: {old} -> {new}"
+    );
+    let simulated = app.engine().start().colliders()[0].collider.position;
+    assert_eq!(simulated, new, "and it is simulated from there");
 }

@@ -1,5 +1,6 @@
 //! Colliders in the viewer (docs/model.md §8): the section, the edits it makes becoming
-//! the simulation's (each mesh loaded once per file and radius), and "Add collider…".
+//! the simulation's (each mesh loaded once per file and radius), "Add collider…", and
+//! the markers that drag their start positions in the view.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -11,6 +12,7 @@ use exploder_sim::scene::{ColliderSpec, load_collider_shape};
 use super::ExploderApp;
 use crate::document::collider_path_in;
 use crate::panels::colliders::ColliderAction;
+use crate::viewport::Marker;
 
 impl ExploderApp {
     /// "Colliders": open when the scene has some.
@@ -42,6 +44,36 @@ impl ExploderApp {
         spec.radius = r / 3.0;
         self.doc.scene.colliders.push(spec);
         self.info = Some(format!("Collider {} added", path.display()));
+    }
+
+    /// A grabbable marker at each collider's start position `X₀`, of its radius,
+    /// numbered after the bombs' markers.
+    pub(super) fn collider_markers(&self) -> Vec<Marker> {
+        let first = self.doc.scene.bombs.len();
+        let colliders = self.doc.scene.colliders.iter().enumerate();
+        colliders
+            .map(|(k, c)| Marker {
+                index: first + k,
+                centre: glam::Vec3::from_array(c.position),
+                radius: c.radius,
+            })
+            .collect()
+    }
+
+    /// Moves collider `k`'s start position to `p` (a marker dragged in the view).
+    pub(super) fn move_collider(&mut self, k: usize, p: glam::Vec3) {
+        if let Some(c) = self.doc.scene.colliders.get_mut(k) {
+            c.position = p.to_array();
+        }
+    }
+
+    /// The colour of marker `index`: its bomb's, or past the bombs its collider's.
+    pub(super) fn marker_color(&self, index: usize) -> [f32; 3] {
+        let scene = &self.doc.scene;
+        match index.checked_sub(scene.bombs.len()) {
+            Some(k) => scene.collider_color(k),
+            None => scene.bomb_color(index),
+        }
     }
 
     /// Makes the edited colliders the simulation's: the timeline re-simulates from

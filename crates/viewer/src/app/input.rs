@@ -242,7 +242,7 @@ impl ExploderApp {
             ball.as_ref(),
         );
         let marker_radius = view.style.marker_radius * view.scale() * GRAB_SCALE;
-        let markers: Vec<Marker> = scene
+        let mut markers: Vec<Marker> = scene
             .bombs
             .iter()
             .enumerate()
@@ -252,6 +252,7 @@ impl ExploderApp {
                 radius: marker_radius,
             })
             .collect();
+        markers.extend(self.collider_markers());
         let engine = self.engine.engine();
         let source = match engine.gpu() {
             None => DrawSource::Cpu {
@@ -284,10 +285,14 @@ impl ExploderApp {
 
     fn view_action(&mut self, action: ViewAction) {
         match action {
-            ViewAction::Select(i) => self.select_bomb(Some(i)),
+            // Markers past the bombs are the colliders' ([`Self::collider_markers`]).
+            ViewAction::Select(i) if i < self.doc.scene.bombs.len() => self.select_bomb(Some(i)),
+            ViewAction::Select(_) => {}
             ViewAction::Move(i, p) => {
-                if let Some(b) = self.doc.scene.bombs.get_mut(i) {
-                    b.position = p.to_array();
+                let bombs = self.doc.scene.bombs.len();
+                match self.doc.scene.bombs.get_mut(i) {
+                    Some(b) => b.position = p.to_array(),
+                    None => self.move_collider(i - bombs, p),
                 }
             }
             ViewAction::Place(ray) => {
@@ -335,7 +340,7 @@ impl ExploderApp {
                 .screen_pos(bounds, m.centre + side)
                 .map_or(8.0, |e| (e - c).length())
                 .clamp(5.0, 80.0);
-            let color = color32(self.doc.scene.bomb_color(m.index));
+            let color = color32(self.marker_color(m.index));
             if self.selected == Some(m.index) {
                 painter.circle_stroke(c, r + 3.0, Stroke::new(2.5, Color32::WHITE));
             }

@@ -7,13 +7,14 @@
 
 mod colliders;
 mod input;
+mod messages;
 mod sync;
 mod timing;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use egui::{Color32, RichText};
+use egui::RichText;
 use exploder_sim::{Fragments, LoadedScene, Scene};
 use glam::Vec3;
 
@@ -400,33 +401,6 @@ impl ExploderApp {
             .show(ui, |ui| {
                 crate::panels::physics::ui(ui, &mut self.doc.scene);
             });
-    }
-
-    fn messages(&mut self, ui: &mut egui::Ui) {
-        if let Some(e) = self.error.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(format!("⚠ {e}")).color(ui.visuals().error_fg_color));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.error = None;
-                }
-            });
-        }
-        if let Some(w) = self.warning.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(format!("⚠ {w}")).color(ui.visuals().warn_fg_color));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.warning = None;
-                }
-            });
-        }
-        if let Some(i) = self.info.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(i).color(Color32::from_rgb(110, 200, 120)));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.info = None;
-                }
-            });
-        }
     }
 
     fn stats(&self) -> crate::panels::stats::Stats {
