@@ -204,7 +204,8 @@ mod tests {
         assert_eq!(c.colliders[0].translations, ends[1]..ends[2]);
         assert_eq!(c.colliders[1].positions, ends[2]..ends[3]);
         assert_eq!(c.colliders[1].translations, ends[3]..ends[3] + 84);
-        assert_eq!(c.images, [ends[3] + 84..ends[3] + 89]);
+        assert_eq!(c.images.len(), 1);
+        assert_eq!(c.images[0], ends[3] + 84..ends[3] + 89);
         assert_eq!(glb_len(5, 6), 12 + 8 + 8 + 8 + 8);
     }
 }
