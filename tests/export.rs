@@ -14,8 +14,9 @@ use std::process::Output;
 
 use exploder_tests::cli::{run_in_root, text};
 use exploder_tests::files::listing;
+use exploder_tests::glb::{accessor_f32s, glb_chunks};
 use exploder_tests::gpu::{gpu, repo_root};
-use exploder_tests::js::node;
+use exploder_tests::js::{node, validates_cleanly};
 
 fn exploder(args: &[&str]) -> Output {
     run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
@@ -199,25 +200,6 @@ fn three_js_plays_the_rigid_debris_as_the_gpu_engine_simulates_it() {
     three_js_matches_the_simulation(&debris(), "gpu");
 }
 
-/// The Khronos validator reports 0 errors and 0 warnings on each of `files`.
-fn validates_cleanly(files: &[PathBuf]) {
-    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    let o = node("validate.mjs", &paths);
-    assert!(o.status.success(), "{}", text(&o));
-    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    assert_eq!(reports.len(), files.len(), "{}", text(&o));
-    for r in &reports {
-        assert_eq!(
-            (&r["errors"], &r["warnings"]),
-            (&0.into(), &0.into()),
-            "{r}"
-        );
-    }
-}
-
 #[test]
 fn exports_of_both_engines_pass_the_khronos_validator() {
     let tmp = tempfile::tempdir().unwrap();
@@ -278,18 +260,6 @@ fn textured() -> String {
         .join("assets/scenes/textured.toml")
         .display()
         .to_string()
-}
-
-/// The JSON and binary chunks of a GLB.
-fn glb_chunks(glb: &[u8]) -> (serde_json::Value, Vec<u8>) {
-    assert_eq!(&glb[..4], b"glTF");
-    let chunk = |at: usize| {
-        let len = u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
-        (&glb[at + 8..at + 8 + len], at + 8 + len)
-    };
-    let (json, next) = chunk(12);
-    let (bin, _) = chunk(next);
-    (serde_json::from_slice(json).unwrap(), bin.to_vec())
 }
 
 /// Checks `doc` (with its buffer `bin`) carries the textured scene's look: every
@@ -431,17 +401,7 @@ fn colliders_are_mesh_nodes_moved_by_translation_keys() {
     let scene = repo_root().join("tests/scenes/two_colliders.toml");
     exported(scene.to_str().expect("UTF-8"), &glb, "cpu", &[]);
     let (doc, bin) = glb_chunks(&std::fs::read(&glb).expect("the GLB"));
-    let f32s = |accessor: &serde_json::Value| -> Vec<f32> {
-        let view = &doc["bufferViews"][accessor["bufferView"].as_u64().expect("a view") as usize];
-        let at = (view["byteOffset"].as_u64().unwrap_or(0)
-            + accessor["byteOffset"].as_u64().unwrap_or(0)) as usize;
-        let n = accessor["count"].as_u64().expect("a count") as usize
-            * if accessor["type"] == "VEC3" { 3 } else { 1 };
-        bin[at..at + 4 * n]
-            .chunks_exact(4)
-            .map(|b| f32::from_le_bytes(b.try_into().expect("4 bytes")))
-            .collect()
-    };
+    let f32s = |accessor: &serde_json::Value| accessor_f32s(&doc, &bin, accessor);
     let scene_nodes = doc["scenes"][0]["nodes"].as_array().expect("scene nodes");
     assert_eq!(scene_nodes.len(), 3, "explosion and two colliders");
     let rock = exploder_sim::scene::load_collider_shape(

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
+use crate::cli::text;
 use crate::gpu::repo_root;
 
 /// `tests/js`, after checking that node and its packages are there (panics with how
@@ -53,4 +54,23 @@ pub fn node(script: &str, args: &[&Path]) -> Output {
         .current_dir(&dir)
         .output()
         .expect("node runs")
+}
+
+/// The Khronos validator reports 0 errors and 0 warnings on each of `files`.
+pub fn validates_cleanly(files: &[PathBuf]) {
+    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let o = node("validate.mjs", &paths);
+    assert!(o.status.success(), "{}", text(&o));
+    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("one JSON report per line"))
+        .collect();
+    assert_eq!(reports.len(), files.len(), "{}", text(&o));
+    for r in &reports {
+        assert_eq!(
+            (&r["errors"], &r["warnings"]),
+            (&0.into(), &0.into()),
+            "{r}"
+        );
+    }
 }
