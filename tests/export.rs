@@ -14,8 +14,9 @@ use std::process::Output;
 
 use exploder_tests::cli::{run_in_root, text};
 use exploder_tests::files::listing;
+use exploder_tests::glb::{accessor_f32s, glb_chunks};
 use exploder_tests::gpu::{gpu, repo_root};
-use exploder_tests::js::node;
+use exploder_tests::js::{node, validates_cleanly};
 
 fn exploder(args: &[&str]) -> Output {
     run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
@@ -199,25 +200,6 @@ fn three_js_plays_the_rigid_debris_as_the_gpu_engine_simulates_it() {
     three_js_matches_the_simulation(&debris(), "gpu");
 }
 
-/// The Khronos validator reports 0 errors and 0 warnings on each of `files`.
-fn validates_cleanly(files: &[PathBuf]) {
-    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    let o = node("validate.mjs", &paths);
-    assert!(o.status.success(), "{}", text(&o));
-    let reports: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    assert_eq!(reports.len(), files.len(), "{}", text(&o));
-    for r in &reports {
-        assert_eq!(
-            (&r["errors"], &r["warnings"]),
-            (&0.into(), &0.into()),
-            "{r}"
-        );
-    }
-}
-
 #[test]
 fn exports_of_both_engines_pass_the_khronos_validator() {
     let tmp = tempfile::tempdir().unwrap();
@@ -278,18 +260,6 @@ fn textured() -> String {
         .join("assets/scenes/textured.toml")
         .display()
         .to_string()
-}
-
-/// The JSON and binary chunks of a GLB.
-fn glb_chunks(glb: &[u8]) -> (serde_json::Value, Vec<u8>) {
-    assert_eq!(&glb[..4], b"glTF");
-    let chunk = |at: usize| {
-        let len = u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
-        (&glb[at + 8..at + 8 + len], at + 8 + len)
-    };
-    let (json, next) = chunk(12);
-    let (bin, _) = chunk(next);
-    (serde_json::from_slice(json).unwrap(), bin.to_vec())
 }
 
 /// Checks `doc` (with its buffer `bin`) carries the textured scene's look: every
@@ -419,4 +389,82 @@ fn exports_that_cannot_or_must_not_be_written_are_refused() {
 fn debris_str() -> &'static str {
     static S: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     S.get_or_init(debris)
+}
+
+/// Each collider of `tests/scenes/two_colliders.toml` is a node of its own beside
+/// `explosion`: its mesh holds its triangles in its colour, and its translation keys
+/// are its centre at every frame (where it will appear before its start).
+#[test]
+fn colliders_are_mesh_nodes_moved_by_translation_keys() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let glb = tmp.path().join("colliders.glb");
+    let scene = repo_root().join("tests/scenes/two_colliders.toml");
+    exported(scene.to_str().expect("UTF-8"), &glb, "cpu", &[]);
+    let (doc, bin) = glb_chunks(&std::fs::read(&glb).expect("the GLB"));
+    let f32s = |accessor: &serde_json::Value| accessor_f32s(&doc, &bin, accessor);
+    let scene_nodes = doc["scenes"][0]["nodes"].as_array().expect("scene nodes");
+    assert_eq!(scene_nodes.len(), 3, "explosion and two colliders");
+    let rock = exploder_sim::scene::load_collider_shape(
+        &repo_root().join("assets/meshes/rock.obj"),
+        0.35,
+        &Default::default(),
+    )
+    .expect("the rock loads");
+    let animation = &doc["animations"][0];
+    let colours = [exploder_sim::scene::DEFAULT_COLLIDER_COLOR, [0.9, 0.1, 0.1]];
+    let paths = [
+        |t: f32| [-1.5 + 6.0 * t, 0.0, 0.05],
+        |t: f32| [0.0, 2.0 - 4.0 * (t - 1.0).max(0.0), 0.0],
+    ];
+    for (i, n) in scene_nodes[1..].iter().enumerate() {
+        let k = n.as_u64().expect("a node index");
+        let node = &doc["nodes"][k as usize];
+        assert_eq!(node["name"], format!("collider_{i}"));
+        let mesh = &doc["meshes"][node["mesh"].as_u64().expect("a mesh") as usize];
+        let primitive = &mesh["primitives"][0];
+        let positions = &doc["accessors"][primitive["attributes"]["POSITION"]
+            .as_u64()
+            .expect("POSITION") as usize];
+        if i == 0 {
+            let first: Vec<f32> = rock.triangles[0]
+                .iter()
+                .flat_map(|p| p.to_array())
+                .collect();
+            assert_eq!(f32s(positions)[..9], first[..]);
+            assert_eq!(positions["count"], 3 * rock.triangles.len());
+        }
+        let material =
+            &doc["materials"][primitive["material"].as_u64().expect("a material") as usize];
+        let [r, g, b] = colours[i];
+        let factor: Vec<f32> = material["pbrMetallicRoughness"]["baseColorFactor"]
+            .as_array()
+            .expect("a colour")
+            .iter()
+            .map(|v| v.as_f64().expect("a number") as f32)
+            .collect();
+        assert_eq!(factor, [r, g, b, 1.0]);
+        let channel = animation["channels"]
+            .as_array()
+            .expect("channels")
+            .iter()
+            .find(|c| c["target"]["node"] == k)
+            .expect("the collider's channel");
+        assert_eq!(channel["target"]["path"], "translation");
+        let sampler =
+            &animation["samplers"][channel["sampler"].as_u64().expect("a sampler") as usize];
+        let times = f32s(&doc["accessors"][sampler["input"].as_u64().expect("input") as usize]);
+        let keys = f32s(&doc["accessors"][sampler["output"].as_u64().expect("output") as usize]);
+        assert_eq!(times.len(), 46, "1.5 s at 30 fps, both ends");
+        for (j, &t) in times.iter().enumerate() {
+            let want = paths[i](t);
+            for c in 0..3 {
+                assert!(
+                    (keys[3 * j + c] - want[c]).abs() < 1e-4,
+                    "collider {i} at {t}: {:?}",
+                    &keys[3 * j..3 * j + 3]
+                );
+            }
+        }
+    }
+    validates_cleanly(&[glb]);
 }

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use egui::{Color32, Key, Modifiers, Stroke};
 use exploder_gpu::GpuContext;
-use exploder_render::{Style, View, frame_spheres};
+use exploder_render::{Style, View, frame_colliders, frame_spheres};
 
 use super::ExploderApp;
 use crate::document::{FileKind, moved_to, with_mesh, write_scene};
@@ -13,7 +13,7 @@ use crate::export::{ExportJob, ExportSpec};
 use crate::panels::bombs::{add_bomb, color32, remove_bomb};
 use crate::panels::files::FileAction;
 use crate::pick::pick_fragment;
-use crate::viewport::{DrawSource, Marker, ViewAction};
+use crate::viewport::{DrawSource, Marker, Overlays, ViewAction};
 
 /// Pick radius of a marker, as a multiple of its drawn radius.
 const GRAB_SCALE: f32 = 1.8;
@@ -131,6 +131,10 @@ impl ExploderApp {
             .and_then(|()| write_scene(&moved));
         match result {
             Ok(()) => {
+                // The same colliders, their paths now relative to the new file.
+                if self.applied.colliders == self.doc.scene.colliders {
+                    self.applied.colliders = moved.scene.colliders.clone();
+                }
                 self.doc = moved;
                 self.files.save = path.display().to_string();
                 self.error = None;
@@ -238,7 +242,7 @@ impl ExploderApp {
             ball.as_ref(),
         );
         let marker_radius = view.style.marker_radius * view.scale() * GRAB_SCALE;
-        let markers: Vec<Marker> = scene
+        let mut markers: Vec<Marker> = scene
             .bombs
             .iter()
             .enumerate()
@@ -248,6 +252,7 @@ impl ExploderApp {
                 radius: marker_radius,
             })
             .collect();
+        markers.extend(self.collider_markers());
         let engine = self.engine.engine();
         let source = match engine.gpu() {
             None => DrawSource::Cpu {
@@ -261,9 +266,17 @@ impl ExploderApp {
                 version: self.version,
             },
         };
+        let colliders = self.engine.start().colliders().iter();
+        let colliders = frame_colliders(time, colliders.map(|c| &c.collider), |i| {
+            scene.collider_color(i)
+        });
+        let overlays = Overlays {
+            spheres: &spheres,
+            colliders: &colliders,
+        };
         let actions = self
             .viewport
-            .ui(ui, &view, &spheres, Some(source), &markers);
+            .ui(ui, &view, overlays, Some(source), &markers);
         self.overlay(ui, &markers);
         for a in actions {
             self.view_action(a);
@@ -272,10 +285,14 @@ impl ExploderApp {
 
     fn view_action(&mut self, action: ViewAction) {
         match action {
-            ViewAction::Select(i) => self.select_bomb(Some(i)),
+            // Markers past the bombs are the colliders' ([`Self::collider_markers`]).
+            ViewAction::Select(i) if i < self.doc.scene.bombs.len() => self.select_bomb(Some(i)),
+            ViewAction::Select(_) => {}
             ViewAction::Move(i, p) => {
-                if let Some(b) = self.doc.scene.bombs.get_mut(i) {
-                    b.position = p.to_array();
+                let bombs = self.doc.scene.bombs.len();
+                match self.doc.scene.bombs.get_mut(i) {
+                    Some(b) => b.position = p.to_array(),
+                    None => self.move_collider(i - bombs, p),
                 }
             }
             ViewAction::Place(ray) => {
@@ -323,7 +340,7 @@ impl ExploderApp {
                 .screen_pos(bounds, m.centre + side)
                 .map_or(8.0, |e| (e - c).length())
                 .clamp(5.0, 80.0);
-            let color = color32(self.doc.scene.bomb_color(m.index));
+            let color = color32(self.marker_color(m.index));
             if self.selected == Some(m.index) {
                 painter.circle_stroke(c, r + 3.0, Stroke::new(2.5, Color32::WHITE));
             }

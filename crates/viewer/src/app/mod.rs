@@ -5,14 +5,16 @@
 //! from and re-simulates what changed (see `sync.rs`). Nothing here needs a window:
 //! tests build the app with `egui_kittest` and drive it through its widgets.
 
+mod colliders;
 mod input;
+mod messages;
 mod sync;
 mod timing;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use egui::{Color32, RichText};
+use egui::RichText;
 use exploder_sim::{Fragments, LoadedScene, Scene};
 use glam::Vec3;
 
@@ -104,6 +106,8 @@ pub struct ExploderApp {
     /// §5), or last and folded (paper scenes: the sections users need most stay in
     /// view). Set when a scene is opened, so the section never jumps while edited.
     physics_first: bool,
+    /// Colliders likewise: after Bombs when the opened scene has some, else last.
+    colliders_first: bool,
 }
 
 impl std::fmt::Debug for ExploderApp {
@@ -142,6 +146,7 @@ impl ExploderApp {
                 open: String::new(),
                 save: loaded.path.display().to_string(),
                 export_dir: "frames".into(),
+                collider: String::new(),
             },
             doc: loaded,
             applied: built.applied,
@@ -164,8 +169,10 @@ impl ExploderApp {
             shown: (0, 0, 0),
             spawned: Vec::new(),
             physics_first: false,
+            colliders_first: false,
         };
         app.physics_first = !app.applied.physics.is_paper();
+        app.colliders_first = !app.applied.colliders.is_empty();
         app.selected = (!app.doc.scene.bombs.is_empty()).then_some(0);
         Ok(app)
     }
@@ -332,6 +339,9 @@ impl ExploderApp {
         if self.physics_first {
             self.physics_section(ui);
         }
+        if self.colliders_first {
+            self.colliders_section(ui);
+        }
         egui::CollapsingHeader::new("Mesh")
             .default_open(true)
             .show(ui, |ui| {
@@ -379,6 +389,9 @@ impl ExploderApp {
         if !self.physics_first {
             self.physics_section(ui);
         }
+        if !self.colliders_first {
+            self.colliders_section(ui);
+        }
     }
 
     /// "Physics" (docs/model.md §5): open when the scene uses it.
@@ -388,33 +401,6 @@ impl ExploderApp {
             .show(ui, |ui| {
                 crate::panels::physics::ui(ui, &mut self.doc.scene);
             });
-    }
-
-    fn messages(&mut self, ui: &mut egui::Ui) {
-        if let Some(e) = self.error.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(format!("⚠ {e}")).color(ui.visuals().error_fg_color));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.error = None;
-                }
-            });
-        }
-        if let Some(w) = self.warning.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(format!("⚠ {w}")).color(ui.visuals().warn_fg_color));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.warning = None;
-                }
-            });
-        }
-        if let Some(i) = self.info.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.label(RichText::new(i).color(Color32::from_rgb(110, 200, 120)));
-                if ui.small_button("✖").on_hover_text("Dismiss").clicked() {
-                    self.info = None;
-                }
-            });
-        }
     }
 
     fn stats(&self) -> crate::panels::stats::Stats {
