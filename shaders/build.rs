@@ -60,6 +60,7 @@ fn main() {
     link_paper(&mut kernels);
     link_rigid(&mut kernels);
     kernels.link("package::probe::accel_probe", "accel_probe", &[]);
+    kernels.link("package::probe::collider_probe", "collider_probe", &[]);
     link_render();
     let path = out_dir().join("kernels.rs");
     std::fs::write(&path, reflect::source(&kernels.0))
@@ -67,7 +68,7 @@ fn main() {
 }
 
 /// The paper's kernels: RK4 (per step, per window in four variants, culled), the
-/// planner, the reach grid's passes and the contact pass.
+/// planner, the reach grid's passes, the ball's contact pass and the collider's.
 fn link_paper(k: &mut Kernels) {
     k.link("package::sim::rk4_step", "rk4_step", &[]);
     for (subgroup_sums, four_lanes) in [(false, false), (false, true), (true, false), (true, true)]
@@ -101,10 +102,20 @@ fn link_paper(k: &mut Kernels) {
         &[],
     );
     k.link("package::sim::spawn_scan", "spawn_scan", &[]);
+    k.link(
+        "package::sim::collider_contact_count",
+        "collider_contact_count",
+        &[],
+    );
+    k.link(
+        "package::sim::collider_contact_scatter",
+        "collider_contact_scatter",
+        &[],
+    );
 }
 
-/// The rigid kernels (docs/model.md §5), rotation off and on; the contact kernels on the
-/// rotated triangle.
+/// The rigid kernels (docs/model.md §5), rotation off and on; the contact kernels (ball
+/// and collider) with rotation.
 fn link_rigid(k: &mut Kernels) {
     for (rotation, suffix) in [(false, ""), (true, "_rotation")] {
         let on: &[&str] = if rotation { &["rotation"] } else { &[] };
@@ -153,6 +164,16 @@ fn link_rigid(k: &mut Kernels) {
     k.link(
         "package::sim::ball_contact_scatter",
         "ball_contact_scatter_rotation",
+        &["rotation"],
+    );
+    k.link(
+        "package::sim::collider_contact_count",
+        "collider_contact_count_rotation",
+        &["rotation"],
+    );
+    k.link(
+        "package::sim::collider_contact_scatter",
+        "collider_contact_scatter_rotation",
         &["rotation"],
     );
 }

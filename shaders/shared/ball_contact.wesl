@@ -122,12 +122,17 @@ fn spawn_strength(b: u32, l: u32, n: vec3<f32>) -> f32 {
     return strength[b * LANES + l];
 }
 
-// With rotation the normal turns, so `l` is computed here: `k` of 0, ½, 1 and 2 (the
-// usual ones) exactly as the host's `powf` rounds them, any other `k` by GPU `pow`.
+// With rotation the normal turns, so `l` is computed here (`contact_strength`).
 @if(rotation)
 fn spawn_strength(b: u32, l: u32, n: vec3<f32>) -> f32 {
-    let c = abs(dot3(ball.vhat.xyz, n));
-    let k = ball.k;
+    return contact_strength(ball.vhat.xyz, ball.speed, ball.k, n);
+}
+
+// `SpawnLaw::strength` of a contact moving along `vhat` at `speed` with exponent `k`
+// on a fragment of unit normal `n`: `k` of 0, ½, 1 and 2 (the usual ones) exactly as
+// the host's `powf` rounds them, any other `k` by GPU `pow`; 0 when it spawns none.
+fn contact_strength(vhat: vec3<f32>, speed: f32, k: f32, n: vec3<f32>) -> f32 {
+    let c = abs(dot3(vhat, n));
     var p = pow(c, k);
     if (k == 0.0) {
         p = 1.0;
@@ -140,7 +145,7 @@ fn spawn_strength(b: u32, l: u32, n: vec3<f32>) -> f32 {
     } else if (c == 0.0) {
         p = 0.0;
     }
-    let s = p * ball.speed;
+    let s = p * speed;
     return select(0.0, s, s != 0.0 && !is_inf(s));
 }
 

@@ -126,6 +126,26 @@ pub mod sim {
     /// `spawn_scan`: step 2 of a contact pass.
     pub const SPAWN_SCAN: Kernel = reflected::SPAWN_SCAN;
 
+    /// `collider_contact_count`: step 1 of a collider's contact pass (docs/model.md §8),
+    /// with rotation or without.
+    pub fn collider_contact_count(rotation: bool) -> Kernel {
+        if rotation {
+            reflected::COLLIDER_CONTACT_COUNT_ROTATION
+        } else {
+            reflected::COLLIDER_CONTACT_COUNT
+        }
+    }
+
+    /// `collider_contact_scatter`: step 3 of a collider's contact pass, with rotation
+    /// or without.
+    pub fn collider_contact_scatter(rotation: bool) -> Kernel {
+        if rotation {
+            reflected::COLLIDER_CONTACT_SCATTER_ROTATION
+        } else {
+            reflected::COLLIDER_CONTACT_SCATTER
+        }
+    }
+
     /// `rigid_step`: one rigid RK4 step per fragment (docs/model.md §5), with rotation or without.
     pub fn rigid_step(rotation: bool) -> Kernel {
         if rotation {
@@ -186,6 +206,10 @@ pub mod sim {
 /// `accel_probe` (`shaders/probe/`): the force seam's acceleration for a list of
 /// fragments, for tests and tools.
 pub const ACCEL_PROBE: Kernel = reflected::ACCEL_PROBE;
+
+/// `collider_probe` (`shaders/probe/`): the collider BVH walk for a list of segments,
+/// for tests.
+pub const COLLIDER_PROBE: Kernel = reflected::COLLIDER_PROBE;
 
 /// The render pipelines (`shaders/render/`), one module each.
 pub mod render {

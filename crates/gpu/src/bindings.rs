@@ -7,8 +7,8 @@
 use exploder_shaders::{Binding, BindingKind, Kernel};
 
 /// Uniforms bound at a dynamic offset, for their type's size: one slot per dispatch of a
-/// buffer written once per submission (step parameters, plans).
-const DYNAMIC: [&str; 2] = ["step", "plan"];
+/// buffer written once per submission (step parameters, plans, collider sweeps).
+const DYNAMIC: [&str; 3] = ["step", "plan", "collider"];
 
 /// A mismatch between the kernels' binding tables and what the host binds: a
 /// programming error, which [`Layout::new`] and [`Layout::bind`] panic with.

@@ -7,10 +7,12 @@ use crate::bindings::Layout;
 use crate::plan::UNROLLED_MAX;
 use exploder_shaders::{Kernel, sim};
 
+mod collider;
 mod cull;
 mod rigid;
 
 pub use crate::variant::{KernelVariant, RK4Variant};
+pub use collider::ColliderKernels;
 pub use cull::CullKernels;
 pub use rigid::{RigidKernels, RotatedContact};
 
@@ -135,6 +137,8 @@ pub struct Kernels {
     cull: OnceLock<CullKernels>,
     /// The rigid kernels (docs/model.md §5) without and with rotation, compiled on first use.
     rigid: [OnceLock<RigidKernels>; 2],
+    /// The collider contact kernels without and with rotation, compiled on first use.
+    collider: [OnceLock<ColliderKernels>; 2],
 }
 
 impl Kernels {
@@ -155,6 +159,7 @@ impl Kernels {
             scan,
             window_plan,
             rigid: Default::default(),
+            collider: Default::default(),
             cull: OnceLock::new(),
             plan_layout,
             rk4_layout,
@@ -168,6 +173,12 @@ impl Kernels {
     pub fn rigid(&self, device: &wgpu::Device, rotation: bool) -> &RigidKernels {
         self.rigid[usize::from(rotation)]
             .get_or_init(|| RigidKernels::new(device, rotation, self.variant))
+    }
+
+    /// The collider contact kernels with rotation on or off, compiled the first time
+    /// they are asked for. Errors surface through the caller's error scope.
+    pub fn collider(&self, device: &wgpu::Device, rotation: bool) -> &ColliderKernels {
+        self.collider[usize::from(rotation)].get_or_init(|| ColliderKernels::new(device, rotation))
     }
 
     /// The reach grid's passes and `rk4_step_culled`, compiled the first time they are asked for.

@@ -16,6 +16,7 @@
 pub mod bench;
 pub mod bindings;
 pub mod chunk;
+pub mod collider;
 pub mod context;
 pub mod error;
 pub mod kernels;

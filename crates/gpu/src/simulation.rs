@@ -166,8 +166,9 @@ impl GpuSimulation {
     }
 
     /// Advances `n` steps: every step is RK4 for all chunks, then (when the ball exists
-    /// at `t + h`) the contact pass chunk by chunk. While the host knows every bomb and
-    /// the ball is off, runs of up to 64 steps take one `rk4_window` dispatch per chunk
+    /// at `t + h`) the contact pass chunk by chunk, then each collider's that sweeps
+    /// (docs/model.md §8). While the host knows every bomb and no contact pass runs,
+    /// runs of up to 64 steps take one `rk4_window` dispatch per chunk
     /// ([`crate::plan`]). Steps are batched into submissions ([`GpuOptions`]); nothing
     /// is read back unless the spawn capacity is bounded.
     /// Returns once the work is submitted, except on GL, where it waits batch by batch.
@@ -196,10 +197,15 @@ impl GpuSimulation {
             done += batch;
         }
         self.steps += n;
-        if self.limits.bounded && self.ball.is_some() && n > 0 {
+        if self.limits.bounded && self.has_contacts() && n > 0 {
             self.check_capacity()?;
         }
         Ok(())
+    }
+
+    /// Whether anything can spawn bombs on the GPU (a ball or a collider).
+    pub fn has_contacts(&self) -> bool {
+        self.ball.is_some() || !self.buffers.colliders.is_empty()
     }
 
     /// Blocks until the submitted steps are done; reports device errors.
@@ -210,9 +216,35 @@ impl GpuSimulation {
         self.errors.check()
     }
 
-    /// Puts `sim`'s state (with its rotational state), hit flags, bombs and step count
-    /// back on the device (to restart a run without re-creating buffers). `sim` must
-    /// have the same fragments and physics.
+    /// Puts `sim`'s collider hit flags and BVH node count on the device (the count
+    /// whole in the first record).
+    fn upload_colliders(&self, sim: &Simulation) {
+        let lanes = LANES as usize;
+        let nodes = sim.collider_counts().nodes;
+        for (k, (d, s)) in self
+            .buffers
+            .colliders
+            .iter()
+            .zip(sim.colliders())
+            .enumerate()
+        {
+            for (i, (cc, c)) in d.chunks.iter().zip(&self.buffers.chunks).enumerate() {
+                let first = c.first_fragment as usize / lanes;
+                let range = first..first + c.blocks as usize;
+                let hit: Vec<u32> = s.hit[range].iter().map(|&h| u32::from(h)).collect();
+                self.queue
+                    .write_buffer(&cc.hit, 0, bytemuck::cast_slice(&hit));
+                let count = if k == 0 && i == 0 { nodes } else { 0 };
+                let words = [count as u32, (count >> 32) as u32];
+                self.queue
+                    .write_buffer(&cc.contacts, 0, bytemuck::cast_slice(&words));
+            }
+        }
+    }
+
+    /// Puts `sim`'s state (with its rotational state), hit flags (the ball's and the
+    /// colliders'), bombs and step count back on the device (to restart a run without
+    /// re-creating buffers). `sim` must have the same fragments, colliders and physics.
     pub fn upload(&mut self, sim: &Simulation) -> Result<(), GpuError> {
         let frags = &sim.fragments;
         if frags.len() != self.fragments {
@@ -225,6 +257,11 @@ impl GpuSimulation {
         if *sim.physics() != self.physics {
             return Err(GpuError::Limits(
                 "upload of a simulation with other physics (make a new GpuSimulation)".into(),
+            ));
+        }
+        if sim.colliders().len() != self.buffers.colliders.len() {
+            return Err(GpuError::Limits(
+                "upload of a simulation with other colliders (make a new GpuSimulation)".into(),
             ));
         }
         let bombs = sim.bombs();
@@ -251,6 +288,7 @@ impl GpuSimulation {
                 self.queue
                     .write_buffer(&c.hit, 0, bytemuck::cast_slice(&hit));
             }
+            self.upload_colliders(sim);
             self.queue
                 .write_buffer(&self.buffers.bombs, 0, bytemuck::cast_slice(bombs));
             let control = Control {

@@ -11,6 +11,7 @@ use super::limits::SimLimits;
 use super::options::GpuOptions;
 use super::window::WindowPlanner;
 use crate::chunk::{FragmentChunk, RigidShared, Shared, upload_chunks};
+use crate::collider::{ColliderShared, DeviceCollider};
 use crate::kernels::Kernels;
 use crate::layout::{
     BOMB_BYTES, BallParams, Control, CullParams, PhysicsParams, cull_margin, spawn_strengths,
@@ -43,6 +44,10 @@ pub(super) struct SimBuffers {
     pub window_args: wgpu::Buffer,
     /// The reach grid of culled ball steps (issue 12).
     pub cull: CullBuffers,
+    /// The colliders (docs/model.md §8), in scene order.
+    pub colliders: Vec<DeviceCollider>,
+    /// One `ColliderParams` slot per single step of a submission and collider.
+    pub collider_params: wgpu::Buffer,
 }
 
 /// The buffers every chunk binds, before the chunks exist.
@@ -118,6 +123,8 @@ impl SimBuffers {
         let four_lanes = kernels.variant.four_lanes && rigid.is_none();
         let (window_bind, window_args) =
             planner.build(&chunks, limits.max_dim, limits.gpu_plans, four_lanes);
+        let (colliders, collider_params) =
+            upload_colliders(device, kernels, limits, sim, &common, &chunks);
         // The bind groups keep the GPU plan and the ball alive.
         let Common {
             bombs,
@@ -135,8 +142,45 @@ impl SimBuffers {
             window_bind,
             window_args,
             cull,
+            colliders,
+            collider_params,
         }
     }
+}
+
+/// Each collider's BVH, hit flags and bind groups over `chunks`, and the buffer of
+/// their per-step parameter slots.
+fn upload_colliders(
+    device: &wgpu::Device,
+    kernels: &Kernels,
+    limits: &SimLimits,
+    sim: &Simulation,
+    common: &Common,
+    chunks: &[FragmentChunk],
+) -> (Vec<DeviceCollider>, wgpu::Buffer) {
+    let states = sim.colliders();
+    let slots = u64::from(limits.steps_per_submit) * states.len().max(1) as u64;
+    let params = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("collider params"),
+        size: limits.collider_stride * slots,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    if states.is_empty() {
+        return (Vec::new(), params);
+    }
+    let shared = ColliderShared {
+        kernels: kernels.collider(device, sim.fragments.rotates()),
+        scan_layout: &kernels.scan_layout,
+        bombs: &common.bombs,
+        control: &common.control,
+        params: &params,
+    };
+    let colliders = states
+        .iter()
+        .map(|s| DeviceCollider::new(device, &shared, &sim.fragments, chunks, s))
+        .collect();
+    (colliders, params)
 }
 
 /// The reach grid's sizes and choices for `sim` (culling needs the GPU's plans).

@@ -164,6 +164,44 @@ impl GpuSimulation {
         Ok(out)
     }
 
+    /// Each collider's hit flags by block, in scene order, as the CPU's
+    /// `ColliderState::hit` (waits for the GPU).
+    pub fn download_collider_hits(&self) -> Result<Vec<Vec<u8>>, GpuError> {
+        self.buffers
+            .colliders
+            .iter()
+            .map(|d| {
+                let mut out = Vec::new();
+                for (cc, c) in d.chunks.iter().zip(&self.buffers.chunks) {
+                    let words: Vec<u32> = read_pod(
+                        &self.device,
+                        &self.queue,
+                        &self.errors,
+                        &cc.hit,
+                        0,
+                        c.blocks as usize,
+                    )?;
+                    out.extend(words.into_iter().map(|w| (w & 0xff) as u8));
+                }
+                Ok(out)
+            })
+            .collect()
+    }
+
+    /// BVH nodes whose box the collider passes tested so far, over every collider
+    /// (the CPU's `PassCounts::nodes`; waits for the GPU).
+    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+        let mut total = 0u64;
+        for d in &self.buffers.colliders {
+            for cc in &d.chunks {
+                let w: Vec<u32> =
+                    read_pod(&self.device, &self.queue, &self.errors, &cc.contacts, 0, 2)?;
+                total += u64::from(w[0]) | (u64::from(w[1]) << 32);
+            }
+        }
+        Ok(total)
+    }
+
     /// State blocks and the spawned bombs, in order (waits for the GPU).
     pub fn download(&self) -> Result<(Vec<StateBlock>, Vec<Bomb>), GpuError> {
         let state = self.download_state()?;
@@ -192,7 +230,16 @@ impl GpuSimulation {
         let (state, spawned) = self.download()?;
         let hit = self.download_hit()?;
         let spin = self.download_spin()?;
+        let collider_hits = self.download_collider_hits()?;
+        if collider_hits.len() != into.colliders().len() {
+            return Err(GpuError::Readback(
+                "read_state into a simulation with other colliders".into(),
+            ));
+        }
         into.overwrite(&state, &spin, Some(&hit), &spawned, self.steps);
+        for (k, h) in collider_hits.iter().enumerate() {
+            into.overwrite_collider_hits(k, h);
+        }
         Ok(())
     }
 

@@ -1,11 +1,11 @@
 //! The sizes a [`super::GpuSimulation`] is built with, from the device's limits, the
 //! options and the scene's size alone: one pure function, tested without a GPU.
 
-use exploder_sim::fragments::Fragments;
 use exploder_sim::{Physics, Simulation};
 
 use super::options::{FUSED_STEP_COST, GpuOptions};
 use crate::chunk::{max_blocks_per_chunk, plan_chunks};
+use crate::collider::ColliderParams;
 use crate::error::GpuError;
 use crate::layout::{
     BODY_BLOCK_BYTES, BOMB_BYTES, LANES, REST_BLOCK_BYTES, SPIN_BLOCK_BYTES, STATE_BLOCK_BYTES,
@@ -25,8 +25,8 @@ pub struct SceneSize {
     pub blocks: u64,
     /// Bombs at upload (given and already spawned).
     pub bombs: u64,
-    /// Fragments the ball can still hit, each of which may spawn one bomb; 0 without a
-    /// ball.
+    /// Fragments the ball can still hit, plus those each collider can still hit (each
+    /// hit may spawn one bomb); 0 without contacts.
     pub hittable: u64,
 }
 
@@ -38,17 +38,21 @@ impl SceneSize {
             blocks: frags.rest.len() as u64,
             bombs: sim.bombs().len() as u64,
             hittable: if sim.ball().is_some() {
-                hittable(frags)
+                hittable(&frags.hit)
             } else {
                 0
-            },
+            } + sim
+                .colliders()
+                .iter()
+                .map(|c| hittable(&c.hit))
+                .sum::<u64>(),
         }
     }
 }
 
-/// Fragments that the ball can still hit (padding lanes count as hit).
-fn hittable(frags: &Fragments) -> u64 {
-    frags.hit.iter().map(|h| u64::from(h.count_zeros())).sum()
+/// Fragments not hit yet by hit flags `hit` (padding lanes count as hit).
+fn hittable(hit: &[u8]) -> u64 {
+    hit.iter().map(|h| u64::from(h.count_zeros())).sum()
 }
 
 /// Device memory per fragment, in bytes (docs/model.md §6's limit is about the CPU's
@@ -99,6 +103,8 @@ pub struct SimLimits {
     pub param_stride: u64,
     /// Bytes between plan slots.
     pub plan_stride: u64,
+    /// Bytes between collider parameter slots.
+    pub collider_stride: u64,
     /// Whether the GPU plans the steps whose bombs only it knows (`window_plan`, then
     /// indirect dispatches): needs indirect execution and fused steps.
     pub gpu_plans: bool,
@@ -155,6 +161,7 @@ impl SimLimits {
                 .map_or(device_dim, |m| m.min(device_dim)),
             param_stride: (size_of::<StepParams>() as u64).next_multiple_of(align),
             plan_stride: PLAN_BYTES.next_multiple_of(align),
+            collider_stride: (size_of::<ColliderParams>() as u64).next_multiple_of(align),
             gpu_plans: flags.contains(wgpu::DownlevelFlags::INDIRECT_EXECUTION)
                 && max_fused_steps > 0,
         })

@@ -5,6 +5,7 @@ use super::buffers::PLAN_SLOTS;
 use super::window::ARGS_PER_CHUNK;
 
 use crate::chunk::{FragmentChunk, dispatch_dims};
+use crate::collider::{ColliderParams, DeviceCollider};
 use crate::kernels::{Kernels, RigidKernels, RotatedContact, WindowKernel};
 use crate::layout::StepParams;
 use crate::plan::StepPlan;
@@ -46,18 +47,20 @@ impl GpuSimulation {
                 break;
             }
             let params = StepParams::of_step(s, h, self.ball.as_ref());
-            if params.ball_on == 0
+            let contacts = self.contact_step(&params);
+            if !contacts
                 && self.limits.max_fused_steps > 0
                 && let Some(bombs) = &self.host_bombs
             {
                 if plans == PLAN_SLOTS {
                     break;
                 }
-                let ball_off = |t: u64| StepParams::of_step(t, h, self.ball.as_ref()).ball_on == 0;
+                let quiet =
+                    |t: u64| !self.contact_step(&StepParams::of_step(t, h, self.ball.as_ref()));
                 let mut n = 1;
                 while n < self.limits.max_fused_steps
                     && s + u64::from(n) < end
-                    && ball_off(s + u64::from(n))
+                    && quiet(s + u64::from(n))
                 {
                     n += 1;
                 }
@@ -68,8 +71,8 @@ impl GpuSimulation {
                     continue;
                 }
             }
-            if params.ball_on != 0 {
-                // The contact pass may spawn bombs that only the GPU knows.
+            if contacts {
+                // The contact passes may spawn bombs that only the GPU knows.
                 self.host_bombs = None;
             }
             work.push(Dispatch::Step(params));
@@ -77,6 +80,17 @@ impl GpuSimulation {
             s += 1;
         }
         work
+    }
+
+    /// Whether the step of `p` runs a contact pass: the ball exists at `t + h`, or a
+    /// collider sweeps.
+    fn contact_step(&self, p: &StepParams) -> bool {
+        p.ball_on != 0
+            || self
+                .buffers
+                .colliders
+                .iter()
+                .any(|c| collider_params(c, p).is_some())
     }
 
     /// Records `work` in one compute pass and submits it.
@@ -112,6 +126,9 @@ impl GpuSimulation {
             .filter(|d| matches!(d, Dispatch::Step(_)))
             .count();
         let mut param_bytes = vec![0u8; stride * steps];
+        let colliders = self.buffers.colliders.len();
+        let mut collider_bytes =
+            vec![0u8; self.limits.collider_stride as usize * colliders * steps];
         let (mut step_slots, mut plan_slots) = (0, 0);
         let mut offsets = Vec::with_capacity(work.len());
         for d in work {
@@ -120,6 +137,7 @@ impl GpuSimulation {
                     let at = step_slots * stride;
                     param_bytes[at..at + size_of::<StepParams>()]
                         .copy_from_slice(bytemuck::bytes_of(p));
+                    self.write_collider_slots(&mut collider_bytes, step_slots, p);
                     offsets.push(at as u32);
                     step_slots += 1;
                 }
@@ -140,7 +158,26 @@ impl GpuSimulation {
             self.queue
                 .write_buffer(&self.buffers.params, 0, &param_bytes);
         }
+        if !collider_bytes.is_empty() {
+            self.queue
+                .write_buffer(&self.buffers.collider_params, 0, &collider_bytes);
+        }
         offsets
+    }
+
+    /// Writes the `ColliderParams` of step `p` (single step number `slot` of the
+    /// submission) into `bytes`, one slot per collider; a collider that sweeps nothing
+    /// keeps zeros (its pass is not recorded).
+    fn write_collider_slots(&self, bytes: &mut [u8], slot: usize, p: &StepParams) {
+        let stride = self.limits.collider_stride as usize;
+        let n = self.buffers.colliders.len();
+        for (k, c) in self.buffers.colliders.iter().enumerate() {
+            if let Some(cp) = collider_params(c, p) {
+                let at = (slot * n + k) * stride;
+                bytes[at..at + size_of::<ColliderParams>()]
+                    .copy_from_slice(bytemuck::bytes_of(&cp));
+            }
+        }
     }
 
     /// The kernels of a step: the paper's, or with any §5 extension on the rigid ones.
@@ -220,6 +257,8 @@ impl GpuSimulation {
         if p.ball_on != 0 {
             self.record_contact(pass, k, offset);
         }
+        let slot = offset as u64 / self.limits.param_stride;
+        self.record_colliders(pass, p, slot);
         if let Some(rigid) = k.rigid
             && self.physics.ground.is_some()
         {
@@ -271,6 +310,36 @@ impl GpuSimulation {
         }
     }
 
+    /// Each collider's contact pass (docs/model.md §8) that sweeps in step `p` (single
+    /// step number `slot`), in scene order, chunk by chunk: its bombs follow the ball's,
+    /// in fragment order.
+    fn record_colliders(&self, pass: &mut wgpu::ComputePass<'_>, p: &StepParams, slot: u64) {
+        let colliders = &self.buffers.colliders;
+        if colliders.is_empty() {
+            return;
+        }
+        let kernels = self.kernels.collider(&self.device, self.physics.rotation);
+        let n = colliders.len() as u64;
+        for (k, c) in colliders.iter().enumerate() {
+            if collider_params(c, p).is_none() {
+                continue;
+            }
+            let offset = ((slot * n + k as u64) * self.limits.collider_stride) as u32;
+            for (cc, chunk) in c.chunks.iter().zip(&self.buffers.chunks) {
+                let (x, y) = dispatch_dims(chunk.contact_groups(), self.limits.max_dim);
+                pass.set_pipeline(&kernels.count);
+                pass.set_bind_group(0, &cc.count, &[offset]);
+                pass.dispatch_workgroups(x, y, 1);
+                pass.set_pipeline(&self.kernels.scan);
+                pass.set_bind_group(0, &cc.scan, &[]);
+                pass.dispatch_workgroups(1, 1, 1);
+                pass.set_pipeline(&kernels.scatter);
+                pass.set_bind_group(0, &cc.scatter, &[offset]);
+                pass.dispatch_workgroups(x, y, 1);
+            }
+        }
+    }
+
     /// `ground_contact` (docs/model.md §5.5) over every chunk.
     fn record_ground(&self, pass: &mut wgpu::ComputePass<'_>, rigid: &RigidKernels) {
         pass.set_pipeline(&rigid.ground);
@@ -282,6 +351,11 @@ impl GpuSimulation {
             }
         }
     }
+}
+
+/// `c`'s parameters over the step of `p`, or `None` when it sweeps nothing then.
+fn collider_params(c: &DeviceCollider, p: &StepParams) -> Option<ColliderParams> {
+    ColliderParams::of_step(&c.collider, p.t0, p.t1, p.h)
 }
 
 /// The kernels a step runs and which of each chunk's bind groups they take: the
