@@ -11,7 +11,7 @@ const MAX_STORAGE_BUFFERS: usize = 8;
 /// The storage buffers of every kernel, pinned: a new binding shows here first. The
 /// culled rigid step with rotation is at the limit, so a mesh collider (or anything
 /// else) must find its buffers elsewhere than in the step kernels.
-const STORAGE_BUFFERS: [(&str, usize); 28] = [
+const STORAGE_BUFFERS: [(&str, usize); 33] = [
     ("rk4_step", 4),
     ("rk4_window", 2),
     ("rk4_window_four_lanes", 2),
@@ -27,6 +27,8 @@ const STORAGE_BUFFERS: [(&str, usize); 28] = [
     ("ball_contact_count", 6),
     ("ball_contact_scatter", 7),
     ("spawn_scan", 2),
+    ("collider_contact_count", 8),
+    ("collider_contact_scatter", 7),
     ("rigid_step", 5),
     ("rigid_step_culled", 7),
     ("rigid_window", 3),
@@ -39,7 +41,10 @@ const STORAGE_BUFFERS: [(&str, usize); 28] = [
     ("ground_contact_rotation", 4),
     ("ball_contact_count_rotation", 6),
     ("ball_contact_scatter_rotation", 7),
+    ("collider_contact_count_rotation", 8),
+    ("collider_contact_scatter_rotation", 7),
     ("accel_probe", 3),
+    ("collider_probe", 4),
 ];
 
 #[test]
@@ -53,6 +58,12 @@ fn every_kernel_binds_at_most_eight_storage_buffers() {
         assert!(n <= MAX_STORAGE_BUFFERS, "{artifact}: {n} storage buffers");
     }
     assert_eq!(sim::rigid_step_culled(true).storage_buffers(), 8);
+    // The collider count binds the BVH and the scatter the bombs: each has its own
+    // layout, as together they would bind 9.
+    for rotation in [false, true] {
+        assert_eq!(sim::collider_contact_count(rotation).storage_buffers(), 8);
+        assert_eq!(sim::collider_contact_scatter(rotation).storage_buffers(), 7);
+    }
     assert_eq!(MOST_STORAGE_BUFFERS, MAX_STORAGE_BUFFERS);
 }
 

@@ -47,8 +47,9 @@ fn every_linked_module_and_variant_validates() {
     // and textured fragments, each also rigid, spheres, grid, ground), rk4_window in 4
     // variants; the 3 rigid kernels with and without rotation, rigid_step culled and
     // rigid_window's software variant with and without rotation, the 2 contact kernels
-    // with rotation.
-    assert_eq!(all.len(), 35);
+    // with rotation; the 2 collider contact kernels with and without rotation and
+    // their probe.
+    assert_eq!(all.len(), 40);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
@@ -128,6 +129,66 @@ fn member_offset(module: &naga::Module, name: &str, member: &str) -> u32 {
                 .offset
         }
         other => panic!("{name} is {other:?}"),
+    }
+}
+
+#[test]
+fn collider_structs_match_the_host() {
+    use exploder_gpu::collider::{BLOCK_CONTACTS_BYTES, CONTACTS_HEADER_BYTES, ColliderParams};
+    use exploder_sim::collider::bvh::{BvhNode, BvhTriangle};
+    for rotation in [false, true] {
+        let count =
+            naga::front::wgsl::parse_str(sim::collider_contact_count(rotation).wgsl).unwrap();
+        let scatter =
+            naga::front::wgsl::parse_str(sim::collider_contact_scatter(rotation).wgsl).unwrap();
+        assert_eq!(
+            struct_size(&count, "BvhNode") as usize,
+            size_of::<BvhNode>()
+        );
+        assert_eq!(
+            struct_size(&count, "BvhTriangle") as usize,
+            size_of::<BvhTriangle>()
+        );
+        for (name, member, offset) in [
+            ("BvhNode", "first", std::mem::offset_of!(BvhNode, first)),
+            ("BvhNode", "hi", std::mem::offset_of!(BvhNode, hi)),
+            ("BvhNode", "count", std::mem::offset_of!(BvhNode, count)),
+            (
+                "BvhTriangle",
+                "index",
+                std::mem::offset_of!(BvhTriangle, index),
+            ),
+            ("BvhTriangle", "b", std::mem::offset_of!(BvhTriangle, b)),
+            ("BvhTriangle", "c", std::mem::offset_of!(BvhTriangle, c)),
+        ] {
+            assert_eq!(
+                member_offset(&count, name, member) as usize,
+                offset,
+                "{name}.{member}"
+            );
+        }
+        for m in [&count, &scatter] {
+            assert_eq!(
+                struct_size(m, "ColliderParams") as usize,
+                size_of::<ColliderParams>()
+            );
+            assert_eq!(struct_size(m, "BlockContacts") as u64, BLOCK_CONTACTS_BYTES);
+            assert_eq!(
+                member_offset(m, "ColliderContacts", "blocks") as u64,
+                CONTACTS_HEADER_BYTES
+            );
+            for (member, offset) in [
+                ("axes", std::mem::offset_of!(ColliderParams, axes)),
+                ("h", std::mem::offset_of!(ColliderParams, h)),
+                ("p0", std::mem::offset_of!(ColliderParams, p0)),
+            ] {
+                assert_eq!(
+                    member_offset(m, "ColliderParams", member) as usize,
+                    offset,
+                    "{member}"
+                );
+            }
+        }
     }
 }
 
