@@ -59,6 +59,10 @@ struct Runs {
     gpu_fallbacks: Option<u32>,
     cpu_capped: Option<u64>,
     gpu_capped: Option<u64>,
+    /// The collider passes' fragment-tests and BVH nodes visited on the CPU
+    /// (`PassCounts`), and the GPU's nodes visited; `None` without colliders.
+    cpu_collider: Option<(u64, u64)>,
+    gpu_nodes: Option<u64>,
 }
 
 /// `repeat` runs of `steps` steps per engine, taking turns (the GPU's pipelines
@@ -82,7 +86,10 @@ fn timed_runs(
         gpu_fallbacks: None,
         cpu_capped: None,
         gpu_capped: None,
+        cpu_collider: None,
+        gpu_nodes: None,
     };
+    let colliders = !sim.colliders().is_empty();
     for _ in 0..repeat {
         if !args.gpu_only {
             let mut cpu = Engine::cpu_engine(sim.clone());
@@ -91,6 +98,8 @@ fn timed_runs(
             runs.cpu.push(t.elapsed().as_secs_f64());
             runs.spawned = cpu.spawned_bomb_count()?;
             runs.cpu_capped = Some(cpu.capped_spin_steps()?);
+            let c = cpu.cpu().collider_counts();
+            runs.cpu_collider = colliders.then_some((c.tests, c.nodes));
         }
         if let Some(ctx) = ctx {
             let mut gpu = Engine::with_context(Some(ctx.clone()), sim)?;
@@ -100,6 +109,9 @@ fn timed_runs(
             runs.gpu.push(t.elapsed().as_secs_f64());
             runs.spawned = gpu.spawned_bomb_count()?;
             runs.gpu_capped = Some(gpu.capped_spin_steps()?);
+            if colliders {
+                runs.gpu_nodes = Some(gpu.collider_nodes_visited()?);
+            }
             runs.gpu_fallbacks = gpu
                 .gpu()
                 .map(|(_, g)| g.grid_fallback_steps())
@@ -161,7 +173,40 @@ impl Figures<'_> {
             "gpu_grid_fallback_steps": self.runs.gpu_fallbacks,
             "capped_spin_steps": self.runs.cpu_capped.or(self.runs.gpu_capped),
             "gpu_capped_spin_steps": self.runs.gpu_capped,
+            "collider_tests": self.runs.cpu_collider.map(|c| c.0),
+            "cpu_collider_nodes_per_test": self.nodes_per_test(self.runs.cpu_collider.map(|c| c.1)),
+            "gpu_collider_nodes_per_test": self.nodes_per_test(self.runs.gpu_nodes),
+            "cpu_collider_tests_per_second": self.tests_per_second(cpu_wall),
+            "gpu_collider_tests_per_second": self.tests_per_second(gpu_wall),
         })
+    }
+
+    /// `nodes` over the collider tests (the same on both engines: the same hits).
+    fn nodes_per_test(&self, nodes: Option<u64>) -> Option<f64> {
+        let (tests, _) = self.runs.cpu_collider?;
+        Some(nodes? as f64 / tests.max(1) as f64)
+    }
+
+    /// Collider tests per second of a whole run of wall time `wall`.
+    fn tests_per_second(&self, wall: Option<f64>) -> Option<f64> {
+        Some(self.runs.cpu_collider?.0 as f64 / wall?)
+    }
+
+    /// The collider passes' line: tests, nodes per test and tests/s, CPU and GPU.
+    fn print_colliders(&self) {
+        let Some((tests, _)) = self.runs.cpu_collider else {
+            return;
+        };
+        let f = |v: Option<f64>, unit: &str| v.map_or("-".to_string(), |v| format!("{v:.1}{unit}"));
+        let per = |n| f(self.nodes_per_test(n), "");
+        let rate = |w| f(self.tests_per_second(w).map(|r| r / 1e6), " M");
+        outln!(
+            "colliders   {tests} tests; BVH nodes per test cpu {}, gpu {}; tests/s over the run cpu {}, gpu {}",
+            per(self.runs.cpu_collider.map(|c| c.1)),
+            per(self.runs.gpu_nodes),
+            rate(median(&self.runs.cpu)),
+            rate(median(&self.runs.gpu)),
+        );
     }
 
     fn print_text(&self) {
@@ -202,6 +247,7 @@ impl Figures<'_> {
         if let Some(n) = self.runs.cpu_capped.or(self.runs.gpu_capped) {
             outln!("spin cap    {n} times capped (steps and ground impulses)");
         }
+        self.print_colliders();
         print_adapter(self.adapter.as_ref());
     }
 }

@@ -155,7 +155,7 @@ impl Engine {
         Ok(())
     }
 
-    /// Bombs spawned by the ball so far.
+    /// Bombs spawned by the ball and the colliders so far.
     pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
         Ok(match &self.gpu {
             Some((_, g)) => g.spawned_bomb_count()?,
@@ -172,11 +172,20 @@ impl Engine {
         }
     }
 
-    /// The bombs spawned by the ball so far (read back from the GPU only when the
-    /// scene has a ball).
+    /// BVH nodes whose box the collider passes tested so far (docs/model.md §8), over
+    /// every collider: the CPU's `PassCounts::nodes`, or the GPU's count (a readback).
+    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+        match &self.gpu {
+            Some((_, g)) => g.collider_nodes_visited(),
+            None => Ok(self.cpu.collider_counts().nodes),
+        }
+    }
+
+    /// The bombs spawned by the ball and the colliders so far (read back from the GPU
+    /// only when the scene has contacts).
     pub fn spawned_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
         match &self.gpu {
-            Some((_, g)) if self.cpu.ball().is_some() => {
+            Some((_, g)) if self.cpu.has_contacts() => {
                 let mut all = g.download_bombs()?;
                 all.drain(..self.cpu.given_bombs().len().min(all.len()));
                 Ok(all)
@@ -223,14 +232,22 @@ impl Engine {
         Ok(())
     }
 
-    /// New bombs and ball, back at time 0 (the GPU engine gets new buffers: the bomb
-    /// buffer's size depends on the bombs).
+    /// New bombs and ball, back at time 0, the colliders kept (the GPU engine gets new
+    /// buffers: the bomb buffer's size depends on the bombs).
     pub fn set_dynamics(&mut self, bombs: Vec<Bomb>, ball: Option<Ball>) -> Result<(), GpuError> {
         let h = self.cpu.step_size();
         let mut fragments = std::mem::take(&mut self.cpu.fragments);
         fragments.reset_state();
         let physics = *self.cpu.physics();
-        self.cpu = Simulation::new(fragments, bombs, ball, h).with_physics(physics);
+        let colliders = self
+            .cpu
+            .colliders()
+            .iter()
+            .map(|c| c.collider.clone())
+            .collect();
+        self.cpu = Simulation::new(fragments, bombs, ball, h)
+            .with_physics(physics)
+            .with_colliders(colliders);
         if let Some((ctx, g)) = &mut self.gpu {
             *g = GpuSimulation::new(ctx, &self.cpu)?;
             self.generation += 1;
