@@ -64,12 +64,13 @@ fn collider_scene(seed: u64, physics: Physics) -> (Simulation, u64) {
     (sim.with_physics(physics).with_colliders(colliders), steps)
 }
 
-/// Rotation, mass ∝ area, gravity and drag.
+/// Rotation, mass ∝ area and drag; no gravity, which would take the fragments out of
+/// the colliders' way.
 fn rigid() -> Physics {
     Physics {
         rotation: true,
         mass: Mass::Area,
-        gravity: [0.0, -9.81, 0.0],
+        gravity: [0.0, 0.0, 0.0],
         drag: 0.3,
         angular_drag: 0.5,
         ground: None,
@@ -166,6 +167,7 @@ fn scenes_match(name: &str, seeds: std::ops::Range<u64>, physics: Physics) {
         };
         match run(&format!("{name}-{seed}"), &sim, steps, opts) {
             Ok(r) => {
+                eprintln!("{name}-{seed}: {} collider hits", r.collider_hits);
                 spawned += r.spawned;
                 hits += r.collider_hits;
                 cpu_nodes += r.cpu_nodes;
