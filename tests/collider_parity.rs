@@ -58,8 +58,8 @@ fn random_collider(rng: &mut Rng, rock: bool) -> Collider {
 fn collider_scene(seed: u64, physics: Physics) -> (Simulation, u64) {
     let (sim, steps) = random_scene(seed);
     let mut rng = Rng::new(seed ^ 0xc011);
-    let colliders = (0..1 + usize::from(seed % 3 == 0))
-        .map(|k| random_collider(&mut rng, (seed + k as u64) % 2 == 0))
+    let colliders = (0..1 + usize::from(seed.is_multiple_of(3)))
+        .map(|k| random_collider(&mut rng, (seed + k as u64).is_multiple_of(2)))
         .collect();
     (sim.with_physics(physics).with_colliders(colliders), steps)
 }
