@@ -141,6 +141,27 @@ pub(crate) struct ColliderShared<'a> {
     pub params: &'a wgpu::Buffer,
 }
 
+/// A collider's BVH on the device and the strengths of its spawns (paper mode).
+struct Uploaded<'a> {
+    nodes: wgpu::Buffer,
+    triangles: wgpu::Buffer,
+    strengths: &'a [f32],
+    rotates: bool,
+}
+
+fn init(
+    device: &wgpu::Device,
+    label: &str,
+    contents: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents,
+        usage,
+    })
+}
+
 impl DeviceCollider {
     /// Uploads `state`'s BVH and hit flags over `chunks` of `frags` and binds them.
     pub fn new(
@@ -151,91 +172,117 @@ impl DeviceCollider {
         state: &ColliderState,
     ) -> DeviceCollider {
         let bvh = &state.collider.shape.bvh;
-        let init = |label: &str, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
         let storage = wgpu::BufferUsages::STORAGE;
-        let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
-        let nodes = init("bvh nodes", bytemuck::cast_slice(&bvh.nodes), storage);
-        let triangles = init(
-            "bvh triangles",
-            bytemuck::cast_slice(&bvh.triangles),
-            storage,
-        );
         let rotates = frags.rotates();
         let strengths = if rotates {
             Vec::new()
         } else {
             collider_strengths(frags, &state.collider)
         };
-        let lanes = LANES as usize;
-        let per_chunk = chunks
-            .iter()
-            .map(|c| {
-                let first = c.first_fragment as usize / lanes;
-                let blocks = c.blocks as usize;
-                let words: Vec<u32> = state.hit[first..first + blocks]
-                    .iter()
-                    .map(|&h| u32::from(h))
-                    .collect();
-                let hit = init("collider hit", bytemuck::cast_slice(&words), storage | copy);
-                let contacts = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("collider contacts"),
-                    size: CONTACTS_HEADER_BYTES + BLOCK_CONTACTS_BYTES * blocks as u64,
-                    usage: storage | copy,
-                    mapped_at_creation: false,
-                });
-                let groups = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("collider groups"),
-                    size: u64::from(c.blocks.div_ceil(WORKGROUP).max(1)) * 4,
-                    usage: storage,
-                    mapped_at_creation: false,
-                });
-                let lane0 = c.first_fragment as usize;
-                let slice = strengths
-                    .get(lane0..lane0 + blocks * lanes)
-                    .map_or_else(|| vec![0.0; 4], <[f32]>::to_vec);
-                let strength = init("collider strength", bytemuck::cast_slice(&slice), storage);
-                let last = match (&c.spin, rotates) {
-                    (Some(spin), true) => ("spin", spin),
-                    _ => ("collider_strength", &strength),
-                };
-                let common = [
-                    ("rest", &c.rest),
-                    ("state", &c.state),
-                    ("collider_hit", &hit),
-                    ("contacts", &contacts),
-                    ("collider_groups", &groups),
-                    ("collider", shared.params),
-                    ("collider_chunk", &c.info),
-                    last,
-                ];
-                let k = shared.kernels;
-                let mut count = common.to_vec();
-                count.extend([("bvh_nodes", &nodes), ("bvh_triangles", &triangles)]);
-                let mut scatter = common.to_vec();
-                scatter.push(("collider_bombs", shared.bombs));
-                let scan = [
-                    ("groups", &groups),
-                    ("control", shared.control),
-                    ("chunk", &c.info),
-                ];
-                ColliderChunk {
-                    count: k.count_layout.bind(device, &count),
-                    scatter: k.scatter_layout.bind(device, &scatter),
-                    scan: shared.scan_layout.bind(device, &scan),
-                    hit,
-                    contacts,
-                }
-            })
-            .collect();
+        let up = Uploaded {
+            nodes: init(
+                device,
+                "bvh nodes",
+                bytemuck::cast_slice(&bvh.nodes),
+                storage,
+            ),
+            triangles: init(
+                device,
+                "bvh triangles",
+                bytemuck::cast_slice(&bvh.triangles),
+                storage,
+            ),
+            strengths: &strengths,
+            rotates,
+        };
         DeviceCollider {
             collider: state.collider.clone(),
-            chunks: per_chunk,
+            chunks: chunks
+                .iter()
+                .map(|c| ColliderChunk::new(device, shared, &up, c, &state.hit))
+                .collect(),
+        }
+    }
+}
+
+impl ColliderChunk {
+    /// The buffers and bind groups of collider `up` over chunk `c`, its hit flags from
+    /// the collider's `hit` (all chunks).
+    fn new(
+        device: &wgpu::Device,
+        shared: &ColliderShared<'_>,
+        up: &Uploaded<'_>,
+        c: &FragmentChunk,
+        hit: &[u8],
+    ) -> ColliderChunk {
+        let storage = wgpu::BufferUsages::STORAGE;
+        let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
+        let lanes = LANES as usize;
+        let (first, blocks) = (c.first_fragment as usize / lanes, c.blocks as usize);
+        let words: Vec<u32> = hit[first..first + blocks]
+            .iter()
+            .map(|&h| u32::from(h))
+            .collect();
+        let hit = init(
+            device,
+            "collider hit",
+            bytemuck::cast_slice(&words),
+            storage | copy,
+        );
+        let contacts = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("collider contacts"),
+            size: CONTACTS_HEADER_BYTES + BLOCK_CONTACTS_BYTES * blocks as u64,
+            usage: storage | copy,
+            mapped_at_creation: false,
+        });
+        let groups = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("collider groups"),
+            size: u64::from(c.blocks.div_ceil(WORKGROUP).max(1)) * 4,
+            usage: storage,
+            mapped_at_creation: false,
+        });
+        // Without a strength per lane (rotation) the binding must still exist.
+        let lane0 = c.first_fragment as usize;
+        let slice = up
+            .strengths
+            .get(lane0..lane0 + blocks * lanes)
+            .map_or_else(|| vec![0.0; 4], <[f32]>::to_vec);
+        let strength = init(
+            device,
+            "collider strength",
+            bytemuck::cast_slice(&slice),
+            storage,
+        );
+        let last = match (&c.spin, up.rotates) {
+            (Some(spin), true) => ("spin", spin),
+            _ => ("collider_strength", &strength),
+        };
+        let common = [
+            ("rest", &c.rest),
+            ("state", &c.state),
+            ("collider_hit", &hit),
+            ("contacts", &contacts),
+            ("collider_groups", &groups),
+            ("collider", shared.params),
+            ("collider_chunk", &c.info),
+            last,
+        ];
+        let k = shared.kernels;
+        let mut count = common.to_vec();
+        count.extend([("bvh_nodes", &up.nodes), ("bvh_triangles", &up.triangles)]);
+        let mut scatter = common.to_vec();
+        scatter.push(("collider_bombs", shared.bombs));
+        let scan = [
+            ("groups", &groups),
+            ("control", shared.control),
+            ("chunk", &c.info),
+        ];
+        ColliderChunk {
+            count: k.count_layout.bind(device, &count),
+            scatter: k.scatter_layout.bind(device, &scatter),
+            scan: shared.scan_layout.bind(device, &scan),
+            hit,
+            contacts,
         }
     }
 }

@@ -10,7 +10,9 @@
 //! advances every fragment one step, `rk4_window` several steps per dispatch when the
 //! host knows every bomb ([`plan`]); `ball_contact_count`, `spawn_scan` and
 //! `ball_contact_scatter` test contacts, push fragments out and append spawned bombs in
-//! fragment order. The driver-specific kernel variant is chosen in [`variant`]. The bomb count lives on the GPU, so
+//! fragment order; each collider of any shape (docs/model.md §8, [`collider`]) then walks
+//! its BVH in `collider_contact_count`, and `collider_contact_scatter` moves its hits
+//! and appends their bombs the same way. The driver-specific kernel variant is chosen in [`variant`]. The bomb count lives on the GPU, so
 //! steps follow each other without a CPU round trip.
 
 pub mod bench;
