@@ -197,9 +197,15 @@ impl Figures<'_> {
         let Some((tests, _)) = self.runs.cpu_collider else {
             return;
         };
-        let f = |v: Option<f64>, unit: &str| v.map_or("-".to_string(), |v| format!("{v:.1}{unit}"));
-        let per = |n| f(self.nodes_per_test(n), "");
-        let rate = |w| f(self.tests_per_second(w).map(|r| r / 1e6), " M");
+        let dash = || "-".to_string();
+        let per = |n| {
+            self.nodes_per_test(n)
+                .map_or_else(dash, |v| format!("{v:.2}"))
+        };
+        let rate = |w| {
+            self.tests_per_second(w)
+                .map_or_else(dash, |r| format!("{:.2} M", r / 1e6))
+        };
         outln!(
             "colliders   {tests} tests; BVH nodes per test cpu {}, gpu {}; tests/s over the run cpu {}, gpu {}",
             per(self.runs.cpu_collider.map(|c| c.1)),
