@@ -347,3 +347,27 @@ fn bench_scene_json_has_the_documented_keys() {
     assert_eq!(v["capped_spin_steps"], 0, "{v}");
     assert_eq!(v["gpu_capped_spin_steps"], 0, "{v}");
 }
+
+#[test]
+fn bench_scene_json_compares_the_collider_walks() {
+    if !have_gpu() {
+        return;
+    }
+    // 0.5 s: the rock has gone through the bunny.
+    let v = json(&[
+        "bench",
+        "--scene",
+        "assets/scenes/collider.toml",
+        "--steps",
+        "120",
+        "--json",
+    ]);
+    assert!(v["collider_tests"].as_u64().unwrap() > 0, "{v}");
+    let cpu = v["cpu_collider_nodes_per_test"].as_f64().unwrap();
+    let gpu = v["gpu_collider_nodes_per_test"].as_f64().unwrap();
+    assert!(cpu >= 1.0 && (cpu - gpu).abs() <= 0.01 * cpu, "{v}");
+    assert!(
+        v["gpu_collider_tests_per_second"].as_f64().unwrap() > 0.0,
+        "{v}"
+    );
+}

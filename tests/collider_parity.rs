@@ -133,6 +133,17 @@ fn run(case: &str, sim: &Simulation, steps: u64, opts: GpuOptions) -> Result<Run
         let padded = c.hit.iter().map(|h| u64::from(h.count_ones())).sum::<u64>();
         collider_hits += padded - (c.hit.len() * 8 - sim.fragments.len()) as u64;
     }
+    // The engine's readback puts the collider hit flags back into a `Simulation`.
+    let mut back = sim.clone();
+    g.read_state(&mut back).map_err(e("read_state"))?;
+    if back
+        .colliders()
+        .iter()
+        .zip(cpu.colliders())
+        .any(|(b, c)| b.hit != c.hit)
+    {
+        return Err(format!("{case}: read_state's collider hit flags differ"));
+    }
     let cpu_nodes = cpu.collider_counts().nodes;
     let gpu_nodes = g.collider_nodes_visited().map_err(e("download"))?;
     if cpu_nodes.abs_diff(gpu_nodes) * 100 > cpu_nodes {
