@@ -208,6 +208,35 @@ fn steps_per_submit(opts: &GpuOptions, blocks: u64) -> (u32, u32) {
 mod tests {
     use super::*;
 
+    #[test]
+    fn each_collider_counts_its_hittable_fragments_for_the_spawn_capacity() {
+        use exploder_sim::collider::shapes::icosphere;
+        use exploder_sim::collider::{Collider, ColliderShape};
+        use exploder_sim::{Fragments, Simulation};
+        let tri = [glam::Vec3::ZERO, glam::Vec3::X, glam::Vec3::Y];
+        let frags = Fragments::from_triangles(&[tri; 10]);
+        let shape = ColliderShape::from_triangles(icosphere(1, 0.5)).expect("builds");
+        let collider = Collider {
+            shape: std::sync::Arc::new(shape),
+            position: glam::Vec3::ZERO,
+            velocity: glam::Vec3::X,
+            start: 0.0,
+            k: 1.0,
+            duration: 0.1,
+            abc: [1.0, 0.0, 0.1],
+            expansion: 1.0,
+        };
+        let sim = Simulation::new(frags, Vec::new(), None, 0.01)
+            .with_colliders(vec![collider.clone(), collider]);
+        let size = SceneSize::of(&sim);
+        assert_eq!((size.blocks, size.hittable), (2, 20));
+        let mut sim = sim;
+        let mut hit = sim.colliders()[1].hit.clone();
+        hit[0] = 0xff;
+        sim.overwrite_collider_hits(1, &hit);
+        assert_eq!(SceneSize::of(&sim).hittable, 12);
+    }
+
     fn scene(fragments: u64, bombs: u64, hittable: u64) -> SceneSize {
         SceneSize {
             blocks: fragments.div_ceil(u64::from(LANES)),
