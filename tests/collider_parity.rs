@@ -13,8 +13,8 @@ use std::sync::Arc;
 use exploder_gpu::{GpuOptions, GpuSimulation};
 use exploder_sim::collider::shapes::{icosphere, rock_indexed};
 use exploder_sim::collider::{Collider, ColliderShape};
-use exploder_sim::{Bomb, Mass, Physics, Simulation};
-use exploder_tests::gpu::{bounding_radius, compare_rigid, gpu};
+use exploder_sim::{Bomb, LoadedScene, Mass, Physics, Simulation};
+use exploder_tests::gpu::{bounding_radius, compare_rigid, gpu, ground_parity, repo_root};
 use exploder_tests::random_scene::{Rng, random_scene};
 use glam::Vec3;
 
@@ -221,4 +221,29 @@ fn a_resting_or_late_collider_spawns_nothing_on_either_engine() {
         Err(e) if e == "no GPU" => {}
         Err(e) => panic!("{e}"),
     }
+}
+
+/// The shipped rock-through-the-bunny scene (rotation, a ground) until the rock has
+/// passed (0.5 s): as `ground_parity` allows (spinning slivers turn rounding into
+/// visible differences of `q`), with the same hit flags, the same spawned bombs and the
+/// same BVH nodes visited.
+#[test]
+fn the_shipped_collider_scene_matches_cpu() {
+    let Some(ctx) = gpu() else { return };
+    let path = repo_root().join("assets/scenes/collider.toml");
+    let loaded = LoadedScene::load(&path).expect("the scene loads");
+    let steps = loaded.scene.steps_until(0.5);
+    let sim = loaded.build().expect("the scene builds").simulation;
+    let run = ground_parity(&ctx, 0, &sim, steps);
+    let hits = run.gpu.download_collider_hits().expect("download");
+    assert_eq!(hits[0], run.cpu.colliders()[0].hit, "collider hit flags");
+    let nodes = run.gpu.collider_nodes_visited().expect("download");
+    assert_eq!(nodes, run.cpu.collider_counts().nodes);
+    eprintln!(
+        "collider.toml: {} of {} fragments beyond 1e-4 × radius, {} bombs spawned, {nodes} BVH nodes",
+        run.off,
+        run.view.len(),
+        run.cpu.spawned_bombs().len()
+    );
+    assert!(!run.cpu.spawned_bombs().is_empty());
 }
