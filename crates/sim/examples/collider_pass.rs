@@ -131,13 +131,19 @@ fn pass_rate(
             abc: [20.0, 0.0, 0.2],
             expansion: 1.0,
         };
-        let mut state = ColliderState::new(collider, frags.len());
-        let saved = frags.state.clone();
-        let mut bombs = Vec::new();
-        let t0 = Instant::now();
-        let c = collider_contact(frags, &mut state, &StageTimes::of_step(0, H), &mut bombs);
-        secs += t0.elapsed().as_secs_f64();
-        frags.state.copy_from_slice(&saved);
+        // The fastest of three runs: the machine may be shared.
+        let mut best = f64::INFINITY;
+        let mut c = Default::default();
+        for _ in 0..3 {
+            let mut state = ColliderState::new(collider.clone(), frags.len());
+            let saved = frags.state.clone();
+            let mut bombs = Vec::new();
+            let t0 = Instant::now();
+            c = collider_contact(frags, &mut state, &StageTimes::of_step(0, H), &mut bombs);
+            best = best.min(t0.elapsed().as_secs_f64());
+            frags.state.copy_from_slice(&saved);
+        }
+        secs += best;
         tests += c.tests;
         nodes += c.nodes;
         hits += c.hits;
