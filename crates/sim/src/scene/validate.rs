@@ -117,6 +117,27 @@ impl Scene {
         Ok(())
     }
 
+    /// Each `[[collider]]` (docs/model.md §8); its mesh is checked when it is loaded.
+    fn validate_colliders(&self, ck: &Check) -> Result<()> {
+        for (i, c) in self.colliders.iter().enumerate() {
+            let key = format!("collider[{i}]");
+            if c.path.as_os_str().is_empty() {
+                return Err(ck.err(&format!("{key}.path"), "must name a mesh file"));
+            }
+            ck.positive(&format!("{key}.radius"), c.radius)?;
+            ck.finite3(&format!("{key}.position"), c.position)?;
+            ck.finite3(&format!("{key}.velocity"), c.velocity)?;
+            ck.finite(&format!("{key}.start"), c.start)?;
+            ck.non_negative(&format!("{key}.k"), c.k)?;
+            ck.positive(&format!("{key}.duration"), c.duration)?;
+            ck.falloff(&key, &c.falloff)?;
+            if let Some(col) = c.color {
+                ck.color(&format!("{key}.color"), col)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every value against docs/model.md §6; the error names the key, e.g.
     /// `bomb[1].duration` (bombs counted from 0, in file order).
     pub fn validate(&self, path: &Path) -> Result<()> {
@@ -150,22 +171,7 @@ impl Scene {
             ck.positive("ball.duration", ball.duration)?;
             ck.falloff("ball", &ball.falloff)?;
         }
-        for (i, c) in self.colliders.iter().enumerate() {
-            let key = format!("collider[{i}]");
-            if c.path.as_os_str().is_empty() {
-                return Err(ck.err(&format!("{key}.path"), "must name a mesh file"));
-            }
-            ck.positive(&format!("{key}.radius"), c.radius)?;
-            ck.finite3(&format!("{key}.position"), c.position)?;
-            ck.finite3(&format!("{key}.velocity"), c.velocity)?;
-            ck.finite(&format!("{key}.start"), c.start)?;
-            ck.non_negative(&format!("{key}.k"), c.k)?;
-            ck.positive(&format!("{key}.duration"), c.duration)?;
-            ck.falloff(&key, &c.falloff)?;
-            if let Some(col) = c.color {
-                ck.color(&format!("{key}.color"), col)?;
-            }
-        }
+        self.validate_colliders(&ck)?;
         if let Some(p) = &self.physics {
             ck.finite3("physics.gravity", p.gravity)?;
             ck.non_negative("physics.drag", p.drag)?;
