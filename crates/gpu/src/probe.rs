@@ -107,18 +107,30 @@ fn dispatch_probe(
             ("params", &uniform),
         ],
     );
-    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("accel_probe"),
-    });
+    submit_once(ctx, "accel_probe", &pipeline, &bind, groups);
+    out
+}
+
+/// Records one dispatch of `groups` workgroups of `pipeline` with `bind` and submits it
+/// (the probe kernels run once per call, for tests and tools).
+pub(crate) fn submit_once(
+    ctx: &GpuContext,
+    label: &str,
+    pipeline: &wgpu::ComputePipeline,
+    bind: &wgpu::BindGroup,
+    groups: u32,
+) {
+    let mut enc = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
     {
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("accel_probe"),
+            label: Some(label),
             timestamp_writes: None,
         });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bind, &[]);
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bind, &[]);
         pass.dispatch_workgroups(groups, 1, 1);
     }
     ctx.queue.submit(std::iter::once(enc.finish()));
-    out
 }

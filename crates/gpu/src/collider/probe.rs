@@ -115,18 +115,6 @@ fn dispatch(
             ("bvh_triangles", &tris),
         ],
     );
-    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("collider_probe"),
-    });
-    {
-        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("collider_probe"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bind, &[]);
-        pass.dispatch_workgroups(groups, 1, 1);
-    }
-    ctx.queue.submit(std::iter::once(enc.finish()));
+    crate::probe::submit_once(ctx, "collider_probe", &pipeline, &bind, groups);
     out
 }
