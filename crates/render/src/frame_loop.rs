@@ -177,7 +177,7 @@ pub fn render_frames(
         ctx,
         job,
         given: engine.cpu().given_bombs().to_vec(),
-        has_ball: engine.cpu().ball().is_some(),
+        spawns: engine.cpu().has_contacts(),
         prof: Profile::default(),
         done: 0,
         kept: 0,
@@ -208,7 +208,8 @@ struct Frames<'a> {
     ctx: &'a GpuContext,
     job: &'a FrameJob,
     given: Vec<Bomb>,
-    has_ball: bool,
+    /// Whether a ball or a collider can spawn bombs (then the GPU's are read back).
+    spawns: bool,
     prof: Profile,
     /// Frames handed to the sink or kept.
     done: u64,
@@ -342,12 +343,12 @@ impl Frames<'_> {
     }
 
     /// Markers and ball at the engine's time (spawned bombs are read back from the
-    /// GPU only when the scene has a ball and they are shown).
+    /// GPU only when the scene has a ball or a collider and they are shown).
     fn spheres(&self, engine: &Engine, off: &Offscreen) -> Result<Vec<Sphere>, FrameLoopError> {
         let sim = engine.cpu();
         let downloaded;
         let spawned: &[Bomb] = match engine.gpu() {
-            Some((_, g)) if self.has_ball && off.view.style.show_spawned => {
+            Some((_, g)) if self.spawns && off.view.style.show_spawned => {
                 downloaded = g.download_bombs()?;
                 downloaded.get(self.given.len()..).unwrap_or_default()
             }
