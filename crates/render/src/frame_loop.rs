@@ -177,7 +177,6 @@ pub fn render_frames(
         ctx,
         job,
         given: engine.cpu().given_bombs().to_vec(),
-        spawns: engine.cpu().has_contacts(),
         prof: Profile::default(),
         done: 0,
         kept: 0,
@@ -208,8 +207,6 @@ struct Frames<'a> {
     ctx: &'a GpuContext,
     job: &'a FrameJob,
     given: Vec<Bomb>,
-    /// Whether a ball or a collider can spawn bombs (then the GPU's are read back).
-    spawns: bool,
     prof: Profile,
     /// Frames handed to the sink or kept.
     done: u64,
@@ -342,18 +339,14 @@ impl Frames<'_> {
         Ok(())
     }
 
-    /// Markers and ball at the engine's time (spawned bombs are read back from the
-    /// GPU only when the scene has a ball or a collider and they are shown).
+    /// Markers and ball at the engine's time (spawned bombs only when they are shown:
+    /// with the GPU engine they are read back, [`Engine::spawned_bombs`]).
     fn spheres(&self, engine: &Engine, off: &Offscreen) -> Result<Vec<Sphere>, FrameLoopError> {
         let sim = engine.cpu();
-        let downloaded;
-        let spawned: &[Bomb] = match engine.gpu() {
-            Some((_, g)) if self.spawns && off.view.style.show_spawned => {
-                downloaded = g.download_bombs()?;
-                downloaded.get(self.given.len()..).unwrap_or_default()
-            }
-            Some(_) => &[],
-            None => sim.spawned_bombs(),
+        let spawned = if off.view.style.show_spawned {
+            engine.spawned_bombs()?
+        } else {
+            Vec::new()
         };
         Ok(frame_spheres(
             &off.view.style,
@@ -361,7 +354,7 @@ impl Frames<'_> {
             engine.steps() as f32 * sim.step_size(),
             &self.given,
             |i| self.job.scene.bomb_color(i),
-            spawned,
+            &spawned,
             sim.ball(),
         ))
     }
