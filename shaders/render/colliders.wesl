@@ -2,7 +2,7 @@
 // non-indexed vertex buffer per shape with the face normal at every corner, placed at
 // the collider's centre by one instance each. Flat shaded with the usual lighting.
 
-import package::render::common::{frame, shade};
+import package::render::common::{frame, shade_shadowed};
 
 struct ColliderIn {
     // Corner in the collider's frame.
@@ -35,5 +35,11 @@ fn vs_colliders(in: ColliderIn) -> ColliderOut {
 
 @fragment
 fn fs_colliders(in: ColliderOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(shade(in.color.rgb, in.normal, in.world, in.color.a), 1.0);
+    return vec4<f32>(shade_shadowed(in.color.rgb, in.normal, in.world, in.color.a), 1.0);
+}
+
+// The shadow pass: the collider seen from the key light.
+@vertex
+fn vs_colliders_depth(in: ColliderIn) -> @builtin(position) vec4<f32> {
+    return frame.light_view_proj * vec4<f32>(in.centre.xyz + in.position, 1.0);
 }

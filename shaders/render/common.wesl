@@ -28,9 +28,27 @@ struct Frame {
     // x: 1 to colour fragments by rest area (`[render] color_by = "size"`), 0 by
     // material; y: log2 of the ramp's middle area; z: ramp per unit of log2 area.
     color_by: vec4<f32>,
+    // World to the key light's shadow-map clip space (orthographic, depth 0–1).
+    light_view_proj: mat4x4<f32>,
+    // x: 1 with shadows; y: filter radius in texels; z: 1 / map side in texels;
+    // w: how far a receiver is pushed toward the light before the lookup (world units).
+    shadow: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
+// The key light's depth from its shadow pass; the depth passes bind group 0 without
+// these (a texture cannot be written and sampled in one pass).
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
+
+// The terms of the lighting before the key light's visibility is known: the key's
+// diffuse and specular parts scale by it, the fill and the ambient do not.
+struct Lit {
+    base: vec3<f32>,
+    key: f32,
+    fill: f32,
+    spec: f32,
+};
 
 // Two-sided Blinn-Phong: the normal is flipped toward the camera, then a key light,
 // a fill light and an ambient term light `base`.
@@ -43,15 +61,62 @@ fn shade(base: vec3<f32>, normal: vec3<f32>, world: vec3<f32>, specular: f32) ->
     return light(base, n, v, specular);
 }
 
+// `shade` with the key light's shadow at `world` (the normal, once on the camera's side,
+// also sets which way the lookup is pushed off the surface).
+fn shade_shadowed(base: vec3<f32>, normal: vec3<f32>, world: vec3<f32>, specular: f32) -> vec3<f32> {
+    let v = normalize(frame.eye.xyz - world);
+    var n = normal;
+    if dot(n, v) < 0.0 {
+        n = -n;
+    }
+    return lit(light_terms(base, n, v, specular), key_visibility(world, n));
+}
+
 // The lighting of `shade` for a unit normal `n` already on the camera's side; `v` is the
 // unit direction toward the camera.
 fn light(base: vec3<f32>, n: vec3<f32>, v: vec3<f32>, specular: f32) -> vec3<f32> {
+    return lit(light_terms(base, n, v, specular), 1.0);
+}
+
+fn light_terms(base: vec3<f32>, n: vec3<f32>, v: vec3<f32>, specular: f32) -> Lit {
     let key_dot = dot(n, frame.key_light.xyz);
     let key = max(key_dot, 0.0) * frame.key_light.w;
     let fill = max(dot(n, frame.fill_light.xyz), 0.0) * frame.fill_light.w;
     let h = normalize(frame.key_light.xyz + v);
     let spec = select(0.0, pow(max(dot(n, h), 0.0), 40.0) * specular, key_dot > 0.0);
-    return base * (frame.ambient.rgb + vec3<f32>(key + fill)) + vec3<f32>(spec);
+    return Lit(base, key, fill, spec);
+}
+
+// The colour of `l` with the key light seen by a share `vis` of the point (1: lit).
+// With vis = 1 this is exactly the unshadowed formula.
+fn lit(l: Lit, vis: f32) -> vec3<f32> {
+    return l.base * (frame.ambient.rgb + vec3<f32>(l.key * vis + l.fill)) + vec3<f32>(l.spec * vis);
+}
+
+// The share of the key light reaching `world` (a point of a surface with unit normal
+// `n`): 1 without shadows or outside the shadow map, else the mean of 3×3 bilinear
+// depth comparisons spread over the filter radius (percentage-closer filtering). The
+// point is pushed off the surface along its light-facing normal first, so a surface does
+// not shadow itself where the map's texels are coarser than its slope.
+fn key_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
+    if frame.shadow.x < 0.5 {
+        return 1.0;
+    }
+    let toward = select(n, -n, dot(n, frame.key_light.xyz) < 0.0);
+    let p = frame.light_view_proj * vec4<f32>(world + toward * frame.shadow.w, 1.0);
+    let uv = vec2<f32>(p.x * 0.5 + 0.5, 0.5 - p.y * 0.5);
+    if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || p.z > 1.0 {
+        return 1.0;
+    }
+    let step = frame.shadow.y * frame.shadow.z;
+    var sum = 0.0;
+    for (var i = -1; i <= 1; i++) {
+        for (var j = -1; j <= 1; j++) {
+            let o = vec2<f32>(f32(i), f32(j)) * step;
+            sum += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, p.z);
+        }
+    }
+    return sum / 9.0;
 }
 
 // True when fragments take the size ramp's colour instead of their material's.

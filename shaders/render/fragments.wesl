@@ -4,19 +4,25 @@
 // fragments, docs/model.md §5.3) the chunk's spin blocks are bound too and every fragment is
 // drawn rotated about its centroid.
 
-import package::render::common::{by_size, frame, shade, size_color};
+import package::render::common::{Lit, by_size, frame, key_visibility, light_terms, lit, size_color};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
 @if(rotation) import package::shared::fragments::SPIN_FLOATS;
 import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
 @if(rotation) import package::shared::pose::rot_mul;
 
-// Flat shading, all in the vertex shader: the colour depends only on the fragment's
-// plane (normal, side facing the camera) and its centroid, so the three vertices compute
-// the same value and the fragment shader only writes it. The side test at the centroid
-// is exact: dot(n, eye - p) has the same sign for every point p of the plane.
+// Flat shading in the vertex shader: the lighting depends only on the fragment's plane
+// (normal, side facing the camera) and its centroid, so the three vertices compute the
+// same terms; the fragment shader only scales the key light by its shadow at the pixel.
+// The side test at the centroid is exact: dot(n, eye - p) has the same sign for every
+// point p of the plane.
 struct FragmentOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) @interpolate(flat, either) color: vec3<f32>,
+    @location(0) @interpolate(flat, either) base: vec3<f32>,
+    // x: key, y: fill, z: specular (the terms of `Lit`).
+    @location(1) @interpolate(flat, either) terms: vec3<f32>,
+    // The plane's normal on the camera's side.
+    @location(2) @interpolate(flat, either) normal: vec3<f32>,
+    @location(3) world: vec3<f32>,
 };
 
 // The chunk's spin blocks, in the layout of shared/fragments.wesl (`SPIN_FLOATS` per
@@ -111,13 +117,32 @@ fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
     if by_size() {
         base = size_color(d.area);
     }
+    let c = d.pl.pose.c;
+    let v = normalize(frame.eye.xyz - c);
+    var n = turned_face(d);
+    if dot(n, v) < 0.0 {
+        n = -n;
+    }
+    let l = light_terms(base, n, v, frame.fragment_color.a);
+    let p = drawn_corner(d.pl.v, vi % 3u);
     var out: FragmentOut;
-    out.color = shade(base, turned_face(d), d.pl.pose.c, frame.fragment_color.a);
-    out.clip = frame.view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
+    out.base = l.base;
+    out.terms = vec3<f32>(l.key, l.fill, l.spec);
+    out.normal = n;
+    out.world = p;
+    out.clip = frame.view_proj * vec4<f32>(p, 1.0);
     return out;
 }
 
 @fragment
 fn fs_fragments(in: FragmentOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(in.color, 1.0);
+    let l = Lit(in.base, in.terms.x, in.terms.y, in.terms.z);
+    return vec4<f32>(lit(l, key_visibility(in.world, in.normal)), 1.0);
+}
+
+// The shadow pass: corner `j` of fragment `i` (vertex 3i + j) seen from the key light.
+@vertex
+fn vs_fragments_depth(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
+    let d = drawn_fragment(vi / 3u);
+    return frame.light_view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
 }

@@ -3,7 +3,7 @@
 // (anti-aliased by their screen-space width) and faded out toward the edge so the
 // square has no visible border. Premultiplied alpha.
 
-import package::render::common::{frame, shade};
+import package::render::common::{frame, shade_shadowed};
 
 struct GroundOut {
     @builtin(position) clip: vec4<f32>,
@@ -31,7 +31,7 @@ fn vs_ground(@builtin(vertex_index) vi: u32) -> GroundOut {
 
 @fragment
 fn fs_ground(in: GroundOut) -> @location(0) vec4<f32> {
-    let lit = shade(frame.ground_color.rgb, vec3<f32>(0.0, 1.0, 0.0), in.world, 0.0);
+    let lit = shade_shadowed(frame.ground_color.rgb, vec3<f32>(0.0, 1.0, 0.0), in.world, 0.0);
     // Distance to the nearest grid line in units of its screen-space width.
     let cell = (in.world.xz - frame.ground.xz) / frame.ground_params.x;
     let fw = max(fwidth(cell), vec2<f32>(1e-6));

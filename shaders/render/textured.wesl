@@ -5,7 +5,7 @@
 // `Look` (corner j of local fragment i at index 3i + j, the draw's vertex index). Under
 // `[render] color_by = "size"` the size ramp replaces the material and texture.
 
-import package::render::common::{by_size, frame, light, size_color};
+import package::render::common::{by_size, frame, key_visibility, light_terms, lit, size_color};
 import package::render::fragments::{drawn_corner, drawn_fragment, turned, turned_face};
 
 // Keep in sync with `MaterialUniform` in crates/render/src/look.rs.
@@ -86,8 +86,11 @@ fn fs_textured(in: LookOut) -> @location(0) vec4<f32> {
         let s = in.normal / len;
         n = select(s, -s, dot(s, in.face) < 0.0);
     }
+    var face = in.face;
     if dot(in.face, v) < 0.0 {
         n = -n;
+        face = -face;
     }
-    return vec4<f32>(light(base, n, v, frame.fragment_color.a), 1.0);
+    let l = light_terms(base, n, v, frame.fragment_color.a);
+    return vec4<f32>(lit(l, key_visibility(in.world, face)), 1.0);
 }

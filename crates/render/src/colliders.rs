@@ -53,6 +53,24 @@ pub fn frame_colliders<'a>(
 
 /// The colliders' pipeline, the GPU copies of the shapes drawn last and this frame's
 /// instances.
+/// Corner and face normal per vertex; centre and colour per instance.
+pub(crate) const COLLIDER_BUFFERS: [wgpu::VertexBufferLayout<'static>; 2] = [
+    wgpu::VertexBufferLayout {
+        array_stride: VERTEX_BYTES,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &VERTEX_ATTRIBUTES,
+    },
+    wgpu::VertexBufferLayout {
+        array_stride: INSTANCE_BYTES,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &INSTANCE_ATTRIBUTES,
+    },
+];
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4];
+
 #[derive(Debug)]
 pub(crate) struct ColliderMeshes {
     pipeline: wgpu::RenderPipeline,
@@ -75,18 +93,6 @@ impl ColliderMeshes {
             "render_colliders",
             exploder_shaders::render::COLLIDERS,
         );
-        let buffers = [
-            wgpu::VertexBufferLayout {
-                array_stride: VERTEX_BYTES,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            },
-            wgpu::VertexBufferLayout {
-                array_stride: INSTANCE_BYTES,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4],
-            },
-        ];
         // Opaque and two-sided: a camera inside a collider still sees its walls.
         let desc = PipelineDesc {
             label: "exploder colliders",
@@ -94,7 +100,7 @@ impl ColliderMeshes {
             module: &module,
             vs: "vs_colliders",
             fs: "fs_colliders",
-            buffers: &buffers,
+            buffers: &COLLIDER_BUFFERS,
             blend: None,
             raster: Raster::OPAQUE,
         };
@@ -151,10 +157,19 @@ impl ColliderMeshes {
 
     /// Draws every collider set by [`ColliderMeshes::set`] (the frame uniforms bound).
     pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw_with(pass, &self.pipeline);
+    }
+
+    /// Draws them with `pipeline` (the shadow pass's, or this one's).
+    pub(crate) fn draw_with(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipeline: &wgpu::RenderPipeline,
+    ) {
         let Some(instances) = &self.instances else {
             return;
         };
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(pipeline);
         pass.set_vertex_buffer(1, instances.slice(..));
         for (i, (_, vertices, count)) in self.meshes.iter().enumerate() {
             if *count > 0 {

@@ -23,6 +23,9 @@ pub struct Sphere {
     /// Opacity (relative to `alpha`) of the parts hidden behind fragments: markers
     /// inside the mesh show through it faintly; 0 for the ball.
     pub hidden_alpha: f32,
+    /// Casts and receives the key light's shadow (the ball; markers are signs, not
+    /// objects, and do neither).
+    pub casts_shadow: bool,
 }
 
 /// How a bomb's marker looks at time `t`: `None` when it is no longer visible, else
@@ -68,6 +71,7 @@ pub fn frame_spheres(
             emissive: 0.55,
             specular: 0.25,
             hidden_alpha,
+            casts_shadow: false,
         })
     };
     for (i, b) in given.iter().enumerate() {
@@ -100,6 +104,7 @@ pub fn frame_spheres(
             emissive: 0.0,
             specular: 0.5,
             hidden_alpha: 0.0,
+            casts_shadow: true,
         });
     }
     out

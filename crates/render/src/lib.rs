@@ -32,6 +32,7 @@
 //! Shaders: `shaders/render/*.wesl`, linked by `exploder-shaders`.
 
 pub mod camera;
+mod chunk;
 pub mod colliders;
 pub mod compare;
 pub mod error;
@@ -44,6 +45,7 @@ pub mod output;
 mod pipelines;
 pub mod readback;
 pub mod renderer;
+pub mod shadow;
 pub mod sink;
 pub mod source;
 mod sphere_mesh;

@@ -8,6 +8,23 @@ use exploder_shaders::render;
 /// Bytes per sphere instance: centre + radius, colour + alpha, params.
 pub const SPHERE_INSTANCE_BYTES: u64 = 48;
 
+/// A unit-sphere vertex per vertex; centre and radius, colour, params per instance.
+pub(crate) const SPHERE_BUFFERS: [wgpu::VertexBufferLayout<'static>; 2] = [
+    wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &SPHERE_VERTEX,
+    },
+    wgpu::VertexBufferLayout {
+        array_stride: SPHERE_INSTANCE_BYTES,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &SPHERE_INSTANCE,
+    },
+];
+const SPHERE_VERTEX: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
+const SPHERE_INSTANCE: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4];
+
 /// Everything compiled once per device.
 #[derive(Debug)]
 pub struct Pipelines {
@@ -221,6 +238,48 @@ fn multisample(samples: u32) -> wgpu::MultisampleState {
     }
 }
 
+/// Group 0 of the frame's pass: the uniforms, the shadow map and its comparison sampler.
+fn frame_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let fragment = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty,
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("exploder frame uniforms"),
+        entries: &[
+            uniform_entry(0),
+            fragment(
+                1,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            fragment(
+                2,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+            ),
+        ],
+    })
+}
+
+/// The frame uniforms, seen by vertex and fragment shaders.
+pub(crate) fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
 fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
@@ -259,19 +318,7 @@ const PREMULTIPLIED: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BL
 impl Pipelines {
     /// Compiles the shaders and builds the pipelines for `samples` samples per pixel.
     pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
-        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exploder frame uniforms"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let frame_layout = frame_layout(device);
         let chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("exploder fragment chunk"),
             entries: &[storage_entry(0), storage_entry(1)],
@@ -338,18 +385,6 @@ impl Overlays {
         let ground_module = module(device, "render_ground", render::GROUND);
         let sphere_module = module(device, "render_spheres", render::SPHERES);
         let grid_module = module(device, "render_grid", render::GRID);
-        let sphere_buffers = [
-            wgpu::VertexBufferLayout {
-                array_stride: 12,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-            },
-            wgpu::VertexBufferLayout {
-                array_stride: SPHERE_INSTANCE_BYTES,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4],
-            },
-        ];
         let grid_buffers = [wgpu::VertexBufferLayout {
             array_stride: 16,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -391,7 +426,7 @@ impl Overlays {
                 &sphere_module,
                 "vs_spheres",
                 "fs_spheres",
-                &sphere_buffers,
+                &SPHERE_BUFFERS,
                 front,
             ),
             hidden_spheres: make(
@@ -399,7 +434,7 @@ impl Overlays {
                 &sphere_module,
                 "vs_spheres",
                 "fs_spheres_hidden",
-                &sphere_buffers,
+                &SPHERE_BUFFERS,
                 Raster {
                     write: false,
                     compare: wgpu::CompareFunction::Greater,

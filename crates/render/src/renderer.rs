@@ -8,11 +8,13 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::camera::{Camera, bounds_radius};
-use crate::colliders::{ColliderDraw, ColliderMeshes};
+pub use crate::chunk::ChunkBinding;
+use crate::colliders::{COLLIDER_BUFFERS, ColliderDraw, ColliderMeshes};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
-use crate::look::{ChunkLook, LookRef};
-use crate::pipelines::{Pipelines, SPHERE_INSTANCE_BYTES, TexturedPipelines};
+use crate::look::LookRef;
+use crate::pipelines::{Pipelines, SPHERE_BUFFERS, SPHERE_INSTANCE_BYTES, TexturedPipelines};
+use crate::shadow::{ShadowMap, ShadowPipelines};
 use crate::sphere_mesh::SphereMesh;
 use crate::style::Style;
 use crate::target::RenderTarget;
@@ -89,7 +91,14 @@ pub struct Renderer {
     /// Built by the first [`Renderer::attach_look`].
     textured: std::sync::OnceLock<TexturedPipelines>,
     uniforms: wgpu::Buffer,
+    /// Group 0 of the frame's pass: uniforms, shadow map, sampler (rebuilt with the map).
     frame_bind: wgpu::BindGroup,
+    /// Group 0 of the shadow pass: the uniforms alone.
+    light_bind: wgpu::BindGroup,
+    shadow_pipelines: ShadowPipelines,
+    shadow_map: ShadowMap,
+    /// Whether this frame draws the shadow pass (the style's `shadows`).
+    shadows: bool,
     /// For the ball and the scene's bombs.
     sphere_fine: SphereMesh,
     /// For the many small markers of spawned bombs.
@@ -97,8 +106,9 @@ pub struct Renderer {
     instances: wgpu::Buffer,
     instance_capacity: u64,
     /// Instances are ordered: markers with a hidden part, other large spheres, small
-    /// spheres; these are the ends of the first two groups and the total.
-    instance_groups: [u32; 3],
+    /// spheres, then again those that cast shadows; these are the ends of the first two
+    /// groups, the end of the drawn spheres and the end of the casters.
+    instance_groups: [u32; 4],
     clear: wgpu::Color,
     /// Grid line vertices, for the bounds they were built for; `None` without a grid.
     grid: Option<((Vec3, Vec3), wgpu::Buffer, u32)>,
@@ -119,25 +129,38 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let frame_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("exploder frame uniforms"),
-            layout: &pipelines.frame_layout,
+        let shadow_pipelines = ShadowPipelines::new(
+            device,
+            &pipelines.chunk_layout,
+            &pipelines.spin_chunk_layout,
+            &COLLIDER_BUFFERS,
+            &SPHERE_BUFFERS,
+        );
+        let light_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("exploder shadow pass uniforms"),
+            layout: &shadow_pipelines.light_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: uniforms.as_entire_binding(),
             }],
         });
+        let shadow_map = ShadowMap::new(device, 1);
+        let frame_bind = frame_bind_group(device, &pipelines.frame_layout, &uniforms, &shadow_map);
         let instance_capacity = 64;
         let colliders = ColliderMeshes::new(device, samples, &pipelines.frame_only);
         Renderer {
             samples,
             instances: Self::instance_buffer(device, instance_capacity),
             instance_capacity,
-            instance_groups: [0; 3],
+            instance_groups: [0; 4],
             pipelines,
             textured: std::sync::OnceLock::new(),
             uniforms,
             frame_bind,
+            light_bind,
+            shadow_pipelines,
+            shadow_map,
+            shadows: false,
             sphere_fine: SphereMesh::new(device, 24, 14),
             sphere_coarse: SphereMesh::new(device, 8, 5),
             clear: wgpu::Color::BLACK,
@@ -194,7 +217,19 @@ impl Renderer {
         spheres: &[Sphere],
         aspect: f32,
     ) {
-        let u = FrameUniforms::new(view, aspect);
+        let style = &view.style;
+        let side = ShadowMap::side_for(device, style.shadows, style.shadow_resolution);
+        if side != self.shadow_map.side {
+            self.shadow_map = ShadowMap::new(device, side);
+            self.frame_bind = frame_bind_group(
+                device,
+                &self.pipelines.frame_layout,
+                &self.uniforms,
+                &self.shadow_map,
+            );
+        }
+        self.shadows = style.shadows;
+        let u = FrameUniforms::new(view, aspect, side);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let [r, g, b] = view.style.background;
         self.clear = wgpu::Color {
@@ -232,7 +267,9 @@ impl Renderer {
         let mut ordered: Vec<&Sphere> = spheres.iter().collect();
         ordered.sort_by_key(|s| group(s));
         let count = |g: usize| ordered.iter().filter(|s| group(s) <= g).count() as u32;
-        self.instance_groups = [count(0), count(1), ordered.len() as u32];
+        let [hidden, fine, drawn] = [count(0), count(1), ordered.len() as u32];
+        ordered.extend(spheres.iter().filter(|s| s.casts_shadow));
+        self.instance_groups = [hidden, fine, drawn, ordered.len() as u32];
         let data: Vec<[f32; 12]> = ordered
             .iter()
             .map(|s| {
@@ -249,7 +286,7 @@ impl Renderer {
                     s.emissive,
                     s.specular,
                     s.hidden_alpha,
-                    0.0,
+                    f32::from(u8::from(s.casts_shadow)),
                 ]
             })
             .collect();
@@ -273,15 +310,20 @@ impl Renderer {
         self.colliders.set(device, queue, colliders);
     }
 
-    /// Records the render pass: clear, fragments of every chunk (3 vertices each,
-    /// non-indexed), the colliders, the ground or the grid, the hidden parts of spheres (faint), then
-    /// the spheres; resolves into `target`'s texture.
+    /// Records the frame: with shadows, the shadow pass (fragments, colliders and the
+    /// spheres that cast, seen from the key light); then the render pass: clear,
+    /// fragments of every chunk (3 vertices each, non-indexed), the colliders, the ground
+    /// or the grid, the hidden parts of spheres (faint), then the spheres; resolves into
+    /// `target`'s texture.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         target: &RenderTarget,
         chunks: &[ChunkBinding],
     ) {
+        if self.shadows {
+            self.encode_shadow_pass(encoder, chunks);
+        }
         let (color, resolve) = target.color_attachment();
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("exploder frame"),
@@ -323,7 +365,7 @@ impl Renderer {
             pass.set_vertex_buffer(0, lines.slice(..));
             pass.draw(0..*count, 0..1);
         }
-        let [hidden, fine, all] = self.instance_groups;
+        let [hidden, fine, all, _] = self.instance_groups;
         if all > 0 {
             pass.set_vertex_buffer(1, self.instances.slice(..));
             // Hidden parts first (against the fragments' depth only), then the spheres.
@@ -334,6 +376,30 @@ impl Renderer {
             pass.set_pipeline(&self.pipelines.spheres);
             draw_spheres(&mut pass, &self.sphere_fine, 0..fine);
             draw_spheres(&mut pass, &self.sphere_coarse, fine..all);
+        }
+    }
+
+    /// The shadow map's depth: every chunk's fragments (with the look or not: depth only),
+    /// the colliders and the casting spheres.
+    fn encode_shadow_pass(&self, encoder: &mut wgpu::CommandEncoder, chunks: &[ChunkBinding]) {
+        let mut pass = self.shadow_map.begin(encoder);
+        pass.set_bind_group(0, &self.light_bind, &[]);
+        let p = &self.shadow_pipelines;
+        for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
+            pass.set_pipeline(if chunk.rotates() {
+                &p.spin_fragments
+            } else {
+                &p.fragments
+            });
+            pass.set_bind_group(1, chunk.bind_group(), &[]);
+            pass.draw(0..chunk.fragments() * 3, 0..1);
+        }
+        self.colliders.draw_with(&mut pass, &p.colliders);
+        let [_, _, drawn, casters] = self.instance_groups;
+        if casters > drawn {
+            pass.set_pipeline(&p.spheres);
+            pass.set_vertex_buffer(1, self.instances.slice(..));
+            draw_spheres(&mut pass, &self.sphere_fine, drawn..casters);
         }
     }
 
@@ -368,95 +434,31 @@ impl Renderer {
     }
 }
 
-/// One chunk of fragments bound for drawing: its rest and state (and, for rigid
-/// fragments, spin) buffers hold blocks of [`LANES`](exploder_sim::fragments::LANES)
-/// fragments, starting with the chunk's first fragment.
-#[derive(Debug)]
-pub struct ChunkBinding {
-    bind_group: wgpu::BindGroup,
-    fragments: u32,
-    /// Drawn rotated by its spin blocks.
-    spin: bool,
-    /// The source's look, given by [`Renderer::attach_look`].
-    look: Option<ChunkLook>,
-}
-
-impl ChunkBinding {
-    /// Binds `rest` (whole [`RestBlock`](exploder_sim::fragments::RestBlock)s) and `state`
-    /// (whole [`StateBlock`](exploder_sim::fragments::StateBlock)s) holding
-    /// `fragments` fragments. Both buffers need `STORAGE` usage; they are read only.
-    pub fn new(
-        device: &wgpu::Device,
-        renderer: &Renderer,
-        rest: &wgpu::Buffer,
-        state: &wgpu::Buffer,
-        fragments: u32,
-    ) -> ChunkBinding {
-        ChunkBinding::with_spin(device, renderer, rest, state, None, fragments)
-    }
-
-    /// Like [`ChunkBinding::new`], and with `spin` (whole
-    /// [`SpinBlock`](exploder_sim::fragments::SpinBlock)s, rotation on) the fragments
-    /// are drawn rotated about their centroids and lit by their rotated normals.
-    pub fn with_spin(
-        device: &wgpu::Device,
-        renderer: &Renderer,
-        rest: &wgpu::Buffer,
-        state: &wgpu::Buffer,
-        spin: Option<&wgpu::Buffer>,
-        fragments: u32,
-    ) -> ChunkBinding {
-        let mut entries = vec![
+/// Group 0 of the frame's pass over `uniforms` and `map`.
+fn frame_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniforms: &wgpu::Buffer,
+    map: &ShadowMap,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("exploder frame uniforms"),
+        layout,
+        entries: &[
             wgpu::BindGroupEntry {
                 binding: 0,
-                resource: rest.as_entire_binding(),
+                resource: uniforms.as_entire_binding(),
             },
             wgpu::BindGroupEntry {
                 binding: 1,
-                resource: state.as_entire_binding(),
+                resource: wgpu::BindingResource::TextureView(&map.view),
             },
-        ];
-        if let Some(spin) = spin {
-            entries.push(wgpu::BindGroupEntry {
+            wgpu::BindGroupEntry {
                 binding: 2,
-                resource: spin.as_entire_binding(),
-            });
-        }
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("exploder fragment chunk"),
-            layout: renderer.chunk_layout(spin.is_some()),
-            entries: &entries,
-        });
-        ChunkBinding {
-            bind_group,
-            fragments,
-            spin: spin.is_some(),
-            look: None,
-        }
-    }
-
-    pub(crate) fn set_look(&mut self, look: ChunkLook) {
-        self.look = Some(look);
-    }
-
-    /// Whether the chunk is drawn with the source's look.
-    pub fn has_look(&self) -> bool {
-        self.look.is_some()
-    }
-
-    /// Whether the chunk is drawn rotated by spin blocks.
-    pub fn rotates(&self) -> bool {
-        self.spin
-    }
-
-    /// Fragments in the chunk.
-    pub fn fragments(&self) -> u32 {
-        self.fragments
-    }
-
-    pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
-        &self.bind_group
-    }
+                resource: wgpu::BindingResource::Sampler(&map.sampler),
+            },
+        ],
+    })
 }
 
 /// Draws `instances` of `mesh` with the pipeline already set.

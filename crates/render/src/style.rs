@@ -44,6 +44,12 @@ pub struct Style {
     pub ambient: f32,
     /// Strength of the fragments' specular highlight.
     pub fragment_specular: f32,
+    /// The key light casts shadows.
+    pub shadows: bool,
+    /// Side of the shadow map in texels (a power of two).
+    pub shadow_resolution: u32,
+    /// Radius of the shadow filter in shadow-map texels.
+    pub shadow_softness: f32,
 }
 
 impl Default for Style {
@@ -74,6 +80,9 @@ impl Style {
             fill_light: 0.2,
             ambient: 0.14,
             fragment_specular: 0.12,
+            shadows: spec.shadows,
+            shadow_resolution: spec.shadow_resolution,
+            shadow_softness: spec.shadow_softness,
         }
     }
 

@@ -5,8 +5,10 @@ use glam::Vec3;
 
 use exploder_sim::scene::ColorBy;
 
+use crate::camera::Camera;
 use crate::grid::{grid_placement, ground_placement};
 use crate::renderer::View;
+use crate::shadow::{light_view_projection, shadow_params};
 
 /// Keep in sync with `struct Frame` in `shaders/render/common.wesl`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -39,6 +41,10 @@ pub struct FrameUniforms {
     /// x: 1 to colour fragments by rest area; y: log2 of the ramp's middle area; z: ramp
     /// per unit of log2 area.
     pub color_by: [f32; 4],
+    /// World to the key light's shadow-map clip space, column major.
+    pub light_view_proj: [[f32; 4]; 4],
+    /// x: 1 with shadows; y: filter radius (texels); z: 1 / map side; w: normal offset.
+    pub shadow: [f32; 4],
 }
 
 /// The size ramp (`color_by = "size"`) spans this many factors of 2 in area either side
@@ -49,17 +55,11 @@ pub const SIZE_RAMP_OCTAVES: f32 = 2.0;
 impl FrameUniforms {
     /// The uniforms for `view` on an image of `aspect` = width / height: its camera and
     /// style, the grid under its bounds (the rest mesh's min and max), the size ramp
-    /// centred on its mean fragment area (on area 1 when that is not positive).
-    pub fn new(view: &View, aspect: f32) -> FrameUniforms {
+    /// centred on its mean fragment area (on area 1 when that is not positive), and the
+    /// key light's shadow map of `shadow_side` texels a side.
+    pub fn new(view: &View, aspect: f32, shadow_side: u32) -> FrameUniforms {
         let (camera, style, bounds) = (&view.camera, &view.style, view.bounds);
-        // Lights are placed relative to the camera, so every camera sees a lit front:
-        // the key from the upper left, the fill from the lower right and behind.
-        let forward = (camera.target - camera.eye).normalize_or_zero();
-        let up = camera.up();
-        let right = forward.cross(up).normalize_or_zero();
-        let up = right.cross(forward);
-        let key = (-forward * 0.55 + up * 0.65 - right * 0.55).normalize_or_zero();
-        let fill = (-forward * 0.2 - up * 0.3 + right * 0.8).normalize_or_zero();
+        let [key, fill] = light_directions(camera);
         let (centre, half, spacing) = grid_placement(bounds);
         let [r, g, b] = style.fragment_color;
         let [gr, gg, gb] = style.grid_color;
@@ -80,6 +80,8 @@ impl FrameUniforms {
             ground: [g_centre.x, g_centre.y, g_centre.z, g_half],
             ground_color: [sr, sg, sb, 1.0],
             ground_params: [g_spacing, 0.6, 1.6, 0.0],
+            light_view_proj: light_view_projection(key, bounds).to_cols_array_2d(),
+            shadow: shadow_params(style.shadows, style.shadow_softness, shadow_side, bounds),
             color_by: [
                 f32::from(u8::from(style.color_by == ColorBy::Size)),
                 if view.fragment_area > 0.0 && view.fragment_area.is_finite() {
@@ -94,6 +96,19 @@ impl FrameUniforms {
     }
 }
 
+/// The unit directions toward the key and the fill light for `camera`. Lights are placed
+/// relative to the camera, so every camera sees a lit front: the key from the upper left,
+/// the fill from the lower right and behind.
+pub fn light_directions(camera: &Camera) -> [Vec3; 2] {
+    let forward = (camera.target - camera.eye).normalize_or_zero();
+    let up = camera.up();
+    let right = forward.cross(up).normalize_or_zero();
+    let up = right.cross(forward);
+    let key = (-forward * 0.55 + up * 0.65 - right * 0.55).normalize_or_zero();
+    let fill = (-forward * 0.2 - up * 0.3 + right * 0.8).normalize_or_zero();
+    [key, fill]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,6 +116,6 @@ mod tests {
     #[test]
     fn uniform_block_is_sixteen_byte_aligned() {
         assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 12 * 16);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 12 * 16 + 64 + 16);
     }
 }

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 pub use build::{BuiltScene, DEFAULT_MEMORY_LIMIT_MIB};
 pub use collider_spec::{ColliderSpec, DEFAULT_COLLIDER_COLOR, load_collider_shape};
 pub use falloff::Falloff;
-pub use render_spec::{ColorBy, RenderSpec};
+pub use render_spec::{ColorBy, MAX_SHADOW_SOFTNESS, RenderSpec, SHADOW_RESOLUTIONS};
 pub use subdivision::{
     DEFAULT_ADAPTIVE_EXPONENT, DEFAULT_MAX_FRAGMENTS, DEFAULT_MAX_SUBDIVISION, Subdivision,
 };

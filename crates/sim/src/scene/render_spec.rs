@@ -1,5 +1,6 @@
-//! `[render]`: image size, colours, the grid, and what colours the fragments
-//! (`color_by`). Read by the renderer only; the simulation never looks at it.
+//! `[render]`: image size, colours, the grid, what colours the fragments (`color_by`)
+//! and the key light's shadows. Read by the renderer only; the simulation never looks at
+//! it.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +27,30 @@ pub struct RenderSpec {
     /// saved scenes stay as they were.
     #[serde(default, skip_serializing_if = "ColorBy::is_material")]
     pub color_by: ColorBy,
+    /// The key light casts shadows from fragments, the ball and colliders (a shadow map).
+    #[serde(default = "default_shadows", skip_serializing_if = "is_true")]
+    pub shadows: bool,
+    /// Side of the square shadow map in texels: a power of two in
+    /// [`SHADOW_RESOLUTIONS`].
+    #[serde(
+        default = "default_shadow_resolution",
+        skip_serializing_if = "is_default_shadow_resolution"
+    )]
+    pub shadow_resolution: u32,
+    /// Radius of the shadow filter in shadow-map texels: 0 is one hard (bilinear) tap,
+    /// larger is a wider, softer edge; at most [`MAX_SHADOW_SOFTNESS`].
+    #[serde(
+        default = "default_shadow_softness",
+        skip_serializing_if = "is_default_shadow_softness"
+    )]
+    pub shadow_softness: f32,
 }
+
+/// The shadow map sizes allowed: powers of two from 256 to 8192 texels a side.
+pub const SHADOW_RESOLUTIONS: std::ops::RangeInclusive<u32> = 256..=8192;
+
+/// The widest shadow filter, in texels.
+pub const MAX_SHADOW_SOFTNESS: f32 = 8.0;
 
 impl Default for RenderSpec {
     fn default() -> Self {
@@ -37,6 +61,9 @@ impl Default for RenderSpec {
             color: default_color(),
             grid: false,
             color_by: ColorBy::default(),
+            shadows: default_shadows(),
+            shadow_resolution: default_shadow_resolution(),
+            shadow_softness: default_shadow_softness(),
         }
     }
 }
@@ -77,6 +104,49 @@ impl TryFrom<String> for ColorBy {
     }
 }
 
+impl RenderSpec {
+    /// The shadow keys' own rules, each error naming its key (as `(key, reason)`).
+    pub(crate) fn check_shadows(&self) -> Result<(), (&'static str, String)> {
+        let r = self.shadow_resolution;
+        if !r.is_power_of_two() || !SHADOW_RESOLUTIONS.contains(&r) {
+            return Err((
+                "render.shadow_resolution",
+                format!(
+                    "must be a power of two from {} to {}, got {r}",
+                    SHADOW_RESOLUTIONS.start(),
+                    SHADOW_RESOLUTIONS.end()
+                ),
+            ));
+        }
+        let s = self.shadow_softness;
+        if !(0.0..=MAX_SHADOW_SOFTNESS).contains(&s) {
+            return Err((
+                "render.shadow_softness",
+                format!("must lie in 0..={MAX_SHADOW_SOFTNESS} (texels), got {s}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn default_shadows() -> bool {
+    true
+}
+fn is_true(v: &bool) -> bool {
+    *v
+}
+fn default_shadow_resolution() -> u32 {
+    2048
+}
+fn is_default_shadow_resolution(v: &u32) -> bool {
+    *v == default_shadow_resolution()
+}
+fn default_shadow_softness() -> f32 {
+    1.5
+}
+fn is_default_shadow_softness(v: &f32) -> bool {
+    *v == default_shadow_softness()
+}
 fn default_width() -> u32 {
     1280
 }

@@ -214,6 +214,7 @@ impl Scene {
             }
             ck.color("render.background", r.background)?;
             ck.color("render.color", r.color)?;
+            r.check_shadows().map_err(|(key, why)| ck.err(key, why))?;
         }
         Ok(())
     }
