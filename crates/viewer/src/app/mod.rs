@@ -356,6 +356,11 @@ impl ExploderApp {
                     self.apply_mesh_edit();
                 }
             });
+        egui::CollapsingHeader::new("Look")
+            .default_open(false)
+            .show(ui, |ui| {
+                crate::panels::look::ui(ui, &mut self.doc.scene.render)
+            });
         egui::CollapsingHeader::new("Ball")
             .default_open(false)
             .show(ui, |ui| {
