@@ -18,7 +18,8 @@ use exploder_gpu::{GpuContext, GpuSimulation};
 use exploder_render::compare::{Tolerance, diff, diff_image};
 use exploder_render::output::{read_png, write_png};
 use exploder_render::{ChunkBinding, CpuFragments, Image, Offscreen, View, frame_spheres};
-use exploder_sim::{Bomb, Fragments, LoadedScene, Simulation};
+use exploder_sim::scene::RenderSpec;
+use exploder_sim::{Bomb, Fragments, LoadedScene, Scene, Simulation};
 use exploder_tests::gpu::{gpu, repo_root};
 use glam::Vec3;
 
@@ -68,7 +69,13 @@ struct Fixture {
 }
 
 fn fixture(name: &str) -> Fixture {
-    let loaded = LoadedScene::load(&scene_path(name)).unwrap();
+    fixture_with(name, |_| {})
+}
+
+/// The scene `name` with `tweak` applied before it is built.
+fn fixture_with(name: &str, tweak: impl Fn(&mut Scene)) -> Fixture {
+    let mut loaded = LoadedScene::load(&scene_path(name)).unwrap();
+    tweak(&mut loaded.scene);
     let built = loaded.build().unwrap();
     Fixture {
         bounds: built.mesh.bounds(),
@@ -161,15 +168,21 @@ fn check_image(name: &str, image: &Image, expected: &Image, tol: Tolerance) -> R
 /// Renders `scene` at `times` with the CPU engine and compares with (or, when
 /// updating, rewrites) the references.
 fn golden(scene: &str, times: &[f32]) {
+    golden_variant(scene, "", times, |_| {});
+}
+
+/// [`golden`] for `scene` changed by `tweak`, its references named
+/// `<scene><variant>_t<time>.png`.
+fn golden_variant(scene: &str, variant: &str, times: &[f32], tweak: impl Fn(&mut Scene)) {
     let Some(lock) = gpu() else { return };
     let ctx: &GpuContext = &lock;
-    let mut fx = fixture(scene);
+    let mut fx = fixture_with(scene, tweak);
     let mut off = fx.offscreen(ctx);
     let frags = CpuFragments::new(&ctx.device, &off.renderer, &fx.sim.fragments);
     let mut failures = Vec::new();
     for &t in times {
         let image = fx.render_cpu_at(ctx, &mut off, &frags, t);
-        let name = format!("{scene}_t{t:.2}");
+        let name = format!("{scene}{variant}_t{t:.2}");
         let reference = golden_dir().join(format!("{name}.png"));
         if updating() {
             std::fs::create_dir_all(golden_dir()).unwrap();
@@ -202,6 +215,27 @@ fn golden_two_bombs() {
 fn golden_ball_collision() {
     // Ball approaching; ball inside the bunny; fragments flying.
     golden("ball_collision", &[0.0, 0.6, 1.0]);
+}
+
+/// The render settings of `scene`, its `[render]` table made when absent.
+fn render_of(scene: &mut Scene) -> &mut RenderSpec {
+    scene.render.get_or_insert_with(RenderSpec::default)
+}
+
+#[test]
+fn golden_debris_shadows_on_and_off() {
+    // Standing on the ground before the bombs; debris in flight, casting shadows.
+    golden("debris", &[0.0, 0.35]);
+    golden_variant("debris", "_no_shadows", &[0.0, 0.35], |s| {
+        render_of(s).shadows = false;
+    });
+}
+
+#[test]
+fn golden_two_bombs_without_shadows() {
+    golden_variant("two_bombs", "_no_shadows", &[0.6], |s| {
+        render_of(s).shadows = false;
+    });
 }
 
 /// The GPU engine's frame, drawn straight from its buffers, equals the CPU engine's.
