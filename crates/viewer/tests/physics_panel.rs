@@ -152,3 +152,52 @@ fn colour_by_size_recolours_the_view_and_toggles_back() {
     settle(&mut h);
     assert_eq!(*h.state().scene(), before);
 }
+
+#[test]
+fn the_look_sections_shadow_box_changes_the_view_at_once_and_toggles_back() {
+    if !have_adapter() {
+        return;
+    }
+    let mut h = harness(small_two_bombs());
+    let before = h.state().scene().clone();
+    assert!(before.render.as_ref().is_none_or(|r| r.shadows));
+    let shadowed = h.render().unwrap();
+    // The section is at the end of the side panel: scrolled into view to be clicked.
+    h.get_by_label("Look").scroll_to_me();
+    settle(&mut h);
+    h.get_by_label("Look").click();
+    settle(&mut h);
+    h.get_by_label("shadows").scroll_to_me();
+    settle(&mut h);
+    h.get_by_label("shadows").click();
+    settle(&mut h);
+    let render = h.state().scene().render.clone().unwrap();
+    assert!(!render.shadows, "the box sets [render] shadows = false");
+    let plain = h.render().unwrap();
+    let rect = h.state().viewport().rect();
+    let ppp = plain.width() as f32 / h.ctx.content_rect().width();
+    let (xs, ys) = (
+        (rect.min.x * ppp) as u32..((rect.max.x * ppp) as u32).min(plain.width()),
+        (rect.min.y * ppp) as u32..((rect.max.y * ppp) as u32).min(plain.height()),
+    );
+    // Without shadows nothing in the view is darker than with them, and some of it is
+    // lighter: the bunny's self-shadowed side.
+    let (mut lighter, mut darker) = (0, 0);
+    for (x, y) in ys.flat_map(|y| xs.clone().map(move |x| (x, y))) {
+        let (a, b) = (shadowed.get_pixel(x, y).0, plain.get_pixel(x, y).0);
+        let (la, lb) = (
+            a[0] as i32 + a[1] as i32 + a[2] as i32,
+            b[0] as i32 + b[1] as i32 + b[2] as i32,
+        );
+        lighter += i32::from(lb > la + 6);
+        darker += i32::from(lb + 6 < la);
+    }
+    assert!(
+        lighter > 200,
+        "{lighter} viewport pixels lighter without shadows"
+    );
+    assert_eq!(darker, 0, "viewport pixels darker without shadows");
+    h.get_by_label("shadows").click();
+    settle(&mut h);
+    assert_eq!(*h.state().scene(), before, "back to the scene as it was");
+}

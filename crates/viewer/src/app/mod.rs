@@ -356,11 +356,6 @@ impl ExploderApp {
                     self.apply_mesh_edit();
                 }
             });
-        egui::CollapsingHeader::new("Look")
-            .default_open(false)
-            .show(ui, |ui| {
-                crate::panels::look::ui(ui, &mut self.doc.scene.render)
-            });
         egui::CollapsingHeader::new("Ball")
             .default_open(false)
             .show(ui, |ui| {
@@ -390,6 +385,11 @@ impl ExploderApp {
             .default_open(true)
             .show(ui, |ui| {
                 crate::panels::stats::ui(ui, &self.stats());
+            });
+        egui::CollapsingHeader::new("Look")
+            .default_open(false)
+            .show(ui, |ui| {
+                crate::panels::look::ui(ui, &mut self.doc.scene.render)
             });
         if !self.physics_first {
             self.physics_section(ui);
