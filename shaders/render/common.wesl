@@ -28,6 +28,8 @@ struct Frame {
     // x: 1 to colour fragments by rest area (`[render] color_by = "size"`), 0 by
     // material; y: log2 of the ramp's middle area; z: ramp per unit of log2 area.
     color_by: vec4<f32>,
+    // x: fragment thickness (`[render] thickness`, scene units; 0: flat); yzw: unused.
+    thickness: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

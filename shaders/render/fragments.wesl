@@ -5,6 +5,7 @@
 // drawn rotated about its centroid.
 
 import package::render::common::{by_size, frame, shade, size_color};
+import package::render::prism::{prism_face, prism_position, prism_vertex};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
 @if(rotation) import package::shared::fragments::SPIN_FLOATS;
 import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
@@ -102,18 +103,21 @@ fn turned_face(d: Drawn) -> vec3<f32> {
     return d.face;
 }
 
-// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i, lit at the
-// centroid `c` (`m + x` in paper mode), in the scene's colour or the size ramp's.
+// Draw with 3 vertices per fragment (vertex 3i + j is corner j of fragment i), or 24 as
+// prisms (render/prism.wesl), lit at a point of the face (the centroid `c`, `m + x` in
+// paper mode, when flat), in the scene's colour or the size ramp's.
 @vertex
 fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
-    let d = drawn_fragment(vi / 3u);
+    let p = prism_vertex(vi);
+    let d = drawn_fragment(p.fragment);
     var base = frame.fragment_color.rgb;
     if by_size() {
         base = size_color(d.area);
     }
+    let face = prism_face(d, p);
     var out: FragmentOut;
-    out.color = shade(base, turned_face(d), d.pl.pose.c, frame.fragment_color.a);
-    out.clip = frame.view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
+    out.color = shade(base, face.normal, face.point, frame.fragment_color.a);
+    out.clip = frame.view_proj * vec4<f32>(prism_position(d, p), 1.0);
     return out;
 }
 

@@ -6,7 +6,8 @@
 // `[render] color_by = "size"` the size ramp replaces the material and texture.
 
 import package::render::common::{by_size, frame, light, size_color};
-import package::render::fragments::{drawn_corner, drawn_fragment, turned, turned_face};
+import package::render::fragments::{drawn_fragment, turned, turned_face};
+import package::render::prism::{PrismVertex, prism_face, prism_position, prism_vertex};
 
 // Keep in sync with `MaterialUniform` in crates/render/src/look.rs.
 struct Material {
@@ -37,8 +38,9 @@ struct LookOut {
     @location(4) @interpolate(flat, either) size: vec3<f32>,
 };
 
-// A corner placed in the world: its position, the face normal and `n_src` turned with
-// the fragment (shared with render/fragments.wesl: `drawn_fragment`).
+// A draw vertex placed in the world: its position, the normal of its face and `n_src`
+// turned with the fragment (shared with render/fragments.wesl: `drawn_fragment`). A
+// prism's side is lit flat by its own normal: no source normal there.
 struct LookCorner {
     world: vec3<f32>,
     face: vec3<f32>,
@@ -46,23 +48,29 @@ struct LookCorner {
     area: f32,
 };
 
-fn look_corner(f: u32, j: u32, n_src: vec3<f32>) -> LookCorner {
-    let d = drawn_fragment(f);
-    return LookCorner(drawn_corner(d.pl.v, j), turned_face(d), turned(d, n_src), d.area);
+fn look_corner(p: PrismVertex, n_src: vec3<f32>) -> LookCorner {
+    let d = drawn_fragment(p.fragment);
+    if p.face >= 2u {
+        return LookCorner(prism_position(d, p), prism_face(d, p).normal, vec3<f32>(0.0), d.area);
+    }
+    return LookCorner(prism_position(d, p), turned_face(d), turned(d, n_src), d.area);
 }
 
+// Draw vertex `vi` (render/prism.wesl) takes the attributes of its fragment's corner,
+// index 3·fragment + corner (`vi` itself when flat).
 @vertex
 fn vs_textured(@builtin(vertex_index) vi: u32) -> LookOut {
-    let f = vi / 3u;
+    let pv = prism_vertex(vi);
+    let a = 3u * pv.fragment + pv.corner;
     var n_src = vec3<f32>(0.0);
     if material.flags.y > 0.5 {
-        n_src = vec3<f32>(look_normal[3u * vi], look_normal[3u * vi + 1u], look_normal[3u * vi + 2u]);
+        n_src = vec3<f32>(look_normal[3u * a], look_normal[3u * a + 1u], look_normal[3u * a + 2u]);
     }
-    let p = look_corner(f, vi % 3u, n_src);
+    let p = look_corner(pv, n_src);
     var out: LookOut;
     out.clip = frame.view_proj * vec4<f32>(p.world, 1.0);
     out.world = p.world;
-    out.uv = select(vec2<f32>(0.0), look_uv[vi], material.flags.x > 0.5);
+    out.uv = select(vec2<f32>(0.0), look_uv[a], material.flags.x > 0.5);
     out.normal = p.normal;
     out.face = p.face;
     out.size = size_color(p.area);

@@ -14,6 +14,7 @@ pub mod document;
 pub mod files;
 pub mod layout;
 pub mod look;
+pub mod prism;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -70,6 +71,10 @@ pub struct ExportArgs {
     /// Replace the output files if they exist.
     #[arg(long)]
     pub overwrite: bool,
+    /// Write each fragment as a prism this thick (scene units; 0: flat triangles), as
+    /// the renderer draws it (default: the scene's `[render] thickness`).
+    #[arg(long, value_name = "T", value_parser = parse_thickness)]
+    pub thickness: Option<f32>,
     /// Refuse an export larger than this many MiB.
     #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_SIZE_MIB)]
     pub max_size: u64,
@@ -142,12 +147,19 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     let (fps, range, outputs) = frames_and_outputs(args, &loaded)?;
     let built = loaded.build_with(&args.load.options())?;
     let frags = &built.simulation.fragments;
-    let geometry = Geometry::of(frags, built.look.as_deref());
+    let thickness = args
+        .thickness
+        .unwrap_or_else(|| loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness));
+    let mut geometry = Geometry::of(frags, built.look.as_deref());
+    if thickness > 0.0 {
+        geometry = prism::thicken(geometry, thickness);
+    }
     let shape = Shape {
         fragments: frags.len() as u64,
         frames: range.end - range.start,
         rotation: frags.rotates(),
         corners: geometry.kinds(),
+        triangles: geometry.triangles as u64,
     };
     let times: Vec<f32> = range.clone().map(|k| k as f32 / fps).collect();
     let tracks = colliders::tracks(built.simulation.colliders(), &times, |i| {
@@ -198,6 +210,9 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         "size        {:.1} MiB ({keys})",
         bytes as f64 / (1u64 << 20) as f64
     );
+    if thickness > 0.0 {
+        outln!("thickness   {thickness} (each fragment a prism of 8 triangles)");
+    }
     if !tracks.is_empty() {
         outln!("colliders   {} (a node each)", tracks.len());
     }
@@ -249,6 +264,15 @@ fn simulate(
     }
     bar.finish_and_clear();
     Ok(())
+}
+
+/// `--thickness`: a finite number ≥ 0 (clap names the option and exits 2).
+fn parse_thickness(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        Ok(t) => Err(format!("must be a finite number ≥ 0, got {t}")),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 fn too_large(bytes: u64, args: &ExportArgs, shape: Shape) -> ExportError {

@@ -106,6 +106,15 @@ pub struct Renderer {
     ground: bool,
     /// The colliders of the frame (kept until [`Renderer::set_colliders`] changes them).
     colliders: ColliderMeshes,
+    /// Draw vertices per fragment of the frame's style ([`vertices_per_fragment`]).
+    per_fragment: u32,
+}
+
+/// Draw vertices per fragment for a style's `thickness`: 24 for a prism (two caps and
+/// three side quads), 3 for a flat triangle. Keep in sync with `vertices_per_fragment`
+/// in shaders/render/prism.wesl.
+pub fn vertices_per_fragment(thickness: f32) -> u32 {
+    if thickness > 0.0 { 24 } else { 3 }
 }
 
 impl Renderer {
@@ -144,6 +153,7 @@ impl Renderer {
             grid: None,
             ground: false,
             colliders,
+            per_fragment: 3,
         }
     }
 
@@ -204,6 +214,7 @@ impl Renderer {
             a: 1.0,
         };
         self.ground = view.style.ground.is_some();
+        self.per_fragment = vertices_per_fragment(view.style.thickness);
         // The ground plane carries its own grid lines.
         self.grid = match self.grid.take() {
             _ if !view.style.grid || self.ground => None,
@@ -273,8 +284,8 @@ impl Renderer {
         self.colliders.set(device, queue, colliders);
     }
 
-    /// Records the render pass: clear, fragments of every chunk (3 vertices each,
-    /// non-indexed), the colliders, the ground or the grid, the hidden parts of spheres (faint), then
+    /// Records the render pass: clear, fragments of every chunk (3 vertices each, 24 as
+    /// prisms; non-indexed), the colliders, the ground or the grid, the hidden parts of spheres (faint), then
     /// the spheres; resolves into `target`'s texture.
     pub fn encode(
         &self,
@@ -341,6 +352,7 @@ impl Renderer {
     /// with the source's look or flat), one draw per material run.
     fn draw_fragments(&self, pass: &mut wgpu::RenderPass<'_>, chunks: &[ChunkBinding]) {
         let mut pipeline = None;
+        let per = self.per_fragment;
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
             let key = (chunk.spin, chunk.look.is_some());
             if pipeline != Some(key) {
@@ -359,10 +371,10 @@ impl Renderer {
                     pass.set_bind_group(2, &look.attributes, &[]);
                     for (fragments, material) in &look.runs {
                         pass.set_bind_group(3, material, &[]);
-                        pass.draw(fragments.start * 3..fragments.end * 3, 0..1);
+                        pass.draw(fragments.start * per..fragments.end * per, 0..1);
                     }
                 }
-                _ => pass.draw(0..chunk.fragments() * 3, 0..1),
+                _ => pass.draw(0..chunk.fragments() * per, 0..1),
             }
         }
     }

@@ -44,6 +44,9 @@ pub struct Style {
     pub ambient: f32,
     /// Strength of the fragments' specular highlight.
     pub fragment_specular: f32,
+    /// Fragments drawn as prisms this thick along their face normal (scene units),
+    /// centred on their plane; 0: flat triangles.
+    pub thickness: f32,
 }
 
 impl Default for Style {
@@ -74,6 +77,7 @@ impl Style {
             fill_light: 0.2,
             ambient: 0.14,
             fragment_specular: 0.12,
+            thickness: spec.thickness,
         }
     }
 

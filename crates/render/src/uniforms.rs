@@ -39,6 +39,8 @@ pub struct FrameUniforms {
     /// x: 1 to colour fragments by rest area; y: log2 of the ramp's middle area; z: ramp
     /// per unit of log2 area.
     pub color_by: [f32; 4],
+    /// x: fragment thickness (scene units; 0: flat triangles).
+    pub thickness: [f32; 4],
 }
 
 /// The size ramp (`color_by = "size"`) spans this many factors of 2 in area either side
@@ -90,6 +92,7 @@ impl FrameUniforms {
                 0.5 / SIZE_RAMP_OCTAVES,
                 0.0,
             ],
+            thickness: [style.thickness, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -101,6 +104,6 @@ mod tests {
     #[test]
     fn uniform_block_is_sixteen_byte_aligned() {
         assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 12 * 16);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 13 * 16);
     }
 }

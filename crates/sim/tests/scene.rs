@@ -402,3 +402,28 @@ fn color_by_is_material_or_size_and_anything_else_is_named() {
         "{e}"
     );
 }
+
+/// `[render] thickness`: 0 by default and then never written; any finite value ≥ 0 is
+/// kept and round-trips; negative, NaN and infinite values name the key.
+#[test]
+fn thickness_is_finite_and_non_negative_and_written_only_when_set() {
+    let thickness = |s: &Scene| s.render.as_ref().expect("[render]").thickness;
+    let plain = parse(BASE).expect("base scene");
+    assert_eq!(thickness(&plain), 0.0);
+    assert!(!plain.to_toml_string().contains("thickness"));
+    let zero = parse(&with("height = 240", "height = 240\nthickness = 0.0")).expect("0");
+    assert_eq!(zero, plain);
+    let thick = parse(&with("height = 240", "height = 240\nthickness = 0.02")).expect("0.02");
+    assert_eq!(thickness(&thick), 0.02);
+    assert!(thick.to_toml_string().contains("thickness = 0.02"));
+    assert_eq!(parse(&thick.to_toml_string()).expect("round trip"), thick);
+    for bad in ["-0.1", "nan", "inf", "-inf"] {
+        let e = parse(&with(
+            "height = 240",
+            &format!("height = 240\nthickness = {bad}"),
+        ))
+        .expect_err(bad);
+        assert!(e.starts_with("scenes/test.toml: "), "{bad}: {e}");
+        assert!(e.contains("render.thickness"), "{bad}: {e}");
+    }
+}

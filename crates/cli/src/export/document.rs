@@ -30,15 +30,19 @@ use super::look::Materials;
 pub struct Geometry {
     /// Rest centroid `m_i`: the node's translation at rest.
     pub centroids: Vec<Vec3>,
-    /// Corners relative to the centroid, `ρ_ij = r_ij − m_i`.
+    /// Triangles relative to the centroid (`ρ_ij = r_ij − m_i`), [`Geometry::triangles`]
+    /// per fragment: its own triangle, or the prism of [`super::prism`].
     pub corners: Vec<[Vec3; 3]>,
+    /// Triangles per fragment: 1, or 8 for a prism.
+    pub triangles: usize,
     /// Per-corner attributes besides the position (from the source's look).
     pub attributes: CornerAttributes,
     /// The materials and each fragment's (empty without a look).
     pub materials: Materials,
 }
 
-/// Optional per-corner attributes, in the fragment's rest frame. Each one that is `Some` gets a buffer region ([`CornerKinds`]) and an
+/// Optional per-corner attributes, in the fragment's rest frame, per triangle of
+/// [`Geometry::corners`]. Each one that is `Some` gets a buffer region ([`CornerKinds`]) and an
 /// accessor per fragment (`NORMAL`, `TEXCOORD_0`).
 #[derive(Clone, Debug, Default)]
 pub struct CornerAttributes {
@@ -66,6 +70,7 @@ impl Geometry {
         Geometry {
             centroids,
             corners,
+            triangles: 1,
             materials: look.map_or_else(Materials::default, |l| Materials::of(l, n, uv)),
             attributes,
         }
@@ -220,7 +225,7 @@ pub fn build(
     root
 }
 
-/// One mesh per fragment: its triangle (and per-corner attributes) at its offset in
+/// One mesh per fragment: its triangles (and per-corner attributes) at its offset in
 /// the regions of `layout`, with its material (pushed once here, with its texture).
 fn meshes(root: &mut Root, geometry: &Geometry, layout: &Layout) -> Vec<Index<json::Mesh>> {
     let materials = super::look::push(root, &geometry.materials, layout);
@@ -228,19 +233,20 @@ fn meshes(root: &mut Root, geometry: &Geometry, layout: &Layout) -> Vec<Index<js
     let positions = view(root, &layout.positions, Some(12));
     let normals = layout.normals.as_ref().map(|r| view(root, r, Some(12)));
     let texcoords = layout.texcoords.as_ref().map(|r| view(root, r, Some(8)));
-    let mut out = Vec::with_capacity(geometry.corners.len());
-    for (i, corners) in geometry.corners.iter().enumerate() {
-        let i = i as u64;
+    let t = geometry.triangles.max(1);
+    let mut out = Vec::with_capacity(geometry.corners.len() / t);
+    for (i, corners) in geometry.corners.chunks_exact(t).enumerate() {
+        let (i, t) = (i as u64, t as u64);
         let mut attributes = BTreeMap::new();
-        let b = bounds(corners.iter().map(|c| c.to_array()));
-        let p = root.push(accessor(positions, i * 36, 3, Type::Vec3, Some(b)));
+        let b = bounds(corners.iter().flatten().map(|c| c.to_array()));
+        let p = root.push(accessor(positions, i * t * 36, 3 * t, Type::Vec3, Some(b)));
         attributes.insert(Valid(json::mesh::Semantic::Positions), p);
         if let Some(v) = normals {
-            let a = root.push(accessor(v, i * 36, 3, Type::Vec3, None));
+            let a = root.push(accessor(v, i * t * 36, 3 * t, Type::Vec3, None));
             attributes.insert(Valid(json::mesh::Semantic::Normals), a);
         }
         if let Some(v) = texcoords {
-            let a = root.push(accessor(v, i * 24, 3, Type::Vec2, None));
+            let a = root.push(accessor(v, i * t * 24, 3 * t, Type::Vec2, None));
             attributes.insert(Valid(json::mesh::Semantic::TexCoords(0)), a);
         }
         let material = of.get(i as usize).copied().flatten();

@@ -31,6 +31,8 @@ pub struct Shape {
     pub rotation: bool,
     /// Per-corner attributes besides the position.
     pub corners: CornerKinds,
+    /// Triangles per fragment: 1, or 8 for a prism (`render.thickness`).
+    pub triangles: u64,
 }
 
 /// Byte ranges of each region of the buffer (all multiples of 4 bytes).
@@ -40,11 +42,11 @@ pub struct Layout {
     pub shape: Shape,
     /// `frames` key times, f32 seconds.
     pub times: Range<u64>,
-    /// Per fragment 3 corners × vec3.
+    /// Per fragment `triangles` × 3 corners × vec3.
     pub positions: Range<u64>,
-    /// Per fragment 3 corners × vec3, when [`CornerKinds::normals`].
+    /// Per fragment `triangles` × 3 corners × vec3, when [`CornerKinds::normals`].
     pub normals: Option<Range<u64>>,
-    /// Per fragment 3 corners × vec2, when [`CornerKinds::texcoords`].
+    /// Per fragment `triangles` × 3 corners × vec2, when [`CornerKinds::texcoords`].
     pub texcoords: Option<Range<u64>>,
     /// Per fragment `frames` × vec3.
     pub translations: Range<u64>,
@@ -72,10 +74,14 @@ impl Layout {
     /// `image_lens` bytes out; `None` when the size overflows 64 bits.
     pub fn new(shape: Shape, collider_triangles: &[u64], image_lens: &[u64]) -> Option<Layout> {
         let Shape {
-            fragments: n,
+            fragments,
             frames: f,
+            triangles,
             ..
         } = shape;
+        // Per-corner regions hold every triangle; the tracks one per fragment.
+        let t = fragments.checked_mul(triangles.max(1))?;
+        let n = fragments;
         let mut at = 0u64;
         let mut region = |bytes: Option<u64>| -> Option<Range<u64>> {
             let start = at;
@@ -83,13 +89,13 @@ impl Layout {
             Some(start..at)
         };
         let times = region(f.checked_mul(F32))?;
-        let positions = region(n.checked_mul(9 * F32))?;
+        let positions = region(t.checked_mul(9 * F32))?;
         let normals = match shape.corners.normals {
-            true => Some(region(n.checked_mul(9 * F32))?),
+            true => Some(region(t.checked_mul(9 * F32))?),
             false => None,
         };
         let texcoords = match shape.corners.texcoords {
-            true => Some(region(n.checked_mul(6 * F32))?),
+            true => Some(region(t.checked_mul(6 * F32))?),
             false => None,
         };
         let translations = region(n.checked_mul(f)?.checked_mul(3 * F32))?;
@@ -155,6 +161,7 @@ mod tests {
             frames: 7,
             rotation: true,
             corners: CornerKinds::default(),
+            triangles: 1,
         };
         let l = Layout::new(shape, &[], &[]).unwrap();
         assert_eq!(l.times, 0..28);
@@ -207,5 +214,17 @@ mod tests {
         assert_eq!(c.images.len(), 1);
         assert_eq!(c.images[0], ends[3] + 84..ends[3] + 89);
         assert_eq!(glb_len(5, 6), 12 + 8 + 8 + 8 + 8);
+        // Prisms: 8 triangles of corners per fragment, the tracks unchanged.
+        let prism = Layout::new(
+            Shape {
+                triangles: 8,
+                ..shape
+            },
+            &[],
+            &[],
+        )
+        .unwrap();
+        assert_eq!(prism.positions, 28..28 + 8 * 360);
+        assert_eq!(prism.len, l.len + 7 * 360);
     }
 }

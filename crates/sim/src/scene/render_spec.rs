@@ -1,5 +1,5 @@
-//! `[render]`: image size, colours, the grid, and what colours the fragments
-//! (`color_by`). Read by the renderer only; the simulation never looks at it.
+//! `[render]`: image size, colours, the grid, what colours the fragments
+//! (`color_by`) and how thick they are drawn (`thickness`). Read by the renderer only; the simulation never looks at it.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +26,10 @@ pub struct RenderSpec {
     /// saved scenes stay as they were.
     #[serde(default, skip_serializing_if = "ColorBy::is_material")]
     pub color_by: ColorBy,
+    /// Each fragment drawn as a prism this thick (scene units) along its face normal,
+    /// centred on its plane; 0 draws flat triangles. Written only when not 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub thickness: f32,
 }
 
 impl Default for RenderSpec {
@@ -37,6 +41,7 @@ impl Default for RenderSpec {
             color: default_color(),
             grid: false,
             color_by: ColorBy::default(),
+            thickness: 0.0,
         }
     }
 }
@@ -75,6 +80,10 @@ impl TryFrom<String> for ColorBy {
             )),
         }
     }
+}
+
+fn is_zero(v: &f32) -> bool {
+    *v == 0.0
 }
 
 fn default_width() -> u32 {

@@ -214,6 +214,7 @@ impl Scene {
             }
             ck.color("render.background", r.background)?;
             ck.color("render.color", r.color)?;
+            ck.non_negative("render.thickness", r.thickness)?;
         }
         Ok(())
     }

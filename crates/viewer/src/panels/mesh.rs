@@ -2,7 +2,8 @@
 //! under a budget, docs/model.md §7), whether it is normalised. Changes wait for
 //! "Apply" (reloading and subdividing can take a moment), and the resulting fragment
 //! count is shown before (an adaptive count once applied: it depends on the bombs).
-//! "colour by size" (`[render] color_by`) is a look, not a cut: it shows at once.
+//! "colour by size" (`[render] color_by`) and "thickness" (`[render] thickness`) are
+//! looks, not cuts: they show at once.
 
 use egui::{DragValue, RichText};
 use exploder_sim::scene::{ColorBy, DEFAULT_MAX_FRAGMENTS, MeshSpec, RenderSpec, Subdivision};
@@ -68,7 +69,7 @@ pub struct MeshFacts {
 }
 
 /// Shows the section. `applied` is the edit of the mesh in use; `render` is the scene's
-/// `[render]`, whose `color_by` the size toggle sets. Returns true when "Apply" was
+/// `[render]`, whose `color_by` the size toggle sets and `thickness` its drag value. Returns true when "Apply" was
 /// pressed.
 pub fn ui(
     ui: &mut egui::Ui,
@@ -94,6 +95,7 @@ pub fn ui(
             .on_hover_text("Centre the mesh and scale it to fit a sphere of radius 1 (bomb positions are in that space)");
         size_toggle(ui, render);
     });
+    thickness_drag(ui, render);
     let pending = edit != applied || facts.stale_plan;
     ui.horizontal(|ui| {
         let label = if pending {
@@ -126,6 +128,35 @@ fn size_toggle(ui: &mut egui::Ui, render: &mut Option<RenderSpec>) {
     if r.changed() {
         let spec = render.get_or_insert_with(RenderSpec::default);
         spec.color_by = if on { ColorBy::Size } else { ColorBy::Material };
+        if *spec == RenderSpec::default() {
+            *render = None;
+        }
+    }
+}
+
+/// "thickness": `render.thickness` in scene units, ≥ 0 (0: flat fragments); a
+/// `[render]` left at its defaults is dropped again, as by [`size_toggle`].
+fn thickness_drag(ui: &mut egui::Ui, render: &mut Option<RenderSpec>) {
+    let mut t = render.as_ref().map_or(0.0, |r| r.thickness);
+    let r = ui
+        .horizontal(|ui| {
+            let l = ui.label("thickness");
+            ui.add(
+                DragValue::new(&mut t)
+                    .range(0.0..=1e6)
+                    .speed(0.001)
+                    .max_decimals(4),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(
+                "Draw each fragment as a prism this thick along its normal, in scene \
+                     units (the scene's [render] thickness; 0: flat)",
+            )
+        })
+        .inner;
+    if r.changed() && t.is_finite() && t >= 0.0 {
+        let spec = render.get_or_insert_with(RenderSpec::default);
+        spec.thickness = t;
         if *spec == RenderSpec::default() {
             *render = None;
         }
