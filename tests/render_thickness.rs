@@ -150,7 +150,10 @@ fn a_face_on_fragment_shows_its_cap_where_the_flat_one_was() {
     let n = covered(&flat);
     assert!(n > 5000, "{n} pixels");
     let w = WIDTH as usize;
-    let at = |img: &Image, x: usize, y: usize| &img.rgba[(y * w + x) * 4..(y * w + x) * 4 + 4];
+    fn at(img: &Image, x: usize, y: usize) -> &[u8] {
+        let i = (y * img.width as usize + x) * 4;
+        &img.rgba[i..i + 4]
+    }
     // Pixels whose 5×5 neighbourhood is all inside (or all outside) the flat triangle
     // are the same with thickness: lit alike, within a level or two of lighting from
     // the cap's centre instead of the plane's; only the edge ring may differ.
@@ -204,7 +207,11 @@ fn a_rigid_fragment_turned_edge_on_shows_its_thickness() {
     let ctx: &GpuContext = &lock;
     let tmp = tempfile::tempdir().expect("a temporary folder");
     let (loaded, built) = spun(tmp.path(), "flat", "");
-    let apex = built.simulation.fragments.vertices(0)[2];
+    let corners = built.simulation.fragments.vertices(0);
+    let apex = corners
+        .into_iter()
+        .max_by(|a, b| a.z.total_cmp(&b.z))
+        .expect("three corners");
     assert!((apex - Vec3::Z).length() < 1e-5, "apex at {apex}");
     let (flat, _) = draw(ctx, &loaded, &built);
     assert!(

@@ -73,7 +73,7 @@ pub struct ExportArgs {
     pub overwrite: bool,
     /// Write each fragment as a prism this thick (scene units; 0: flat triangles), as
     /// the renderer draws it (default: the scene's `[render] thickness`).
-    #[arg(long, value_name = "T", value_parser = parse_thickness)]
+    #[arg(long, value_name = "T", value_parser = parse_thickness, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
     /// Refuse an export larger than this many MiB.
     #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_SIZE_MIB)]
