@@ -131,13 +131,13 @@ mod tests {
         assert!(p.corners[1].iter().all(|v| (v.z + 0.1).abs() < 1e-7));
         assert_eq!((normals[0][0], normals[1][0]), (Vec3::Z, -Vec3::Z));
         let centre = (tri[0] + tri[1] + tri[2]) / 3.0;
-        for t in 2..8 {
-            let mid = (p.corners[t][0] + p.corners[t][1] + p.corners[t][2]) / 3.0;
-            let n = normals[t][0];
+        for (t, (c, n)) in p.corners.iter().zip(&normals).enumerate().skip(2) {
+            let mid = (c[0] + c[1] + c[2]) / 3.0;
+            let n = n[0];
             assert!(n.z.abs() < 1e-7 && (n.length() - 1.0).abs() < 1e-6);
             assert!(n.dot(mid - centre) > 0.0, "side {t} points inward");
             // Every side triangle spans both caps.
-            let zs: Vec<f32> = p.corners[t].iter().map(|v| v.z).collect();
+            let zs: Vec<f32> = c.iter().map(|v| v.z).collect();
             assert!(zs.iter().any(|&z| z > 0.0) && zs.iter().any(|&z| z < 0.0));
         }
     }
