@@ -33,6 +33,8 @@ struct Frame {
     // x: 1 with shadows; y: filter radius in texels; z: 1 / map side in texels;
     // w: how far a receiver is pushed toward the light before the lookup (world units).
     shadow: vec4<f32>,
+    // x: fragment thickness (`[render] thickness`, scene units; 0: flat); yzw: unused.
+    thickness: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

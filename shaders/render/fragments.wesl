@@ -5,6 +5,7 @@
 // drawn rotated about its centroid.
 
 import package::render::common::{Lit, by_size, frame, key_visibility, light_terms, lit, size_color};
+import package::render::prism::{prism_face, prism_position, prism_vertex, prism_world};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
 @if(rotation) import package::shared::fragments::SPIN_FLOATS;
 import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
@@ -108,29 +109,31 @@ fn turned_face(d: Drawn) -> vec3<f32> {
     return d.face;
 }
 
-// Draw with 3 vertices per fragment: vertex 3i + j is corner j of fragment i, lit at the
-// centroid `c` (`m + x` in paper mode), in the scene's colour or the size ramp's.
+// Draw with 3 vertices per fragment (vertex 3i + j is corner j of fragment i), or 24 as
+// prisms (render/prism.wesl), lit at a point of the face (the centroid `c`, `m + x` in
+// paper mode, when flat), in the scene's colour or the size ramp's.
 @vertex
 fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
-    let d = drawn_fragment(vi / 3u);
+    let p = prism_vertex(vi);
+    let d = drawn_fragment(p.fragment);
     var base = frame.fragment_color.rgb;
     if by_size() {
         base = size_color(d.area);
     }
-    let c = d.pl.pose.c;
-    let v = normalize(frame.eye.xyz - c);
-    var n = turned_face(d);
+    let face = prism_face(d, p);
+    let v = normalize(frame.eye.xyz - face.point);
+    var n = face.normal;
     if dot(n, v) < 0.0 {
         n = -n;
     }
     let l = light_terms(base, n, v, frame.fragment_color.a);
-    let p = drawn_corner(d.pl.v, vi % 3u);
+    let world = prism_position(d, p);
     var out: FragmentOut;
     out.base = l.base;
     out.terms = vec3<f32>(l.key, l.fill, l.spec);
     out.normal = n;
-    out.world = p;
-    out.clip = frame.view_proj * vec4<f32>(p, 1.0);
+    out.world = world;
+    out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     return out;
 }
 
@@ -140,9 +143,9 @@ fn fs_fragments(in: FragmentOut) -> @location(0) vec4<f32> {
     return vec4<f32>(lit(l, key_visibility(in.world, in.normal)), 1.0);
 }
 
-// The shadow pass: corner `j` of fragment `i` (vertex 3i + j) seen from the key light.
+// The shadow pass: draw vertex `vi` (render/prism.wesl: flat or a prism) seen from the
+// key light.
 @vertex
 fn vs_fragments_depth(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
-    let d = drawn_fragment(vi / 3u);
-    return frame.light_view_proj * vec4<f32>(drawn_corner(d.pl.v, vi % 3u), 1.0);
+    return frame.light_view_proj * vec4<f32>(prism_world(vi), 1.0);
 }

@@ -50,6 +50,9 @@ pub struct Style {
     pub shadow_resolution: u32,
     /// Radius of the shadow filter in shadow-map texels.
     pub shadow_softness: f32,
+    /// Fragments drawn as prisms this thick along their face normal (scene units),
+    /// centred on their plane; 0: flat triangles.
+    pub thickness: f32,
 }
 
 impl Default for Style {
@@ -83,6 +86,7 @@ impl Style {
             shadows: spec.shadows,
             shadow_resolution: spec.shadow_resolution,
             shadow_softness: spec.shadow_softness,
+            thickness: spec.thickness,
         }
     }
 

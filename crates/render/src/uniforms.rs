@@ -45,6 +45,8 @@ pub struct FrameUniforms {
     pub light_view_proj: [[f32; 4]; 4],
     /// x: 1 with shadows; y: filter radius (texels); z: 1 / map side; w: normal offset.
     pub shadow: [f32; 4],
+    /// x: fragment thickness (scene units; 0: flat triangles).
+    pub thickness: [f32; 4],
 }
 
 /// The size ramp (`color_by = "size"`) spans this many factors of 2 in area either side
@@ -92,6 +94,7 @@ impl FrameUniforms {
                 0.5 / SIZE_RAMP_OCTAVES,
                 0.0,
             ],
+            thickness: [style.thickness, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -116,6 +119,6 @@ mod tests {
     #[test]
     fn uniform_block_is_sixteen_byte_aligned() {
         assert_eq!(std::mem::size_of::<FrameUniforms>() % 16, 0);
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 12 * 16 + 64 + 16);
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 64 + 13 * 16 + 64 + 16);
     }
 }

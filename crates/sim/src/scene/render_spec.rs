@@ -1,6 +1,6 @@
-//! `[render]`: image size, colours, the grid, what colours the fragments (`color_by`)
-//! and the key light's shadows. Read by the renderer only; the simulation never looks at
-//! it.
+//! `[render]`: image size, colours, the grid, what colours the fragments (`color_by`),
+//! how thick they are drawn (`thickness`) and the key light's shadows. Read by the
+//! renderer only; the simulation never looks at it.
 
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +44,10 @@ pub struct RenderSpec {
         skip_serializing_if = "is_default_shadow_softness"
     )]
     pub shadow_softness: f32,
+    /// Each fragment drawn as a prism this thick (scene units) along its face normal,
+    /// centred on its plane; 0 draws flat triangles. Written only when not 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub thickness: f32,
 }
 
 /// The shadow map sizes allowed: powers of two from 256 to 8192 texels a side.
@@ -64,6 +68,7 @@ impl Default for RenderSpec {
             shadows: default_shadows(),
             shadow_resolution: default_shadow_resolution(),
             shadow_softness: default_shadow_softness(),
+            thickness: 0.0,
         }
     }
 }
@@ -147,6 +152,10 @@ fn default_shadow_softness() -> f32 {
 fn is_default_shadow_softness(v: &f32) -> bool {
     *v == default_shadow_softness()
 }
+fn is_zero(v: &f32) -> bool {
+    *v == 0.0
+}
+
 fn default_width() -> u32 {
     1280
 }
