@@ -204,4 +204,9 @@ fn link_render() {
         "render_colliders",
         &["render"],
     );
+    link(
+        "package::render::accumulate",
+        "render_accumulate",
+        &["render"],
+    );
 }

@@ -54,6 +54,7 @@ fn setup(dir: &Path, frames: u64) -> (Engine, FrameJob) {
         existing: Existing::Refuse,
         max_frames: DEFAULT_MAX_FRAMES,
         profile: true,
+        motion_blur: exploder_render::MotionBlur::default(),
     };
     (Engine::cpu_engine(built.simulation), job)
 }

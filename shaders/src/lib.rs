@@ -231,6 +231,9 @@ pub mod render {
     pub const GRID: &str = linked!("render_grid");
     /// `vs_colliders`, `fs_colliders`: colliders' triangles (docs/model.md §8).
     pub const COLLIDERS: &str = linked!("render_colliders");
+    /// `cs_accumulate`, `vs_resolve`, `fs_resolve`: motion blur's sum of sub-frames in
+    /// linear light and its write into the sRGB target.
+    pub const ACCUMULATE: &str = linked!("render_accumulate");
 }
 
 /// One linked module, for validation.

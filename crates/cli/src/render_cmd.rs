@@ -10,13 +10,14 @@ use std::time::{Duration, Instant};
 use anyhow::Context as _;
 use exploder_engine::Engine;
 use exploder_gpu::GpuContext;
-use exploder_render::View;
 use exploder_render::frame_loop::{
     DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, Interrupt, Rendered,
     check_outputs, render_frames,
 };
 use exploder_render::sink::GifOptions;
+use exploder_render::{MotionBlur, View};
 use exploder_sim::LoadedScene;
+use exploder_sim::scene::MAX_MOTION_BLUR_SAMPLES;
 use indicatif::ProgressBar;
 
 use crate::engine_args::{BackendArgs, EngineArgs};
@@ -78,6 +79,10 @@ pub struct RenderArgs {
     /// Print where the time went: simulate, render, readback, encode.
     #[arg(long)]
     pub profile: bool,
+    /// Motion blur: average N sub-frames over the shutter into each frame (0 or 1: off;
+    /// at most 64). Default: the scene's [render] motion_blur_samples.
+    #[arg(long, value_name = "N", value_parser = parse_motion_blur)]
+    pub motion_blur: Option<u32>,
     /// `--backend` (also the renderer's).
     #[command(flatten)]
     pub backend: BackendArgs,
@@ -92,6 +97,16 @@ fn parse_samples(s: &str) -> Result<u32, String> {
         "1" => Ok(1),
         "4" => Ok(4),
         _ => Err(format!("expected 1 or 4, got {s:?}")),
+    }
+}
+
+/// Parses `--motion-blur`: 0 to [`MAX_MOTION_BLUR_SAMPLES`].
+fn parse_motion_blur(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if n <= MAX_MOTION_BLUR_SAMPLES => Ok(n),
+        _ => Err(format!(
+            "expected a number of sub-frames from 0 to {MAX_MOTION_BLUR_SAMPLES} (0 or 1: off), got {s:?}"
+        )),
     }
 }
 
@@ -267,6 +282,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if let Some(i) = stopped(0, 0, plan.count(), &plan.dir) {
         return Err(i.into());
     }
+    let blur = MotionBlur::of_scene(&loaded.scene);
     let job = FrameJob {
         dir: plan.dir.clone(),
         frames: plan.range.end,
@@ -287,6 +303,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         existing: existing(args),
         max_frames: args.max_frames,
         profile: args.profile,
+        motion_blur: MotionBlur {
+            samples: args.motion_blur.unwrap_or(blur.samples),
+            ..blur
+        },
     };
     let mut bar = Bar(progress_bar(plan.count(), "frames"), interrupt.clone());
     let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
@@ -355,6 +375,11 @@ fn print_summary(
     );
     if args.profile {
         print_profile(r, plan.count());
+        outln!(
+            "  drawn     {} images for {} frames (motion blur: each frame's distinct sub-frames)",
+            r.drawn,
+            r.frames
+        );
     }
 }
 

@@ -10,6 +10,7 @@
 
 pub mod files;
 pub mod interrupt;
+mod sub_frames;
 
 use std::collections::VecDeque;
 use std::path::PathBuf;
@@ -19,6 +20,7 @@ use exploder_engine::Engine;
 use exploder_gpu::GpuContext;
 use exploder_sim::{Bomb, Scene};
 
+use crate::motion_blur::{Accumulator, MotionBlur, SubFrameDraw};
 use crate::readback::Pending;
 use crate::sink::{FrameSink, GifOptions, SinkStats};
 use crate::{
@@ -66,6 +68,9 @@ pub struct FrameJob {
     /// Wait for the GPU engine after each frame's steps, so that its compute time
     /// counts as simulation in [`Profile`] rather than as readback.
     pub profile: bool,
+    /// Sub-frames per frame and the shutter ([`MotionBlur::of_scene`] unless overridden);
+    /// off, every frame is drawn once at its own step as without the key.
+    pub motion_blur: MotionBlur,
 }
 
 /// Told about the loop's progress; may stop it.
@@ -108,6 +113,9 @@ pub struct Rendered {
     pub cancelled: bool,
     /// Samples per pixel used.
     pub samples: u32,
+    /// Images drawn: one per frame rendered, or with motion blur each frame's distinct
+    /// sub-frames.
+    pub drawn: u64,
     /// Time of the loop itself, from the first frame's steps to the last file.
     pub wall: Duration,
     /// Time per phase.
@@ -168,6 +176,11 @@ pub fn render_frames(
             Source::Cpu(c) => c.attach_look(device, queue, &off.renderer, look),
         }
     }
+    let blur = job
+        .motion_blur
+        .is_on()
+        .then(|| Accumulator::new(&ctx.device, &off.target))
+        .transpose()?;
     let threads = std::thread::available_parallelism()
         .map_or(2, |n| n.get())
         .clamp(1, 8);
@@ -180,11 +193,13 @@ pub fn render_frames(
         prof: Profile::default(),
         done: 0,
         kept: 0,
+        drawn: 0,
+        blur,
         progress,
     };
     // On an error the sink is dropped, which stops it like a cancel.
     let cancelled = frames.render_all(engine, &mut off, &source, &mut sink)?;
-    let (kept, profile) = (frames.kept, frames.prof);
+    let (kept, profile, drawn) = (frames.kept, frames.prof, frames.drawn);
     let (written, sink) = if cancelled {
         (sink.cancel(), SinkStats::default())
     } else {
@@ -196,6 +211,7 @@ pub fn render_frames(
         kept,
         cancelled,
         samples: off.renderer.samples(),
+        drawn,
         wall: start.elapsed(),
         profile,
         sink,
@@ -212,6 +228,10 @@ struct Frames<'a> {
     done: u64,
     /// Frames kept by a resumed run.
     kept: u64,
+    /// Images drawn (frames or sub-frames).
+    drawn: u64,
+    /// The sum of sub-frames, with motion blur on.
+    blur: Option<Accumulator>,
     progress: &'a mut dyn FrameProgress,
 }
 
@@ -224,10 +244,20 @@ impl Frames<'_> {
         self.job.scene.steps_until(k as f32 / self.job.fps)
     }
 
-    /// Advances `engine` to frame `k`'s step (waiting for the GPU when profiling).
+    /// Advances `engine` to frame `k`'s first step: its own, or with motion blur the
+    /// step of its first sub-frame.
     fn simulate(&mut self, engine: &mut Engine, k: u64) -> Result<(), FrameLoopError> {
+        let step = match self.blur {
+            Some(_) => self.first_sub_frame_step(k),
+            None => self.step_of(k),
+        };
+        self.simulate_to(engine, step)
+    }
+
+    /// Advances `engine` to `step` (waiting for the GPU when profiling).
+    fn simulate_to(&mut self, engine: &mut Engine, step: u64) -> Result<(), FrameLoopError> {
         let t = Instant::now();
-        engine.advance_to_step(self.step_of(k))?;
+        engine.advance_to_step(step)?;
         if self.job.profile {
             engine.finish()?;
         }
@@ -256,7 +286,9 @@ impl Frames<'_> {
                 return Ok(true);
             }
             if k < self.job.first {
-                // Before the chunk: simulated through, frame by frame as a whole run.
+                // Before the chunk: simulated through, frame by frame (and sub-frame by
+                // sub-frame) as a whole run.
+                self.pass_sub_frames(engine, k)?;
                 self.simulate(engine, k + 1)?;
                 continue;
             }
@@ -270,9 +302,11 @@ impl Frames<'_> {
                     self.kept += 1;
                     self.done += 1;
                     self.progress.frame_done(self.done, total);
+                    self.pass_sub_frames(engine, k)?;
                 }
                 None => {
-                    let pending = self.submit(engine, off, source, sink, &mut in_flight)?;
+                    let pending =
+                        self.submit_frame(engine, off, source, sink, &mut in_flight, k)?;
                     in_flight.push_back((k, pending));
                 }
             }
@@ -293,7 +327,8 @@ impl Frames<'_> {
     }
 
     /// Draws the engine's current state (reading back the oldest frame in flight first
-    /// when every readback slot is busy).
+    /// when every readback slot is busy): a whole frame, or with `sub` one sub-frame
+    /// into the blur's sum, of which only the last is read back (its ticket is returned).
     fn submit(
         &mut self,
         engine: &Engine,
@@ -301,14 +336,17 @@ impl Frames<'_> {
         source: &Source,
         sink: &mut FrameSink,
         in_flight: &mut InFlight,
-    ) -> Result<Pending, FrameLoopError> {
+        sub: Option<SubFrameDraw<'_>>,
+    ) -> Result<Option<Pending>, FrameLoopError> {
         let (device, queue) = (&self.ctx.device, &self.ctx.queue);
         let spheres = self.spheres(engine, off)?;
         let t = engine.steps() as f32 * engine.cpu().step_size();
         let colliders = engine.cpu().colliders().iter().map(|c| &c.collider);
         let colliders = frame_colliders(t, colliders, |i| self.job.scene.collider_color(i));
         off.renderer.set_colliders(device, queue, &colliders);
-        if !off.can_submit()
+        let reads = sub.is_none_or(|s| s.last);
+        if reads
+            && !off.can_submit()
             && let Some((j, pending)) = in_flight.pop_front()
         {
             self.write(off, sink, j, pending)?;
@@ -321,8 +359,12 @@ impl Frames<'_> {
                 c.bindings()
             }
         };
-        let pending = off.submit(device, queue, chunks, &spheres)?;
+        let pending = match sub {
+            Some(sub) => off.submit_sub_frame(device, queue, chunks, &spheres, sub)?,
+            None => Some(off.submit(device, queue, chunks, &spheres)?),
+        };
         self.prof.render += t.elapsed();
+        self.drawn += 1;
         Ok(pending)
     }
 

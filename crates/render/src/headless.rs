@@ -3,6 +3,7 @@
 
 use crate::error::RenderError;
 use crate::frame::Sphere;
+use crate::motion_blur::SubFrameDraw;
 use crate::readback::{Image, Pending, Readback};
 use crate::renderer::{ChunkBinding, Renderer, View};
 use crate::target::{RenderTarget, supported_sample_count};
@@ -73,6 +74,42 @@ impl Offscreen {
         chunks: &[ChunkBinding],
         spheres: &[Sphere],
     ) -> Result<Pending, RenderError> {
+        let pending = self.record(device, queue, chunks, spheres, |_| {}, true)?;
+        pending.ok_or_else(|| RenderError::Readback("no readback was recorded".into()))
+    }
+
+    /// One sub-frame of a blurred frame: drawn exactly like [`Offscreen::submit`]'s frame,
+    /// then added into the sum as `sub` says and submitted. The frame's last sub-frame
+    /// also writes the sum into the target and copies it for readback: only it returns a
+    /// ticket.
+    pub fn submit_sub_frame(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        chunks: &[ChunkBinding],
+        spheres: &[Sphere],
+        sub: SubFrameDraw<'_>,
+    ) -> Result<Option<Pending>, RenderError> {
+        let add = |encoder: &mut wgpu::CommandEncoder| {
+            sub.sum.accumulate(queue, encoder, sub.weight, sub.first);
+            if sub.last {
+                sub.sum.resolve(encoder);
+            }
+        };
+        self.record(device, queue, chunks, spheres, add, sub.last)
+    }
+
+    /// Prepares and draws the frame, then `after` records more into the same encoder;
+    /// with `read` the target is copied for readback. Submits.
+    fn record(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        chunks: &[ChunkBinding],
+        spheres: &[Sphere],
+        after: impl FnOnce(&mut wgpu::CommandEncoder),
+        read: bool,
+    ) -> Result<Option<Pending>, RenderError> {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         self.renderer
             .prepare(device, queue, &self.view, spheres, self.target.aspect());
@@ -80,12 +117,19 @@ impl Offscreen {
             label: Some("exploder offscreen frame"),
         });
         self.renderer.encode(&mut encoder, &self.target, chunks);
-        let pending = self.readback.copy(&mut encoder, &self.target)?;
+        after(&mut encoder);
+        let pending = if read {
+            Some(self.readback.copy(&mut encoder, &self.target)?)
+        } else {
+            None
+        };
         let index = queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
-        self.readback.submitted(&pending, index);
+        if let Some(p) = &pending {
+            self.readback.submitted(p, index);
+        }
         Ok(pending)
     }
 

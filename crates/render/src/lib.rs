@@ -26,6 +26,7 @@
 //! | [`readback`] | padded texture readback, pipelined |
 //! | [`output`] | PNG / GIF files written atomically |
 //! | [`sink`] | PNG encoder threads and the GIF thread for headless runs |
+//! | [`motion_blur`] | sub-frames over the shutter, summed in linear light |
 //! | [`frame_loop`] | the frame loop of `exploder render` and the viewer's export: engine → frames → files |
 //! | [`compare`] | image differences with a tolerance |
 //!
@@ -40,6 +41,7 @@ pub mod frame_loop;
 pub mod grid;
 pub mod headless;
 pub mod look;
+pub mod motion_blur;
 pub mod output;
 mod pipelines;
 pub mod readback;
@@ -57,6 +59,7 @@ pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
 pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_frames};
 pub use headless::Offscreen;
+pub use motion_blur::MotionBlur;
 pub use readback::{Image, Readback};
 pub use renderer::{ChunkBinding, Renderer, View};
 pub use source::{CpuFragments, gpu_bindings};
@@ -64,13 +67,14 @@ pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};
 
 /// The linked WGSL of the render pipelines, one module each (for shader validation
-/// tests): fragments, spheres, grid, colliders.
-pub fn shader_sources() -> [&'static str; 4] {
+/// tests): fragments, spheres, grid, colliders, motion blur's accumulation.
+pub fn shader_sources() -> [&'static str; 5] {
     use exploder_shaders::render;
     [
         render::FRAGMENTS,
         render::SPHERES,
         render::GRID,
         render::COLLIDERS,
+        render::ACCUMULATE,
     ]
 }

@@ -15,11 +15,11 @@ use std::thread::JoinHandle;
 
 use exploder_engine::Engine;
 use exploder_gpu::{BackendChoice, GpuContext};
-use exploder_render::View;
 use exploder_render::frame_loop::{
     DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, Interrupt,
     check_frame_count, render_frames,
 };
+use exploder_render::{MotionBlur, View};
 use exploder_sim::{Scene, Simulation};
 
 /// The viewer's SIGINT and SIGTERM handling, installed with the first export: while an
@@ -233,7 +233,6 @@ fn export(
         frames: spec.frames,
         first: 0,
         fps: spec.scene.simulation.fps,
-        scene: spec.scene,
         size: (spec.size[0], spec.size[1]),
         samples: 4,
         view: spec.view,
@@ -245,6 +244,9 @@ fn export(
         },
         max_frames: DEFAULT_MAX_FRAMES,
         profile: false,
+        // The scene's settings (the document's, edited live in the viewer).
+        motion_blur: MotionBlur::of_scene(&spec.scene),
+        scene: spec.scene,
     };
     let mut engine = Engine::cpu_engine(spec.start);
     let mut report = Report {

@@ -24,6 +24,7 @@ pub use render_spec::{ColorBy, RenderSpec};
 pub use subdivision::{
     DEFAULT_ADAPTIVE_EXPONENT, DEFAULT_MAX_FRAGMENTS, DEFAULT_MAX_SUBDIVISION, Subdivision,
 };
+pub use validate::MAX_MOTION_BLUR_SAMPLES;
 
 use crate::error::{Result, SimError};
 use crate::mesh::LoadOptions;

@@ -1,5 +1,5 @@
-//! `[render]`: image size, colours, the grid, and what colours the fragments
-//! (`color_by`). Read by the renderer only; the simulation never looks at it.
+//! `[render]`: image size, colours, the grid, what colours the fragments (`color_by`)
+//! and motion blur (`motion_blur_samples`, `shutter`). Read by the renderer only; the simulation never looks at it.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +26,20 @@ pub struct RenderSpec {
     /// saved scenes stay as they were.
     #[serde(default, skip_serializing_if = "ColorBy::is_material")]
     pub color_by: ColorBy,
+    /// Sub-frames averaged into each frame (motion blur); 0 and 1 mean off. Written only
+    /// when not the default, so saved scenes stay as they were.
+    #[serde(
+        default = "default_motion_blur_samples",
+        skip_serializing_if = "is_default_motion_blur_samples"
+    )]
+    pub motion_blur_samples: u32,
+    /// How long the shutter is open, as a fraction of the output frame interval, centred
+    /// on the frame's time (used only with motion blur). Written only when not the default.
+    #[serde(
+        default = "default_shutter",
+        skip_serializing_if = "is_default_shutter"
+    )]
+    pub shutter: f32,
 }
 
 impl Default for RenderSpec {
@@ -37,6 +51,8 @@ impl Default for RenderSpec {
             color: default_color(),
             grid: false,
             color_by: ColorBy::default(),
+            motion_blur_samples: default_motion_blur_samples(),
+            shutter: default_shutter(),
         }
     }
 }
@@ -88,4 +104,19 @@ fn default_background() -> [f32; 3] {
 }
 fn default_color() -> [f32; 3] {
     [0.85, 0.8, 0.7]
+}
+
+/// Off: blur multiplies the render cost and changes what a frame shows, so scenes ask for it.
+fn default_motion_blur_samples() -> u32 {
+    1
+}
+fn is_default_motion_blur_samples(n: &u32) -> bool {
+    *n == default_motion_blur_samples()
+}
+/// Half a frame, like a film camera's 180° shutter.
+fn default_shutter() -> f32 {
+    0.5
+}
+fn is_default_shutter(s: &f32) -> bool {
+    s.to_bits() == default_shutter().to_bits()
 }

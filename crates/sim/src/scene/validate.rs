@@ -5,6 +5,10 @@ use std::path::Path;
 use super::{Falloff, Scene, Subdivision};
 use crate::error::{Result, SimError};
 
+/// The most sub-frames a frame may average (`render.motion_blur_samples`, `render
+/// --motion-blur`): each costs a whole frame's raster work.
+pub const MAX_MOTION_BLUR_SAMPLES: u32 = 64;
+
 struct Check<'a> {
     path: &'a Path,
 }
@@ -214,6 +218,25 @@ impl Scene {
             }
             ck.color("render.background", r.background)?;
             ck.color("render.color", r.color)?;
+            if r.motion_blur_samples > MAX_MOTION_BLUR_SAMPLES {
+                return Err(ck.err(
+                    "render.motion_blur_samples",
+                    format!(
+                        "must lie in 0..={MAX_MOTION_BLUR_SAMPLES} (0 and 1 mean off), got {}",
+                        r.motion_blur_samples
+                    ),
+                ));
+            }
+            ck.finite("render.shutter", r.shutter)?;
+            if !(r.shutter > 0.0 && r.shutter <= 1.0) {
+                return Err(ck.err(
+                    "render.shutter",
+                    format!(
+                        "must lie in (0, 1] (a fraction of a frame), got {}",
+                        r.shutter
+                    ),
+                ));
+            }
         }
         Ok(())
     }

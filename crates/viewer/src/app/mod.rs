@@ -371,6 +371,11 @@ impl ExploderApp {
                     self.switch_engine(kind);
                 }
             });
+        egui::CollapsingHeader::new("Render")
+            .default_open(false)
+            .show(ui, |ui| {
+                crate::panels::look::ui(ui, &mut self.doc.scene.render);
+            });
         egui::CollapsingHeader::new("Files")
             .default_open(true)
             .show(ui, |ui| {

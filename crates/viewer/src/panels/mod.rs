@@ -9,6 +9,7 @@ pub mod ball;
 pub mod bombs;
 pub mod colliders;
 pub mod files;
+pub mod look;
 pub mod mesh;
 pub mod physics;
 pub mod simulation;
