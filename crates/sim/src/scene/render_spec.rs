@@ -1,6 +1,7 @@
 //! `[render]`: image size, colours, the grid, what colours the fragments (`color_by`),
-//! how thick they are drawn (`thickness`) and the key light's shadows. Read by the
-//! renderer only; the simulation never looks at it.
+//! how thick they are drawn (`thickness`), the key light's shadows and motion blur
+//! (`motion_blur_samples`, `shutter`). Read by the renderer only; the simulation never
+//! looks at it.
 
 use serde::{Deserialize, Serialize};
 
@@ -48,6 +49,20 @@ pub struct RenderSpec {
     /// centred on its plane; 0 draws flat triangles. Written only when not 0.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub thickness: f32,
+    /// Sub-frames averaged into each frame (motion blur); 0 and 1 mean off. Written only
+    /// when not the default, so saved scenes stay as they were.
+    #[serde(
+        default = "default_motion_blur_samples",
+        skip_serializing_if = "is_default_motion_blur_samples"
+    )]
+    pub motion_blur_samples: u32,
+    /// How long the shutter is open, as a fraction of the output frame interval, centred
+    /// on the frame's time (used only with motion blur). Written only when not the default.
+    #[serde(
+        default = "default_shutter",
+        skip_serializing_if = "is_default_shutter"
+    )]
+    pub shutter: f32,
 }
 
 /// The shadow map sizes allowed: powers of two from 256 to 8192 texels a side.
@@ -69,6 +84,8 @@ impl Default for RenderSpec {
             shadow_resolution: default_shadow_resolution(),
             shadow_softness: default_shadow_softness(),
             thickness: 0.0,
+            motion_blur_samples: default_motion_blur_samples(),
+            shutter: default_shutter(),
         }
     }
 }
@@ -167,4 +184,19 @@ fn default_background() -> [f32; 3] {
 }
 fn default_color() -> [f32; 3] {
     [0.85, 0.8, 0.7]
+}
+
+/// Off: blur multiplies the render cost and changes what a frame shows, so scenes ask for it.
+fn default_motion_blur_samples() -> u32 {
+    1
+}
+fn is_default_motion_blur_samples(n: &u32) -> bool {
+    *n == default_motion_blur_samples()
+}
+/// Half a frame, like a film camera's 180° shutter.
+fn default_shutter() -> f32 {
+    0.5
+}
+fn is_default_shutter(s: &f32) -> bool {
+    s.to_bits() == default_shutter().to_bits()
 }

@@ -1,9 +1,13 @@
 //! The Look section: how frames are drawn (`[render]`), never what is simulated, so an
-//! edit shows at once without re-simulating. Shadows: on or off, the map's resolution and
-//! the softness of their edge.
+//! edit applies without re-simulating. Shadows (on or off, the map's resolution, the
+//! softness of their edge) show at once; motion blur (`motion_blur_samples`, `shutter`)
+//! applies to exported frames while the viewport shows the sharp frame (docs/decisions.md,
+//! "Motion blur in the viewer").
 
-use egui::ComboBox;
-use exploder_sim::scene::{MAX_SHADOW_SOFTNESS, RenderSpec, SHADOW_RESOLUTIONS};
+use egui::{ComboBox, DragValue};
+use exploder_sim::scene::{
+    MAX_MOTION_BLUR_SAMPLES, MAX_SHADOW_SOFTNESS, RenderSpec, SHADOW_RESOLUTIONS,
+};
 
 use super::Param;
 
@@ -12,6 +16,7 @@ use super::Param;
 pub fn ui(ui: &mut egui::Ui, render: &mut Option<RenderSpec>) {
     let mut spec = render.clone().unwrap_or_default();
     shadow_rows(ui, &mut spec);
+    blur_rows(ui, &mut spec);
     if Some(&spec) != render.as_ref() {
         *render = (spec != RenderSpec::default()).then_some(spec);
     }
@@ -50,4 +55,34 @@ fn shadow_rows(ui: &mut egui::Ui, spec: &mut RenderSpec) {
         .suffix(" texels")
         .show(ui, &mut spec.shadow_softness);
     });
+}
+
+/// Motion blur: samples per exported frame and the shutter.
+fn blur_rows(ui: &mut egui::Ui, spec: &mut RenderSpec) {
+    egui::Grid::new("motion blur grid")
+        .num_columns(2)
+        .show(ui, |ui| {
+            let l = ui.label("motion blur").on_hover_text(
+                "Samples averaged over the shutter into each exported frame (0 or 1: off). \
+                 Each distinct one costs a frame's rendering; samples are rounded to the \
+                 simulation's steps, so more substeps give more distinct ones",
+            );
+            ui.add(
+                DragValue::new(&mut spec.motion_blur_samples).range(0..=MAX_MOTION_BLUR_SAMPLES),
+            )
+            .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("shutter").on_hover_text(
+                "How long the shutter is open, as a fraction of a frame, centred on the \
+                 frame's time",
+            );
+            ui.add_enabled(
+                spec.motion_blur_samples > 1,
+                DragValue::new(&mut spec.shutter)
+                    .range(0.01..=1.0)
+                    .speed(0.01),
+            )
+            .labelled_by(l.id);
+            ui.end_row();
+        });
 }
