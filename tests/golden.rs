@@ -14,10 +14,16 @@
 
 use std::path::{Path, PathBuf};
 
+use exploder_engine::Engine;
 use exploder_gpu::{GpuContext, GpuSimulation};
 use exploder_render::compare::{Tolerance, diff, diff_image};
+use exploder_render::frame_loop::{
+    DEFAULT_MAX_FRAMES, Existing, FrameJob, frame_file_name, render_frames,
+};
 use exploder_render::output::{read_png, write_png};
-use exploder_render::{ChunkBinding, CpuFragments, Image, Offscreen, View, frame_spheres};
+use exploder_render::{
+    ChunkBinding, CpuFragments, Image, MotionBlur, Offscreen, View, frame_spheres,
+};
 use exploder_sim::scene::RenderSpec;
 use exploder_sim::{Bomb, Fragments, LoadedScene, Scene, Simulation};
 use exploder_tests::gpu::{gpu, repo_root};
@@ -223,11 +229,18 @@ fn render_of(scene: &mut Scene) -> &mut RenderSpec {
 }
 
 #[test]
-fn golden_debris_shadows_on_and_off() {
-    // Standing on the ground before the bombs; debris in flight, casting shadows.
+fn golden_debris_with_shadows_and_thickness_and_without() {
+    // Standing on the ground before the bombs; debris in flight as slabs (the scene's
+    // thickness), casting shadows.
     golden("debris", &[0.0, 0.35]);
-    golden_variant("debris", "_no_shadows", &[0.0, 0.35], |s| {
-        render_of(s).shadows = false;
+    // Each switched off on its own, then both: the look before shadows and thickness.
+    golden_variant("debris", "_flat", &[0.35], |s| render_of(s).thickness = 0.0);
+    golden_variant("debris", "_no_shadows", &[0.35], |s| {
+        render_of(s).shadows = false
+    });
+    golden_variant("debris", "_flat_no_shadows", &[0.0, 0.35], |s| {
+        let r = render_of(s);
+        (r.shadows, r.thickness) = (false, 0.0);
     });
 }
 
@@ -236,6 +249,66 @@ fn golden_two_bombs_without_shadows() {
     golden_variant("two_bombs", "_no_shadows", &[0.6], |s| {
         render_of(s).shadows = false;
     });
+}
+
+/// Frame `k` of `scene` at `fps` through the frame loop (which draws motion blur's
+/// sub-frames), with the scene's `[render]` changed by `tweak`.
+fn frame_loop_image(
+    ctx: &GpuContext,
+    scene: &str,
+    fps: f32,
+    k: u64,
+    tweak: impl Fn(&mut RenderSpec),
+) -> Image {
+    let mut loaded = LoadedScene::load(&scene_path(scene)).unwrap();
+    tweak(render_of(&mut loaded.scene));
+    let built = loaded.build().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let job = FrameJob {
+        dir: dir.path().to_owned(),
+        frames: k + 1,
+        first: k,
+        fps,
+        view: View::for_built(&loaded.scene, &built, WIDTH as f32 / HEIGHT as f32),
+        motion_blur: MotionBlur::of_scene(&loaded.scene),
+        scene: loaded.scene,
+        size: (WIDTH, HEIGHT),
+        samples: 4,
+        gif: None,
+        existing: Existing::Refuse,
+        max_frames: DEFAULT_MAX_FRAMES,
+        profile: false,
+    };
+    let mut engine = Engine::cpu_engine(built.simulation);
+    render_frames(ctx, &mut engine, &job, &mut ()).unwrap();
+    read_png(&dir.path().join(frame_file_name(k))).unwrap()
+}
+
+#[test]
+fn golden_debris_with_and_without_motion_blur() {
+    let Some(lock) = gpu() else { return };
+    let ctx: &GpuContext = &lock;
+    // At 20 frames/s a half-frame shutter spans 6 of the scene's 1/240 s steps: frame 8
+    // (0.4 s) blurred over 7 distinct sub-frames, and the same frame sharp.
+    let mut failures = Vec::new();
+    for (name, samples) in [("debris_blur8_f20_t0.40", 8), ("debris_blur1_f20_t0.40", 1)] {
+        let image = frame_loop_image(ctx, "debris", 20.0, 8, |r| r.motion_blur_samples = samples);
+        let reference = golden_dir().join(format!("{name}.png"));
+        if updating() {
+            write_png(&image, &reference).unwrap();
+            continue;
+        }
+        let expected = read_png(&reference).unwrap();
+        if let Err(e) = check_image(name, &image, &expected, TOLERANCE) {
+            failures.push(e);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "on {}:\n{}",
+        ctx.summary,
+        failures.join("\n")
+    );
 }
 
 /// The GPU engine's frame, drawn straight from its buffers, equals the CPU engine's.
@@ -335,7 +408,26 @@ fn references_exist_for_every_case() {
         "ball_collision_t0.00",
         "ball_collision_t0.60",
         "ball_collision_t1.00",
+        "two_bombs_no_shadows_t0.60",
+        "debris_t0.00",
+        "debris_t0.35",
+        "debris_flat_t0.35",
+        "debris_no_shadows_t0.35",
+        "debris_flat_no_shadows_t0.00",
+        "debris_flat_no_shadows_t0.35",
+        "debris_blur8_f20_t0.40",
+        "debris_blur1_f20_t0.40",
     ];
+    // Every reference in the folder is one of these (none left behind by a rename).
+    let mut files: Vec<String> = std::fs::read_dir(golden_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f.ends_with(".png"))
+        .collect();
+    files.sort();
+    let mut expected: Vec<String> = names.iter().map(|n| format!("{n}.png")).collect();
+    expected.sort();
+    assert_eq!(files, expected, "references in tests/golden/");
     for n in names {
         let p: &Path = &golden_dir().join(format!("{n}.png"));
         let img = read_png(p).unwrap();
