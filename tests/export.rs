@@ -74,9 +74,12 @@ fn fragment_count(scene: &str) -> u64 {
     v["fragments"].as_u64().unwrap()
 }
 
+/// `exploder export` of `scene` with flat fragments: these tests hold the triangles
+/// against the simulation's, so the debris scene's drawn thickness is turned off
+/// (prisms have their own tests, tests/export_thickness.rs).
 fn export(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
     let out = out.display().to_string();
-    let mut args = vec!["export", scene, "-o", &out, "--engine", engine];
+    let mut args = vec!["export", scene, "-o", &out, "--engine", engine, "--thickness", "0"];
     args.extend_from_slice(extra);
     exploder(&args)
 }
