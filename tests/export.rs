@@ -79,7 +79,16 @@ fn fragment_count(scene: &str) -> u64 {
 /// (prisms have their own tests, tests/export_thickness.rs).
 fn export(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
     let out = out.display().to_string();
-    let mut args = vec!["export", scene, "-o", &out, "--engine", engine, "--thickness", "0"];
+    let mut args = vec![
+        "export",
+        scene,
+        "-o",
+        &out,
+        "--engine",
+        engine,
+        "--thickness",
+        "0",
+    ];
     args.extend_from_slice(extra);
     exploder(&args)
 }

@@ -348,6 +348,8 @@ fn export_keeps_existing_frames_until_asked_to_replace_them() {
     // The folder's button now offers to replace them.
     h.run_steps(2);
     assert!(h.query_by_label("Export").is_none());
+    h.get_by_label("Replace").scroll_to_me();
+    h.run_steps(1);
     h.get_by_label("Replace").click();
     h.run_steps(2);
     let progress = wait_for_export(&mut h);

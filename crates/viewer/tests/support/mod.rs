@@ -84,6 +84,10 @@ pub fn click_at(h: &mut Harness<'static, ExploderApp>, pos: Pos2) {
 
 /// Replaces the text of the text field labelled `label` and clicks `button`.
 pub fn enter_path(h: &mut Harness<'static, ExploderApp>, label: &str, path: &Path, button: &str) {
+    // The Files section sits low in the side panel: scrolled into view first.
+    h.get_by_role_and_label(Role::TextInput, label)
+        .scroll_to_me();
+    h.run_steps(1);
     let field = h.get_by_role_and_label(Role::TextInput, label);
     field.focus();
     h.run_steps(1);
@@ -91,6 +95,8 @@ pub fn enter_path(h: &mut Harness<'static, ExploderApp>, label: &str, path: &Pat
     h.run_steps(1);
     h.get_by_role_and_label(Role::TextInput, label)
         .type_text(&path.display().to_string());
+    h.run_steps(1);
+    h.get_by_label(button).scroll_to_me();
     h.run_steps(1);
     h.get_by_label(button).click();
     h.run_steps(2);
