@@ -171,6 +171,21 @@ fn check_image(name: &str, image: &Image, expected: &Image, tol: Tolerance) -> R
     ))
 }
 
+/// Compares `image` with the reference `<name>.png` or, when updating, rewrites it.
+fn compare_or_update(name: &str, image: &Image) -> Result<(), String> {
+    let reference = golden_dir().join(format!("{name}.png"));
+    if updating() {
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        write_png(image, &reference).unwrap();
+        eprintln!("updated {}", reference.display());
+        return Ok(());
+    }
+    let expected = read_png(&reference)
+        .map_err(|e| format!("{e} (run with EXPLODER_UPDATE_GOLDEN=1 to create it)"))
+        .unwrap();
+    check_image(name, image, &expected, TOLERANCE)
+}
+
 /// Renders `scene` at `times` with the CPU engine and compares with (or, when
 /// updating, rewrites) the references.
 fn golden(scene: &str, times: &[f32]) {
@@ -189,19 +204,7 @@ fn golden_variant(scene: &str, variant: &str, times: &[f32], tweak: impl Fn(&mut
     for &t in times {
         let image = fx.render_cpu_at(ctx, &mut off, &frags, t);
         let name = format!("{scene}{variant}_t{t:.2}");
-        let reference = golden_dir().join(format!("{name}.png"));
-        if updating() {
-            std::fs::create_dir_all(golden_dir()).unwrap();
-            write_png(&image, &reference).unwrap();
-            eprintln!("updated {}", reference.display());
-            continue;
-        }
-        let expected = read_png(&reference)
-            .map_err(|e| format!("{e} (run with EXPLODER_UPDATE_GOLDEN=1 to create it)"))
-            .unwrap();
-        if let Err(e) = check_image(&name, &image, &expected, TOLERANCE) {
-            failures.push(e);
-        }
+        failures.extend(compare_or_update(&name, &image).err());
     }
     assert!(
         failures.is_empty(),
@@ -293,15 +296,7 @@ fn golden_debris_with_and_without_motion_blur() {
     let mut failures = Vec::new();
     for (name, samples) in [("debris_blur8_f20_t0.40", 8), ("debris_blur1_f20_t0.40", 1)] {
         let image = frame_loop_image(ctx, "debris", 20.0, 8, |r| r.motion_blur_samples = samples);
-        let reference = golden_dir().join(format!("{name}.png"));
-        if updating() {
-            write_png(&image, &reference).unwrap();
-            continue;
-        }
-        let expected = read_png(&reference).unwrap();
-        if let Err(e) = check_image(name, &image, &expected, TOLERANCE) {
-            failures.push(e);
-        }
+        failures.extend(compare_or_update(name, &image).err());
     }
     assert!(
         failures.is_empty(),
