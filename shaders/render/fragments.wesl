@@ -5,7 +5,7 @@
 // drawn rotated about its centroid.
 
 import package::render::common::{Lit, by_size, frame, key_visibility, light_terms, lit, size_color};
-import package::render::prism::{prism_face, prism_position, prism_vertex, prism_world};
+import package::render::prism::{HIDDEN_CLIP, prism_face, prism_hidden, prism_position, prism_vertex};
 import package::shared::fragments::{LANES, rest_vertex, state_rows};
 @if(rotation) import package::shared::fragments::SPIN_FLOATS;
 import package::shared::pose::{Placed, Vertices, placed_fragment, shape_of};
@@ -134,6 +134,9 @@ fn vs_fragments(@builtin(vertex_index) vi: u32) -> FragmentOut {
     out.normal = n;
     out.world = world;
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
+    if prism_hidden(p, face, v) {
+        out.clip = HIDDEN_CLIP;
+    }
     return out;
 }
 
@@ -144,8 +147,13 @@ fn fs_fragments(in: FragmentOut) -> @location(0) vec4<f32> {
 }
 
 // The shadow pass: draw vertex `vi` (render/prism.wesl: flat or a prism) seen from the
-// key light.
+// key light, a prism's faces turned away from the light dropped.
 @vertex
 fn vs_fragments_depth(@builtin(vertex_index) vi: u32) -> @builtin(position) vec4<f32> {
-    return frame.light_view_proj * vec4<f32>(prism_world(vi), 1.0);
+    let p = prism_vertex(vi);
+    let d = drawn_fragment(p.fragment);
+    if prism_hidden(p, prism_face(d, p), frame.key_light.xyz) {
+        return HIDDEN_CLIP;
+    }
+    return frame.light_view_proj * vec4<f32>(prism_position(d, p), 1.0);
 }

@@ -4,7 +4,7 @@
 // corner e to corner e + 1); with 0 as the flat triangle of 3 vertices, with exactly the
 // arithmetic of a flat fragment, so frames stay bit for bit. The draw's vertex index is
 // decoded here (no vertex buffer). Used by render/fragments.wesl, render/textured.wesl
-// and any pass that needs the drawn positions (`prism_world`).
+// and the shadow pass.
 
 import package::render::common::frame;
 import package::render::fragments::{Drawn, drawn_corner, drawn_fragment, turned_face};
@@ -66,13 +66,6 @@ fn prism_position(d: Drawn, p: PrismVertex) -> vec3<f32> {
     return corner + turned_face(d) * (0.5 * frame.thickness.x * p.cap);
 }
 
-// The world position of draw vertex `vi` (3 or 24 per fragment, as
-// `vertices_per_fragment`), for passes that draw the fragments' shape only.
-fn prism_world(vi: u32) -> vec3<f32> {
-    let p = prism_vertex(vi);
-    return prism_position(drawn_fragment(p.fragment), p);
-}
-
 // The plane of the face a draw vertex lies on: its unit normal and one point of it.
 struct PrismFace {
     normal: vec3<f32>,
@@ -98,3 +91,19 @@ fn prism_face(d: Drawn, p: PrismVertex) -> PrismFace {
     let len = length(s);
     return PrismFace(select(n, s / len, len > 0.0), 0.5 * (a + b));
 }
+
+// A prism is closed and convex, so a face turned away from the viewer is always hidden
+// behind its own front faces: true for such a face, seen along `toward` (from the face
+// toward the viewer). Flat fragments are two-sided: never.
+fn prism_hidden(p: PrismVertex, face: PrismFace, toward: vec3<f32>) -> bool {
+    if p.cap == 0.0 {
+        return false;
+    }
+    let outward = select(face.normal, -face.normal, p.face == 1u);
+    return dot(outward, toward) < 0.0;
+}
+
+// Where a hidden face's vertices go: behind the near plane (z < 0), so the whole triangle
+// (its three vertices share the face) is clipped before it is rasterised. The draw keeps
+// one pipeline for flat and thick fragments, which must stay two-sided.
+const HIDDEN_CLIP: vec4<f32> = vec4<f32>(0.0, 0.0, -1.0, 1.0);

@@ -7,7 +7,7 @@
 
 import package::render::common::{by_size, frame, key_visibility, light_terms, lit, size_color};
 import package::render::fragments::{drawn_fragment, turned, turned_face};
-import package::render::prism::{PrismVertex, prism_face, prism_position, prism_vertex};
+import package::render::prism::{HIDDEN_CLIP, PrismVertex, prism_face, prism_hidden, prism_position, prism_vertex};
 
 // Keep in sync with `MaterialUniform` in crates/render/src/look.rs.
 struct Material {
@@ -39,21 +39,26 @@ struct LookOut {
 };
 
 // A draw vertex placed in the world: its position, the normal of its face and `n_src`
-// turned with the fragment (shared with render/fragments.wesl: `drawn_fragment`). A
-// prism's side is lit flat by its own normal: no source normal there.
+// turned with the fragment (shared with render/fragments.wesl: `drawn_fragment`), and
+// whether its face is a prism's turned away from the camera. A prism's side is lit flat
+// by its own normal: no source normal there.
 struct LookCorner {
     world: vec3<f32>,
     face: vec3<f32>,
     normal: vec3<f32>,
     area: f32,
+    hidden: bool,
 };
 
 fn look_corner(p: PrismVertex, n_src: vec3<f32>) -> LookCorner {
     let d = drawn_fragment(p.fragment);
+    let face = prism_face(d, p);
+    let world = prism_position(d, p);
+    let hidden = prism_hidden(p, face, frame.eye.xyz - face.point);
     if p.face >= 2u {
-        return LookCorner(prism_position(d, p), prism_face(d, p).normal, vec3<f32>(0.0), d.area);
+        return LookCorner(world, face.normal, vec3<f32>(0.0), d.area, hidden);
     }
-    return LookCorner(prism_position(d, p), turned_face(d), turned(d, n_src), d.area);
+    return LookCorner(world, turned_face(d), turned(d, n_src), d.area, hidden);
 }
 
 // Draw vertex `vi` (render/prism.wesl) takes the attributes of its fragment's corner,
@@ -68,7 +73,7 @@ fn vs_textured(@builtin(vertex_index) vi: u32) -> LookOut {
     }
     let p = look_corner(pv, n_src);
     var out: LookOut;
-    out.clip = frame.view_proj * vec4<f32>(p.world, 1.0);
+    out.clip = select(frame.view_proj * vec4<f32>(p.world, 1.0), HIDDEN_CLIP, p.hidden);
     out.world = p.world;
     out.uv = select(vec2<f32>(0.0), look_uv[a], material.flags.x > 0.5);
     out.normal = p.normal;
