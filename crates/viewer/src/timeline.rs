@@ -261,6 +261,38 @@ impl Timeline {
         Ok(())
     }
 
+    /// Calls `visit` with the engine at each of `steps` (ascending: the sub-frames of a
+    /// blurred frame, `MotionBlur::sub_frames`) and its index, then returns the working
+    /// simulation to its frame. Starts from the latest keyframe at or before the first
+    /// step when the engine is past it; stores no keyframes (sub-frame steps are not
+    /// frames). The states are those of a straight run: the engine only steps forward.
+    pub fn visit_steps(
+        &mut self,
+        steps: &[u64],
+        mut visit: impl FnMut(&Engine, usize) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let here = self.frame;
+        let Some(&first) = steps.first() else {
+            return Ok(());
+        };
+        if self.engine.steps() > first {
+            self.restore_at_or_before((first / self.substeps).min(here))?;
+        }
+        let visited = steps.iter().enumerate().try_for_each(|(i, &s)| {
+            self.engine.advance_to_step(s).map_err(text)?;
+            visit(&self.engine, i)
+        });
+        if self.frame != here || self.engine.steps() != here * self.substeps {
+            self.restore_at_or_before(here)?;
+            self.engine
+                .run_steps((here - self.frame) * self.substeps)
+                .map_err(text)?;
+            self.engine.finish().map_err(text)?;
+            self.frame = here;
+        }
+        visited
+    }
+
     /// The bombs the ball has spawned up to the current frame.
     pub fn spawned_bombs(&mut self) -> Result<Vec<Bomb>, String> {
         if self.spawned_frame != Some(self.frame) {
@@ -331,6 +363,38 @@ mod tests {
             tl.keyframes().memory()
                 <= 4000 + 2 * tl.keyframes().at_or_before(0).map_or(0, |k| k.1.bytes())
         );
+    }
+
+    #[test]
+    fn visited_steps_are_a_straight_runs_and_the_frame_comes_back() {
+        let mut tl = Timeline::new(small(vec![bomb(0.05)]), 4, 40, 1 << 20);
+        tl.seek(20).unwrap();
+        let at_20 = tl.simulation().fragments.state.clone();
+        // Around frame 20 (step 80), before and after it, as a centred shutter.
+        let steps = [77, 79, 81, 83];
+        let mut seen = Vec::new();
+        tl.visit_steps(&steps, |e, i| {
+            seen.push((i, e.steps(), e.cpu().fragments.state.clone()));
+            Ok(())
+        })
+        .unwrap();
+        for (i, step, state) in seen {
+            assert_eq!(step, steps[i]);
+            let mut straight = small(vec![bomb(0.05)]);
+            straight.run_steps(step);
+            assert_eq!(state, straight.fragments.state, "step {step}");
+        }
+        assert_eq!(tl.frame(), 20);
+        assert_eq!(tl.simulation().steps(), 80);
+        assert_eq!(
+            tl.simulation().fragments.state,
+            at_20,
+            "back at frame 20 bitwise"
+        );
+        // A failing visit still brings the frame back, and says why.
+        let e = tl.visit_steps(&[90], |_, _| Err("no".into()));
+        assert_eq!(e, Err("no".to_string()));
+        assert_eq!(tl.simulation().steps(), 80);
     }
 
     #[test]

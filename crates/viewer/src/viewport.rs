@@ -8,12 +8,15 @@
 use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
 use exploder_render::look::LookRef;
+use exploder_render::motion_blur::Accumulator;
 use exploder_render::{ChunkBinding, CpuFragments, RenderTarget, Renderer, View, gpu_bindings};
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
 
+mod blur;
 mod overlays;
 
+pub use blur::{Frame, SubFrames};
 pub use overlays::Overlays;
 use overlays::{ColliderKey, DrawKey};
 
@@ -82,6 +85,8 @@ struct Gpu {
     renderer: Renderer,
     /// The render target and the copy of it that egui shows.
     target: Option<(RenderTarget, Display)>,
+    /// The motion blur sum of `target`'s size, made on the first blurred frame.
+    sum: Option<Accumulator>,
     texture: Option<TextureId>,
     cpu: Option<(u64, CpuFragments)>,
     gpu: Option<(u64, Vec<ChunkBinding>)>,
@@ -141,6 +146,7 @@ impl Viewport {
                 state,
                 renderer,
                 target: None,
+                sum: None,
                 texture: None,
                 cpu: None,
                 gpu: None,
@@ -212,21 +218,21 @@ impl Viewport {
     }
 
     /// Lays out the view in all of `ui`'s remaining space, handles the mouse and
-    /// draws. `markers` are the grabbable bombs; `view`, `scene` and `source` say
+    /// draws. `markers` are the grabbable bombs; `view`, `scene` and `frame` say
     /// what to draw.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         view: &View,
         scene: Overlays<'_>,
-        source: Option<DrawSource<'_>>,
+        frame: Frame<'_>,
         markers: &[Marker],
     ) -> Vec<ViewAction> {
         let size = ui.available_size().max(EVec2::splat(16.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         self.rect = rect;
         let actions = self.handle_mouse(ui, &response, view.bounds, markers);
-        self.draw(ui, rect, view, scene, source);
+        self.draw(ui, rect, view, scene, frame);
         actions
     }
 
@@ -322,7 +328,7 @@ impl Viewport {
         rect: Rect,
         view: &View,
         scene: Overlays<'_>,
-        source: Option<DrawSource<'_>>,
+        frame: Frame<'_>,
     ) {
         let painter = ui.painter_at(rect);
         let Some(gpu) = self.gpu.as_mut() else {
@@ -334,7 +340,7 @@ impl Viewport {
             ((rect.width() * ppp).round() as u32).max(1),
             ((rect.height() * ppp).round() as u32).max(1),
         ];
-        match gpu.render(view, scene, px, source) {
+        match gpu.render(view, scene, px, frame) {
             Ok(true) => self.renders += 1,
             Ok(false) => {}
             Err(e) => self.error = Some(e),
@@ -353,17 +359,24 @@ impl Gpu {
         view: &View,
         scene: Overlays<'_>,
         px: [u32; 2],
-        source: Option<DrawSource<'_>>,
+        frame: Frame<'_>,
     ) -> Result<bool, String> {
         let device = self.state.device.clone();
         let queue = self.state.queue.clone();
-        let version = self.sync_source(&device, &queue, source, view.look.as_ref());
+        let (version, blurred, mut frame) = match frame {
+            Frame::Sharp(source) => {
+                let v = self.sync_source(&device, &queue, source, view.look.as_ref());
+                (v, false, None)
+            }
+            Frame::Blurred(frames) => (frames.version(), true, Some(frames)),
+        };
         let key = DrawKey {
             view: view.clone(),
             spheres: scene.spheres.to_vec(),
             colliders: scene.colliders.iter().map(ColliderKey::of).collect(),
             px,
             version,
+            blurred,
         };
         if self.last.as_ref() == Some(&key) {
             return Ok(false);
@@ -396,9 +409,30 @@ impl Gpu {
                 }
             }
             self.target = Some((target, display));
+            self.sum = None;
         }
+        let drawn = match frame.as_mut() {
+            Some(frames) => self.draw_blurred(view, scene, &mut **frames),
+            None => {
+                self.draw_sharp(view, scene, version);
+                Ok(())
+            }
+        };
+        // Popped before any error returns: the scope must not outlive this frame.
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(format!("drawing the 3D view failed: {e}"));
+        }
+        drawn?;
+        self.last = Some(key);
+        Ok(true)
+    }
+
+    /// Draws the state last synced (of `version`) into the target and its display copy.
+    fn draw_sharp(&mut self, view: &View, scene: Overlays<'_>, version: u64) {
+        let device = self.state.device.clone();
+        let queue = self.state.queue.clone();
         let Some((target, display)) = self.target.as_ref() else {
-            return Ok(false);
+            return;
         };
         self.renderer
             .set_colliders(&device, &queue, scene.colliders);
@@ -407,20 +441,10 @@ impl Gpu {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("exploder viewer frame"),
         });
-        let empty: &[ChunkBinding] = &[];
-        let chunks = match (&self.cpu, &self.gpu) {
-            (_, Some((_, b))) if version & GPU_BIT != 0 => b.as_slice(),
-            (Some((_, c)), _) => c.bindings(),
-            _ => empty,
-        };
+        let chunks = drawn_chunks(&self.cpu, &self.gpu, version);
         self.renderer.encode(&mut encoder, target, chunks);
         display.copy_from(&mut encoder, target);
         queue.submit([encoder.finish()]);
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(format!("drawing the 3D view failed: {e}"));
-        }
-        self.last = Some(key);
-        Ok(true)
     }
 
     /// Makes the draw buffers match `source`; returns a version that changes whenever
@@ -485,3 +509,16 @@ impl Gpu {
 
 /// Marks versions of GPU sources.
 const GPU_BIT: u64 = 1 << 63;
+
+/// The chunks to draw for a state of `version` ([`Gpu::sync_source`]'s).
+fn drawn_chunks<'a>(
+    cpu: &'a Option<(u64, CpuFragments)>,
+    gpu: &'a Option<(u64, Vec<ChunkBinding>)>,
+    version: u64,
+) -> &'a [ChunkBinding] {
+    match (cpu, gpu) {
+        (_, Some((_, b))) if version & GPU_BIT != 0 => b.as_slice(),
+        (Some((_, c)), _) => c.bindings(),
+        _ => &[],
+    }
+}

@@ -8,12 +8,13 @@ use exploder_gpu::GpuContext;
 use exploder_render::{Style, View, frame_colliders, frame_spheres};
 
 use super::ExploderApp;
+use super::blur::TimelineSubFrames;
 use crate::document::{FileKind, moved_to, with_mesh, write_scene};
 use crate::export::{ExportJob, ExportSpec};
 use crate::panels::bombs::{add_bomb, color32, remove_bomb};
 use crate::panels::files::FileAction;
 use crate::pick::pick_fragment;
-use crate::viewport::{DrawSource, Marker, Overlays, ViewAction};
+use crate::viewport::{DrawSource, Frame, Marker, Overlays, ViewAction};
 
 /// Pick radius of a marker, as a multiple of its drawn radius.
 const GRAB_SCALE: f32 = 1.8;
@@ -253,19 +254,7 @@ impl ExploderApp {
             })
             .collect();
         markers.extend(self.collider_markers());
-        let engine = self.engine.engine();
-        let source = match engine.gpu() {
-            None => DrawSource::Cpu {
-                fragments: &engine.cpu().fragments,
-                key: self.scene_key,
-                version: self.version,
-            },
-            Some((_, g)) => DrawSource::Gpu {
-                sim: g,
-                generation: (self.scene_key << 20) ^ engine.generation(),
-                version: self.version,
-            },
-        };
+        let blur = self.view_blur();
         let colliders = self.engine.start().colliders().iter();
         let colliders = frame_colliders(time, colliders.map(|c| &c.collider), |i| {
             scene.collider_color(i)
@@ -274,9 +263,37 @@ impl ExploderApp {
             spheres: &spheres,
             colliders: &colliders,
         };
-        let actions = self
-            .viewport
-            .ui(ui, &view, overlays, Some(source), &markers);
+        let actions = match blur {
+            Some(blur) => {
+                let ids = (self.scene_key, self.version);
+                let mut subs = TimelineSubFrames::new(
+                    scene,
+                    &mut self.engine,
+                    blur,
+                    ids,
+                    &mut self.sub_frames_drawn,
+                );
+                let frame = Frame::Blurred(&mut subs);
+                self.viewport.ui(ui, &view, overlays, frame, &markers)
+            }
+            None => {
+                let engine = self.engine.engine();
+                let source = match engine.gpu() {
+                    None => DrawSource::Cpu {
+                        fragments: &engine.cpu().fragments,
+                        key: self.scene_key,
+                        version: self.version,
+                    },
+                    Some((_, g)) => DrawSource::Gpu {
+                        sim: g,
+                        generation: (self.scene_key << 20) ^ engine.generation(),
+                        version: self.version,
+                    },
+                };
+                let frame = Frame::Sharp(Some(source));
+                self.viewport.ui(ui, &view, overlays, frame, &markers)
+            }
+        };
         self.overlay(ui, &markers);
         for a in actions {
             self.view_action(a);

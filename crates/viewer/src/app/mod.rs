@@ -5,6 +5,7 @@
 //! from and re-simulates what changed (see `sync.rs`). Nothing here needs a window:
 //! tests build the app with `egui_kittest` and drive it through its widgets.
 
+mod blur;
 mod colliders;
 mod input;
 mod messages;
@@ -93,6 +94,8 @@ pub struct ExploderApp {
     frames_drawn: u64,
     /// Changes whenever the displayed fragment state changes.
     version: u64,
+    /// Sub-frames drawn by the blurred view (`app/blur.rs`).
+    sub_frames_drawn: u64,
     last_shown: Instant,
     /// Changes whenever the fragment set is rebuilt.
     scene_key: u64,
@@ -163,6 +166,7 @@ impl ExploderApp {
             timing: Timing::default(),
             frames_drawn: 0,
             version: 0,
+            sub_frames_drawn: 0,
             last_shown: Instant::now(),
             scene_key: 1,
             epoch: 0,

@@ -1,8 +1,8 @@
 //! The Look section: how frames are drawn (`[render]`), never what is simulated, so an
 //! edit applies without re-simulating. Shadows (on or off, the map's resolution, the
 //! softness of their edge) show at once; motion blur (`motion_blur_samples`, `shutter`)
-//! applies to exported frames while the viewport shows the sharp frame (docs/decisions.md,
-//! "Motion blur in the viewer").
+//! applies to exported frames and to the paused view, while playback stays sharp
+//! (docs/decisions.md, "Motion blur in the viewer").
 
 use egui::{ComboBox, DragValue};
 use exploder_sim::scene::{
@@ -57,15 +57,16 @@ fn shadow_rows(ui: &mut egui::Ui, spec: &mut RenderSpec) {
     });
 }
 
-/// Motion blur: samples per exported frame and the shutter.
+/// Motion blur: samples per frame (exported, and the paused view) and the shutter.
 fn blur_rows(ui: &mut egui::Ui, spec: &mut RenderSpec) {
     egui::Grid::new("motion blur grid")
         .num_columns(2)
         .show(ui, |ui| {
             let l = ui.label("motion blur").on_hover_text(
-                "Samples averaged over the shutter into each exported frame (0 or 1: off). \
-                 Each distinct one costs a frame's rendering; samples are rounded to the \
-                 simulation's steps, so more substeps give more distinct ones",
+                "Samples averaged over the shutter into each exported frame and the \
+                 paused view (0 or 1: off; playback stays sharp). Each distinct one \
+                 costs a frame's rendering; samples are rounded to the simulation's \
+                 steps, so more substeps give more distinct ones",
             );
             ui.add(
                 DragValue::new(&mut spec.motion_blur_samples).range(0..=MAX_MOTION_BLUR_SAMPLES),

@@ -41,4 +41,6 @@ pub(super) struct DrawKey {
     pub colliders: Vec<ColliderKey>,
     pub px: [u32; 2],
     pub version: u64,
+    /// Drawn as a motion-blurred frame (`version` is then the blurred frame's).
+    pub blurred: bool,
 }
