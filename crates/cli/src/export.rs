@@ -1,4 +1,5 @@
-//! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per
+//! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0 (or, with `--format
+//! pc2|mdd` or such an extension, as a point cache plus its base mesh: [`point_cache`]), one node per
 //! fragment with its triangle in its rest frame and LINEAR translation (and, with
 //! docs/model.md §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
 //! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`). Each
@@ -8,12 +9,16 @@
 //! is simulated; the outputs are opened under temporary names first (an unwritable
 //! path fails at once) and renamed into place when complete.
 
+pub mod base_mesh;
 pub mod bin;
+pub mod cache_layout;
 pub mod colliders;
 pub mod document;
 pub mod files;
+pub mod format;
 pub mod layout;
 pub mod look;
+pub mod point_cache;
 pub mod prism;
 
 use std::path::PathBuf;
@@ -37,6 +42,10 @@ use layout::{Layout, Shape, glb_len};
 /// three.js reads a file into one `ArrayBuffer`.
 pub const DEFAULT_MAX_SIZE_MIB: u64 = 2048;
 
+/// The largest point cache written unless `--max-size` allows more, in MiB: caches are
+/// streamed, so this only guards the disk against a mistyped frame count.
+pub const DEFAULT_CACHE_MAX_SIZE_MIB: u64 = 32768;
+
 /// Arguments of `exploder export`.
 #[derive(clap::Args, Debug)]
 #[command(
@@ -53,9 +62,13 @@ pub const DEFAULT_MAX_SIZE_MIB: u64 = 2048;
 pub struct ExportArgs {
     /// Scene file (.toml).
     pub scene: PathBuf,
-    /// Output file: .glb (default out/<scene file stem>.glb), or .gltf with --gltf.
+    /// Output file: .glb (default out/<scene file stem>.glb), .gltf with --gltf, or a
+    /// point cache .pc2 / .mdd (its base mesh FILE.obj + FILE.mtl beside it).
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// The format (default: from -o's extension, else gltf): gltf, pc2 or mdd.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub format: Option<format::FormatArg>,
     /// Write JSON (FILE.gltf) plus its buffer (FILE.bin) instead of one .glb.
     #[arg(long)]
     pub gltf: bool,
@@ -72,12 +85,14 @@ pub struct ExportArgs {
     #[arg(long)]
     pub overwrite: bool,
     /// Write each fragment as a prism this thick (scene units; 0: flat triangles), as
-    /// the renderer draws it (default: the scene's `[render] thickness`).
+    /// the renderer draws it (default: the scene's `[render] thickness`); glTF only,
+    /// point caches are flat.
     #[arg(long, value_name = "T", value_parser = parse_thickness, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
-    /// Refuse an export larger than this many MiB.
-    #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_SIZE_MIB)]
-    pub max_size: u64,
+    /// Refuse an export larger than this many MiB (default: 2048 for glTF, 32768 for
+    /// point caches).
+    #[arg(long, value_name = "MIB")]
+    pub max_size: Option<u64>,
     /// Refuse to start a run of more frames than this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
     pub max_frames: u64,
@@ -139,12 +154,40 @@ impl ExportError {
     }
 }
 
-/// Runs the command.
+impl ExportArgs {
+    /// `--max-size` in MiB, or the default for glTF or (`cache`) point caches.
+    pub fn max_size_mib(&self, cache: bool) -> u64 {
+        let default = match cache {
+            true => DEFAULT_CACHE_MAX_SIZE_MIB,
+            false => DEFAULT_MAX_SIZE_MIB,
+        };
+        self.max_size.unwrap_or(default)
+    }
+
+    /// The overwrite rule of `--overwrite`.
+    pub fn existing(&self) -> Existing {
+        match self.overwrite {
+            true => Existing::Replace,
+            false => Existing::Refuse,
+        }
+    }
+}
+
+/// Runs the command: glTF, or a point cache ([`point_cache::run`]).
 pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
+    let target = format::target(args.format, args.gltf, args.out.as_deref(), &args.scene)?;
+    match target {
+        format::Target::Gltf(outputs) => run_gltf(args, outputs),
+        format::Target::Cache(kind, path) => point_cache::run(args, kind, &path),
+    }
+}
+
+/// Writes the glTF export to `outputs`.
+fn run_gltf(args: &ExportArgs, outputs: Outputs) -> anyhow::Result<()> {
     let start = Instant::now();
     let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
     let loaded = LoadedScene::load(&args.scene)?;
-    let (fps, range, outputs) = frames_and_outputs(args, &loaded)?;
+    let (fps, range) = frames_and_outputs(args, &loaded, &outputs)?;
     let built = loaded.build_with(&args.load.options())?;
     let frags = &built.simulation.fragments;
     let thickness = args
@@ -176,7 +219,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         true => json.len() as u64 + layout.len,
         false => glb_len(json.len() as u64, layout.len),
     };
-    if bytes > args.max_size.saturating_mul(1 << 20) {
+    if bytes > args.max_size_mib(false).saturating_mul(1 << 20) {
         return Err(too_large(bytes, args, shape).into());
     }
     let pending: Vec<Pending> = outputs
@@ -221,24 +264,20 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The frame rate, the frames to export and the output files (which must not exist
-/// unless `--overwrite`), checked before anything is built.
+/// The frame rate and the frames to export, with the output files (which must not
+/// exist unless `--overwrite`) checked before anything is built.
 fn frames_and_outputs(
     args: &ExportArgs,
     loaded: &LoadedScene,
-) -> anyhow::Result<(f32, std::ops::Range<u64>, Outputs)> {
+    outputs: &Outputs,
+) -> anyhow::Result<(f32, std::ops::Range<u64>)> {
     let (fps, range) =
         args.timing
             .resolve(&loaded.scene, &args.range, args.max_frames, "export")?;
-    let outputs = Outputs::new(args.out.as_deref(), &args.scene, args.gltf)?;
-    let existing = match args.overwrite {
-        true => Existing::Replace,
-        false => Existing::Refuse,
-    };
     outputs
-        .check(existing)
+        .check(args.existing())
         .map_err(crate::render_cmd::loop_error)?;
-    Ok((fps, range, outputs))
+    Ok((fps, range))
 }
 
 /// Advances `engine` frame by frame (frame `k` at step `steps(k)`, as `render` does)
@@ -278,7 +317,7 @@ fn parse_thickness(s: &str) -> Result<f32, String> {
 fn too_large(bytes: u64, args: &ExportArgs, shape: Shape) -> ExportError {
     ExportError::TooLarge {
         bytes,
-        limit_mib: args.max_size,
+        limit_mib: args.max_size_mib(false),
         fragments: shape.fragments,
         frames: shape.frames,
     }

@@ -40,8 +40,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Render a scene headless to PNG frames (and a GIF).
     Render(render_cmd::RenderArgs),
-    /// Export the animation as glTF 2.0 (.glb, or .gltf plus .bin) for Blender,
-    /// three.js and game engines.
+    /// Export the animation as glTF 2.0 (.glb, or .gltf plus .bin) for three.js and
+    /// game engines, or as a PC2/MDD point cache plus OBJ base mesh for Blender, Maya,
+    /// 3ds Max and Houdini.
     Export(export::ExportArgs),
     /// Open the interactive viewer.
     View(ViewArgs),

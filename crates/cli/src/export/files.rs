@@ -79,20 +79,26 @@ impl Outputs {
     /// The overwrite rule: with [`Existing::Refuse`], an error naming the first output
     /// that exists.
     pub fn check(&self, existing: Existing) -> Result<(), FrameLoopError> {
-        if existing != Existing::Refuse {
-            return Ok(());
-        }
-        let found: Vec<&Path> = self
-            .all()
-            .filter(|p| p.symlink_metadata().is_ok())
-            .collect();
-        match found.first() {
-            Some(first) => Err(FrameLoopError::Exists {
-                first: first.to_path_buf(),
-                more: found.len() - 1,
-            }),
-            None => Ok(()),
-        }
+        refuse_existing(self.all(), existing)
+    }
+}
+
+/// The overwrite rule for any set of outputs: with [`Existing::Refuse`], an error naming
+/// the first of `paths` that exists (a dangling link counts: it would be replaced).
+pub fn refuse_existing<'a>(
+    paths: impl Iterator<Item = &'a Path>,
+    existing: Existing,
+) -> Result<(), FrameLoopError> {
+    if existing != Existing::Refuse {
+        return Ok(());
+    }
+    let found: Vec<&Path> = paths.filter(|p| p.symlink_metadata().is_ok()).collect();
+    match found.first() {
+        Some(first) => Err(FrameLoopError::Exists {
+            first: first.to_path_buf(),
+            more: found.len() - 1,
+        }),
+        None => Ok(()),
     }
 }
 
@@ -127,6 +133,30 @@ impl Pending {
         mut self,
         write: impl FnOnce(&mut BufWriter<File>) -> Result<(), String>,
     ) -> Result<(), ExportError> {
+        self.append(write)?;
+        self.finish()
+    }
+
+    /// Writes more of the content through `write` (a streamed file: the rest follows);
+    /// still under the temporary name.
+    pub fn append<E: ToString>(
+        &mut self,
+        write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+    ) -> Result<(), ExportError> {
+        let path = &self.path;
+        let err = |reason: String| ExportError::Write {
+            path: path.clone(),
+            reason,
+        };
+        let w = self
+            .writer
+            .as_mut()
+            .ok_or_else(|| err("written after it was finished".into()))?;
+        write(w).map_err(|e| err(e.to_string()))
+    }
+
+    /// Flushes the content written so far and renames the file into place.
+    pub fn finish(mut self) -> Result<(), ExportError> {
         let err = |reason: String| ExportError::Write {
             path: self.path.clone(),
             reason,
@@ -134,8 +164,7 @@ impl Pending {
         let mut w = self
             .writer
             .take()
-            .ok_or_else(|| err("written twice".into()))?;
-        write(&mut w).map_err(err)?;
+            .ok_or_else(|| err("finished twice".into()))?;
         w.flush().map_err(|e| err(e.to_string()))?;
         let file = w.into_inner().map_err(|e| err(e.error().to_string()))?;
         file.sync_data().ok();

@@ -1,0 +1,449 @@
+//! `exploder export --format pc2|mdd` end to end, read back by a small reader written
+//! here from the layouts Blender's Mesh Cache modifier reads (MOD_meshcache_pc2.cc,
+//! MOD_meshcache_mdd.cc), not by the writer's code: exact header fields, one block per
+//! frame, every frame's points equal to `simulate --until t --dump-obj` (the same engine
+//! readback, so bit for bit), the base OBJ beside it in the cache's order at frame 0
+//! with the source's look, chunks that concatenate into the whole export, and the
+//! refusals.
+#![allow(missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use exploder_tests::cli::{run_in_root, text};
+use exploder_tests::files::listing;
+use exploder_tests::gpu::{gpu, repo_root};
+
+const FPS: f32 = 60.0;
+const FRAMES: u64 = 12;
+/// Grid cells per side: 2 triangles each.
+const CELLS: usize = 10;
+const FRAGMENTS: usize = 2 * CELLS * CELLS;
+
+fn exploder(args: &[&str]) -> Output {
+    run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
+}
+
+/// A small rigid scene in `dir`: a wavy 10 × 10 grid (200 fragments) with texture
+/// coordinates and normals, its first 50 triangles without a material, the next 100 in
+/// a checker-textured one and the last 50 in a plain red one; one bomb, rotation,
+/// gravity, a ground, and a drawn thickness that the cache must leave out.
+fn grid_scene(dir: &Path) -> String {
+    let mut obj = String::from("mtllib grid.mtl\n");
+    for r in 0..=CELLS {
+        for c in 0..=CELLS {
+            let (x, y) = (c as f32 / CELLS as f32, r as f32 / CELLS as f32);
+            let z = 0.1 * (6.0 * x).sin() * (4.0 * y).cos();
+            obj += &format!("v {} {} {z}\nvt {x} {y}\nvn 0 0 1\n", x - 0.5, y - 0.5);
+        }
+    }
+    let at = |r: usize, c: usize| r * (CELLS + 1) + c + 1;
+    let mut tri = 0;
+    for r in 0..CELLS {
+        for c in 0..CELLS {
+            let quad = [
+                [at(r, c), at(r, c + 1), at(r + 1, c + 1)],
+                [at(r, c), at(r + 1, c + 1), at(r + 1, c)],
+            ];
+            for t in quad {
+                match tri {
+                    50 => obj += "usemtl checker\n",
+                    150 => obj += "usemtl plain\n",
+                    _ => {}
+                }
+                obj += &format!("f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}\n", t[0], t[1], t[2]);
+                tri += 1;
+            }
+        }
+    }
+    std::fs::write(dir.join("grid.obj"), obj).expect("the grid OBJ is written");
+    std::fs::write(
+        dir.join("grid.mtl"),
+        "newmtl checker\nKd 1 1 1\nmap_Kd checker.png\n\nnewmtl plain\nKd 0.8 0.1 0.1\n",
+    )
+    .expect("the MTL is written");
+    std::fs::copy(
+        repo_root().join("assets/textured/checker.png"),
+        dir.join("checker.png"),
+    )
+    .expect("the texture is copied");
+    let scene = dir.join("grid.toml");
+    std::fs::write(
+        &scene,
+        "[mesh]\npath = \"grid.obj\"\nsubdivision = 1\n\n[simulation]\nfps = 60.0\n\
+         substeps = 4\nduration = 1.0\n\n[[bomb]]\nposition = [0.1, 0.0, -0.2]\n\
+         start = 0.02\nduration = 0.2\na = 0.01\nb = 0.0\nc = 0.01\nexpansion = 6.0\n\n\
+         [physics]\nrotation = true\nmass = \"area\"\ngravity = [0.0, -9.81, 0.0]\n\n\
+         [ground]\nheight = -0.6\n\n[render]\nthickness = 0.02\n",
+    )
+    .expect("the scene is written");
+    scene.display().to_string()
+}
+
+/// `exploder export scene -o out --engine engine --frames FRAMES extra…`.
+fn export(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
+    let out = out.display().to_string();
+    let frames = FRAMES.to_string();
+    let mut args = vec![
+        "export", scene, "-o", &out, "--engine", engine, "--frames", &frames,
+    ];
+    args.extend_from_slice(extra);
+    exploder(&args)
+}
+
+fn exported(scene: &str, out: &Path, engine: &str, extra: &[&str]) -> Output {
+    let o = export(scene, out, engine, extra);
+    assert!(o.status.success(), "{}", text(&o));
+    o
+}
+
+/// The `v` lines of an OBJ file, in order.
+fn obj_vertices(path: &Path) -> Vec<[f32; 3]> {
+    let text = std::fs::read_to_string(path).expect("the OBJ reads");
+    text.lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|l| {
+            let v: Vec<f32> = l
+                .split_whitespace()
+                .map(|x| x.parse().expect("a float"))
+                .collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+/// `simulate --until k/fps --dump-obj`'s vertices.
+fn dump(scene: &str, engine: &str, k: u64, dir: &Path) -> Vec<[f32; 3]> {
+    let path = dir.join(format!("dump-{engine}-{k}.obj"));
+    let t = (k as f32 / FPS).to_string();
+    let p = path.display().to_string();
+    let o = exploder(&[
+        "simulate",
+        scene,
+        "--engine",
+        engine,
+        "--until",
+        &t,
+        "--dump-obj",
+        &p,
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    obj_vertices(&path)
+}
+
+fn i32_le(b: &[u8], at: usize) -> i32 {
+    i32::from_le_bytes(b[at..at + 4].try_into().expect("4 bytes"))
+}
+fn f32_le(b: &[u8], at: usize) -> f32 {
+    f32::from_le_bytes(b[at..at + 4].try_into().expect("4 bytes"))
+}
+fn i32_be(b: &[u8], at: usize) -> i32 {
+    i32::from_be_bytes(b[at..at + 4].try_into().expect("4 bytes"))
+}
+fn f32_be(b: &[u8], at: usize) -> f32 {
+    f32::from_be_bytes(b[at..at + 4].try_into().expect("4 bytes"))
+}
+
+/// A PC2 file as its reader sees it.
+struct Pc2 {
+    points: usize,
+    start: f32,
+    rate: f32,
+    samples: usize,
+    data: Vec<u8>,
+}
+
+fn read_pc2(path: &Path) -> Pc2 {
+    let b = std::fs::read(path).expect("the PC2 reads");
+    assert!(b.len() >= 32, "{} bytes", b.len());
+    assert_eq!(&b[..12], b"POINTCACHE2\0");
+    assert_eq!(i32_le(&b, 12), 1, "version");
+    let pc2 = Pc2 {
+        points: i32_le(&b, 16) as usize,
+        start: f32_le(&b, 20),
+        rate: f32_le(&b, 24),
+        samples: i32_le(&b, 28) as usize,
+        data: b[32..].to_vec(),
+    };
+    assert_eq!(pc2.data.len(), 12 * pc2.points * pc2.samples, "one block per sample");
+    pc2
+}
+
+impl Pc2 {
+    fn sample(&self, s: usize) -> Vec<[f32; 3]> {
+        let at = 12 * self.points * s;
+        (0..self.points)
+            .map(|p| [0, 1, 2].map(|c| f32_le(&self.data, at + 12 * p + 4 * c)))
+            .collect()
+    }
+}
+
+/// An MDD file as its reader sees it.
+struct Mdd {
+    points: usize,
+    times: Vec<f32>,
+    data: Vec<u8>,
+}
+
+fn read_mdd(path: &Path) -> Mdd {
+    let b = std::fs::read(path).expect("the MDD reads");
+    let frames = i32_be(&b, 0) as usize;
+    let points = i32_be(&b, 4) as usize;
+    let times = (0..frames).map(|k| f32_be(&b, 8 + 4 * k)).collect();
+    let data = b[8 + 4 * frames..].to_vec();
+    assert_eq!(data.len(), 12 * points * frames, "exactly one block per frame");
+    Mdd {
+        points,
+        times,
+        data,
+    }
+}
+
+impl Mdd {
+    fn frame(&self, k: usize) -> Vec<[f32; 3]> {
+        let at = 12 * self.points * k;
+        (0..self.points)
+            .map(|p| [0, 1, 2].map(|c| f32_be(&self.data, at + 12 * p + 4 * c)))
+            .collect()
+    }
+}
+
+fn pc2_matches_the_simulation(engine: &str) {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let scene = grid_scene(tmp.path());
+    let out = tmp.path().join("out");
+    let pc2 = out.join("grid.pc2");
+    let o = exported(&scene, &pc2, engine, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("note: [render] thickness = 0.02 is not exported"),
+        "{}",
+        text(&o)
+    );
+    let c = read_pc2(&pc2);
+    assert_eq!(c.points, 3 * FRAGMENTS);
+    assert_eq!((c.start, c.rate, c.samples), (0.0, 1.0, FRAMES as usize));
+    for k in [0, FRAMES / 2, FRAMES - 1] {
+        let want = dump(&scene, engine, k, tmp.path());
+        assert_eq!(want.len(), 3 * FRAGMENTS);
+        assert!(c.sample(k as usize) == want, "{engine}: frame {k}");
+    }
+    // The frames differ: the bomb moved the fragments.
+    assert!(c.sample(0) != c.sample(FRAMES as usize - 1));
+    assert_base_mesh(&out, "grid", &c.sample(0));
+    assert_eq!(
+        listing(&out),
+        ["grid.mtl", "grid.obj", "grid.pc2", "grid_0.png"]
+    );
+}
+
+/// The base mesh `stem.obj` in `dir`: the cache's points at frame 0 as `v` lines, a
+/// `vt` and `vn` per corner, faces `3i+1 3i+2 3i+3`, the three material runs, and the
+/// MTL naming the copied checker texture.
+fn assert_base_mesh(dir: &Path, stem: &str, frame0: &[[f32; 3]]) {
+    let obj_path = dir.join(format!("{stem}.obj"));
+    assert!(obj_vertices(&obj_path) == frame0, "the OBJ's v lines are frame 0");
+    let obj = std::fs::read_to_string(&obj_path).expect("the OBJ reads");
+    let count = |p: &str| obj.lines().filter(|l| l.starts_with(p)).count();
+    assert_eq!(count("vt "), 3 * FRAGMENTS);
+    assert_eq!(count("vn "), 3 * FRAGMENTS);
+    let faces: Vec<&str> = obj.lines().filter(|l| l.starts_with("f ")).collect();
+    assert_eq!(faces.len(), FRAGMENTS);
+    assert_eq!(faces[0], "f 1/1/1 2/2/2 3/3/3");
+    assert_eq!(faces[FRAGMENTS - 1], "f 598/598/598 599/599/599 600/600/600");
+    let mtls: Vec<&str> = obj.lines().filter(|l| l.starts_with("usemtl ")).collect();
+    assert_eq!(
+        mtls,
+        [
+            "usemtl exploder_default",
+            "usemtl checker",
+            "usemtl plain"
+        ]
+    );
+    assert!(obj.contains(&format!("mtllib {stem}.mtl\n")), "{obj:.300}");
+    // The first corner's texture coordinate: (0, 0) in OBJ's convention, as the source.
+    let vt: Vec<&str> = obj.lines().filter(|l| l.starts_with("vt ")).take(1).collect();
+    assert_eq!(vt, ["vt 0 0"]);
+    let mtl = std::fs::read_to_string(dir.join(format!("{stem}.mtl"))).expect("the MTL");
+    assert!(
+        mtl.contains(&format!("newmtl checker\nKd 1 1 1\nd 1\nmap_Kd {stem}_0.png\n")),
+        "{mtl}"
+    );
+    assert!(mtl.contains("newmtl plain\nKd 0.8 0.1 0.1\nd 1\n"), "{mtl}");
+    assert!(mtl.contains("newmtl exploder_default\n"), "{mtl}");
+    let png = std::fs::read(dir.join(format!("{stem}_0.png"))).expect("the texture");
+    let checker = std::fs::read(repo_root().join("assets/textured/checker.png")).expect("png");
+    assert!(png == checker, "the texture's bytes as read");
+}
+
+#[test]
+fn pc2_holds_every_frame_as_the_cpu_engine_simulates_it() {
+    pc2_matches_the_simulation("cpu");
+}
+
+#[test]
+fn pc2_holds_every_frame_as_the_gpu_engine_simulates_it() {
+    let Some(_gpu) = gpu() else { return };
+    pc2_matches_the_simulation("gpu");
+}
+
+#[test]
+fn mdd_holds_one_block_per_frame_at_its_time() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let scene = grid_scene(tmp.path());
+    let mdd_path = tmp.path().join("out/grid.mdd");
+    exported(&scene, &mdd_path, "cpu", &["--thickness", "0"]);
+    let m = read_mdd(&mdd_path);
+    assert_eq!(m.points, 3 * FRAGMENTS);
+    let want: Vec<f32> = (0..FRAMES).map(|k| k as f32 / FPS).collect();
+    assert_eq!(m.times, want);
+    for k in [0, FRAMES / 2, FRAMES - 1] {
+        assert!(
+            m.frame(k as usize) == dump(&scene, "cpu", k, tmp.path()),
+            "frame {k}"
+        );
+    }
+    // --format mdd writes the same bytes as the extension alone.
+    let again = tmp.path().join("again.mdd");
+    exported(&scene, &again, "cpu", &["--format", "mdd"]);
+    assert!(std::fs::read(&again).expect("mdd") == std::fs::read(&mdd_path).expect("mdd"));
+}
+
+/// Frames `a..=b` of the run as a cache of `ext` in `dir`.
+fn chunk(scene: &str, dir: &Path, ext: &str, a: u64, b: u64) -> PathBuf {
+    let path = dir.join(format!("c{a}-{b}.{ext}"));
+    let (a, b) = (a.to_string(), b.to_string());
+    exported(
+        scene,
+        &path,
+        "cpu",
+        &["--start-frame", &a, "--end-frame", &b],
+    );
+    path
+}
+
+#[test]
+fn chunks_concatenated_are_the_whole_export() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let scene = grid_scene(tmp.path());
+    let dir = tmp.path().join("out");
+    let whole = read_pc2(&chunk(&scene, &dir, "pc2", 0, FRAMES - 1));
+    let parts = [(0, 4), (5, 5), (6, FRAMES - 1)];
+    let mut samples = 0;
+    let mut data = Vec::new();
+    for (a, b) in parts {
+        let c = read_pc2(&chunk(&scene, &dir, "pc2", a, b));
+        assert_eq!((c.start, c.samples), (a as f32, (b - a + 1) as usize));
+        assert_eq!(c.points, whole.points);
+        samples += c.samples;
+        data.extend_from_slice(&c.data);
+    }
+    assert_eq!(samples, whole.samples);
+    assert!(data == whole.data, "the chunks' samples are the whole run's");
+    // Every chunk's base mesh is the rest pose, the whole run's frame 0.
+    let base = std::fs::read(dir.join(format!("c0-{}.obj", FRAMES - 1))).expect("obj");
+    let later = std::fs::read_to_string(dir.join(format!("c6-{}.obj", FRAMES - 1))).expect("obj");
+    let strip = |s: &str| s.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert_eq!(
+        strip(&later),
+        strip(&String::from_utf8(base).expect("UTF-8"))
+    );
+    // MDD: the times follow the frames, the blocks concatenate likewise.
+    let whole = read_mdd(&chunk(&scene, &dir, "mdd", 0, FRAMES - 1));
+    let (a, b) = (
+        read_mdd(&chunk(&scene, &dir, "mdd", 0, 6)),
+        read_mdd(&chunk(&scene, &dir, "mdd", 7, FRAMES - 1)),
+    );
+    assert_eq!([a.times.clone(), b.times.clone()].concat(), whole.times);
+    assert_eq!(b.times[0], 7.0 / FPS);
+    assert!([a.data, b.data].concat() == whole.data);
+}
+
+fn assert_usage_error(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", text(o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with("error: ") && err.contains(needle),
+        "{needle}: {}",
+        text(o)
+    );
+}
+
+#[test]
+fn caches_that_cannot_or_must_not_be_written_are_refused() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let scene = grid_scene(tmp.path());
+    let dir = tmp.path().join("out");
+    std::fs::create_dir(&dir).expect("a folder");
+    let pc2 = dir.join("x.pc2");
+    // An existing cache, or only its base mesh, is kept unless --overwrite.
+    std::fs::write(&pc2, b"mine").expect("a file");
+    let o = export(&scene, &pc2, "cpu", &[]);
+    assert_usage_error(&o, "x.pc2: already exists; pass --overwrite to replace it");
+    assert_eq!(std::fs::read(&pc2).expect("kept"), b"mine");
+    std::fs::remove_file(&pc2).expect("removed");
+    std::fs::write(dir.join("x.mtl"), b"mine").expect("a file");
+    let o = export(&scene, &pc2, "cpu", &[]);
+    assert_usage_error(&o, "x.mtl: already exists");
+    assert_eq!(listing(&dir), ["x.mtl"]);
+    std::fs::write(dir.join("x_0.png"), b"mine").expect("a file");
+    std::fs::remove_file(dir.join("x.mtl")).expect("removed");
+    let o = export(&scene, &pc2, "cpu", &[]);
+    assert_usage_error(&o, "x_0.png: already exists");
+    assert_eq!(listing(&dir), ["x_0.png"]);
+    exported(&scene, &pc2, "cpu", &["--overwrite"]);
+    assert_eq!(listing(&dir), ["x.mtl", "x.obj", "x.pc2", "x_0.png"]);
+    assert_eq!(read_pc2(&pc2).samples, FRAMES as usize);
+    // A folder that is a file: a write error (exit 1) naming the cache, before simulating.
+    std::fs::write(tmp.path().join("file"), b"not a folder").expect("a file");
+    let bad = tmp.path().join("file/x.pc2");
+    let o = export(&scene, &bad, "cpu", &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with(&format!("error: {}: cannot write", bad.display())),
+        "{}",
+        text(&o)
+    );
+    // Too large: 200 fragments × 12 frames × 36 bytes is under 1 MiB, but not under 0.
+    let small = dir.join("small.mdd");
+    let o = export(&scene, &small, "cpu", &["--max-size", "0"]);
+    assert_usage_error(&o, "more than --max-size 0 MiB; pass --max-size 1");
+    let big = ["--frames", "4000", "--max-size", "1"];
+    let o = exploder(&[
+        &["export", &scene, "-o", &small.display().to_string()][..],
+        &big[..],
+    ]
+    .concat());
+    assert_usage_error(&o, "× 4000 frames), more than --max-size 1 MiB");
+    let never = |name: &str| dir.join(name).display().to_string();
+    let cases: [(Vec<String>, &str); 6] = [
+        (
+            vec!["--format".into(), "obj".into()],
+            "invalid value 'obj' for '--format <FORMAT>'",
+        ),
+        (vec!["-o".into(), never("x.abc")], "x.abc: unknown extension .abc"),
+        (
+            vec!["-o".into(), never("y.pc2"), "--thickness".into(), "0.1".into()],
+            "--thickness: a point cache (pc2) holds flat triangles",
+        ),
+        (vec!["-o".into(), never("y.usdc")], "USD export is not built yet"),
+        (
+            vec!["-o".into(), never("y.pc2"), "--format".into(), "mdd".into()],
+            "y.pc2: the file name must end in .mdd",
+        ),
+        (
+            vec!["-o".into(), never("y.pc2"), "--gltf".into()],
+            "--gltf: writes glTF, but the format is pc2",
+        ),
+    ];
+    for (extra, needle) in cases {
+        let mut a: Vec<&str> = vec!["export", &scene, "--engine", "cpu"];
+        a.extend(extra.iter().map(String::as_str));
+        if !extra.iter().any(|s| s == "-o") {
+            a.extend(["-o", "never.pc2"]);
+        }
+        assert_usage_error(&exploder(&a), needle);
+    }
+    assert_eq!(listing(&dir), ["x.mtl", "x.obj", "x.pc2", "x_0.png"]);
+}
