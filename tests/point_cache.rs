@@ -165,7 +165,11 @@ fn read_pc2(path: &Path) -> Pc2 {
         samples: i32_le(&b, 28) as usize,
         data: b[32..].to_vec(),
     };
-    assert_eq!(pc2.data.len(), 12 * pc2.points * pc2.samples, "one block per sample");
+    assert_eq!(
+        pc2.data.len(),
+        12 * pc2.points * pc2.samples,
+        "one block per sample"
+    );
     pc2
 }
 
@@ -191,7 +195,11 @@ fn read_mdd(path: &Path) -> Mdd {
     let points = i32_be(&b, 4) as usize;
     let times = (0..frames).map(|k| f32_be(&b, 8 + 4 * k)).collect();
     let data = b[8 + 4 * frames..].to_vec();
-    assert_eq!(data.len(), 12 * points * frames, "exactly one block per frame");
+    assert_eq!(
+        data.len(),
+        12 * points * frames,
+        "exactly one block per frame"
+    );
     Mdd {
         points,
         times,
@@ -242,7 +250,10 @@ fn pc2_matches_the_simulation(engine: &str) {
 /// MTL naming the copied checker texture.
 fn assert_base_mesh(dir: &Path, stem: &str, frame0: &[[f32; 3]]) {
     let obj_path = dir.join(format!("{stem}.obj"));
-    assert!(obj_vertices(&obj_path) == frame0, "the OBJ's v lines are frame 0");
+    assert!(
+        obj_vertices(&obj_path) == frame0,
+        "the OBJ's v lines are frame 0"
+    );
     let obj = std::fs::read_to_string(&obj_path).expect("the OBJ reads");
     let count = |p: &str| obj.lines().filter(|l| l.starts_with(p)).count();
     assert_eq!(count("vt "), 3 * FRAGMENTS);
@@ -250,23 +261,28 @@ fn assert_base_mesh(dir: &Path, stem: &str, frame0: &[[f32; 3]]) {
     let faces: Vec<&str> = obj.lines().filter(|l| l.starts_with("f ")).collect();
     assert_eq!(faces.len(), FRAGMENTS);
     assert_eq!(faces[0], "f 1/1/1 2/2/2 3/3/3");
-    assert_eq!(faces[FRAGMENTS - 1], "f 598/598/598 599/599/599 600/600/600");
+    assert_eq!(
+        faces[FRAGMENTS - 1],
+        "f 598/598/598 599/599/599 600/600/600"
+    );
     let mtls: Vec<&str> = obj.lines().filter(|l| l.starts_with("usemtl ")).collect();
     assert_eq!(
         mtls,
-        [
-            "usemtl exploder_default",
-            "usemtl checker",
-            "usemtl plain"
-        ]
+        ["usemtl exploder_default", "usemtl checker", "usemtl plain"]
     );
     assert!(obj.contains(&format!("mtllib {stem}.mtl\n")), "{obj:.300}");
     // The first corner's texture coordinate: (0, 0) in OBJ's convention, as the source.
-    let vt: Vec<&str> = obj.lines().filter(|l| l.starts_with("vt ")).take(1).collect();
+    let vt: Vec<&str> = obj
+        .lines()
+        .filter(|l| l.starts_with("vt "))
+        .take(1)
+        .collect();
     assert_eq!(vt, ["vt 0 0"]);
     let mtl = std::fs::read_to_string(dir.join(format!("{stem}.mtl"))).expect("the MTL");
     assert!(
-        mtl.contains(&format!("newmtl checker\nKd 1 1 1\nd 1\nmap_Kd {stem}_0.png\n")),
+        mtl.contains(&format!(
+            "newmtl checker\nKd 1 1 1\nd 1\nmap_Kd {stem}_0.png\n"
+        )),
         "{mtl}"
     );
     assert!(mtl.contains("newmtl plain\nKd 0.8 0.1 0.1\nd 1\n"), "{mtl}");
@@ -339,7 +355,10 @@ fn chunks_concatenated_are_the_whole_export() {
         data.extend_from_slice(&c.data);
     }
     assert_eq!(samples, whole.samples);
-    assert!(data == whole.data, "the chunks' samples are the whole run's");
+    assert!(
+        data == whole.data,
+        "the chunks' samples are the whole run's"
+    );
     // Every chunk's base mesh is the rest pose, the whole run's frame 0.
     let base = std::fs::read(dir.join(format!("c0-{}.obj", FRAMES - 1))).expect("obj");
     let later = std::fs::read_to_string(dir.join(format!("c6-{}.obj", FRAMES - 1))).expect("obj");
@@ -410,11 +429,13 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
     let o = export(&scene, &small, "cpu", &["--max-size", "0"]);
     assert_usage_error(&o, "more than --max-size 0 MiB; pass --max-size 1");
     let big = ["--frames", "4000", "--max-size", "1"];
-    let o = exploder(&[
-        &["export", &scene, "-o", &small.display().to_string()][..],
-        &big[..],
-    ]
-    .concat());
+    let o = exploder(
+        &[
+            &["export", &scene, "-o", &small.display().to_string()][..],
+            &big[..],
+        ]
+        .concat(),
+    );
     assert_usage_error(&o, "× 4000 frames), more than --max-size 1 MiB");
     let never = |name: &str| dir.join(name).display().to_string();
     let cases: [(Vec<String>, &str); 6] = [
@@ -422,12 +443,23 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
             vec!["--format".into(), "obj".into()],
             "invalid value 'obj' for '--format <FORMAT>'",
         ),
-        (vec!["-o".into(), never("x.abc")], "x.abc: unknown extension .abc"),
         (
-            vec!["-o".into(), never("y.pc2"), "--thickness".into(), "0.1".into()],
+            vec!["-o".into(), never("x.abc")],
+            "x.abc: unknown extension .abc",
+        ),
+        (
+            vec![
+                "-o".into(),
+                never("y.pc2"),
+                "--thickness".into(),
+                "0.1".into(),
+            ],
             "--thickness: a point cache (pc2) holds flat triangles",
         ),
-        (vec!["-o".into(), never("y.usdc")], "USD export is not built yet"),
+        (
+            vec!["-o".into(), never("y.usdc")],
+            "USD export is not built yet",
+        ),
         (
             vec!["-o".into(), never("y.pc2"), "--format".into(), "mdd".into()],
             "y.pc2: the file name must end in .mdd",
@@ -446,4 +478,47 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
         assert_usage_error(&exploder(&a), needle);
     }
     assert_eq!(listing(&dir), ["x.mtl", "x.obj", "x.pc2", "x_0.png"]);
+}
+
+#[test]
+fn a_stopped_export_leaves_nothing_behind() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let dir = tmp.path().join("out");
+    let pc2 = dir.join("debris.pc2");
+    let scene = repo_root().join("assets/scenes/debris.toml");
+    // Far more frames than are written before the signal lands.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(["export", &scene.display().to_string(), "-o"])
+        .arg(&pc2)
+        .args(["--engine", "cpu", "--frames", "20000", "--thickness", "0"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("exploder starts");
+    // The signal goes once the cache's temporary file holds frames (past one buffer).
+    let tmp_cache = dir.join(format!(".debris.pc2.tmp-{}", child.id()));
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&tmp_cache).map_or(0, |m| m.len()) == 0 {
+        assert!(child.try_wait().expect("waits").is_none(), "ended early");
+        assert!(start.elapsed().as_secs() < 120, "no frame written");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let sent = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    let o = child.wait_with_output().expect("exploder ends");
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),
+        "{}",
+        text(&o)
+    );
+    let empty: [&str; 0] = [];
+    assert_eq!(
+        listing(&dir),
+        empty,
+        "no cache, base mesh or temporary file"
+    );
 }

@@ -114,7 +114,11 @@ impl<'a> BaseMesh<'a> {
     /// Writes the MTL: one `newmtl` per source material, plus [`NO_MATERIAL`] when
     /// some fragments have none.
     pub fn write_mtl(&self, w: &mut impl Write) -> std::io::Result<()> {
-        writeln!(w, "# exploder export: materials of {}", file_name(&self.obj))?;
+        writeln!(
+            w,
+            "# exploder export: materials of {}",
+            file_name(&self.obj)
+        )?;
         for (m, name) in self.materials.materials.iter().zip(&self.names) {
             let [r, g, b, a] = m.base_color_factor;
             writeln!(w, "\nnewmtl {name}\nKd {r} {g} {b}\nd {a}")?;
@@ -177,11 +181,9 @@ impl<'a> BaseMesh<'a> {
                 (false, false) => writeln!(w, "f {} {} {}", c[0], c[1], c[2])?,
                 (true, false) => writeln!(w, "f {0}/{0} {1}/{1} {2}/{2}", c[0], c[1], c[2])?,
                 (false, true) => writeln!(w, "f {0}//{0} {1}//{1} {2}//{2}", c[0], c[1], c[2])?,
-                (true, true) => writeln!(
-                    w,
-                    "f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}",
-                    c[0], c[1], c[2]
-                )?,
+                (true, true) => {
+                    writeln!(w, "f {0}/{0}/{0} {1}/{1}/{1} {2}/{2}/{2}", c[0], c[1], c[2])?
+                }
             }
         }
         Ok(())

@@ -21,7 +21,12 @@ pub const POINT_BYTES: u64 = 12;
 
 /// The header of a cache of `points` points and the frames `range` at `fps`; `None`
 /// when a count does not fit the formats' int32.
-pub fn header(kind: CacheKind, points: u64, range: std::ops::Range<u64>, fps: f32) -> Option<Vec<u8>> {
+pub fn header(
+    kind: CacheKind,
+    points: u64,
+    range: std::ops::Range<u64>,
+    fps: f32,
+) -> Option<Vec<u8>> {
     let points = i32::try_from(points).ok()?;
     let frames = i32::try_from(range.end - range.start).ok()?;
     Some(match kind {

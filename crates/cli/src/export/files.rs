@@ -155,17 +155,23 @@ impl Pending {
         write(w).map_err(|e| err(e.to_string()))
     }
 
+    /// Flushes the content written so far to the temporary file (a full disk fails
+    /// here, so a set of files can all be flushed before any is renamed).
+    pub fn flush(&mut self) -> Result<(), ExportError> {
+        self.append(|w| w.flush())
+    }
+
     /// Flushes the content written so far and renames the file into place.
     pub fn finish(mut self) -> Result<(), ExportError> {
+        self.flush()?;
         let err = |reason: String| ExportError::Write {
             path: self.path.clone(),
             reason,
         };
-        let mut w = self
+        let w = self
             .writer
             .take()
             .ok_or_else(|| err("finished twice".into()))?;
-        w.flush().map_err(|e| err(e.to_string()))?;
         let file = w.into_inner().map_err(|e| err(e.error().to_string()))?;
         file.sync_data().ok();
         drop(file);

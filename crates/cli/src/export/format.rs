@@ -71,7 +71,8 @@ pub fn target(
             Some("mdd") => FormatArg::Mdd,
             Some("usd" | "usda" | "usdc" | "usdz") => FormatArg::Usd,
             other => {
-                let got = other.map_or("no extension".into(), |e| format!("unknown extension .{e}"));
+                let got =
+                    other.map_or("no extension".into(), |e| format!("unknown extension .{e}"));
                 return Err(UsageError(format!(
                     "-o {}: {got}; the file name must end in .glb, .gltf (with \
                      --gltf), .pc2 or .mdd, or pass --format gltf|pc2|mdd",
@@ -126,8 +127,14 @@ mod tests {
     #[test]
     fn the_format_comes_from_the_flag_else_the_extension() {
         let cache = |k, p: &str| Ok(Target::Cache(k, PathBuf::from(p)));
-        assert_eq!(t(None, false, Some("a/x.pc2")), cache(CacheKind::Pc2, "a/x.pc2"));
-        assert_eq!(t(None, false, Some("x.MDD")), cache(CacheKind::Mdd, "x.MDD"));
+        assert_eq!(
+            t(None, false, Some("a/x.pc2")),
+            cache(CacheKind::Pc2, "a/x.pc2")
+        );
+        assert_eq!(
+            t(None, false, Some("x.MDD")),
+            cache(CacheKind::Mdd, "x.MDD")
+        );
         assert_eq!(
             t(Some(FormatArg::Pc2), false, None),
             cache(CacheKind::Pc2, "out/debris.pc2")

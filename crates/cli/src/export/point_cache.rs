@@ -89,12 +89,31 @@ pub fn run(args: &ExportArgs, kind: CacheKind, path: &Path) -> anyhow::Result<()
         .into());
     }
     let mut files = Files::create(path, &base)?;
-    files.cache.append(|w| std::io::Write::write_all(w, &head))?;
+    files
+        .cache
+        .append(|w| std::io::Write::write_all(w, &head))?;
     let mut engine = args.engine.open(&args.backend, &built.simulation)?;
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
-    stream(&mut engine, kind, &mut files, &base, range.clone(), steps, &interrupt)?;
+    stream(
+        &mut engine,
+        kind,
+        &mut files,
+        &base,
+        range.clone(),
+        steps,
+        &interrupt,
+    )?;
     files.finish()?;
-    report(kind, path, &base, (n, range), fps, cache_bytes, &engine, start);
+    report(
+        kind,
+        path,
+        &base,
+        (n, range),
+        fps,
+        cache_bytes,
+        &engine,
+        start,
+    );
     if !built.simulation.colliders().is_empty() {
         outln!(
             "colliders   {} (not in the cache: it holds the fragments' corners only)",
@@ -132,8 +151,15 @@ impl Files {
         Ok(files)
     }
 
-    /// Renames everything into place, the cache last.
-    fn finish(self) -> Result<(), ExportError> {
+    /// Flushes every file, then renames them into place, the cache last: a write that
+    /// fails (a full disk) leaves none of them behind.
+    fn finish(mut self) -> Result<(), ExportError> {
+        for t in &mut self.textures {
+            t.flush()?;
+        }
+        self.mtl.flush()?;
+        self.obj.flush()?;
+        self.cache.flush()?;
         for t in self.textures {
             t.finish()?;
         }
@@ -169,7 +195,9 @@ fn stream(
             }
             if range.contains(&k) {
                 encode_frame(kind, frags, &mut block);
-                files.cache.append(|w| std::io::Write::write_all(w, &block))?;
+                files
+                    .cache
+                    .append(|w| std::io::Write::write_all(w, &block))?;
             }
         }
         bar.set_position(k + 1);
