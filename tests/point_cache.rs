@@ -271,13 +271,22 @@ fn assert_base_mesh(dir: &Path, stem: &str, frame0: &[[f32; 3]]) {
         ["usemtl exploder_default", "usemtl checker", "usemtl plain"]
     );
     assert!(obj.contains(&format!("mtllib {stem}.mtl\n")), "{obj:.300}");
-    // The first corner's texture coordinate: (0, 0) in OBJ's convention, as the source.
-    let vt: Vec<&str> = obj
+    // Every corner's texture coordinate is the source's at that corner (the grid's vt is
+    // its rest x, y in 0..1; the scene centres and scales it), in OBJ's convention.
+    let vt: Vec<[f32; 2]> = obj
         .lines()
-        .filter(|l| l.starts_with("vt "))
-        .take(1)
+        .filter_map(|l| l.strip_prefix("vt "))
+        .map(|l| {
+            let uv: Vec<f32> = l.split(' ').map(|x| x.parse().expect("a float")).collect();
+            [uv[0], uv[1]]
+        })
         .collect();
-    assert_eq!(vt, ["vt 0 0"]);
+    let half = frame0.iter().map(|p| p[0]).fold(0.0f32, f32::max);
+    for (p, uv) in frame0.iter().zip(&vt) {
+        let want = [0.5 + 0.5 * p[0] / half, 0.5 + 0.5 * p[1] / half];
+        let near = (uv[0] - want[0]).abs() < 1e-5 && (uv[1] - want[1]).abs() < 1e-5;
+        assert!(near, "vt {uv:?} at v {p:?}: want {want:?}");
+    }
     let mtl = std::fs::read_to_string(dir.join(format!("{stem}.mtl"))).expect("the MTL");
     assert!(
         mtl.contains(&format!(
@@ -359,19 +368,24 @@ fn chunks_concatenated_are_the_whole_export() {
         data == whole.data,
         "the chunks' samples are the whole run's"
     );
-    // Every chunk's base mesh is the rest pose, the whole run's frame 0.
-    let base = std::fs::read(dir.join(format!("c0-{}.obj", FRAMES - 1))).expect("obj");
-    let later = std::fs::read_to_string(dir.join(format!("c6-{}.obj", FRAMES - 1))).expect("obj");
-    let strip = |s: &str| s.lines().skip(1).collect::<Vec<_>>().join("\n");
-    assert_eq!(
-        strip(&later),
-        strip(&String::from_utf8(base).expect("UTF-8"))
+    // Every chunk's base mesh is frame 0 of the run: the same file but for the names.
+    let obj = |a: u64| {
+        let path = dir.join(format!("c{a}-{}.obj", FRAMES - 1));
+        std::fs::read_to_string(path).expect("the OBJ reads")
+    };
+    let (first, later) = (obj(0), obj(6));
+    assert!(later.contains("mtllib c6-11.mtl\n"));
+    assert!(
+        later.replace("c6-11", "c0-11") == first,
+        "the same base mesh"
     );
-    // MDD: the times follow the frames, the blocks concatenate likewise.
-    let whole = read_mdd(&chunk(&scene, &dir, "mdd", 0, FRAMES - 1));
+    // MDD (in a folder of its own: a cache and its base mesh share the stem): the times
+    // follow the frames, the blocks concatenate likewise.
+    let mdd = dir.join("mdd");
+    let whole = read_mdd(&chunk(&scene, &mdd, "mdd", 0, FRAMES - 1));
     let (a, b) = (
-        read_mdd(&chunk(&scene, &dir, "mdd", 0, 6)),
-        read_mdd(&chunk(&scene, &dir, "mdd", 7, FRAMES - 1)),
+        read_mdd(&chunk(&scene, &mdd, "mdd", 0, 6)),
+        read_mdd(&chunk(&scene, &mdd, "mdd", 7, FRAMES - 1)),
     );
     assert_eq!([a.times.clone(), b.times.clone()].concat(), whole.times);
     assert_eq!(b.times[0], 7.0 / FPS);

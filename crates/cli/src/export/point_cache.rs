@@ -48,13 +48,6 @@ pub fn run(args: &ExportArgs, kind: CacheKind, path: &Path) -> anyhow::Result<()
     let frags = &built.simulation.fragments;
     let base = BaseMesh::plan(path, built.look.as_deref(), frags.len());
     refuse_existing(base.paths(), args.existing()).map_err(crate::render_cmd::loop_error)?;
-    let scene_thickness = loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness);
-    if args.thickness.is_none() && scene_thickness > 0.0 {
-        eprintln!(
-            "note: [render] thickness = {scene_thickness} is not exported: a point cache \
-             holds flat triangles"
-        );
-    }
     let n = frags.len() as u64;
     let frames = range.end - range.start;
     let head = header(kind, 3 * n, range.clone(), fps).ok_or_else(|| {
@@ -64,31 +57,16 @@ pub fn run(args: &ExportArgs, kind: CacheKind, path: &Path) -> anyhow::Result<()
             3 * n
         ))
     })?;
-    let cache_bytes = (3 * POINT_BYTES)
-        .checked_mul(n)
-        .and_then(|b| b.checked_mul(frames))
-        .and_then(|b| b.checked_add(header_len(kind, frames)));
-    let bytes = cache_bytes.and_then(|b| b.checked_add(base.estimated_len()));
-    let limit = args.max_size_mib(true);
-    let (Some(cache_bytes), Some(bytes)) = (cache_bytes, bytes) else {
-        return Err(ExportError::TooLarge {
-            bytes: u64::MAX,
-            limit_mib: limit,
-            fragments: n,
-            frames,
-        }
-        .into());
-    };
-    if bytes > limit.saturating_mul(1 << 20) {
-        return Err(ExportError::TooLarge {
-            bytes,
-            limit_mib: limit,
-            fragments: n,
-            frames,
-        }
-        .into());
-    }
+    let cache_bytes = check_size(args, kind, (n, frames), &base)?;
     let mut files = Files::create(path, &base)?;
+    let scene_thickness = loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness);
+    if args.thickness.is_none() && scene_thickness > 0.0 {
+        // Only once the export starts, so that an error is the first line on stderr.
+        eprintln!(
+            "note: [render] thickness = {scene_thickness} is not exported: a point cache \
+             holds flat triangles"
+        );
+    }
     files
         .cache
         .append(|w| std::io::Write::write_all(w, &head))?;
@@ -121,6 +99,33 @@ pub fn run(args: &ExportArgs, kind: CacheKind, path: &Path) -> anyhow::Result<()
         );
     }
     Ok(())
+}
+
+/// The cache's bytes, after checking them plus the base mesh's estimate against
+/// `--max-size` for `n` fragments × `frames` frames.
+fn check_size(
+    args: &ExportArgs,
+    kind: CacheKind,
+    (n, frames): (u64, u64),
+    base: &BaseMesh,
+) -> Result<u64, ExportError> {
+    let cache_bytes = (3 * POINT_BYTES)
+        .checked_mul(n)
+        .and_then(|b| b.checked_mul(frames))
+        .and_then(|b| b.checked_add(header_len(kind, frames)));
+    let bytes = cache_bytes.and_then(|b| b.checked_add(base.estimated_len()));
+    let limit = args.max_size_mib(true);
+    match (cache_bytes, bytes) {
+        (Some(cache_bytes), Some(bytes)) if bytes <= limit.saturating_mul(1 << 20) => {
+            Ok(cache_bytes)
+        }
+        (_, bytes) => Err(ExportError::TooLarge {
+            bytes: bytes.unwrap_or(u64::MAX),
+            limit_mib: limit,
+            fragments: n,
+            frames,
+        }),
+    }
 }
 
 /// The outputs under their temporary names: the cache, then the base mesh's files.
