@@ -5,4 +5,5 @@ pub mod files;
 pub mod glb;
 pub mod gpu;
 pub mod js;
+pub mod point_cache;
 pub mod random_scene;
