@@ -1,9 +1,9 @@
-//! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0 (or, with `--format
-//! pc2|mdd` or such an extension, as a point cache plus its base mesh: [`point_cache`]), one node per
-//! fragment with its triangle in its rest frame and LINEAR translation (and, with
-//! docs/model.md §5.3 rotation, rotation) keys at every frame, times in seconds. Frame `k` is
-//! the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`). Each
-//! collider is a mesh node of its own with translation keys ([`colliders`]).
+//! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per fragment
+//! with its triangle in its rest frame and LINEAR translation (and, with docs/model.md
+//! §5.3 rotation, rotation) keys at every frame, times in seconds; or, with `--format
+//! pc2|mdd` or such an extension, a point cache plus its base mesh ([`point_cache`]).
+//! Frame `k` is the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
+//! Each collider is a mesh node of its own with translation keys ([`colliders`]).
 //!
 //! The document is built and its size checked against `--max-size` before anything
 //! is simulated; the outputs are opened under temporary names first (an unwritable

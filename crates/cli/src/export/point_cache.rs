@@ -226,7 +226,8 @@ fn report(
     let frames = range.end - range.start;
     let (a, b) = (range.start, range.end - 1);
     outln!(
-        "exported    {n} fragments ({} points) × {frames} frames (frames {a}..={b}, t = {} … {} s) to {} ({})",
+        "exported    {n} fragments ({} points) × {frames} frames (frames {a}..={b}, \
+         t = {} … {} s) to {} ({})",
         3 * n,
         a as f32 / fps,
         b as f32 / fps,
