@@ -20,6 +20,7 @@ pub mod obj_dump;
 pub mod render_cmd;
 pub mod simulate;
 pub mod usage;
+pub mod wedge;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -49,6 +50,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Show what loading a mesh or scene finds.
     Info(info::InfoArgs),
+    /// Render a scene once per combination of swept values (--vary KEY=V1,V2,…), with
+    /// a labelled contact sheet per frame.
+    Wedge(wedge::WedgeArgs),
 }
 
 /// Arguments of `exploder view`.
@@ -102,6 +106,7 @@ pub fn main() -> ExitCode {
         .map_err(anyhow::Error::from),
         Command::Bench(a) => bench::run(a),
         Command::Info(a) => info::run(a),
+        Command::Wedge(a) => wedge::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@ use exploder_render::frame_loop::{
 use exploder_render::sink::GifOptions;
 use exploder_render::{MotionBlur, View};
 use exploder_sim::LoadedScene;
+use exploder_sim::scene::BuiltScene;
 use exploder_sim::scene::MAX_MOTION_BLUR_SAMPLES;
 use indicatif::ProgressBar;
 
@@ -27,8 +28,8 @@ use crate::usage::UsageError;
 /// Widest GIF written; frames are shrunk by an integer factor to fit.
 const GIF_MAX_WIDTH: usize = 480;
 
-/// Arguments of `exploder render`.
-#[derive(clap::Args, Debug)]
+/// Arguments of `exploder render` (also flattened into `exploder wedge`).
+#[derive(clap::Args, Debug, Clone)]
 #[command(
     // The renderer shares the engine's adapter, and the CPU engine the rasteriser's cores.
     mut_arg("engine", |a| a.help(
@@ -129,10 +130,10 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), UsageError> {
 }
 
 /// What to render: resolved from the arguments and the scene.
-struct Plan {
-    dir: PathBuf,
+pub(crate) struct Plan {
+    pub(crate) dir: PathBuf,
     /// The frames this call renders (of a run of `--frames`/`--duration`).
-    range: std::ops::Range<u64>,
+    pub(crate) range: std::ops::Range<u64>,
     fps: f32,
     width: u32,
     height: u32,
@@ -140,8 +141,13 @@ struct Plan {
 
 impl Plan {
     /// Frames this call renders.
-    fn count(&self) -> u64 {
+    pub(crate) fn count(&self) -> u64 {
         self.range.end - self.range.start
+    }
+
+    /// Image size in pixels.
+    pub(crate) fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
     }
 }
 
@@ -226,21 +232,26 @@ impl Interrupted {
     }
 }
 
-/// The progress bar as the frame loop's progress; a signal cancels the loop.
-struct Bar(ProgressBar, Interrupt);
+/// The progress bar as the frame loop's progress, `offset` frames on (a wedge's bar
+/// runs over all its renders); a signal cancels the loop.
+pub(crate) struct Bar {
+    pub(crate) bar: ProgressBar,
+    pub(crate) interrupt: Interrupt,
+    pub(crate) offset: u64,
+}
 
 impl FrameProgress for Bar {
     fn frame_done(&mut self, done: u64, _total: u64) {
-        self.0.set_position(done);
+        self.bar.set_position(self.offset + done);
     }
 
     fn cancelled(&self) -> bool {
-        self.1.stopped()
+        self.interrupt.stopped()
     }
 }
 
 /// What the frame loop does with existing outputs.
-fn existing(args: &RenderArgs) -> Existing {
+pub(crate) fn existing(args: &RenderArgs) -> Existing {
     match (args.resume, args.overwrite) {
         (true, _) => Existing::Resume,
         (false, true) => Existing::Replace,
@@ -248,24 +259,21 @@ fn existing(args: &RenderArgs) -> Existing {
     }
 }
 
-/// Runs the command.
-pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let start = Instant::now();
-    // From here on a signal is a request to stop: nothing is written before the frame
-    // loop, which stops within a frame; the setup before it is checked between steps.
-    let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
-    let stopped = |written, kept, total, dir: &std::path::Path| {
-        interrupt.signal().map(|signal| Interrupted {
-            signal,
-            written,
-            kept,
-            total,
-            dir: dir.to_owned(),
-        })
-    };
-    let loaded = LoadedScene::load(&args.scene)?;
+/// A render's scene and plan, its outputs checked (nothing written yet).
+pub(crate) struct Prepared {
+    pub(crate) loaded: LoadedScene,
+    pub(crate) plan: Plan,
+}
+
+/// Loads the scene and resolves the plan; existing outputs are refused here, before
+/// the mesh is built (the frame loop checks again before it renders).
+pub(crate) fn prepare(args: &RenderArgs) -> anyhow::Result<Prepared> {
+    prepare_loaded(args, LoadedScene::load(&args.scene)?)
+}
+
+/// [`prepare`] of a scene already loaded (`args.scene` is not read).
+pub(crate) fn prepare_loaded(args: &RenderArgs, loaded: LoadedScene) -> anyhow::Result<Prepared> {
     let plan = plan(args, &loaded)?;
-    // Refused before the mesh is built (the frame loop checks again before it renders).
     check_outputs(
         &plan.dir,
         plan.range.clone(),
@@ -273,13 +281,45 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         existing(args),
     )
     .map_err(loop_error)?;
-    let built = loaded.build_with(&args.load.options())?;
+    Ok(Prepared { loaded, plan })
+}
+
+/// Builds the prepared scene's mesh and simulation (warnings printed).
+pub(crate) fn build(args: &RenderArgs, p: &Prepared) -> anyhow::Result<BuiltScene> {
+    let built = p.loaded.build_with(&args.load.options())?;
     crate::load_args::print_warnings(&built.report);
-    let ctx = Arc::new(
+    Ok(built)
+}
+
+/// The renderer's GPU context (also the GPU engine's).
+pub(crate) fn open_context(args: &RenderArgs) -> anyhow::Result<Arc<GpuContext>> {
+    Ok(Arc::new(
         GpuContext::new(args.backend.choice()?).context("the renderer needs a GPU adapter")?,
-    );
-    let mut engine = args.engine.open_on(&ctx, &built.simulation)?;
-    if let Some(i) = stopped(0, 0, plan.count(), &plan.dir) {
+    ))
+}
+
+/// Opens the engine on `ctx` and runs the frame loop over the prepared plan. A signal
+/// ends it with [`Interrupted`]; the device is then left undropped, since dropping it
+/// would first wait for frames still rendering on it, which nobody will read.
+pub(crate) fn render_built(
+    args: &RenderArgs,
+    p: &Prepared,
+    built: &BuiltScene,
+    ctx: &Arc<GpuContext>,
+    bar: &mut Bar,
+) -> anyhow::Result<(Engine, Rendered)> {
+    let (loaded, plan) = (&p.loaded, &p.plan);
+    let stopped = |written, kept| {
+        bar.interrupt.signal().map(|signal| Interrupted {
+            signal,
+            written,
+            kept,
+            total: plan.count(),
+            dir: plan.dir.clone(),
+        })
+    };
+    let mut engine = args.engine.open_on(ctx, &built.simulation)?;
+    if let Some(i) = stopped(0, 0) {
         return Err(i.into());
     }
     let blur = MotionBlur::of_scene(&loaded.scene);
@@ -291,15 +331,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         scene: loaded.scene.clone(),
         size: (plan.width, plan.height),
         samples: args.samples,
-        view: View::for_built(
-            &loaded.scene,
-            &built,
-            plan.width as f32 / plan.height as f32,
-        ),
+        view: View::for_built(&loaded.scene, built, plan.width as f32 / plan.height as f32),
         gif: args
             .gif
             .as_ref()
-            .map(|p| GifOptions::for_fps(p.clone(), plan.fps, GIF_MAX_WIDTH as u32)),
+            .map(|g| GifOptions::for_fps(g.clone(), plan.fps, GIF_MAX_WIDTH as u32)),
         existing: existing(args),
         max_frames: args.max_frames,
         profile: args.profile,
@@ -308,23 +344,39 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             ..blur
         },
     };
-    let mut bar = Bar(progress_bar(plan.count(), "frames"), interrupt.clone());
-    let rendered = render_frames(&ctx, &mut engine, &job, &mut bar);
-    bar.0.finish_and_clear();
-    let rendered = rendered.map_err(loop_error)?;
+    let rendered = render_frames(ctx, &mut engine, &job, bar).map_err(loop_error)?;
     if rendered.cancelled
-        && let Some(i) = stopped(rendered.frames, rendered.kept, plan.count(), &plan.dir)
+        && let Some(i) = stopped(rendered.frames, rendered.kept)
     {
-        // Leave now: dropping the device would first wait for the frames still
-        // rendering on it, which nobody will read. The files are all closed.
+        // The files are all closed.
         std::mem::forget(engine);
-        std::mem::forget(ctx);
+        std::mem::forget(Arc::clone(ctx));
         return Err(i.into());
     }
+    Ok((engine, rendered))
+}
+
+/// Runs the command.
+pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    // From here on a signal is a request to stop: nothing is written before the frame
+    // loop, which stops within a frame; the setup before it is checked between steps.
+    let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
+    let prepared = prepare(args)?;
+    let built = build(args, &prepared)?;
+    let ctx = open_context(args)?;
+    let mut bar = Bar {
+        bar: progress_bar(prepared.plan.count(), "frames"),
+        interrupt,
+        offset: 0,
+    };
+    let result = render_built(args, &prepared, &built, &ctx, &mut bar);
+    bar.bar.finish_and_clear();
+    let (engine, rendered) = result?;
     let setup = start.elapsed().saturating_sub(rendered.wall);
     print_summary(
         args,
-        &plan,
+        &prepared.plan,
         &built.simulation,
         &engine,
         &ctx,
@@ -383,7 +435,7 @@ fn print_summary(
     }
 }
 
-fn print_profile(r: &Rendered, frames: u64) {
+pub(crate) fn print_profile(r: &Rendered, frames: u64) {
     let (p, s, wall) = (&r.profile, &r.sink, r.wall);
     let per = |d: Duration| d.as_secs_f64() * 1000.0 / frames.max(1) as f64;
     let share = |d: Duration| 100.0 * d.as_secs_f64() / wall.as_secs_f64().max(1e-9);
