@@ -6,29 +6,27 @@
 //! through `render`'s own code, each on all the cores the frame loop uses.
 
 mod font;
+mod output;
 mod sheet;
+mod variant;
 mod vary;
 
-use std::collections::HashMap;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::Context as _;
-use exploder_render::Image;
-use exploder_render::frame_loop::{Existing, Interrupt, frame_file_name};
-use exploder_render::output::{read_png, write_atomically, write_png};
-use exploder_sim::{LoadedScene, Scene, SimError};
-use rayon::prelude::*;
-use toml::{Table, Value};
+use exploder_render::frame_loop::Interrupt;
+use exploder_sim::LoadedScene;
 
 use crate::frames::progress_bar;
 use crate::render_cmd::{self, Bar, Prepared, RenderArgs};
 use crate::usage::UsageError;
+use output::{
+    check_scene_files, check_sheets, columns, largest, sheet_range, write_scene_files,
+    write_sheets,
+};
 use sheet::Layout;
+use variant::{Variant, base_document, check_names, parse_varies, variant};
 use vary::Vary;
-
-/// The longest folder name a variant may get (file systems allow 255 bytes).
-const MAX_NAME_BYTES: usize = 200;
 
 /// Arguments of `exploder wedge`.
 #[derive(clap::Args, Debug)]
@@ -57,38 +55,6 @@ pub struct WedgeArgs {
     /// List the variants (folder and values) and exit without writing anything.
     #[arg(long)]
     pub dry_run: bool,
-}
-
-/// One combination of values.
-struct Variant {
-    /// `(key, value as typed)`, one per `--vary`.
-    pairs: Vec<(String, String)>,
-    /// Its folder under `DIR`.
-    name: String,
-    /// Its scene file's text.
-    text: String,
-    /// That text parsed and validated.
-    scene: Scene,
-}
-
-impl Variant {
-    /// The tile's label: `bomb[0].c = 0.05`, a line per key.
-    fn label(&self) -> Vec<String> {
-        self.pairs.iter().map(|(k, v)| format!("{k} = {v}")).collect()
-    }
-
-    /// How errors name it: `--vary bomb[0].c=-1 --vary ground.friction=0.5`.
-    fn flags(&self) -> String {
-        flags(&self.pairs)
-    }
-}
-
-fn flags(pairs: &[(String, String)]) -> String {
-    pairs
-        .iter()
-        .map(|(k, v)| format!("--vary {k}={v}"))
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// Runs the command.
@@ -167,138 +133,6 @@ pub fn run(args: &WedgeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn parse_varies(scene: &Path, specs: &[String]) -> Result<Vec<Vary>, UsageError> {
-    let mut varies: Vec<Vary> = Vec::new();
-    for spec in specs {
-        let refuse = |why: String| UsageError(format!("{}: --vary {spec}: {why}", scene.display()));
-        let v = Vary::parse(spec).map_err(refuse)?;
-        if varies.iter().any(|w| w.key == v.key) {
-            return Err(refuse(format!("{} is varied twice", v.key)));
-        }
-        varies.push(v);
-    }
-    Ok(varies)
-}
-
-/// The base scene's TOML document (the scene has loaded, so it reads and parses).
-fn base_document(scene: &Path) -> anyhow::Result<Table> {
-    let text = std::fs::read_to_string(scene).map_err(|source| SimError::Io {
-        path: scene.to_owned(),
-        source,
-    })?;
-    toml::from_str(&text).map_err(|e| {
-        SimError::SceneParse {
-            path: scene.to_owned(),
-            reason: e.to_string(),
-        }
-        .into()
-    })
-}
-
-/// The variant of `idx` (one value index per `--vary`): the document with its values
-/// set and its paths made absolute, checked by the scene's own parser and validation.
-fn variant(
-    base: &Path,
-    doc: &Table,
-    varies: &[Vary],
-    idx: &[usize],
-) -> Result<Variant, UsageError> {
-    let pairs: Vec<(String, String)> = varies
-        .iter()
-        .zip(idx)
-        .map(|(v, &i)| (v.key.clone(), v.values[i].0.clone()))
-        .collect();
-    let refuse = |why: String| UsageError(format!("{}: {}: {why}", base.display(), flags(&pairs)));
-    let mut d = doc.clone();
-    for (v, &i) in varies.iter().zip(idx) {
-        v.apply(&mut d, i).map_err(refuse)?;
-    }
-    resolve_paths(&mut d, base).map_err(|e| refuse(e.to_string()))?;
-    let body = toml::to_string(&d).map_err(|e| refuse(e.to_string()))?;
-    let header: String = pairs
-        .iter()
-        .map(|(k, v)| format!("# {k} = {v}\n"))
-        .collect::<String>()
-        .chars()
-        .map(|c| if c.is_control() && c != '\n' { ' ' } else { c })
-        .collect();
-    let text = format!("# A variant written by `exploder wedge`; paths are absolute.\n{header}\n{body}");
-    let scene = Scene::from_toml_str(&text, base).map_err(|e| refuse(scene_reason(e)))?;
-    let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
-    Ok(Variant {
-        name: vary::folder_name(&refs),
-        pairs,
-        text,
-        scene,
-    })
-}
-
-/// A scene error without the file name in front (the caller names the file).
-fn scene_reason(e: SimError) -> String {
-    match e {
-        SimError::SceneValue { key, reason, .. } => format!("{key}: {reason}"),
-        SimError::SceneParse { reason, .. } => reason,
-        e => e.to_string(),
-    }
-}
-
-/// Makes `mesh.path` and each `collider[i].path` absolute, as the base scene resolves
-/// them (against its folder), so the variant's scene file finds the same files.
-fn resolve_paths(doc: &mut Table, base: &Path) -> std::io::Result<()> {
-    let scene = std::path::absolute(base)?;
-    let folder = scene.parent().unwrap_or(Path::new("/"));
-    let resolve = |t: &mut Table| -> std::io::Result<()> {
-        if let Some(Value::String(p)) = t.get_mut("path")
-            && Path::new(p.as_str()).is_relative()
-        {
-            // Lexically, not canonically: a model's own references stay relative to
-            // the path the scene names (a symlinked model keeps its folder).
-            let abs = std::path::absolute(folder.join(p.as_str()))?;
-            if let Some(s) = abs.to_str() {
-                *p = s.to_owned();
-            }
-        }
-        Ok(())
-    };
-    if let Some(Value::Table(mesh)) = doc.get_mut("mesh") {
-        resolve(mesh)?;
-    }
-    if let Some(Value::Array(colliders)) = doc.get_mut("collider") {
-        for c in colliders {
-            if let Value::Table(t) = c {
-                resolve(t)?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Folder names must differ, also in case (macOS and Windows fold it), and fit.
-fn check_names(base: &Path, variants: &[Variant]) -> Result<(), UsageError> {
-    let mut seen: HashMap<String, usize> = HashMap::new();
-    for (i, v) in variants.iter().enumerate() {
-        if v.name.len() > MAX_NAME_BYTES {
-            return Err(UsageError(format!(
-                "{}: {}: the folder name {} is over {MAX_NAME_BYTES} bytes; vary fewer keys \
-                 at once",
-                base.display(),
-                v.flags(),
-                v.name
-            )));
-        }
-        if let Some(j) = seen.insert(v.name.to_lowercase(), i) {
-            return Err(UsageError(format!(
-                "{}: {} and {} would share the folder {}; give the values apart",
-                base.display(),
-                variants[j].flags(),
-                v.flags(),
-                v.name
-            )));
-        }
-    }
-    Ok(())
-}
-
 fn print_variants(varies: &[Vary], variants: &[Variant], dir: &Path, zip: bool) {
     let shape = varies
         .iter()
@@ -314,74 +148,6 @@ fn print_variants(varies: &[Vary], variants: &[Variant], dir: &Path, zip: bool) 
     for v in variants {
         outln!("  {:width$}  {}", v.name, v.label().join(", "));
     }
-}
-
-/// A variant's existing scene file is kept when it is the same text, replaced with
-/// `--overwrite`, refused otherwise (a resumed wedge must be the same wedge).
-fn check_scene_files(
-    variants: &[Variant],
-    renders: &[RenderArgs],
-    existing: Existing,
-) -> Result<(), UsageError> {
-    for (v, a) in variants.iter().zip(renders) {
-        let Ok(old) = std::fs::read(&a.scene) else {
-            continue;
-        };
-        if old != v.text.as_bytes() && existing != Existing::Replace {
-            return Err(UsageError(format!(
-                "{}: exists with other contents (another wedge's?); pass --overwrite to \
-                 replace it",
-                a.scene.display()
-            )));
-        }
-    }
-    Ok(())
-}
-
-fn sheet_name(k: u64) -> String {
-    format!("sheet_{k:05}.png")
-}
-
-/// The frames any variant renders: one sheet each.
-fn sheet_range(plans: &[Prepared]) -> std::ops::Range<u64> {
-    let start = plans.iter().map(|p| p.plan.range.start).min().unwrap_or(0);
-    let end = plans.iter().map(|p| p.plan.range.end).max().unwrap_or(0);
-    start..end
-}
-
-fn check_sheets(dir: &Path, range: std::ops::Range<u64>, existing: Existing) -> Result<(), UsageError> {
-    if existing != Existing::Refuse {
-        return Ok(());
-    }
-    let found: Vec<PathBuf> = range
-        .map(|k| dir.join(sheet_name(k)))
-        .filter(|p| p.exists())
-        .collect();
-    match found.first() {
-        Some(first) => Err(UsageError(format!(
-            "{} exists{}; pass --overwrite to replace it",
-            first.display(),
-            match found.len() - 1 {
-                0 => String::new(),
-                n => format!(" (and {n} more)"),
-            }
-        ))),
-        None => Ok(()),
-    }
-}
-
-fn write_scene_files(variants: &[Variant], renders: &[RenderArgs]) -> anyhow::Result<()> {
-    for (v, a) in variants.iter().zip(renders) {
-        if std::fs::read(&a.scene).is_ok_and(|old| old == v.text.as_bytes()) {
-            continue;
-        }
-        if let Some(folder) = a.scene.parent() {
-            std::fs::create_dir_all(folder)
-                .with_context(|| format!("cannot create {}", folder.display()))?;
-        }
-        write_atomically(&a.scene, |w| w.write_all(v.text.as_bytes()).map_err(|e| e.to_string()))?;
-    }
-    Ok(())
 }
 
 /// Renders every variant from its written scene file, as `exploder render` of it
@@ -440,56 +206,3 @@ fn render_all(
     result.map(|()| lines)
 }
 
-/// Columns of the sheet: every variant in one row up to 4; a product's last key
-/// across (its other keys down); otherwise a square-ish grid.
-fn columns(varies: &[Vary], count: usize, zip: bool) -> u32 {
-    let last = varies.last().map_or(1, |v| v.values.len());
-    let cols = if count <= 4 {
-        count
-    } else if !zip && varies.len() >= 2 {
-        last
-    } else {
-        (count as f64).sqrt().ceil() as usize
-    };
-    cols.max(1) as u32
-}
-
-fn largest(plans: &[Prepared]) -> (u32, u32) {
-    plans.iter().fold((1, 1), |(w, h), p| {
-        let (pw, ph) = p.plan.size();
-        (w.max(pw), h.max(ph))
-    })
-}
-
-/// One contact sheet per frame any variant rendered, from the frames on disk.
-fn write_sheets(
-    dir: &Path,
-    layout: &Layout,
-    variants: &[Variant],
-    plans: &[Prepared],
-    range: std::ops::Range<u64>,
-    interrupt: &Interrupt,
-) -> anyhow::Result<()> {
-    let labels: Vec<Vec<String>> = variants.iter().map(Variant::label).collect();
-    range.into_par_iter().try_for_each(|k| {
-        if interrupt.stopped() {
-            return Err(anyhow::anyhow!(
-                "stopped by a signal while writing the contact sheets; the variants' \
-                 frames are complete (`--resume` writes the sheets)"
-            ));
-        }
-        let frames = plans
-            .iter()
-            .map(|p| {
-                p.plan
-                    .range
-                    .contains(&k)
-                    .then(|| read_png(&p.plan.dir.join(frame_file_name(k))))
-                    .transpose()
-            })
-            .collect::<Result<Vec<Option<Image>>, _>>()?;
-        let sheet = sheet::compose(layout, &frames, &labels);
-        write_png(&sheet, &dir.join(sheet_name(k)))?;
-        Ok(())
-    })
-}
