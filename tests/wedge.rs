@@ -29,14 +29,30 @@ fn scene() -> String {
 /// The render options of every run here: 4 frames at 10 frames/s, so that the last
 /// two show the first bomb (it starts at 0.2 s).
 const OPTIONS: [&str; 10] = [
-    "--frames", "4", "--fps", "10", "--size", "64x48", "--engine", "cpu", "--samples", "1",
+    "--frames",
+    "4",
+    "--fps",
+    "10",
+    "--size",
+    "64x48",
+    "--engine",
+    "cpu",
+    "--samples",
+    "1",
 ];
 
 const VARIANTS: [&str; 3] = ["bomb0.c=0.02", "bomb0.c=0.05", "bomb0.c=0.1"];
 
 fn wedge(dir: &Path, extra: &[&str]) -> Output {
     let (scene, dir) = (scene(), dir.display().to_string());
-    let mut args = vec!["wedge", &scene, "--vary", "bomb[0].c=0.02,0.05,0.1", "-o", &dir];
+    let mut args = vec![
+        "wedge",
+        &scene,
+        "--vary",
+        "bomb[0].c=0.02,0.05,0.1",
+        "-o",
+        &dir,
+    ];
     args.extend_from_slice(&OPTIONS);
     args.extend_from_slice(extra);
     exploder(&args)
@@ -63,7 +79,10 @@ fn a_wedge_renders_what_render_of_its_scene_files_renders() {
         let folder = dir.join(v);
         assert_eq!(listing(&folder), own, "{v}");
         let text_of = std::fs::read_to_string(folder.join("scene.toml")).unwrap();
-        assert!(text_of.contains(&format!("# bomb[0].c = {c}\n")), "{text_of}");
+        assert!(
+            text_of.contains(&format!("# bomb[0].c = {c}\n")),
+            "{text_of}"
+        );
         // The same file rendered on its own gives the same bytes.
         let alone = tmp.path().join("alone").join(v);
         let (s, a) = (
@@ -195,7 +214,9 @@ fn dry_run_lists_the_variants_and_writes_nothing() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(
-        stdout(&o).starts_with(&format!("wedge       2 variants (2 zipped with 2) into {d}\n")),
+        stdout(&o).starts_with(&format!(
+            "wedge       2 variants (2 zipped with 2) into {d}\n"
+        )),
         "{}",
         text(&o)
     );
@@ -208,19 +229,34 @@ fn bad_variations_are_refused_before_anything_is_written() {
     let dir = tmp.path().join("w");
     let (scene, d) = (scene(), dir.display().to_string());
     let cases: [(&[&str], &str); 7] = [
-        (&["--vary", "bomb[0].colour=1,2"], "--vary bomb[0].colour=1: "),
+        (
+            &["--vary", "bomb[0].colour=1,2"],
+            "--vary bomb[0].colour=1: ",
+        ),
         (&["--vary", "bomb[0].colour=1,2"], "colour"),
         (
             &["--vary", "bomb[0].duration=0.5,-1"],
             "--vary bomb[0].duration=-1: bomb[0].duration",
         ),
-        (&["--vary", "bomb[2].c=0.1"], "the scene has 2 [[bomb]] tables"),
+        (
+            &["--vary", "bomb[2].c=0.1"],
+            "the scene has 2 [[bomb]] tables",
+        ),
         (&["--vary", "bomb[0].c="], "an empty list of values"),
         (
-            &["--vary", "bomb[0].c=0.1,0.2", "--vary", "ground.friction=0.5", "--zip"],
+            &[
+                "--vary",
+                "bomb[0].c=0.1,0.2",
+                "--vary",
+                "ground.friction=0.5",
+                "--zip",
+            ],
             "bomb[0].c has 2 values, ground.friction has 1",
         ),
-        (&["--vary", "mesh.subdivision=2,0"], "--vary mesh.subdivision=0: "),
+        (
+            &["--vary", "mesh.subdivision=2,0"],
+            "--vary mesh.subdivision=0: ",
+        ),
     ];
     for (vary, what) in cases {
         let mut args = vec!["wedge", &scene, "-o", &d, "--frames", "2"];
@@ -228,7 +264,10 @@ fn bad_variations_are_refused_before_anything_is_written() {
         let o = exploder(&args);
         assert_eq!(o.status.code(), Some(2), "{vary:?}: {}", text(&o));
         let err = stderr(&o);
-        assert!(err.starts_with(&format!("error: {scene}: ")), "{vary:?}: {err}");
+        assert!(
+            err.starts_with(&format!("error: {scene}: ")),
+            "{vary:?}: {err}"
+        );
         assert!(err.contains(what), "{vary:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
         assert!(!dir.exists(), "{vary:?} wrote {:?}", listing(&dir));

@@ -309,8 +309,9 @@ pub(crate) fn render_built(
     bar: &mut Bar,
 ) -> anyhow::Result<(Engine, Rendered)> {
     let (loaded, plan) = (&p.loaded, &p.plan);
+    let interrupt = bar.interrupt.clone();
     let stopped = |written, kept| {
-        bar.interrupt.signal().map(|signal| Interrupted {
+        interrupt.signal().map(|signal| Interrupted {
             signal,
             written,
             kept,

@@ -21,8 +21,7 @@ use crate::frames::progress_bar;
 use crate::render_cmd::{self, Bar, Prepared, RenderArgs};
 use crate::usage::UsageError;
 use output::{
-    check_scene_files, check_sheets, columns, largest, sheet_range, write_scene_files,
-    write_sheets,
+    check_scene_files, check_sheets, columns, largest, sheet_range, write_scene_files, write_sheets,
 };
 use sheet::Layout;
 use variant::{Variant, base_document, check_names, parse_varies, variant};
@@ -68,8 +67,12 @@ pub fn run(args: &WedgeArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    let dir = r.out.clone().ok_or_else(|| UsageError("-o DIR is required".into()))?;
-    let base = LoadedScene::load(&r.scene)?;
+    let dir = r
+        .out
+        .clone()
+        .ok_or_else(|| UsageError("-o DIR is required".into()))?;
+    // The base scene is loaded first, so that its own errors come as `render`'s do.
+    LoadedScene::load(&r.scene)?;
     let varies = parse_varies(&r.scene, &args.vary)?;
     let combos = vary::expand(&varies, args.zip)
         .map_err(|e| UsageError(format!("{}: {e}", r.scene.display())))?;
@@ -205,4 +208,3 @@ fn render_all(
     bar.finish_and_clear();
     result.map(|()| lines)
 }
-

@@ -113,7 +113,10 @@ mod tests {
             let g = glyph(c);
             assert_ne!(g, missing, "{c:?} has no glyph");
             assert!(seen.insert(g), "{c:?} looks like another character");
-            assert!(g.iter().all(|row| row & !0x1F == 0), "{c:?} is wider than 5");
+            assert!(
+                g.iter().all(|row| row & !0x1F == 0),
+                "{c:?} is wider than 5"
+            );
         }
     }
 

@@ -49,7 +49,11 @@ pub(super) fn sheet_range(plans: &[Prepared]) -> std::ops::Range<u64> {
     start..end
 }
 
-pub(super) fn check_sheets(dir: &Path, range: std::ops::Range<u64>, existing: Existing) -> Result<(), UsageError> {
+pub(super) fn check_sheets(
+    dir: &Path,
+    range: std::ops::Range<u64>,
+    existing: Existing,
+) -> Result<(), UsageError> {
     if existing != Existing::Refuse {
         return Ok(());
     }
@@ -70,7 +74,10 @@ pub(super) fn check_sheets(dir: &Path, range: std::ops::Range<u64>, existing: Ex
     }
 }
 
-pub(super) fn write_scene_files(variants: &[Variant], renders: &[RenderArgs]) -> anyhow::Result<()> {
+pub(super) fn write_scene_files(
+    variants: &[Variant],
+    renders: &[RenderArgs],
+) -> anyhow::Result<()> {
     for (v, a) in variants.iter().zip(renders) {
         if std::fs::read(&a.scene).is_ok_and(|old| old == v.text.as_bytes()) {
             continue;
@@ -79,7 +86,9 @@ pub(super) fn write_scene_files(variants: &[Variant], renders: &[RenderArgs]) ->
             std::fs::create_dir_all(folder)
                 .with_context(|| format!("cannot create {}", folder.display()))?;
         }
-        write_atomically(&a.scene, |w| w.write_all(v.text.as_bytes()).map_err(|e| e.to_string()))?;
+        write_atomically(&a.scene, |w| {
+            w.write_all(v.text.as_bytes()).map_err(|e| e.to_string())
+        })?;
     }
     Ok(())
 }
@@ -137,4 +146,3 @@ pub(super) fn write_sheets(
         Ok(())
     })
 }
-

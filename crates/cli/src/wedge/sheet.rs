@@ -39,10 +39,7 @@ impl Layout {
         let cols = cols.clamp(1, count.max(1) as u32);
         let rows = (count as u32).div_ceil(cols).max(1);
         let factor = (cols * largest.0).div_ceil(MAX_FRAMES_WIDTH).max(1);
-        let frame = (
-            (largest.0 / factor).max(1),
-            (largest.1 / factor).max(1),
-        );
+        let frame = ((largest.0 / factor).max(1), (largest.1 / factor).max(1));
         let scale = if frame.0 >= 400 { 2 } else { 1 };
         let lines = labels.iter().map(Vec::len).max().unwrap_or(0) as u32;
         let text = labels
@@ -76,10 +73,7 @@ impl Layout {
     /// The top-left corner of cell `i`.
     pub fn cell_origin(&self, i: usize) -> (u32, u32) {
         let (c, r) = (i as u32 % self.cols, i as u32 / self.cols);
-        (
-            GAP + c * (self.cell.0 + GAP),
-            GAP + r * (self.cell.1 + GAP),
-        )
+        (GAP + c * (self.cell.0 + GAP), GAP + r * (self.cell.1 + GAP))
     }
 }
 
@@ -154,7 +148,10 @@ fn shrink(image: &Image, factor: u32) -> Image {
     if factor <= 1 {
         return image.clone();
     }
-    let (w, h) = ((image.width / factor).max(1), (image.height / factor).max(1));
+    let (w, h) = (
+        (image.width / factor).max(1),
+        (image.height / factor).max(1),
+    );
     let mut rgba = Vec::with_capacity((w * h * 4) as usize);
     let n = factor * factor;
     for y in 0..h {

@@ -29,7 +29,10 @@ pub(super) struct Variant {
 impl Variant {
     /// The tile's label: `bomb[0].c = 0.05`, a line per key.
     pub(super) fn label(&self) -> Vec<String> {
-        self.pairs.iter().map(|(k, v)| format!("{k} = {v}")).collect()
+        self.pairs
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect()
     }
 
     /// How errors name it: `--vary bomb[0].c=-1 --vary ground.friction=0.5`.
@@ -101,9 +104,18 @@ pub(super) fn variant(
         .chars()
         .map(|c| if c.is_control() && c != '\n' { ' ' } else { c })
         .collect();
-    let text = format!("# A variant written by `exploder wedge`; paths are absolute.\n{header}\n{body}");
+    let text =
+        format!("# A variant written by `exploder wedge`; paths are absolute.\n{header}\n{body}");
+    // The parser's own message without its excerpt of the generated text, whose line
+    // numbers are of no file the user wrote.
+    if let Err(e) = toml::from_str::<Scene>(&text) {
+        return Err(refuse(e.message().trim_end().replace('\n', " ")));
+    }
     let scene = Scene::from_toml_str(&text, base).map_err(|e| refuse(scene_reason(e)))?;
-    let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    let refs: Vec<(&str, &str)> = pairs
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.as_str()))
+        .collect();
     Ok(Variant {
         name: vary::folder_name(&refs),
         pairs,
@@ -177,4 +189,3 @@ pub(super) fn check_names(base: &Path, variants: &[Variant]) -> Result<(), Usage
     }
     Ok(())
 }
-

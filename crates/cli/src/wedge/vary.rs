@@ -224,7 +224,10 @@ pub fn expand(varies: &[Vary], zip: bool) -> Result<Vec<Vec<usize>>, String> {
         .ok_or_else(|| {
             format!(
                 "the lists' product has more than {MAX_VARIANTS} variants ({})",
-                lens.iter().map(usize::to_string).collect::<Vec<_>>().join(" × ")
+                lens.iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(" × ")
             )
         })?;
     let mut out = Vec::with_capacity(total);
@@ -301,26 +304,51 @@ mod tests {
             assert!(Vary::parse(bad).unwrap_err().contains("not a key"), "{bad}");
         }
         assert!(Vary::parse("g.f=0.1,0.1").unwrap_err().contains("twice"));
-        assert!(Vary::parse("g.f=0.1.2").unwrap_err().contains("not a value"));
+        assert!(
+            Vary::parse("g.f=0.1.2")
+                .unwrap_err()
+                .contains("not a value")
+        );
         assert!(Vary::parse("g.f=1\nx = 2").is_err());
     }
 
     #[test]
     fn values_are_set_at_their_paths_and_missing_tables_made() {
         let mut d = doc("[[bomb]]\nc = 0.1\n[[bomb]]\nc = 0.2\n");
-        Vary::parse("bomb[1].c=0.5").unwrap().apply(&mut d, 0).unwrap();
-        Vary::parse("ground.friction=0.7").unwrap().apply(&mut d, 0).unwrap();
+        Vary::parse("bomb[1].c=0.5")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap();
+        Vary::parse("ground.friction=0.7")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap();
         assert_eq!(
             d,
             doc("[[bomb]]\nc = 0.1\n[[bomb]]\nc = 0.5\n[ground]\nfriction = 0.7\n")
         );
-        let e = Vary::parse("bomb[2].c=1").unwrap().apply(&mut d, 0).unwrap_err();
-        assert!(e.contains("index out of range: the scene has 2 [[bomb]] tables"), "{e}");
-        let e = Vary::parse("collider[0].k=1").unwrap().apply(&mut d, 0).unwrap_err();
+        let e = Vary::parse("bomb[2].c=1")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap_err();
+        assert!(
+            e.contains("index out of range: the scene has 2 [[bomb]] tables"),
+            "{e}"
+        );
+        let e = Vary::parse("collider[0].k=1")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap_err();
         assert!(e.contains("has 0 [[collider]] tables"), "{e}");
-        let e = Vary::parse("bomb[0].c.x=1").unwrap().apply(&mut d, 0).unwrap_err();
+        let e = Vary::parse("bomb[0].c.x=1")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap_err();
         assert!(e.contains("bomb[0].c is not a table"), "{e}");
-        let e = Vary::parse("bomb[0]=1").unwrap().apply(&mut d, 0).unwrap_err();
+        let e = Vary::parse("bomb[0]=1")
+            .unwrap()
+            .apply(&mut d, 0)
+            .unwrap_err();
         assert!(e.contains("name a field"), "{e}");
     }
 
@@ -336,14 +364,20 @@ mod tests {
         let e = expand(&[a.clone(), b], true).unwrap_err();
         assert!(e.contains("a.x has 2 values, a.y has 3"), "{e}");
         let c = Vary::parse("a.z=5,6").unwrap();
-        assert_eq!(expand(&[a, c], true).unwrap(), [[0, 0], [1, 1]].map(Vec::from));
+        assert_eq!(
+            expand(&[a, c], true).unwrap(),
+            [[0, 0], [1, 1]].map(Vec::from)
+        );
     }
 
     #[test]
     fn folder_names_are_filesystem_safe() {
         assert_eq!(folder_name(&[("bomb[0].c", "0.05")]), "bomb0.c=0.05");
         assert_eq!(
-            folder_name(&[("bomb[1].position", "[0, -1, 2.5]"), ("physics.mass", "\"area\"")]),
+            folder_name(&[
+                ("bomb[1].position", "[0, -1, 2.5]"),
+                ("physics.mass", "\"area\"")
+            ]),
             "bomb1.position=0--1-2.5_physics.mass=area"
         );
         assert_eq!(folder_name(&[("a.b", "\"\"")]), "a.b=-");
