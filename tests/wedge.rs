@@ -26,13 +26,13 @@ fn scene() -> String {
         .to_string()
 }
 
-/// The render options of every run here: 4 frames at 10 frames/s, so that the last
-/// two show the first bomb (it starts at 0.2 s).
+/// The render options of every run here: 4 frames at 5 frames/s, so that the last
+/// two show the first bomb at work (it starts at 0.2 s).
 const OPTIONS: [&str; 10] = [
     "--frames",
     "4",
     "--fps",
-    "10",
+    "5",
     "--size",
     "64x48",
     "--engine",
@@ -73,8 +73,8 @@ fn a_wedge_renders_what_render_of_its_scene_files_renders() {
     let mut top: Vec<String> = VARIANTS.iter().map(|s| s.to_string()).collect();
     top.extend((0..4).map(|k| format!("sheet_{k:05}.png")));
     assert_eq!(listing(&dir), top);
-    let mut own = vec!["scene.toml".to_string()];
-    own.extend(frame_names());
+    let mut own = frame_names();
+    own.push("scene.toml".to_string());
     for (v, c) in VARIANTS.iter().zip(["0.02", "0.05", "0.1"]) {
         let folder = dir.join(v);
         assert_eq!(listing(&folder), own, "{v}");
@@ -101,7 +101,7 @@ fn a_wedge_renders_what_render_of_its_scene_files_renders() {
             );
         }
     }
-    // The first bomb has acted by frame 3: the variants differ there.
+    // The first bomb has pushed by frame 3: the variants differ there.
     let last: Vec<Vec<u8>> = VARIANTS
         .iter()
         .map(|v| std::fs::read(dir.join(v).join("frame_00003.png")).unwrap())
@@ -162,7 +162,8 @@ fn resuming_a_finished_wedge_keeps_it_and_a_plain_rerun_is_refused() {
     let o = wedge(&dir, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(stderr(&o).contains("--overwrite"), "{}", text(&o));
-    assert_eq!(listing(&dir.join(VARIANTS[1])).len(), 3, "nothing rendered");
+    // Frames 0 to 2 and scene.toml: nothing more rendered.
+    assert_eq!(listing(&dir.join(VARIANTS[1])).len(), 4);
     let o = wedge(&dir, &["--resume"]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(listing(&dir.join(VARIANTS[1])).len(), 5);
