@@ -203,7 +203,7 @@ pub(crate) fn loop_error(e: FrameLoopError) -> anyhow::Error {
 /// signal's number (130, 143) that [`crate::main`] returns.
 #[derive(Debug, thiserror::Error)]
 #[error(
-    "stopped by {}: {written} of {total} frames written in {}{}; `exploder render \
+    "stopped by {}: {written} of {total} frames written in {}{}; `exploder {command} \
      --resume` with the same arguments renders the rest",
     Interrupt::name(*signal),
     dir.display(),
@@ -223,6 +223,8 @@ pub struct Interrupted {
     pub total: u64,
     /// The output folder.
     pub dir: PathBuf,
+    /// The subcommand to resume with: `render`, or `wedge` for one of its variants.
+    pub command: &'static str,
 }
 
 impl Interrupted {
@@ -238,6 +240,8 @@ pub(crate) struct Bar {
     pub(crate) bar: ProgressBar,
     pub(crate) interrupt: Interrupt,
     pub(crate) offset: u64,
+    /// The subcommand that runs the loop (named in [`Interrupted`]).
+    pub(crate) command: &'static str,
 }
 
 impl FrameProgress for Bar {
@@ -309,7 +313,7 @@ pub(crate) fn render_built(
     bar: &mut Bar,
 ) -> anyhow::Result<(Engine, Rendered)> {
     let (loaded, plan) = (&p.loaded, &p.plan);
-    let interrupt = bar.interrupt.clone();
+    let (interrupt, command) = (bar.interrupt.clone(), bar.command);
     let stopped = |written, kept| {
         interrupt.signal().map(|signal| Interrupted {
             signal,
@@ -317,6 +321,7 @@ pub(crate) fn render_built(
             kept,
             total: plan.count(),
             dir: plan.dir.clone(),
+            command,
         })
     };
     let mut engine = args.engine.open_on(ctx, &built.simulation)?;
@@ -370,6 +375,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         bar: progress_bar(prepared.plan.count(), "frames"),
         interrupt,
         offset: 0,
+        command: "render",
     };
     let result = render_built(args, &prepared, &built, &ctx, &mut bar);
     bar.bar.finish_and_clear();

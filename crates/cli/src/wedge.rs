@@ -169,6 +169,7 @@ fn render_all(
         bar: bar.clone(),
         interrupt,
         offset: 0,
+        command: "wedge",
     };
     let mut lines = vec![format!(
         "wedge       {} variants to {}",
