@@ -221,6 +221,20 @@ fn dry_run_lists_the_variants_and_writes_nothing() {
         "{}",
         text(&o)
     );
+    // Without -o there is nothing to write into, and the list says so.
+    let o = exploder(&[
+        "wedge",
+        &scene,
+        "--vary",
+        "ground.friction=0.2",
+        "--dry-run",
+    ]);
+    assert_eq!(
+        stdout(&o),
+        "wedge       1 variant (1)\n  ground.friction=0.2  ground.friction = 0.2\n",
+        "{}",
+        text(&o)
+    );
     assert!(!dir.exists());
 }
 

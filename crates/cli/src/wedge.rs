@@ -30,7 +30,7 @@ use vary::Vary;
 /// Arguments of `exploder wedge`.
 #[derive(clap::Args, Debug)]
 #[command(
-    mut_arg("out", |a| a.required(true).help(
+    mut_arg("out", |a| a.required_unless_present("dry_run").help(
         "Folder of the wedge: DIR/<variant>/ per variant (its scene.toml and frames) and \
          the contact sheets DIR/sheet_00000.png, …"
     )),
@@ -67,10 +67,6 @@ pub fn run(args: &WedgeArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    let dir = r
-        .out
-        .clone()
-        .ok_or_else(|| UsageError("-o DIR is required".into()))?;
     // The base scene is loaded first, so that its own errors come as `render`'s do.
     LoadedScene::load(&r.scene)?;
     let varies = parse_varies(&r.scene, &args.vary)?;
@@ -83,32 +79,16 @@ pub fn run(args: &WedgeArgs) -> anyhow::Result<()> {
         .collect::<Result<Vec<_>, _>>()?;
     check_names(&r.scene, &variants)?;
     if args.dry_run {
-        print_variants(&varies, &variants, &dir, args.zip);
+        print_variants(&varies, &variants, r.out.as_deref(), args.zip);
         return Ok(());
     }
+    let dir = r
+        .out
+        .clone()
+        .ok_or_else(|| UsageError("-o DIR is required".into()))?;
     let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
-    let renders: Vec<RenderArgs> = variants
-        .iter()
-        .map(|v| RenderArgs {
-            scene: dir.join(&v.name).join("scene.toml"),
-            out: Some(dir.join(&v.name)),
-            gif: None,
-            ..r.clone()
-        })
-        .collect();
     // Every refusal before the first file is written: plans, frames, scenes, sheets.
-    let plans = variants
-        .iter()
-        .zip(&renders)
-        .map(|(v, a)| {
-            let loaded = LoadedScene {
-                scene: v.scene.clone(),
-                path: a.scene.clone(),
-            };
-            render_cmd::prepare_loaded(a, loaded)
-                .with_context(|| format!("{}: {}", r.scene.display(), v.flags()))
-        })
-        .collect::<anyhow::Result<Vec<_>>>()?;
+    let (renders, plans) = prepare_all(r, &dir, &variants)?;
     let existing = render_cmd::existing(r);
     check_scene_files(&variants, &renders, existing)?;
     let sheets = sheet_range(&plans);
@@ -136,16 +116,53 @@ pub fn run(args: &WedgeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_variants(varies: &[Vary], variants: &[Variant], dir: &Path, zip: bool) {
+/// `1 variant`, `3 variants`.
+fn count(n: usize) -> String {
+    format!("{n} variant{}", if n == 1 { "" } else { "s" })
+}
+
+/// Each variant's `render` arguments (its scene file and folder under `dir`) and plan,
+/// its frames checked against what exists; nothing is written.
+fn prepare_all(
+    r: &RenderArgs,
+    dir: &Path,
+    variants: &[Variant],
+) -> anyhow::Result<(Vec<RenderArgs>, Vec<Prepared>)> {
+    let renders: Vec<RenderArgs> = variants
+        .iter()
+        .map(|v| RenderArgs {
+            scene: dir.join(&v.name).join("scene.toml"),
+            out: Some(dir.join(&v.name)),
+            gif: None,
+            ..r.clone()
+        })
+        .collect();
+    let plans = variants
+        .iter()
+        .zip(&renders)
+        .map(|(v, a)| {
+            let loaded = LoadedScene {
+                scene: v.scene.clone(),
+                path: a.scene.clone(),
+            };
+            render_cmd::prepare_loaded(a, loaded)
+                .with_context(|| format!("{}: {}", r.scene.display(), v.flags()))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok((renders, plans))
+}
+
+fn print_variants(varies: &[Vary], variants: &[Variant], dir: Option<&Path>, zip: bool) {
     let shape = varies
         .iter()
         .map(|v| v.values.len().to_string())
         .collect::<Vec<_>>()
         .join(if zip { " zipped with " } else { " × " });
     outln!(
-        "wedge       {} variants ({shape}) into {}",
-        variants.len(),
-        dir.display()
+        "wedge       {} ({shape}){}",
+        count(variants.len()),
+        dir.map(|d| format!(" into {}", d.display()))
+            .unwrap_or_default()
     );
     let width = variants.iter().map(|v| v.name.len()).max().unwrap_or(0);
     for v in variants {
@@ -172,8 +189,8 @@ fn render_all(
         command: "wedge",
     };
     let mut lines = vec![format!(
-        "wedge       {} variants to {}",
-        variants.len(),
+        "wedge       {} to {}",
+        count(variants.len()),
         r.out.as_deref().unwrap_or(Path::new("")).display()
     )];
     let result = (|| {
