@@ -243,7 +243,7 @@ fn bad_variations_are_refused_before_anything_is_written() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("w");
     let (scene, d) = (scene(), dir.display().to_string());
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (
             &["--vary", "bomb[0].colour=1,2"],
             "--vary bomb[0].colour=1: ",
@@ -271,6 +271,11 @@ fn bad_variations_are_refused_before_anything_is_written() {
         (
             &["--vary", "mesh.subdivision=2,0"],
             "--vary mesh.subdivision=0: ",
+        ),
+        // Refused by the build, still before the first variant renders.
+        (
+            &["--vary", "mesh.path=../bunny.obj,no_such.obj"],
+            "--vary mesh.path=no_such.obj: ",
         ),
     ];
     for (vary, what) in cases {

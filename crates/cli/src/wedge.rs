@@ -122,7 +122,7 @@ fn count(n: usize) -> String {
 }
 
 /// Each variant's `render` arguments (its scene file and folder under `dir`) and plan,
-/// its frames checked against what exists; nothing is written.
+/// its frames checked against what exists and its scene built; nothing is written.
 fn prepare_all(
     r: &RenderArgs,
     dir: &Path,
@@ -145,8 +145,12 @@ fn prepare_all(
                 scene: v.scene.clone(),
                 path: a.scene.clone(),
             };
-            render_cmd::prepare_loaded(a, loaded)
-                .with_context(|| format!("{}: {}", r.scene.display(), v.flags()))
+            let named = || format!("{}: {}", r.scene.display(), v.flags());
+            let p = render_cmd::prepare_loaded(a, loaded).with_context(named)?;
+            // Built once here and dropped, so that what only the build refuses (a
+            // missing mesh, the memory limit) stops the wedge before its first file.
+            p.loaded.build_with(&a.load.options()).with_context(named)?;
+            Ok(p)
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     Ok((renders, plans))

@@ -179,7 +179,7 @@ fn split_list(list: &str) -> Result<Vec<String>, String> {
 }
 
 /// A TOML value (`0.05`, `inf`, `true`, `"area"`, `[0.0, 1.0, 0.0]`); a bare word
-/// such as `area` or `adaptive` is taken as the string it spells.
+/// such as `area`, `adaptive` or `meshes/rock.obj` is taken as the string it spells.
 fn parse_value(text: &str) -> Result<Value, String> {
     if let Ok(mut t) = toml::from_str::<Table>(&format!("v = {text}"))
         && t.len() == 1
@@ -187,10 +187,12 @@ fn parse_value(text: &str) -> Result<Value, String> {
     {
         return Ok(v);
     }
-    let bare = text.starts_with(|c: char| c.is_ascii_alphabetic())
+    // Paths too (`meshes/rock.obj`, `../bunny.obj`); not a leading digit or sign, so a
+    // mistyped number (`0.1.2`) is refused as one.
+    let bare = text.starts_with(|c: char| c.is_ascii_alphabetic() || matches!(c, '.' | '/' | '_'))
         && text
             .bytes()
-            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'-' | b'.' | b'/'));
     if bare {
         return Ok(Value::String(text.to_owned()));
     }
@@ -297,6 +299,9 @@ mod tests {
         let m = Vary::parse("physics.mass=area,\"uniform\"").unwrap();
         assert_eq!(m.values[0].1, Value::String("area".into()));
         assert_eq!(m.values[1].1, Value::String("uniform".into()));
+        let p = Vary::parse("mesh.path=../bunny.obj,meshes/a_b-c.glb").unwrap();
+        assert_eq!(p.values[0].1, Value::String("../bunny.obj".into()));
+        assert_eq!(p.values[1].1, Value::String("meshes/a_b-c.glb".into()));
         for bad in ["bomb[0].c", "bomb[0].c=", "bomb[0].c= , ", "bomb[0].c=1,,2"] {
             assert!(Vary::parse(bad).is_err(), "{bad}");
         }
