@@ -49,6 +49,7 @@ fn flags(pairs: &[(String, String)]) -> String {
         .join(" ")
 }
 
+/// Parses each `--vary`; a key given twice is refused (one value per key per variant).
 pub(super) fn parse_varies(scene: &Path, specs: &[String]) -> Result<Vec<Vary>, UsageError> {
     let mut varies: Vec<Vary> = Vec::new();
     for spec in specs {
