@@ -4,10 +4,10 @@ mesh and a scene TOML, runs exploder in the background and imports its cache."""
 import os
 import re
 import tempfile
+from array import array
 from typing import Any
 
 import bpy
-import numpy as np
 from bpy.props import (
     BoolProperty,
     EnumProperty,
@@ -97,9 +97,18 @@ def add_bomb(context: bpy.types.Context) -> bpy.types.Object:
     return ob
 
 
-def _yup(co: np.ndarray) -> np.ndarray:
-    """Blender Z up to exploder's Y up: (x, y, z) → (x, z, −y)."""
-    return np.stack([co[:, 0], co[:, 2], -co[:, 1]], axis=1)
+def _world_yup(co: Any, m: Any) -> list[float]:
+    """Flat local xyz to world space, then Blender Z up to exploder's Y up:
+    (x, y, z) → (x, z, −y)."""
+    r0, r1, r2 = (tuple(m[r]) for r in range(3))
+    out: list[float] = []
+    for n in range(0, len(co), 3):
+        x, y, z = co[n], co[n + 1], co[n + 2]
+        wx = r0[0] * x + r0[1] * y + r0[2] * z + r0[3]
+        wy = r1[0] * x + r1[1] * y + r1[2] * z + r1[3]
+        wz = r2[0] * x + r2[1] * y + r2[2] * z + r2[3]
+        out += (wx, wz, -wy)
+    return out
 
 
 def write_mesh(context: bpy.types.Context, ob: bpy.types.Object, path: str) -> int:
@@ -109,20 +118,18 @@ def write_mesh(context: bpy.types.Context, ob: bpy.types.Object, path: str) -> i
     me = ev.to_mesh()
     try:
         me.calc_loop_triangles()
-        co = np.empty(len(me.vertices) * 3, np.float32)
+        co = array("f", [0.0]) * (len(me.vertices) * 3)
         me.vertices.foreach_get("co", co)
-        mw = np.array(ob.matrix_world, dtype=np.float64)
-        world = co.reshape(-1, 3) @ mw[:3, :3].T + mw[:3, 3]
-        tris = np.empty(len(me.loop_triangles) * 3, np.int64)
+        tris = array("i", [0]) * (len(me.loop_triangles) * 3)
         me.loop_triangles.foreach_get("vertices", tris)
         uv = None
         if me.uv_layers.active is not None:
-            loops = np.empty(len(tris), np.int64)
+            loops = array("i", [0]) * len(tris)
             me.loop_triangles.foreach_get("loops", loops)
-            per_loop = np.empty(len(me.loops) * 2, np.float32)
+            per_loop = array("f", [0.0]) * (len(me.loops) * 2)
             me.uv_layers.active.data.foreach_get("uv", per_loop)
-            uv = per_loop.reshape(-1, 2)[loops]
-        objio.write_obj(path, _yup(world), tris.reshape(-1, 3), uv)
+            uv = [per_loop[2 * lp + q] for lp in loops for q in (0, 1)]
+        objio.write_obj(path, _world_yup(co, ob.matrix_world), tris, uv)
         return len(tris) // 3
     finally:
         ev.to_mesh_clear()

@@ -71,6 +71,8 @@ def _gather(src: Any, idx: Any, width: int) -> Any:
     """`src` rows (of `width` floats) at `idx`, flattened."""
     if np is not None:
         return src.reshape(-1, width)[idx].ravel()
+    if len(idx) * width == len(src) and idx == array("i", range(len(idx))):
+        return src  # one row per corner in order, as exploder writes `vt`/`vn`
     return array("f", (src[i * width + k] for i in idx for k in range(width)))
 
 
@@ -96,20 +98,24 @@ def _ints(tokens: list[bytes]) -> Any:
 def _faces_fast(flines: list[bytes]) -> tuple[Any, list[Any]] | None:
     """Triangles all written alike (`f a/b/c` ×3, as exploder writes them), parsed in
     bulk; None when the faces are not that regular."""
-    if np is None or not flines:
+    if not flines:
         return None
     first = flines[0].split()[1:]
     if len(first) != 3:
         return None
-    slashes = first[0].count(b"/")
+    width = first[0].count(b"/") + 1
     joined = b" ".join(line[2:] for line in flines)
     tokens = joined.replace(b"//", b"/0/").replace(b"/", b" ").split()
-    width = slashes + 1
     if len(tokens) != len(flines) * 3 * width:
         return None
-    table = _ints(tokens).reshape(-1, width)
-    fields = [table[:, k] if k < width else np.zeros(len(table), np.int64) for k in range(3)]
-    return np.full(len(flines), 3, np.int32), fields
+    table = _ints(tokens)
+    if np is not None:
+        table = table.reshape(-1, width)
+        fields = [table[:, k] if k < width else np.zeros(len(table), np.int64) for k in range(3)]
+        return np.full(len(flines), 3, np.int32), fields
+    zeros = array("i", [0]) * (len(table) // width)
+    fields = [table[k::width] if k < width else zeros for k in range(3)]
+    return array("i", [3]) * len(flines), fields
 
 
 def read_obj(path: str) -> ObjMesh:
@@ -202,17 +208,22 @@ def read_mtl(path: str) -> dict[str, Material]:
 
 
 def write_obj(path: str, co: Any, tris: Any, uv: Any | None = None) -> None:
-    """Writes triangles: `co` (n, 3) positions, `tris` (m, 3) 0-based vertex indices,
-    `uv` (m * 3, 2) per corner or None. Needs numpy (every Blender has it)."""
+    """Writes triangles: `co` flat xyz, `tris` flat 0-based vertex indices (3 per
+    triangle), `uv` flat (2 per corner) or None. Plain Python: the source meshes the
+    panel exports are small, and Debian's Blender has no numpy."""
     with open(path, "w", encoding="utf-8") as f:
         f.write("# written by the Exploder Blender add-on\no mesh\n")
-        np.savetxt(f, co, fmt="v %.9g %.9g %.9g")
-        if uv is not None:
-            np.savetxt(f, uv, fmt="vt %.9g %.9g")
-            corner = np.arange(1, len(tris) * 3 + 1, dtype=np.int64).reshape(-1, 3)
-            table = np.empty((len(tris), 6), dtype=np.int64)
-            table[:, 0::2] = tris + 1
-            table[:, 1::2] = corner
-            np.savetxt(f, table, fmt="f %d/%d %d/%d %d/%d")
-        else:
-            np.savetxt(f, tris + 1, fmt="f %d %d %d")
+        f.writelines(
+            f"v {co[i]:.9g} {co[i + 1]:.9g} {co[i + 2]:.9g}\n" for i in range(0, len(co), 3)
+        )
+        if uv is None:
+            f.writelines(
+                f"f {tris[i] + 1} {tris[i + 1] + 1} {tris[i + 2] + 1}\n"
+                for i in range(0, len(tris), 3)
+            )
+            return
+        f.writelines(f"vt {uv[i]:.9g} {uv[i + 1]:.9g}\n" for i in range(0, len(uv), 2))
+        f.writelines(
+            f"f {tris[i] + 1}/{i + 1} {tris[i + 1] + 1}/{i + 2} {tris[i + 2] + 1}/{i + 3}\n"
+            for i in range(0, len(tris), 3)
+        )

@@ -4,6 +4,7 @@ files", SPEC §6). No bpy here."""
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 
 # The SPEC's bomb defaults: start t, duration ε, attenuation a, b, c, expansion p.
@@ -39,13 +40,21 @@ class Scene:
 
 
 def _num(x: float) -> str:
-    """A TOML float (TOML spells infinities `inf`; NaN passes through for exploder to
-    refuse with its own message)."""
+    """A TOML float: the shortest text of Blender's float32 value (0.3, not
+    0.30000001192092896), which exploder reads back to the same float32. TOML spells
+    infinities `inf`; NaN passes through for exploder to refuse with its message."""
     if math.isinf(x):
         return "inf" if x > 0 else "-inf"
     if math.isnan(x):
         return "nan"
-    return repr(float(x))
+    want = struct.pack("<f", x)
+    text = repr(float(x))
+    for digits in range(1, 10):
+        short = f"{x:.{digits}g}"
+        if struct.pack("<f", float(short)) == want:
+            text = repr(float(short))  # 10.0, not 1e+01
+            break
+    return text
 
 
 def _vec(v: tuple[float, float, float]) -> str:

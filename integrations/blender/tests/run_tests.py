@@ -6,21 +6,24 @@
 
 The add-on is installed from the zip. Caches are made with the real exploder binary and
 read back here by an independent reader (numpy on the documented layouts), not by the
-add-on's code. Any failure exits non-zero.
+add-on's code (plain `struct`/`array`: Debian's Blender 3.4 has no numpy). Any failure
+exits non-zero.
 """
 
 import argparse
 import os
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import time
 import traceback
+from array import array
 from collections.abc import Callable
 
 import bpy
-import numpy as np
+import mathutils
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 FRAMES = 10
@@ -44,22 +47,33 @@ def exploder(*argv: str) -> str:
     return o.stdout
 
 
-def read_pc2(path: str) -> tuple[int, np.ndarray]:
-    """Start frame and (samples, points, 3) float32, from the PC2 layout."""
+def _floats(raw: bytes, big: bool) -> array:
+    out = array("f", raw)
+    if big != (sys.byteorder == "big"):
+        out.byteswap()
+    return out
+
+
+def read_pc2(path: str) -> tuple[int, list[array]]:
+    """Start frame and each sample's flat xyz, from the PC2 layout."""
     raw = open(path, "rb").read()
     assert raw[:12] == b"POINTCACHE2\0"
-    version, points, start, rate, samples = np.frombuffer(raw[12:32], "<i4,<i4,<f4,<f4,<i4")[0]
+    version, points, start, rate, samples = struct.unpack("<iiffi", raw[12:32])
     assert (version, rate) == (1, 1.0)
-    data = np.frombuffer(raw[32:], "<f4").reshape(samples, points, 3)
-    return round(float(start)), data
+    assert len(raw) == 32 + 12 * points * samples
+    block = 12 * points
+    frames = [_floats(raw[32 + k * block : 32 + (k + 1) * block], False) for k in range(samples)]
+    return round(start), frames
 
 
-def read_mdd(path: str) -> tuple[np.ndarray, np.ndarray]:
-    """Times and (frames, points, 3) float32, from the MDD layout."""
+def read_mdd(path: str) -> tuple[list[float], list[array]]:
+    """Times and each frame's flat xyz, from the MDD layout."""
     raw = open(path, "rb").read()
-    frames, points = np.frombuffer(raw[:8], ">i4")
-    times = np.frombuffer(raw[8 : 8 + 4 * frames], ">f4")
-    data = np.frombuffer(raw[8 + 4 * frames :], ">f4").reshape(frames, points, 3)
+    frames, points = struct.unpack(">ii", raw[:8])
+    times = list(struct.unpack(f">{frames}f", raw[8 : 8 + 4 * frames]))
+    at, block = 8 + 4 * frames, 12 * points
+    assert len(raw) == at + block * frames
+    data = [_floats(raw[at + k * block : at + (k + 1) * block], True) for k in range(frames)]
     return times, data
 
 
@@ -85,17 +99,17 @@ def fresh() -> None:
         sc.exploder.property_unset(prop)
 
 
-def evaluated_co(ob: bpy.types.Object) -> np.ndarray:
+def evaluated_co(ob: bpy.types.Object) -> array:
     dg = bpy.context.evaluated_depsgraph_get()
     ev = ob.evaluated_get(dg)
     me = ev.to_mesh()
-    co = np.empty(len(me.vertices) * 3, np.float32)
+    co = array("f", [0.0]) * (len(me.vertices) * 3)
     me.vertices.foreach_get("co", co)
     ev.to_mesh_clear()
-    return co.reshape(-1, 3)
+    return co
 
 
-def check_frames(ob: bpy.types.Object, data: np.ndarray, start: int) -> None:
+def check_frames(ob: bpy.types.Object, data: list[array], start: int) -> None:
     """At Blender frame k the evaluated mesh is the cache's frame k, and the object
     turns the Y-up points Z up."""
     n = len(data)
@@ -103,12 +117,13 @@ def check_frames(ob: bpy.types.Object, data: np.ndarray, start: int) -> None:
         bpy.context.scene.frame_set(k)
         co = evaluated_co(ob)
         want = data[k - start]
-        err = float(np.abs(co - want).max())
+        assert len(co) == len(want)
+        err = max(abs(a - b) for a, b in zip(co, want, strict=True))
         assert err <= 1e-6, f"frame {k}: max error {err}"
-        mw = np.array(ob.matrix_world)
-        world = co[:4] @ mw[:3, :3].T + mw[:3, 3]
-        yup = np.stack([want[:4, 0], -want[:4, 2], want[:4, 1]], axis=1)
-        assert np.abs(world - yup).max() <= 1e-6, (world, yup)
+        for v in range(4):
+            x, y, z = want[3 * v : 3 * v + 3]
+            world = ob.matrix_world @ mathutils.Vector(co[3 * v : 3 * v + 3])
+            assert (world - mathutils.Vector((x, -z, y))).length <= 1e-6, (world, x, y, z)
 
 
 def check_modifier(ob: bpy.types.Object, fmt: str, path: str, start: int) -> None:
@@ -149,7 +164,7 @@ def test_import_pc2_textured() -> None:
     fragments = int(re.search(r"exported\s+(\d+) fragments", out).group(1))
     assert fragments == 19872, out
     start, data = read_pc2(path)
-    assert (start, data.shape) == (4, (6, 3 * fragments, 3))
+    assert (start, len(data), len(data[0])) == (4, 6, 9 * fragments)
     ob = import_one(path)
     me = ob.data
     assert (len(me.vertices), len(me.polygons)) == (3 * fragments, fragments)
@@ -164,9 +179,9 @@ def test_import_pc2_textured() -> None:
     tex = [n for n in mats[0].node_tree.nodes if n.type == "TEX_IMAGE"]
     assert len(tex) == 1 and tex[0].image is not None, tex
     assert tex[0].image.size[0] > 0, "texture loads"
-    idx = np.empty(len(me.polygons), np.int32)
+    idx = array("i", [0]) * len(me.polygons)
     me.polygons.foreach_get("material_index", idx)
-    assert idx.max() < len(me.materials)
+    assert max(idx) < len(me.materials)
     mtl = open(path[:-4] + ".mtl").read()
     assert len(me.materials) == mtl.count("newmtl"), (len(me.materials), mtl)
 
@@ -188,7 +203,7 @@ def test_import_mdd() -> None:
         "--overwrite",
     )
     times, data = read_mdd(path)
-    assert data.shape == (FRAMES, 3 * 58784, 3)
+    assert (len(data), len(data[0])) == (FRAMES, 9 * 58784)
     assert abs(times[1] - 1 / 60) < 1e-7
     ob = import_one(path)
     assert len(ob.data.vertices) == 3 * 58784
@@ -243,7 +258,7 @@ def test_explode() -> None:
     toml = open(os.path.join(work, "scene.toml")).read()
     assert "[ground]\nheight = -1.5" in toml and "gravity = [0.0, -9.81, 0.0]" in toml, toml
     assert "start = 0.0\nduration = 0.3\na = 1.0\nb = 0.0\nc = 0.05\nexpansion = 10.0" in toml
-    assert "position = [0.30000001192092896, 0.10000000149011612, 0.20000000298023224]" in toml
+    assert "position = [0.3, 0.1, 0.2]" in toml
     cli = os.path.join(A.work, "cli.pc2")
     exploder(
         "export",
@@ -258,11 +273,12 @@ def test_explode() -> None:
     )
     assert open(cli, "rb").read() == open(path, "rb").read()
     start, data = read_pc2(path)
-    assert data.shape == (13, 240, 3)
+    assert (len(data), len(data[0])) == (13, 720)
     check_frames(res, data, start)
     # The mesh was written in world space, Y up: the sphere's centre (0.2, 0.1, 0.3).
-    v = np.loadtxt([ln[2:] for ln in open(os.path.join(work, "mesh.obj")) if ln[:2] == "v "])
-    assert np.abs(v.mean(axis=0) - (0.2, 0.3, -0.1)).max() < 1e-6, v.mean(axis=0)
+    v = [ln.split()[1:] for ln in open(os.path.join(work, "mesh.obj")) if ln[:2] == "v "]
+    mean = [sum(float(p[i]) for p in v) / len(v) for i in range(3)]
+    assert max(abs(m - w) for m, w in zip(mean, (0.2, 0.3, -0.1), strict=True)) < 1e-6, mean
     assert ob.hide_get()
 
 
