@@ -129,7 +129,11 @@ def write_mesh(context: bpy.types.Context, ob: bpy.types.Object, path: str) -> i
             per_loop = array("f", [0.0]) * (len(me.loops) * 2)
             me.uv_layers.active.data.foreach_get("uv", per_loop)
             uv = [per_loop[2 * lp + q] for lp in loops for q in (0, 1)]
-        objio.write_obj(path, _world_yup(co, ob.matrix_world), tris, uv)
+        slots = None
+        if len(ob.material_slots) > 0:
+            slots = array("i", [0]) * len(me.loop_triangles)
+            me.loop_triangles.foreach_get("material_index", slots)
+        objio.write_obj(path, _world_yup(co, ob.matrix_world), tris, uv, slots)
         return len(tris) // 3
     finally:
         ev.to_mesh_clear()
@@ -210,6 +214,20 @@ def shutil_rm(path: str) -> None:
     shutil.rmtree(path, ignore_errors=True)
 
 
+def _reuse_materials(result: bpy.types.Object, source: bpy.types.Object) -> None:
+    """The source's own materials on the fragments, in place of exploder's `slot_K`
+    stand-ins (which only carry the slot through the export)."""
+    mats = result.data.materials
+    for i, m in enumerate(list(mats)):
+        name = m.name.split(".")[0] if m is not None else ""
+        if not name.startswith(objio.SLOT) or not name[len(objio.SLOT) :].isdigit():
+            continue
+        k = int(name[len(objio.SLOT) :])
+        if k < len(source.material_slots) and source.material_slots[k].material is not None:
+            mats[i] = source.material_slots[k].material
+            bpy.data.materials.remove(m)
+
+
 class EXPLODER_OT_add_bomb(bpy.types.Operator):
     """Add an Empty at the 3D cursor as a bomb, with the SPEC's default parameters"""
 
@@ -273,6 +291,7 @@ class EXPLODER_OT_explode(bpy.types.Operator):
         except (importer.ImportError_, cache.CacheError, OSError) as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
+        _reuse_materials(ob, self.source)
         if context.scene.exploder.hide_source:
             self.source.hide_set(True)
         self.report(
@@ -288,6 +307,8 @@ class EXPLODER_OT_explode(bpy.types.Operator):
         return self._finish(context, self.job.wait())
 
     def invoke(self, context: bpy.types.Context, _event: Any) -> set[str]:
+        if context.window is None:  # no event loop (background): run it through
+            return self.execute(context)
         if not self._begin(context):
             return {"CANCELLED"}
         wm = context.window_manager

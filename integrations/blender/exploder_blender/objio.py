@@ -207,23 +207,37 @@ def read_mtl(path: str) -> dict[str, Material]:
     return out
 
 
-def write_obj(path: str, co: Any, tris: Any, uv: Any | None = None) -> None:
+SLOT = "slot_"  # material `slot_K` = the source object's material slot K
+
+
+def write_obj(
+    path: str, co: Any, tris: Any, uv: Any | None = None, slots: Any | None = None
+) -> None:
     """Writes triangles: `co` flat xyz, `tris` flat 0-based vertex indices (3 per
-    triangle), `uv` flat (2 per corner) or None. Plain Python: the source meshes the
-    panel exports are small, and Debian's Blender has no numpy."""
+    triangle), `uv` flat (2 per corner) or None, `slots` the material slot of each
+    triangle or None (then `PATH.mtl` names them `slot_K`). Plain Python: the meshes
+    the panel exports are small, and Debian's Blender has no numpy."""
+    mtl = os.path.splitext(path)[0] + ".mtl"
     with open(path, "w", encoding="utf-8") as f:
-        f.write("# written by the Exploder Blender add-on\no mesh\n")
+        f.write("# written by the Exploder Blender add-on\n")
+        if slots is not None:
+            f.write(f"mtllib {os.path.basename(mtl)}\n")
+        f.write("o mesh\n")
         f.writelines(
             f"v {co[i]:.9g} {co[i + 1]:.9g} {co[i + 2]:.9g}\n" for i in range(0, len(co), 3)
         )
-        if uv is None:
-            f.writelines(
-                f"f {tris[i] + 1} {tris[i + 1] + 1} {tris[i + 2] + 1}\n"
-                for i in range(0, len(tris), 3)
-            )
-            return
-        f.writelines(f"vt {uv[i]:.9g} {uv[i + 1]:.9g}\n" for i in range(0, len(uv), 2))
-        f.writelines(
-            f"f {tris[i] + 1}/{i + 1} {tris[i + 1] + 1}/{i + 2} {tris[i + 2] + 1}/{i + 3}\n"
-            for i in range(0, len(tris), 3)
-        )
+        if uv is not None:
+            f.writelines(f"vt {uv[i]:.9g} {uv[i + 1]:.9g}\n" for i in range(0, len(uv), 2))
+        current = None
+        for t in range(len(tris) // 3):
+            if slots is not None and slots[t] != current:
+                current = slots[t]
+                f.write(f"usemtl {SLOT}{current}\n")
+            a, b, c = tris[3 * t] + 1, tris[3 * t + 1] + 1, tris[3 * t + 2] + 1
+            if uv is None:
+                f.write(f"f {a} {b} {c}\n")
+            else:
+                f.write(f"f {a}/{3 * t + 1} {b}/{3 * t + 2} {c}/{3 * t + 3}\n")
+    if slots is not None:
+        with open(mtl, "w", encoding="utf-8") as f:
+            f.writelines(f"newmtl {SLOT}{k}\nKd 0.8 0.8 0.8\n\n" for k in sorted(set(slots)))

@@ -172,8 +172,20 @@ def test_import_pc2_textured() -> None:
     sc = bpy.context.scene
     assert (sc.frame_start, sc.frame_end) == (4, 9), (sc.frame_start, sc.frame_end)
     check_frames(ob, data, 4)
-    # The look: the UV layer, the material with its texture bound to every face.
+    # Vertex 3i+j is the cache's point: loops in order, nothing merged.
+    loops = array("i", [0]) * len(me.loops)
+    me.loops.foreach_get("vertex_index", loops)
+    assert loops == array("i", range(3 * fragments))
+    # The look: UVs as the OBJ's vt per corner, custom normals, the material with its
+    # texture bound to every face.
     assert len(me.uv_layers) == 1
+    vt = [ln.split()[1:3] for ln in open(path[:-4] + ".obj") if ln.startswith("vt ")]
+    uv = array("f", [0.0]) * (2 * len(me.loops))
+    me.uv_layers[0].data.foreach_get("uv", uv)
+    assert len(vt) == len(me.loops)
+    for c in (0, 1, len(vt) - 1):
+        assert abs(uv[2 * c] - float(vt[c][0])) + abs(uv[2 * c + 1] - float(vt[c][1])) < 1e-6
+    assert me.has_custom_normals
     mats = [m for m in me.materials if m is not None]
     assert len(mats) >= 1, list(me.materials)
     tex = [n for n in mats[0].node_tree.nodes if n.type == "TEX_IMAGE"]
@@ -235,6 +247,7 @@ def tiny_scene(eps: float = 0.3) -> bpy.types.Object:
     plane = bpy.context.active_object
     bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=1, radius=1.0, location=(0.2, 0.1, 0.3))
     ob = bpy.context.active_object
+    ob.data.materials.append(bpy.data.materials.new("Stone"))
     bpy.ops.exploder.add_bomb()
     bomb = bpy.context.scene.objects["Bomb"]
     bomb.location = (0.3, -0.2, 0.1)
@@ -280,6 +293,9 @@ def test_explode() -> None:
     mean = [sum(float(p[i]) for p in v) / len(v) for i in range(3)]
     assert max(abs(m - w) for m, w in zip(mean, (0.2, 0.3, -0.1), strict=True)) < 1e-6, mean
     assert ob.hide_get()
+    # The source's material, not exploder's stand-in, is on the fragments.
+    assert list(res.data.materials) == [bpy.data.materials["Stone"]], list(res.data.materials)
+    assert not [m for m in bpy.data.materials if m.name.startswith("slot_")]
 
 
 def test_explode_error() -> None:
