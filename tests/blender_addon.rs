@@ -2,10 +2,12 @@
 //! `integrations/blender/tests/run_tests.py` installs the add-on from the zip that
 //! `scripts/build-blender-addon.sh` builds, imports PC2 and MDD exports of this build's
 //! exploder (evaluated vertices equal to the cache's frames), explodes a mesh end to end,
-//! and checks error reports and Cancel. `EXPLODER_BLENDER` names a `blender` binary
-//! (Debian 12's 3.4.1 in CI), `EXPLODER_BPY_PYTHON` a Python with the `bpy` module
-//! (Blender 5.0). Without them each test prints a skip notice; under CI a missing one
-//! fails.
+//! and checks error reports and Cancel; `run_ui_tests.py` drives the Explode operator's
+//! modal path (timer, progress, Esc, the Cancel button) in Blender's UI under Xvfb.
+//! `EXPLODER_BLENDER` names a `blender` binary (Debian 12's 3.4.1 in CI),
+//! `EXPLODER_BPY_PYTHON` a Python with the `bpy` module (Blender 5.0, background only, so
+//! no UI test). Without them (or without `xvfb-run` for the UI test) each test prints a
+//! skip notice; under CI a missing one fails.
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)]
 
@@ -15,8 +17,9 @@ use std::process::Command;
 use exploder_tests::cli::{stdout, text};
 use exploder_tests::gpu::{in_ci, repo_root};
 
-/// The cases in run_tests.py: all of them must pass.
+/// The cases in run_tests.py and run_ui_tests.py: all of them must pass.
 const CASES: usize = 6;
+const UI_CASES: usize = 3;
 
 /// The client named by `var`, or None (skip) outside CI.
 fn client(var: &str) -> Option<String> {
@@ -30,8 +33,9 @@ fn client(var: &str) -> Option<String> {
     }
 }
 
-/// Builds the zip into `dir` and runs the test script with `program pre… run_tests.py`.
-fn run_tests(program: &str, pre: &[&str], dir: &Path) {
+/// Builds the zip into `dir` and runs `program pre… SCRIPT -- …`, which must report
+/// `cases` passed.
+fn run_tests(program: &str, pre: &[&str], script: &str, cases: usize, dir: &Path) {
     let zip = dir.join("exploder_blender.zip");
     let build = Command::new("bash")
         .arg(repo_root().join("scripts/build-blender-addon.sh"))
@@ -44,7 +48,7 @@ fn run_tests(program: &str, pre: &[&str], dir: &Path) {
     std::fs::create_dir_all(&scripts).unwrap();
     let o = Command::new(program)
         .args(pre)
-        .arg(repo_root().join("integrations/blender/tests/run_tests.py"))
+        .arg(repo_root().join("integrations/blender/tests").join(script))
         .arg("--")
         .arg("--exploder")
         .arg(env!("CARGO_BIN_EXE_exploder-e2e"))
@@ -57,7 +61,7 @@ fn run_tests(program: &str, pre: &[&str], dir: &Path) {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
-    let summary = format!("{CASES} passed, 0 failed");
+    let summary = format!("{cases} passed, 0 failed");
     assert!(stdout(&o).contains(&summary), "{}", text(&o));
 }
 
@@ -72,7 +76,7 @@ fn addon_in_blender() {
             "1",
             "--python",
         ];
-        run_tests(&blender, &pre, dir.path());
+        run_tests(&blender, &pre, "run_tests.py", CASES, dir.path());
     }
 }
 
@@ -80,6 +84,33 @@ fn addon_in_blender() {
 fn addon_in_bpy_module() {
     if let Some(python) = client("EXPLODER_BPY_PYTHON") {
         let dir = tempfile::tempdir().unwrap();
-        run_tests(&python, &[], dir.path());
+        run_tests(&python, &[], "run_tests.py", CASES, dir.path());
     }
+}
+
+#[test]
+fn addon_modal_in_blender_ui() {
+    let Some(blender) = client("EXPLODER_BLENDER") else {
+        return;
+    };
+    let xvfb = Command::new("xvfb-run").arg("--help").output();
+    if xvfb.is_err() {
+        assert!(
+            !in_ci(),
+            "CI=true and xvfb-run is missing: .ci/run installs xvfb"
+        );
+        eprintln!("SKIPPED: xvfb-run is missing (Debian: apt-get install xvfb xauth)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pre = [
+        "-a",
+        "-s",
+        "-screen 0 1280x800x24",
+        &blender,
+        "--factory-startup",
+        "--enable-event-simulate",
+        "--python",
+    ];
+    run_tests("xvfb-run", &pre, "run_ui_tests.py", UI_CASES, dir.path());
 }
