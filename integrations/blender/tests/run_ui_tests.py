@@ -55,9 +55,9 @@ def invoke(ob: bpy.types.Object, subdivision: int, frames: int) -> None:
 
 def steps() -> Iterator[None]:
     """Yields to Blender's event loop between checks (a generator of test steps)."""
-    from exploder_blender import explode
-
     ob = setup()
+    from exploder_blender import explode  # importable once installed
+
     results: list[tuple[str, str | None]] = []
 
     def wait(cond: Callable[[], bool]) -> Iterator[None]:
