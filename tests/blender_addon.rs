@@ -3,7 +3,8 @@
 //! `scripts/build-blender-addon.sh` builds, imports PC2 and MDD exports of this build's
 //! exploder (evaluated vertices equal to the cache's frames), explodes a mesh end to end,
 //! and checks error reports and Cancel; `run_ui_tests.py` drives the Explode operator's
-//! modal path (timer, progress, Esc, the Cancel button) in Blender's UI under Xvfb.
+//! modal path (timer, progress, Esc, the Cancel button) and the panel's drawing in
+//! Blender's UI under Xvfb.
 //! `EXPLODER_BLENDER` names a `blender` binary (Debian 12's 3.4.1 in CI),
 //! `EXPLODER_BPY_PYTHON` a Python with the `bpy` module (Blender 5.0, background only, so
 //! no UI test). Without them (or without `xvfb-run` for the UI test) each test prints a
@@ -19,7 +20,7 @@ use exploder_tests::gpu::{in_ci, repo_root};
 
 /// The cases in run_tests.py and run_ui_tests.py: all of them must pass.
 const CASES: usize = 6;
-const UI_CASES: usize = 3;
+const UI_CASES: usize = 4;
 
 /// The client named by `var`, or None (skip) outside CI.
 fn client(var: &str) -> Option<String> {

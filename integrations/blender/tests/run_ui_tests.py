@@ -5,7 +5,8 @@
 
 Explode from the panel (`INVOKE_DEFAULT`: timer, progress, import at the end), then a
 long run stopped by a simulated Esc key, then one stopped by the panel's Cancel button.
-The add-on is installed from the zip. Prints `3 passed, 0 failed` and exits 0, else
+The panel draws (idle, and while a run goes on). The add-on is installed from the zip.
+Prints `4 passed, 0 failed` and exits 0, else
 exits 1. Blender runs the steps from `bpy.app.timers` so that its event loop (and the
 operator's modal handler) runs between them.
 """
@@ -107,6 +108,44 @@ def steps() -> Iterator[None]:
 
         return body
 
+    def panel_draws() -> Iterator[None]:
+        """The panel draws without an error, idle and while a run goes on (a copy in
+        the sidebar's default Item tab, so that it is on screen)."""
+        draws: list[bool] = []
+        errors: list[str] = []
+
+        class Probe(explode.EXPLODER_PT_panel):
+            bl_idname = "EXPLODER_PT_probe"
+            bl_category = "Item"
+
+            def draw(self, context: bpy.types.Context) -> None:
+                try:
+                    super().draw(context)
+                    draws.append(explode.running_job() is not None)
+                except Exception:
+                    errors.append(traceback.format_exc())
+
+        bpy.utils.register_class(Probe)
+        w = bpy.context.window_manager.windows[0]
+        area = next(a for a in w.screen.areas if a.type == "VIEW_3D")
+        area.spaces.active.show_region_ui = True
+        bombs = [o for o in bpy.data.objects if o.get("exploder_bomb")]
+        bpy.context.view_layer.objects.active = bombs[0]  # the bomb's box too
+
+        def drawn(running: bool) -> bool:
+            area.tag_redraw()
+            return running in draws or bool(errors)
+
+        yield from wait(lambda: drawn(False))
+        invoke(ob, 16, 20000)
+        yield from wait(lambda: drawn(True))
+        explode.running_job().cancel()
+        bpy.ops.exploder.cancel()
+        yield from wait(lambda: explode.running_job() is None)
+        bpy.utils.unregister_class(Probe)
+        assert not errors, errors[0]
+
+    yield from case("panel_draws", panel_draws)
     yield from case("modal_explode", modal_explode)
     yield from case("esc_cancels", stop(True))
     yield from case("cancel_button", stop(False))
