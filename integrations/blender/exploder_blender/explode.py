@@ -81,7 +81,9 @@ def _prefs(context: bpy.types.Context) -> tuple[str, str]:
 
 
 def bombs(scene: bpy.types.Scene) -> list[bpy.types.Object]:
-    return [o for o in scene.objects if o.type == "EMPTY" and o.get(BOMB_TAG)]
+    """The scene's bomb Empties by name: `bomb[i]` in exploder's errors is the i-th."""
+    found = [o for o in scene.objects if o.type == "EMPTY" and o.get(BOMB_TAG)]
+    return sorted(found, key=lambda o: o.name)
 
 
 def add_bomb(context: bpy.types.Context) -> bpy.types.Object:
@@ -199,6 +201,7 @@ def start(context: bpy.types.Context, ob: bpy.types.Object) -> tuple[Job, str]:
     ]
     try:
         job = Job(argv, work)
+        job.labels = [b.name for b in bombs(context.scene)]
     except OSError as e:
         shutil_rm(work)
         raise ValueError(
@@ -206,6 +209,17 @@ def start(context: bpy.types.Context, ob: bpy.types.Object) -> tuple[Job, str]:
             "the add-on's preferences"
         ) from e
     return job, os.path.join(work, out)
+
+
+def name_bombs(job: Job) -> str:
+    """exploder's error with each `bomb[i]` followed by its Empty's name."""
+    labels = job.labels
+
+    def named(m: re.Match) -> str:
+        i = int(m.group(1))
+        return f'{m.group(0)} ("{labels[i]}")' if i < len(labels) else m.group(0)
+
+    return re.sub(r"bomb\[(\d+)\]", named, job.error_message())
 
 
 def shutil_rm(path: str) -> None:
@@ -281,7 +295,7 @@ class EXPLODER_OT_explode(bpy.types.Operator):
         _state["job"] = None
         if rc != 0:
             self.job.cleanup()
-            self.report({"ERROR"}, f"exploder failed: {self.job.error_message()}")
+            self.report({"ERROR"}, f"exploder failed: {name_bombs(self.job)}")
             return {"CANCELLED"}
         r = context.scene.render
         try:

@@ -25,6 +25,7 @@ class Job:
 
     def __init__(self, argv: list[str], workdir: str) -> None:
         self.workdir = workdir
+        self.labels: list[str] = []  # the caller's names for exploder's bomb[i]
         self.done = 0
         self.total = 0
         self._err = bytearray()

@@ -241,7 +241,7 @@ def test_mismatched_cache() -> None:
 
 
 def tiny_scene(eps: float = 0.3) -> bpy.types.Object:
-    """An icosphere (20 triangles) above a plane, with one bomb."""
+    """An icosphere (20 triangles) above a plane, with two bombs."""
     fresh()
     bpy.ops.mesh.primitive_plane_add(size=6, location=(0, 0, -1.5))
     plane = bpy.context.active_object
@@ -253,6 +253,9 @@ def tiny_scene(eps: float = 0.3) -> bpy.types.Object:
     bomb.location = (0.3, -0.2, 0.1)
     bomb["ε"] = eps
     bomb["p"] = 10.0
+    bpy.ops.exploder.add_bomb()  # a second one, later, with the SPEC's defaults
+    second = bpy.context.scene.objects["Bomb.001"]
+    second.location, second["t"] = (-0.4, 0.3, 0.5), 0.1
     s = bpy.context.scene.exploder
     s.ground, s.rotation, s.gravity, s.subdivision = plane, True, 9.81, 2
     s.frame_start, s.frame_end, s.output_dir = 0, 12, os.path.join(A.work, "explode")
@@ -271,7 +274,8 @@ def test_explode() -> None:
     toml = open(os.path.join(work, "scene.toml")).read()
     assert "[ground]\nheight = -1.5" in toml and "gravity = [0.0, -9.81, 0.0]" in toml, toml
     assert "start = 0.0\nduration = 0.3\na = 1.0\nb = 0.0\nc = 0.05\nexpansion = 10.0" in toml
-    assert "position = [0.3, 0.1, 0.2]" in toml
+    assert "position = [0.3, 0.1, 0.2]" in toml and toml.count("[[bomb]]") == 2
+    assert "position = [-0.4, 0.5, -0.3]\nstart = 0.1\nduration = 0.4\na = 1.0" in toml
     cli = os.path.join(A.work, "cli.pc2")
     exploder(
         "export",
@@ -307,7 +311,7 @@ def test_explode_error() -> None:
         bpy.ops.exploder.explode()
     except RuntimeError as e:
         msg = str(e)
-        assert "exploder failed: error:" in msg and "bomb[0].duration" in msg, msg
+        assert "exploder failed: error:" in msg and 'bomb[0] ("Bomb").duration' in msg, msg
     else:
         raise AssertionError("a bad bomb must fail")
     assert set(os.listdir(base)) == before, "the failed run's folder is removed"
