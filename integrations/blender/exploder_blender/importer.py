@@ -98,7 +98,7 @@ def import_cache(
 ) -> bpy.types.Object:
     """Imports the cache at `path` with its base mesh; raises ImportError_ or
     cache.CacheError with the user's message."""
-    path = os.path.abspath(path)
+    path = os.path.abspath(bpy.path.abspath(path))  # `//` is the .blend's folder
     info = cache.read_header(path)
     obj_path = _base_paths(path)
     m = objio.read_obj(obj_path)
