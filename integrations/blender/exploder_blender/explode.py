@@ -159,14 +159,32 @@ def start(context: bpy.types.Context, ob: bpy.types.Object) -> tuple[Job, str]:
     os.makedirs(base, exist_ok=True)
     stem = re.sub(r"[^A-Za-z0-9_-]", "_", ob.name) or "mesh"
     work = tempfile.mkdtemp(prefix=stem + "_", dir=base)
+    try:
+        return _start_in(context, ob, work, stem)
+    except BaseException:
+        shutil_rm(work)
+        raise
+
+
+def _bomb(b: bpy.types.Object) -> scene_toml.Bomb:
+    p = b.matrix_world.translation
+    params = {}
+    for k, v in scene_toml.BOMB_DEFAULTS.items():
+        try:
+            params[k] = float(b.get(k, v))
+        except (TypeError, ValueError) as e:
+            raise ValueError(f'bomb "{b.name}": {k} = {b.get(k)!r} is not a number') from e
+    return scene_toml.Bomb((p.x, p.z, -p.y), params)
+
+
+def _start_in(
+    context: bpy.types.Context, ob: bpy.types.Object, work: str, stem: str
+) -> tuple[Job, str]:
+    s: ExploderSettings = context.scene.exploder
     write_mesh(context, ob, os.path.join(work, "mesh.obj"))
     r = context.scene.render
     fps = r.fps / r.fps_base
-    found = []
-    for b in bombs(context.scene):
-        p = b.matrix_world.translation
-        params = {k: float(b.get(k, v)) for k, v in scene_toml.BOMB_DEFAULTS.items()}
-        found.append(scene_toml.Bomb((p.x, p.z, -p.y), params))
+    found = [_bomb(b) for b in bombs(context.scene)]
     ground = s.ground.matrix_world.translation.z if s.ground else None
     text = scene_toml.to_toml(
         scene_toml.Scene(
@@ -203,7 +221,6 @@ def start(context: bpy.types.Context, ob: bpy.types.Object) -> tuple[Job, str]:
         job = Job(argv, work)
         job.labels = [b.name for b in bombs(context.scene)]
     except OSError as e:
-        shutil_rm(work)
         raise ValueError(
             f"cannot run exploder ({exe}): {e.strerror or e}; set its path in "
             "the add-on's preferences"

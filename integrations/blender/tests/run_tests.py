@@ -315,6 +315,27 @@ def test_explode_error() -> None:
     else:
         raise AssertionError("a bad bomb must fail")
     assert set(os.listdir(base)) == before, "the failed run's folder is removed"
+    # A bomb property that is not a number, and a missing binary: reported, no folder left.
+    bomb = bpy.context.scene.objects["Bomb"]
+    bomb["ε"] = "soon"
+    expect_error("bomb \"Bomb\": ε = 'soon' is not a number")
+    bomb["ε"] = 0.3
+    prefs = bpy.context.preferences.addons["exploder_blender"].preferences
+    prefs.exploder_path = os.path.join(A.work, "no-such-exploder")
+    try:
+        expect_error("cannot run exploder (")
+    finally:
+        prefs.exploder_path = A.exploder
+    assert set(os.listdir(base)) == before, "no folder is left behind"
+
+
+def expect_error(text: str) -> None:
+    try:
+        bpy.ops.exploder.explode()
+    except RuntimeError as e:
+        assert text in str(e), e
+    else:
+        raise AssertionError(f"expected an error report with {text!r}")
 
 
 def test_cancel() -> None:
