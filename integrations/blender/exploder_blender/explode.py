@@ -71,13 +71,16 @@ class ExploderSettings(bpy.types.PropertyGroup):
 
 
 def _prefs(context: bpy.types.Context) -> tuple[str, str]:
+    """The exploder binary and engine from the add-on's preferences. A bare name is
+    left for PATH; a path may be `//`-relative to the .blend."""
     addon = context.preferences.addons.get(__package__)
-    if addon is None:  # registered by hand (tests), not through the add-on list
+    if addon is None:  # registered by hand, not through the add-on list
         return os.environ.get("EXPLODER_BIN", "exploder"), "auto"
     p = addon.preferences
-    return bpy.path.abspath(
-        p.exploder_path
-    ) if os.sep in p.exploder_path else p.exploder_path, p.engine
+    exe = p.exploder_path
+    if os.sep in exe or exe.startswith("//"):
+        exe = bpy.path.abspath(exe)
+    return exe, p.engine
 
 
 def bombs(scene: bpy.types.Scene) -> list[bpy.types.Object]:
