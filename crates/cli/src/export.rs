@@ -1,7 +1,8 @@
 //! `exploder export SCENE -o FILE.glb`: the animation as glTF 2.0, one node per fragment
 //! with its triangle in its rest frame and LINEAR translation (and, with docs/model.md
 //! §5.3 rotation, rotation) keys at every frame, times in seconds; or, with `--format
-//! pc2|mdd` or such an extension, a point cache plus its base mesh ([`point_cache`]).
+//! pc2|mdd` or such an extension, a point cache plus its base mesh ([`point_cache`]);
+//! with `--format usda` or `.usda`, a text USD layer ([`usda`]).
 //! Frame `k` is the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
 //! Each collider is a mesh node of its own with translation keys ([`colliders`]).
 //!
@@ -20,6 +21,7 @@ pub mod layout;
 pub mod look;
 pub mod point_cache;
 pub mod prism;
+pub mod usda;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -63,10 +65,11 @@ pub struct ExportArgs {
     /// Scene file (.toml).
     pub scene: PathBuf,
     /// Output file: .glb (default out/<scene file stem>.glb), .gltf with --gltf, or a
-    /// point cache .pc2 / .mdd (its base mesh FILE.obj + FILE.mtl beside it).
+    /// point cache .pc2 / .mdd (its base mesh FILE.obj + FILE.mtl beside it), or a text
+    /// USD layer .usda.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// The format (default: from -o's extension, else gltf): gltf, pc2 or mdd.
+    /// The format (default: from -o's extension, else gltf): gltf, pc2, mdd or usda.
     #[arg(long, value_enum, value_name = "FORMAT")]
     pub format: Option<format::FormatArg>,
     /// Write JSON (FILE.gltf) plus its buffer (FILE.bin) instead of one .glb.
@@ -90,7 +93,7 @@ pub struct ExportArgs {
     #[arg(long, value_name = "T", value_parser = parse_thickness, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
     /// Refuse an export larger than this many MiB (default: 2048 for glTF, 32768 for
-    /// point caches).
+    /// point caches and USD).
     #[arg(long, value_name = "MIB")]
     pub max_size: Option<u64>,
     /// Refuse to start a run of more frames than this.
@@ -179,6 +182,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     match target {
         format::Target::Gltf(outputs) => run_gltf(args, outputs),
         format::Target::Cache(kind, path) => point_cache::run(args, kind, &path),
+        format::Target::Usda(path) => usda::run(args, &path),
     }
 }
 

@@ -16,7 +16,9 @@ pub enum FormatArg {
     Pc2,
     /// MDD point cache (big-endian) plus the base mesh as OBJ.
     Mdd,
-    /// Not built yet.
+    /// USD as a text layer (`.usda`).
+    Usda,
+    /// Binary USD (crate files): not built yet.
     Usd,
 }
 
@@ -46,10 +48,12 @@ pub enum Target {
     Gltf(Outputs),
     /// A point cache at this path, its base mesh beside it.
     Cache(CacheKind, PathBuf),
+    /// A text USD layer at this path.
+    Usda(PathBuf),
 }
 
-const USD: &str = "USD export is not built yet; use --format pc2 or mdd (a point cache \
-                   plus an OBJ base mesh) or gltf";
+const USD: &str = "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet; \
+                   write a text layer with -o FILE.usda or --format usda";
 
 /// The target of `--format`, `--gltf` and `-o` for `scene` (whose stem names the
 /// default output).
@@ -69,13 +73,14 @@ pub fn target(
             Some("glb" | "gltf") => FormatArg::Gltf,
             Some("pc2") => FormatArg::Pc2,
             Some("mdd") => FormatArg::Mdd,
-            Some("usd" | "usda" | "usdc" | "usdz") => FormatArg::Usd,
+            Some("usda") => FormatArg::Usda,
+            Some("usd" | "usdc" | "usdz") => FormatArg::Usd,
             other => {
                 let got =
                     other.map_or("no extension".into(), |e| format!("unknown extension .{e}"));
                 return Err(UsageError(format!(
                     "-o {}: {got}; the file name must end in .glb, .gltf (with \
-                     --gltf), .pc2 or .mdd, or pass --format gltf|pc2|mdd",
+                     --gltf), .pc2, .mdd or .usda, or pass --format gltf|pc2|mdd|usda",
                     out.map_or(PathBuf::new(), Path::to_path_buf).display()
                 )));
             }
@@ -84,6 +89,7 @@ pub fn target(
     let kind = match format {
         FormatArg::Gltf => return Ok(Target::Gltf(Outputs::new(out, scene, gltf)?)),
         FormatArg::Usd => return Err(UsageError(USD.into())),
+        FormatArg::Usda => return usda(gltf, out, ext.as_deref(), scene),
         FormatArg::Pc2 => CacheKind::Pc2,
         FormatArg::Mdd => CacheKind::Mdd,
     };
@@ -111,6 +117,35 @@ pub fn target(
         )));
     }
     Ok(Target::Cache(kind, path))
+}
+
+/// The target of `--format usda` (or a `.usda` output).
+fn usda(
+    gltf: bool,
+    out: Option<&Path>,
+    ext: Option<&str>,
+    scene: &Path,
+) -> Result<Target, UsageError> {
+    if gltf {
+        return Err(UsageError(
+            "--gltf: writes glTF, but the format is usda".into(),
+        ));
+    }
+    match out {
+        Some(p) if ext != Some("usda") => Err(UsageError(format!(
+            "-o {}: the file name must end in .usda (--format usda)",
+            p.display()
+        ))),
+        Some(p) => Ok(Target::Usda(p.to_owned())),
+        None => {
+            let stem = scene
+                .file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy());
+            Ok(Target::Usda(
+                PathBuf::from("out").join(format!("{stem}.usda")),
+            ))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -154,9 +189,19 @@ mod tests {
         let e = t(Some(FormatArg::Mdd), false, Some("x.pc2")).unwrap_err();
         assert!(e.contains("must end in .mdd"), "{e}");
         let e = t(None, false, Some("x.usdc")).unwrap_err();
-        assert!(e.starts_with("USD export is not built yet"), "{e}");
+        assert!(e.starts_with("binary USD (.usd, .usdc"), "{e}");
         let e = t(Some(FormatArg::Usd), false, None).unwrap_err();
-        assert!(e.starts_with("USD export is not built yet"), "{e}");
+        assert!(e.contains("write a text layer with -o FILE.usda"), "{e}");
+        assert_eq!(
+            t(None, false, Some("a/x.USDA")),
+            Ok(Target::Usda(PathBuf::from("a/x.USDA")))
+        );
+        assert_eq!(
+            t(Some(FormatArg::Usda), false, None),
+            Ok(Target::Usda(PathBuf::from("out/debris.usda")))
+        );
+        let e = t(Some(FormatArg::Usda), false, Some("x.pc2")).unwrap_err();
+        assert!(e.contains("x.pc2: the file name must end in .usda"), "{e}");
         let e = t(Some(FormatArg::Pc2), true, None).unwrap_err();
         assert!(e.starts_with("--gltf"), "{e}");
         // As before: a .gltf without --gltf names the flag.

@@ -1,0 +1,320 @@
+//! `exploder export SCENE -o FILE.usda`: the animation as a text USD layer written by
+//! our own writer (docs/decisions.md, "USD (issue 25)"): one `Mesh` prim `explosion`
+//! holding every fragment as a triangle, point `3i + j` = corner `j` of fragment `i`
+//! (the point caches' order, as `--dump-obj` writes it), with `points` time-sampled at
+//! every exported frame (time code `k` = frame `k`, `timeCodesPerSecond` = fps).
+//!
+//! Everything but the samples is known before simulating, so it is written first and
+//! `points.timeSamples` comes last in the prim: each frame is appended as the engine
+//! reaches it, and memory stays one frame's line whatever the frame count. The file is
+//! written under a temporary name and renamed into place when complete, as the caches.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::ops::Range;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use exploder_engine::Engine;
+use exploder_render::frame_loop::Interrupt;
+use exploder_sim::subdivide::Look;
+use exploder_sim::{Fragments, LoadedScene};
+
+use super::files::{Pending, refuse_existing};
+use super::{ExportArgs, ExportError};
+use crate::frames::progress_bar;
+use crate::usage::UsageError;
+
+/// Estimated bytes of one point in a sample, `(x, y, z), ` with shortest round-trip
+/// floats (rarely longer); only `--max-size` uses it.
+const POINT_TEXT: u64 = 44;
+
+/// What the layer holds besides the points.
+pub struct Plan<'a> {
+    /// Fragments.
+    pub fragments: usize,
+    /// The frames exported (time codes).
+    pub range: Range<u64>,
+    /// Frames per second (`timeCodesPerSecond`).
+    pub fps: f32,
+    /// Face-varying texture coordinates, the look's (glTF's v down).
+    pub uv: Option<&'a [[f32; 2]]>,
+    /// Face-varying normals, only when the fragments do not rotate: rotating fragments'
+    /// normals would need samples of their own.
+    pub normal: Option<&'a [[f32; 3]]>,
+}
+
+impl<'a> Plan<'a> {
+    /// The plan for `fragments` of `look`; `rotates` drops the normals.
+    pub fn new(
+        look: Option<&'a Look>,
+        fragments: usize,
+        rotates: bool,
+        range: Range<u64>,
+        fps: f32,
+    ) -> Plan<'a> {
+        let corners = 3 * fragments;
+        let uv = look
+            .and_then(|l| l.uv.as_ref())
+            .filter(|v| v.len() == corners)
+            .map(Vec::as_slice);
+        let normal = look
+            .and_then(|l| l.normal.as_ref())
+            .filter(|v| v.len() == corners && !rotates)
+            .map(Vec::as_slice);
+        Plan {
+            fragments,
+            range,
+            fps,
+            uv,
+            normal,
+        }
+    }
+
+    /// About how many bytes the layer takes.
+    pub fn estimated_len(&self) -> u64 {
+        let corners = 3 * self.fragments as u64;
+        let frames = self.range.end - self.range.start;
+        let per_corner = 16 + if self.uv.is_some() { 32 } else { 0 } + 48;
+        corners
+            .saturating_mul(POINT_TEXT)
+            .saturating_mul(frames)
+            .saturating_add(corners * per_corner + 4096)
+    }
+
+    /// Writes the layer's header and the prim up to the opening of `points.timeSamples`.
+    pub fn write_head(&self, w: &mut impl Write) -> std::io::Result<()> {
+        let (a, b) = (self.range.start, self.range.end.saturating_sub(1));
+        let fps = self.fps;
+        writeln!(w, "#usda 1.0")?;
+        writeln!(w, "(")?;
+        writeln!(w, "    defaultPrim = \"explosion\"")?;
+        writeln!(
+            w,
+            "    doc = \"exploder export: {} fragments, point 3i+j = corner j of fragment i\"",
+            self.fragments
+        )?;
+        writeln!(w, "    endTimeCode = {b}")?;
+        writeln!(w, "    framesPerSecond = {fps}")?;
+        // Scene units are written as they are: one unit is one metre.
+        writeln!(w, "    metersPerUnit = 1")?;
+        writeln!(w, "    startTimeCode = {a}")?;
+        writeln!(w, "    timeCodesPerSecond = {fps}")?;
+        writeln!(w, "    upAxis = \"Y\"")?;
+        writeln!(w, ")\n")?;
+        writeln!(w, "def Mesh \"explosion\"\n{{")?;
+        writeln!(w, "    uniform bool doubleSided = true")?;
+        let n = self.fragments;
+        write_list(w, "    int[] faceVertexCounts", (0..n).map(|_| "3"))?;
+        writeln!(w)?;
+        write_list(w, "    int[] faceVertexIndices", 0..3 * n)?;
+        writeln!(w)?;
+        if let Some(normal) = self.normal {
+            let items = normal.iter().map(|[x, y, z]| format!("({x}, {y}, {z})"));
+            write_list(w, "    normal3f[] normals", items)?;
+            writeln!(w, "{FACE_VARYING}")?;
+        }
+        if let Some(uv) = self.uv {
+            // The look keeps glTF's convention (v down); USD's st has v up.
+            let items = uv.iter().map(|[u, v]| format!("({u}, {})", 1.0 - v));
+            write_list(w, "    texCoord2f[] primvars:st", items)?;
+            writeln!(w, "{FACE_VARYING}")?;
+        }
+        writeln!(w, "    uniform token subdivisionScheme = \"none\"")?;
+        writeln!(w, "    point3f[] points.timeSamples = {{")
+    }
+}
+
+/// The metadata of a face-varying primvar, after its value on the same line.
+const FACE_VARYING: &str = " (\n        interpolation = \"faceVarying\"\n    )";
+
+/// Writes `name = [a, b, …]` on one line, without its end.
+fn write_list<T: std::fmt::Display>(
+    w: &mut impl Write,
+    name: &str,
+    items: impl Iterator<Item = T>,
+) -> std::io::Result<()> {
+    write!(w, "{name} = [")?;
+    for (k, item) in items.enumerate() {
+        match k {
+            0 => write!(w, "{item}")?,
+            _ => write!(w, ", {item}")?,
+        }
+    }
+    write!(w, "]")
+}
+
+/// Formats time code `k`'s sample of every fragment's corners into `line` (replacing
+/// it): `        k: [(x, y, z), …],` with shortest round-trip f32 (exact when read).
+pub fn encode_sample(k: u64, frags: &Fragments, line: &mut String) {
+    line.clear();
+    let _ = write!(line, "        {k}: [");
+    for i in 0..frags.len() {
+        for (j, v) in frags.vertices(i).iter().enumerate() {
+            let sep = if i == 0 && j == 0 { "" } else { ", " };
+            let _ = write!(line, "{sep}({}, {}, {})", v.x, v.y, v.z);
+        }
+    }
+    line.push_str("],\n");
+}
+
+/// The end of the samples, the prim and the layer.
+pub const TAIL: &str = "    }\n}\n";
+
+/// Writes the USDA layer `path`.
+pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
+    if args.thickness.is_some_and(|t| t > 0.0) {
+        return Err(UsageError(
+            "--thickness: the USD export holds flat triangles, one point per corner; \
+             pass --thickness 0 or export glTF for prisms"
+                .into(),
+        )
+        .into());
+    }
+    let loaded = LoadedScene::load(&args.scene)?;
+    let (fps, range) =
+        args.timing
+            .resolve(&loaded.scene, &args.range, args.max_frames, "export")?;
+    refuse_existing(std::iter::once(path), args.existing())
+        .map_err(crate::render_cmd::loop_error)?;
+    let built = loaded.build_with(&args.load.options())?;
+    let frags = &built.simulation.fragments;
+    let plan = Plan::new(
+        built.look.as_deref(),
+        frags.len(),
+        frags.rotates(),
+        range.clone(),
+        fps,
+    );
+    let n = frags.len() as u64;
+    let frames = range.end - range.start;
+    let bytes = plan.estimated_len();
+    let limit = args.max_size_mib(true);
+    if bytes > limit.saturating_mul(1 << 20) {
+        return Err(ExportError::TooLarge {
+            bytes,
+            limit_mib: limit,
+            fragments: n,
+            frames,
+        }
+        .into());
+    }
+    let mut file = Pending::create(path)?;
+    let scene_thickness = loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness);
+    if args.thickness.is_none() && scene_thickness > 0.0 {
+        // Only once the export starts, so that an error is the first line on stderr.
+        eprintln!(
+            "note: [render] thickness = {scene_thickness} is not exported: the USD mesh \
+             holds flat triangles"
+        );
+    }
+    file.append(|w| plan.write_head(w))?;
+    let mut engine = args.engine.open(&args.backend, &built.simulation)?;
+    let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
+    stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
+    file.append(|w| w.write_all(TAIL.as_bytes()))?;
+    file.finish()?;
+    report(path, &plan, &engine, start);
+    if !built.simulation.colliders().is_empty() {
+        outln!(
+            "colliders   {} (not in the layer: it holds the fragments only)",
+            built.simulation.colliders().len()
+        );
+    }
+    Ok(())
+}
+
+/// Advances `engine` frame by frame up to the end of `range`, appending each frame of
+/// `range` to the samples as it is reached.
+fn stream(
+    engine: &mut Engine,
+    file: &mut Pending,
+    range: Range<u64>,
+    steps: impl Fn(u64) -> u64,
+    interrupt: &Interrupt,
+) -> Result<(), ExportError> {
+    let bar = progress_bar(range.end, "frames simulated");
+    let mut line = String::new();
+    for k in 0..range.end {
+        if let Some(s) = interrupt.signal() {
+            bar.finish_and_clear();
+            return Err(ExportError::Stopped(s));
+        }
+        engine.advance_to_step(steps(k))?;
+        if range.contains(&k) {
+            encode_sample(k, &engine.download()?.fragments, &mut line);
+            file.append(|w| w.write_all(line.as_bytes()))?;
+        }
+        bar.set_position(k + 1);
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// Prints what was written.
+fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant) {
+    let n = plan.fragments;
+    let (a, b) = (plan.range.start, plan.range.end - 1);
+    outln!(
+        "exported    {n} fragments ({} points) × {} frames (frames {a}..={b}, t = {} … {} s) \
+         to {} (USDA)",
+        3 * n,
+        b - a + 1,
+        a as f32 / plan.fps,
+        b as f32 / plan.fps,
+        path.display(),
+    );
+    let mut extra = Vec::new();
+    if plan.uv.is_some() {
+        extra.push("st");
+    }
+    if plan.normal.is_some() {
+        extra.push("normals");
+    }
+    let extra = match extra.is_empty() {
+        true => String::new(),
+        false => format!(", face-varying {}", extra.join(" and ")),
+    };
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    outln!(
+        "layer       Mesh /explosion, points at time codes {a}..={b}{extra}; {:.1} MiB",
+        size as f64 / (1u64 << 20) as f64
+    );
+    outln!("engine      {}", engine.name());
+    outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    #[test]
+    fn the_head_opens_the_samples_after_everything_known_up_front() {
+        let uv = [[0.0, 0.25], [1.0, 0.0], [0.5, 1.0]];
+        let plan = Plan {
+            fragments: 1,
+            range: 3..8,
+            fps: 24.0,
+            uv: Some(&uv),
+            normal: None,
+        };
+        let mut out = Vec::new();
+        plan.write_head(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let want = "#usda 1.0\n(\n    defaultPrim = \"explosion\"\n    doc = \"exploder \
+                    export: 1 fragments, point 3i+j = corner j of fragment i\"\n    \
+                    endTimeCode = 7\n    framesPerSecond = 24\n    metersPerUnit = 1\n    \
+                    startTimeCode = 3\n    timeCodesPerSecond = 24\n    upAxis = \"Y\"\n)\n\n\
+                    def Mesh \"explosion\"\n{\n    uniform bool doubleSided = true\n    \
+                    int[] faceVertexCounts = [3]\n    int[] faceVertexIndices = [0, 1, 2]\n    \
+                    texCoord2f[] primvars:st = [(0, 0.75), (1, 1), (0.5, 0)] (\n        \
+                    interpolation = \"faceVarying\"\n    )\n    uniform token \
+                    subdivisionScheme = \"none\"\n    point3f[] points.timeSamples = {\n";
+        assert_eq!(text, want);
+    }
+}
