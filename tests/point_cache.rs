@@ -314,11 +314,11 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
         ),
         (
             vec!["-o".into(), never("y.usdc")],
-            "USD export is not built yet",
+            "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet",
         ),
         (
             vec!["--format".into(), "usd".into()],
-            "USD export is not built yet",
+            "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet",
         ),
         (
             vec!["-o".into(), never("y.pc2"), "--format".into(), "mdd".into()],
