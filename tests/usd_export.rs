@@ -126,6 +126,22 @@ fn the_layer_holds_every_frame_as_the_simulation() {
     assert!(text.contains("] (\n        interpolation = \"faceVarying\"\n    )\n"));
     assert!(!text.contains("normals"), "rotating fragments: no normals");
     assert!(text.contains("    uniform token subdivisionScheme = \"none\"\n"));
+    // The grid's first 50 triangles have no material, the next 100 the checker, the last
+    // 50 the plain red one: a subset each, bound to its material.
+    let indices = |a: usize, b: usize| {
+        let i: Vec<String> = (a..b).map(|i| i.to_string()).collect();
+        format!("        int[] indices = [{}]\n", i.join(", "))
+    };
+    let checker = format!(
+        "    def GeomSubset \"checker\" (\n        prepend apiSchemas = [\"MaterialBindingAPI\"]\n    \
+         )\n    {{\n        uniform token elementType = \"face\"\n        uniform token familyName = \
+         \"materialBind\"\n{}        rel material:binding = </explosion/Looks/checker>\n    }}\n",
+        indices(50, 150)
+    );
+    assert!(text.contains(&checker), "{checker}");
+    assert!(text.contains(&indices(150, 200)));
+    assert!(text.contains("                color3f inputs:diffuseColor = (0.8, 0.1, 0.1)\n"));
+    assert!(text.contains("                asset inputs:file = @./grid_0.png@\n"));
     assert!(text.ends_with("],\n    }\n}\n"), "the braces are closed");
     let s = samples(&text);
     assert_eq!(
@@ -137,7 +153,13 @@ fn the_layer_holds_every_frame_as_the_simulation() {
         assert_eq!(bits(&s[k]), bits(points), "frame {k}");
     }
     assert!(s[&0] != s[&(FRAMES - 1)], "the bomb moved the fragments");
-    assert_eq!(listing(&tmp.path().join("out")), ["grid.usda"]);
+    assert_eq!(
+        listing(&tmp.path().join("out")),
+        ["grid.usda", "grid_0.png"]
+    );
+    let png = std::fs::read(tmp.path().join("out/grid_0.png")).expect("the texture");
+    let source = std::fs::read(tmp.path().join("checker.png")).expect("the source");
+    assert!(png == source, "the texture's bytes as read");
 }
 
 /// The Python named by `var`, or None (skip) outside CI.
@@ -181,8 +203,8 @@ fn run_reader(python: &str, script: &str, usda: &Path, want: &Path) {
 }
 
 const PXR_CHECK: &str = r#"
-import json, struct, sys
-from pxr import Usd, UsdGeom
+import json, os, struct, sys
+from pxr import Usd, UsdGeom, UsdShade
 want = json.load(open(sys.argv[2]))
 stage = Usd.Stage.Open(sys.argv[1])
 assert UsdGeom.GetStageUpAxis(stage) == "Y"
@@ -199,6 +221,18 @@ assert mesh.GetSubdivisionSchemeAttr().Get() == "none"
 assert mesh.GetDoubleSidedAttr().Get() is True
 st = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("st")
 assert st.GetInterpolation() == "faceVarying" and len(st.Get()) == n
+subsets = UsdShade.MaterialBindingAPI(mesh).GetMaterialBindSubsets()
+assert [s.GetPrim().GetName() for s in subsets] == ["checker", "plain"], subsets
+assert list(subsets[0].GetIndicesAttr().Get()) == list(range(50, 150))
+assert list(subsets[1].GetIndicesAttr().Get()) == list(range(150, 200))
+bound = [UsdShade.MaterialBindingAPI(s.GetPrim()).ComputeBoundMaterial()[0] for s in subsets]
+assert [str(m.GetPath()) for m in bound] == ["/explosion/Looks/checker", "/explosion/Looks/plain"]
+surface = bound[1].ComputeSurfaceSource()[0]
+assert surface.GetIdAttr().Get() == "UsdPreviewSurface"
+assert tuple(surface.GetInput("diffuseColor").Get()) == tuple(struct.unpack("3f", struct.pack("3f", 0.8, 0.1, 0.1)))
+texture = bound[0].GetPrim().GetChild("texture")
+path = texture.GetAttribute("inputs:file").Get()
+assert path.resolvedPath.endswith("grid_0.png") and os.path.exists(path.resolvedPath), path
 points = mesh.GetPointsAttr()
 assert points.GetTimeSamples() == [float(k) for k in range(want["start"], want["end"] + 1)]
 for k, b in want["frames"].items():
@@ -232,6 +266,10 @@ meshes = [o for o in bpy.context.scene.objects if o.type == "MESH"]
 assert len(meshes) == 1, meshes
 o = meshes[0]
 assert len(o.data.vertices) == want["points"] and len(o.data.polygons) == want["points"] // 3
+names = sorted(m.name for m in o.data.materials if m)
+assert names == ["checker", "plain"], names
+faces = [o.data.materials[p.material_index].name for p in o.data.polygons[50:]]
+assert faces == ["checker"] * 100 + ["plain"] * 50, faces[:3]
 for k, b in want["frames"].items():
     bpy.context.scene.frame_set(int(k))
     e = o.evaluated_get(bpy.context.evaluated_depsgraph_get())
@@ -305,5 +343,5 @@ fn binary_usd_and_existing_layers_are_refused() {
     assert!(o.status.success(), "{}", text(&o));
     let s = samples(&std::fs::read_to_string(&usda).expect("the layer"));
     assert_eq!(s.keys().copied().collect::<Vec<_>>(), [0, 1]);
-    assert_eq!(listing(&dir), ["x.usda"]);
+    assert_eq!(listing(&dir), ["x.usda", "x_0.png"]);
 }

@@ -22,6 +22,7 @@ pub mod look;
 pub mod point_cache;
 pub mod prism;
 pub mod usda;
+pub mod usda_look;
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -53,18 +53,7 @@ impl<'a> BaseMesh<'a> {
         let materials = look.map_or_else(Materials::default, |l| {
             Materials::of(l, fragments, uv.is_some())
         });
-        let stem = cache
-            .file_stem()
-            .map_or("cache".into(), |s| s.to_string_lossy().into_owned());
-        let textures = materials
-            .images
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let ext = if t.mime == "image/jpeg" { "jpg" } else { "png" };
-                cache.with_file_name(format!("{stem}_{k}.{ext}"))
-            })
-            .collect();
+        let textures = texture_paths(cache, &materials);
         let mut names: Vec<String> = Vec::new();
         for (k, m) in materials.materials.iter().enumerate() {
             let mut name: String = m
@@ -188,6 +177,22 @@ impl<'a> BaseMesh<'a> {
         }
         Ok(())
     }
+}
+
+/// Where each of `materials`' textures is copied beside `out`: `<stem>_<k>.png|jpg`.
+pub fn texture_paths(out: &Path, materials: &Materials) -> Vec<PathBuf> {
+    let stem = out
+        .file_stem()
+        .map_or("cache".into(), |s| s.to_string_lossy().into_owned());
+    materials
+        .images
+        .iter()
+        .enumerate()
+        .map(|(k, t)| {
+            let ext = if t.mime == "image/jpeg" { "jpg" } else { "png" };
+            out.with_file_name(format!("{stem}_{k}.{ext}"))
+        })
+        .collect()
 }
 
 fn file_name(p: &Path) -> String {

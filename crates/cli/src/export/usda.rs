@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 use std::io::Write;
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context as _;
@@ -22,6 +22,7 @@ use exploder_sim::subdivide::Look;
 use exploder_sim::{Fragments, LoadedScene};
 
 use super::files::{Pending, refuse_existing};
+use super::usda_look::UsdLook;
 use super::{ExportArgs, ExportError};
 use crate::frames::progress_bar;
 use crate::usage::UsageError;
@@ -43,11 +44,15 @@ pub struct Plan<'a> {
     /// Face-varying normals, only when the fragments do not rotate: rotating fragments'
     /// normals would need samples of their own.
     pub normal: Option<&'a [[f32; 3]]>,
+    /// The materials and their subsets.
+    pub look: UsdLook,
 }
 
 impl<'a> Plan<'a> {
-    /// The plan for `fragments` of `look`; `rotates` drops the normals.
+    /// The plan of the layer at `path` for `fragments` of `look`; `rotates` drops the
+    /// normals.
     pub fn new(
+        path: &Path,
         look: Option<&'a Look>,
         fragments: usize,
         rotates: bool,
@@ -69,6 +74,7 @@ impl<'a> Plan<'a> {
             fps,
             uv,
             normal,
+            look: UsdLook::plan(path, look, fragments, uv.is_some()),
         }
     }
 
@@ -81,6 +87,7 @@ impl<'a> Plan<'a> {
             .saturating_mul(POINT_TEXT)
             .saturating_mul(frames)
             .saturating_add(corners * per_corner + 4096)
+            .saturating_add(self.look.estimated_len())
     }
 
     /// Writes the layer's header and the prim up to the opening of `points.timeSamples`.
@@ -122,6 +129,7 @@ impl<'a> Plan<'a> {
             writeln!(w, "{FACE_VARYING}")?;
         }
         writeln!(w, "    uniform token subdivisionScheme = \"none\"")?;
+        self.look.write(w)?;
         writeln!(w, "    point3f[] points.timeSamples = {{")
     }
 }
@@ -183,6 +191,7 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     let built = loaded.build_with(&args.load.options())?;
     let frags = &built.simulation.fragments;
     let plan = Plan::new(
+        path,
         built.look.as_deref(),
         frags.len(),
         frags.rotates(),
@@ -202,7 +211,18 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
         }
         .into());
     }
+    let outputs = std::iter::once(path).chain(plan.look.textures.iter().map(PathBuf::as_path));
+    refuse_existing(outputs, args.existing()).map_err(crate::render_cmd::loop_error)?;
     let mut file = Pending::create(path)?;
+    let mut textures = plan
+        .look
+        .textures
+        .iter()
+        .map(|p| Pending::create(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (k, t) in textures.iter_mut().enumerate() {
+        t.append(|w| w.write_all(plan.look.texture(k)))?;
+    }
     let scene_thickness = loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness);
     if args.thickness.is_none() && scene_thickness > 0.0 {
         // Only once the export starts, so that an error is the first line on stderr.
@@ -216,6 +236,14 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
     file.append(|w| w.write_all(TAIL.as_bytes()))?;
+    // Every file flushed before any is renamed: a full disk leaves none behind.
+    for t in &mut textures {
+        t.flush()?;
+    }
+    file.flush()?;
+    for t in textures {
+        t.finish()?;
+    }
     file.finish()?;
     report(path, &plan, &engine, start);
     if !built.simulation.colliders().is_empty() {
@@ -283,6 +311,15 @@ fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant) {
         "layer       Mesh /explosion, points at time codes {a}..={b}{extra}; {:.1} MiB",
         size as f64 / (1u64 << 20) as f64
     );
+    if plan.look.materials() > 0 {
+        let t = plan.look.textures.len();
+        outln!(
+            "materials   {} (UsdPreviewSurface, bound by GeomSubset) and {t} texture{} \
+             beside it",
+            plan.look.materials(),
+            if t == 1 { "" } else { "s" }
+        );
+    }
     outln!("engine      {}", engine.name());
     outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
 }
@@ -302,6 +339,7 @@ mod tests {
             fps: 24.0,
             uv: Some(&uv),
             normal: None,
+            look: UsdLook::default(),
         };
         let mut out = Vec::new();
         plan.write_head(&mut out).unwrap();
