@@ -90,7 +90,7 @@ pub struct ExportArgs {
     pub overwrite: bool,
     /// Write each fragment as a prism this thick (scene units; 0: flat triangles), as
     /// the renderer draws it (default: the scene's `[render] thickness`); glTF only,
-    /// point caches are flat.
+    /// point caches and USD are flat.
     #[arg(long, value_name = "T", value_parser = parse_thickness, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
     /// Refuse an export larger than this many MiB (default: 2048 for glTF, 32768 for
