@@ -4,7 +4,7 @@
 //! Python named by `EXPLODER_BPY_PYTHON`). Every check compares points with
 //! `simulate --until t --dump-obj` as f32 bit patterns (the same engine readback, so
 //! bit for bit). Without a reader's variable its test prints a skip notice; under CI a
-//! missing one fails.
+//! missing one fails. A stopped export leaves nothing behind.
 #![allow(missing_docs)]
 
 use std::collections::BTreeMap;
@@ -344,4 +344,42 @@ fn binary_usd_and_existing_layers_are_refused() {
     let s = samples(&std::fs::read_to_string(&usda).expect("the layer"));
     assert_eq!(s.keys().copied().collect::<Vec<_>>(), [0, 1]);
     assert_eq!(listing(&dir), ["x.usda", "x_0.png"]);
+}
+
+#[test]
+fn a_stopped_export_leaves_nothing_behind() {
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let dir = tmp.path().join("out");
+    let usda = dir.join("debris.usda");
+    let scene = exploder_tests::gpu::repo_root().join("assets/scenes/debris.toml");
+    // Far more frames than are written before the signal lands.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args(["export", &scene.display().to_string(), "-o"])
+        .arg(&usda)
+        .args(["--engine", "cpu", "--frames", "20000", "--thickness", "0"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("exploder starts");
+    let tmp_layer = dir.join(format!(".debris.usda.tmp-{}", child.id()));
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&tmp_layer).map_or(0, |m| m.len()) == 0 {
+        assert!(child.try_wait().expect("waits").is_none(), "ended early");
+        assert!(start.elapsed().as_secs() < 120, "nothing written");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    let o = child.wait_with_output().expect("exploder ends");
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),
+        "{}",
+        text(&o)
+    );
+    let empty: [&str; 0] = [];
+    assert_eq!(listing(&dir), empty, "no layer, texture or temporary file");
 }
