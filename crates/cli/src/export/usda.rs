@@ -214,15 +214,7 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     let outputs = std::iter::once(path).chain(plan.look.textures.iter().map(PathBuf::as_path));
     refuse_existing(outputs, args.existing()).map_err(crate::render_cmd::loop_error)?;
     let mut file = Pending::create(path)?;
-    let mut textures = plan
-        .look
-        .textures
-        .iter()
-        .map(|p| Pending::create(p))
-        .collect::<Result<Vec<_>, _>>()?;
-    for (k, t) in textures.iter_mut().enumerate() {
-        t.append(|w| w.write_all(plan.look.texture(k)))?;
-    }
+    let textures = copy_textures(&plan.look)?;
     let scene_thickness = loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness);
     if args.thickness.is_none() && scene_thickness > 0.0 {
         // Only once the export starts, so that an error is the first line on stderr.
@@ -236,15 +228,7 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
     file.append(|w| w.write_all(TAIL.as_bytes()))?;
-    // Every file flushed before any is renamed: a full disk leaves none behind.
-    for t in &mut textures {
-        t.flush()?;
-    }
-    file.flush()?;
-    for t in textures {
-        t.finish()?;
-    }
-    file.finish()?;
+    finish(file, textures)?;
     report(path, &plan, &engine, start);
     if !built.simulation.colliders().is_empty() {
         outln!(
@@ -253,6 +237,32 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Opens the textures' files under their temporary names and writes their bytes.
+fn copy_textures(look: &UsdLook) -> Result<Vec<Pending>, ExportError> {
+    let mut textures = look
+        .textures
+        .iter()
+        .map(|p| Pending::create(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (k, t) in textures.iter_mut().enumerate() {
+        t.append(|w| w.write_all(look.texture(k)))?;
+    }
+    Ok(textures)
+}
+
+/// Flushes every file, then renames them into place, the layer last: a write that fails
+/// (a full disk) leaves none of them behind.
+fn finish(mut file: Pending, mut textures: Vec<Pending>) -> Result<(), ExportError> {
+    for t in &mut textures {
+        t.flush()?;
+    }
+    file.flush()?;
+    for t in textures {
+        t.finish()?;
+    }
+    file.finish()
 }
 
 /// Advances `engine` frame by frame up to the end of `range`, appending each frame of
