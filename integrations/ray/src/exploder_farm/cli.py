@@ -50,7 +50,7 @@ def parser() -> argparse.ArgumentParser:
             s.add_argument("--vary", action="append", default=[], help="KEY=V1,V2,…")
             s.add_argument("--zip", action="store_true", help="pair the --vary lists")
         if name == "export":
-            s.add_argument("--format", help="exploder export's --format (glb, pc2, mdd)")
+            s.add_argument("--format", help="exploder export's --format (gltf, pc2, mdd)")
             s.add_argument("--gltf", action="store_true", help="write .gltf plus .bin")
     return p
 

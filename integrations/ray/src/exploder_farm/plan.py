@@ -142,7 +142,7 @@ def render_chunks(
     return chunks
 
 
-EXPORT_EXTENSIONS = {"gltf": "gltf", "glb": "glb", "pc2": "pc2", "mdd": "mdd"}
+EXPORT_EXTENSIONS = {"gltf": "glb", "pc2": "pc2", "mdd": "mdd"}
 
 
 def export_chunks(
