@@ -46,9 +46,9 @@ def chunk_process(exploder: str, first_frame: int) -> psutil.Process | None:
     """The exploder process rendering the chunk that starts at `first_frame`."""
     for p in psutil.process_iter(["cmdline"]):
         cmd = p.info["cmdline"] or []
-        if cmd[:1] == [exploder] and "--start-frame" in cmd:
-            if cmd[cmd.index("--start-frame") + 1] == str(first_frame):
-                return p
+        starts = cmd[cmd.index("--start-frame") + 1] if "--start-frame" in cmd else None
+        if cmd[:1] == [exploder] and starts == str(first_frame):
+            return p
     return None
 
 
@@ -115,8 +115,11 @@ def test_existing_frames_fail_on_the_worker_with_exploders_error(
     again = farm(*args)
     assert again.returncode == 1
     # Exploder's own refusal, from the worker, and no retry of it.
-    assert "error: render ball_collision frames 0-5 failed:\nerror: " in again.stderr
-    assert "--resume" in again.stderr
+    assert "error: " in again.stderr
+    assert (
+        "(in render ball_collision frames 0-5, render ball_collision frames 6-11)" in again.stderr
+    )
+    assert "error: 2 of 2 chunks failed (0 completed)" in again.stderr
     assert "finished on a retry" not in again.stderr
     resumed = farm(*args, "--resume")
     assert resumed.returncode == 0, resumed.stderr

@@ -123,7 +123,9 @@ def wedge(args: argparse.Namespace, job: Job, varies: list[str], out: Path) -> i
         total = plan.frame_total(job.exe, "render", scene, job.options)
         _, last = plan.frame_range(total, first, args.end_frame)
         if last > first:
-            chunks += plan.render_chunks(vjob, out / v, first + 1, last, args.chunk, f"wedge {v}")
+            chunks += plan.render_chunks(
+                vjob, out / v, first + 1, last, args.chunk, f"wedge {v}", root=out
+            )
     code = execute(args, chunks, out)
     if code != 0:
         return code
@@ -153,12 +155,17 @@ def execute(args: argparse.Namespace, chunks: list[Chunk], out: Path) -> int:
     if summary.retried:
         print(f"{summary.retried} chunks finished on a retry (--resume)", file=sys.stderr)
     if summary.failed:
+        # One message per distinct failure: a bad option fails every chunk the same way.
+        by_message: dict[str, list[str]] = {}
         for c, why in summary.failed:
-            print(f"error: {c.name} failed:\n{why}", file=sys.stderr)
+            by_message.setdefault(why, []).append(c.name)
+        for why, names in by_message.items():
+            shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+            print(f"{why}\n  (in {shown})", file=sys.stderr)
         done = len(chunks) - len(summary.failed)
         print(
             f"error: {len(summary.failed)} of {len(chunks)} chunks failed ({done} completed); "
-            f"the same command with --resume finishes the rest",
+            "once the cause is fixed, the same command with --resume finishes the rest",
             file=sys.stderr,
         )
         return 1

@@ -116,10 +116,11 @@ class Job:
 
 
 def render_chunks(
-    job: Job, out: Path, first: int, last: int, chunk: int, label: str
+    job: Job, out: Path, first: int, last: int, chunk: int, label: str, root: Path | None = None
 ) -> list[Chunk]:
-    """Chunks of `exploder render` into `out` (`frame_00000.png`, … as one run names them)."""
-    state = str(out / STATE_DIR)
+    """Chunks of `exploder render` into `out` (`frame_00000.png`, … as one run names them);
+    their attempt records go under `root` (default `out`), the folder the user named."""
+    state = str((root or out) / STATE_DIR)
     chunks = []
     for a, b in spans(first, last, chunk):
         base = [job.exe, "render", job.scene, "-o", str(out), *job.options]
