@@ -23,7 +23,7 @@ def test_wedge_equals_separate_renders_and_a_local_wedge(
         "-o",
         str(out),
         "--chunk",
-        "4",
+        "5",
         "--address",
         cluster,
         "--exploder",
