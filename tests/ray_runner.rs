@@ -26,7 +26,9 @@ fn ray_runner_pytest_suite() {
         return;
     };
     let out = Command::new(&python)
-        .args(["-m", "pytest", "integrations/ray/tests", "-q", "-p", "no:cacheprovider"])
+        .args(["-m", "pytest", "integrations/ray/tests", "-q"])
+        // Nothing written into the source tree (pytest's cache).
+        .args(["-p", "no:cacheprovider"])
         .env("EXPLODER_BIN", env!("CARGO_BIN_EXE_exploder-e2e"))
         .current_dir(repo_root())
         .output()
