@@ -157,7 +157,7 @@ def execute(args: argparse.Namespace, chunks: list[Chunk], out: Path) -> int:
     if summary.failed:
         # One message per distinct failure: a bad option fails every chunk the same way.
         by_message: dict[str, list[str]] = {}
-        for c, why in summary.failed:
+        for c, why in sorted(summary.failed, key=lambda f: f[0].first):
             by_message.setdefault(why, []).append(c.name)
         for why, names in by_message.items():
             shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")

@@ -88,11 +88,14 @@ def connect(address: str | None, quiet: bool = True) -> None:
 def run(chunks: list[Chunk], max_retries: int, out: str = "") -> Summary:
     """Submits every chunk and waits for all, printing progress to stderr."""
     task = ray.remote(num_cpus=1)(run_chunk)
+    # Latest chunks first: a chunk re-simulates every frame before its first, so the late
+    # ones are the longest, and starting them first keeps them off the end of the run.
+    order = sorted(chunks, key=lambda c: -c.first)
     refs = {
         task.options(name=c.name, max_retries=max_retries, retry_exceptions=[ChunkLost]).remote(
             c
         ): c
-        for c in chunks
+        for c in order
     }
     pending = list(refs)
     done: dict[str, int] = {}
