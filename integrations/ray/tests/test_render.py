@@ -115,10 +115,13 @@ def test_existing_frames_fail_on_the_worker_with_exploders_error(
     again = farm(*args)
     assert again.returncode == 1
     # Exploder's own refusal, from the worker, and no retry of it.
-    assert "error: " in again.stderr
-    assert (
-        "(in render ball_collision frames 0-5, render ball_collision frames 6-11)" in again.stderr
-    )
+    for first, last in [(0, 5), (6, 11)]:
+        refusal = (
+            f"error: {out}/frame_{first:05}.png: already exists (and 5 more of this run's "
+            f"outputs); pass --overwrite to replace it\n  (in render ball_collision frames "
+            f"{first}-{last})\n"
+        )
+        assert refusal in again.stderr
     assert "error: 2 of 2 chunks failed (0 completed)" in again.stderr
     assert "finished on a retry" not in again.stderr
     resumed = farm(*args, "--resume")
