@@ -1,7 +1,0 @@
-"""`python -m exploder_farm`."""
-
-import sys
-
-from .cli import main
-
-sys.exit(main())
