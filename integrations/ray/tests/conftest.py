@@ -1,5 +1,6 @@
 """A real local Ray cluster for the tests: a head node and a second worker node on this
-machine, one CPU each, started once per test session and stopped (`ray stop --force`) after.
+machine, one CPU each, started once per test session and stopped after with `ray stop --force`
+(which stops every Ray process on this machine: do not run the tests beside a Ray you need).
 
 The exploder binary is EXPLODER_BIN (the Rust test `tests/ray_runner.rs` passes the one Cargo
 built), else `exploder` on PATH.
