@@ -74,7 +74,11 @@ _TOTAL = re.compile(r"pass --max-frames (\d+) \(or more\)")
 def frame_total(exe: str, command: str, scene: str, options: list[str]) -> int:
     """The frames of the whole run, as exploder itself resolves them: asked with
     `--max-frames 0`, which it refuses before writing anything, naming the count."""
-    argv = [exe, command, scene, *options, "--max-frames", "0"]
+    # The user's own --max-frames is applied by every chunk; here it would clash with ours.
+    rest = [
+        a for i, a in enumerate(options) if "--max-frames" not in (a, options[i - 1] if i else "")
+    ]
+    argv = [exe, command, scene, *rest, "--max-frames", "0"]
     try:
         done = subprocess.run(argv, capture_output=True, text=True, check=False)
     except OSError as e:
