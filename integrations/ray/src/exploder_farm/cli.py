@@ -35,7 +35,7 @@ def parser() -> argparse.ArgumentParser:
         s = sub.add_parser(name, help=what, description=what)
         s.add_argument("scene", help="scene file (.toml)")
         s.add_argument("-o", "--out", required=True, help="output folder that every node sees")
-        s.add_argument("--chunk", type=int, default=10, help="frames per task (default 10)")
+        s.add_argument("--chunk", type=int, default=50, help="frames per task (default 50)")
         s.add_argument("--address", help="Ray cluster to join (default: start a local one)")
         s.add_argument("--exploder", default="exploder", help="exploder binary (default: PATH)")
         s.add_argument("--start-frame", type=int, help="first frame of the range to chunk")
