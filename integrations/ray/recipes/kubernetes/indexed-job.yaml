@@ -1,7 +1,8 @@
 # A Kubernetes Indexed Job: pod k (JOB_COMPLETION_INDEX) renders frames k*CHUNK ..= k*CHUNK +
 # CHUNK - 1 (the last chunk clamped to FRAMES - 1) into a ReadWriteMany volume that every pod
 # mounts. completions = ceil(FRAMES / CHUNK): here 1000 frames in chunks of 20, 50 at a time.
-# A pod that dies is restarted with the same index (backoffLimitPerIndex); --resume keeps the
+# A pod that dies is restarted with the same index (backoffLimitPerIndex: Kubernetes 1.29 or
+# later; drop it for backoffLimit on older clusters); --resume keeps the
 # frames it wrote.
 apiVersion: batch/v1
 kind: Job
