@@ -8,8 +8,25 @@
 
 use std::process::Command;
 
-use exploder_tests::cli::text;
+use exploder_tests::cli::{stdout, text};
 use exploder_tests::gpu::{in_ci, repo_root};
+
+/// The cases in integrations/ray/tests: all of them must run (one, a read-only folder,
+/// skips as root, who can write into it).
+const CASES: usize = 16;
+
+/// `passed + skipped` of pytest's last line, `15 passed, 1 skipped in 67.14s`.
+fn ran(summary: &str) -> usize {
+    let words: Vec<&str> = summary
+        .split([' ', ','])
+        .filter(|w| !w.is_empty())
+        .collect();
+    words
+        .windows(2)
+        .filter(|w| w[1] == "passed" || w[1] == "skipped")
+        .map(|w| w[0].parse::<usize>().unwrap())
+        .sum()
+}
 
 #[test]
 fn ray_runner_pytest_suite() {
@@ -34,5 +51,8 @@ fn ray_runner_pytest_suite() {
         .output()
         .expect("EXPLODER_RAY_PYTHON runs");
     assert!(out.status.success(), "{}", text(&out));
-    eprintln!("{}", String::from_utf8_lossy(&out.stdout));
+    let report = stdout(&out);
+    let summary = report.lines().last().unwrap_or_default();
+    assert_eq!(ran(summary), CASES, "{}", text(&out));
+    eprintln!("{report}");
 }
