@@ -31,7 +31,7 @@ use anyhow::Context as _;
 use exploder_engine::Engine;
 use exploder_gpu::GpuError;
 use exploder_render::frame_loop::{DEFAULT_MAX_FRAMES, Existing, Interrupt};
-use exploder_sim::LoadedScene;
+use exploder_sim::{Fragments, LoadedScene};
 
 use crate::engine_args::{BackendArgs, EngineArgs};
 use crate::frames::{FrameRangeArgs, TimingArgs, progress_bar};
@@ -294,15 +294,34 @@ fn simulate(
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
-    let bar = progress_bar(range.end, "frames simulated");
-    for k in 0..range.end {
+    let first = range.start;
+    let wanted = |k: u64| range.contains(&k);
+    each_frame(engine, range.end, steps, interrupt, wanted, |k, f| {
+        bin.record(k - first, f);
+        Ok(())
+    })
+}
+
+/// Steps `engine` through frames `0..frames` (frame `k` at step `steps(k)`) under a
+/// progress bar, and calls `visit` with the fragments at each frame `wanted` names: the
+/// one frame loop of every exporter. A signal stops it with [`ExportError::Stopped`].
+pub(crate) fn each_frame(
+    engine: &mut Engine,
+    frames: u64,
+    steps: impl Fn(u64) -> u64,
+    interrupt: &Interrupt,
+    wanted: impl Fn(u64) -> bool,
+    mut visit: impl FnMut(u64, &Fragments) -> Result<(), ExportError>,
+) -> Result<(), ExportError> {
+    let bar = progress_bar(frames, "frames simulated");
+    for k in 0..frames {
         if let Some(s) = interrupt.signal() {
             bar.finish_and_clear();
             return Err(ExportError::Stopped(s));
         }
         engine.advance_to_step(steps(k))?;
-        if range.contains(&k) {
-            bin.record(k - range.start, &engine.download()?.fragments);
+        if wanted(k) {
+            visit(k, &engine.download()?.fragments)?;
         }
         bar.set_position(k + 1);
     }

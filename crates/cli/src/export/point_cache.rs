@@ -21,8 +21,7 @@ use super::base_mesh::BaseMesh;
 use super::cache_layout::{POINT_BYTES, encode_frame, header, header_len};
 use super::files::{Pending, refuse_existing};
 use super::format::CacheKind;
-use super::{ExportArgs, ExportError};
-use crate::frames::progress_bar;
+use super::{ExportArgs, ExportError, each_frame};
 use crate::usage::UsageError;
 
 /// Writes the point cache `path` of `kind` and its base mesh.
@@ -185,30 +184,20 @@ fn stream(
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
-    let bar = progress_bar(range.end, "frames simulated");
     let mut block = Vec::new();
-    for k in 0..range.end {
-        if let Some(s) = interrupt.signal() {
-            bar.finish_and_clear();
-            return Err(ExportError::Stopped(s));
+    let wanted = |k: u64| k == 0 || range.contains(&k);
+    each_frame(engine, range.end, steps, interrupt, wanted, |k, frags| {
+        if k == 0 {
+            files.obj.append(|w| base.write_obj(w, frags))?;
         }
-        engine.advance_to_step(steps(k))?;
-        if k == 0 || range.contains(&k) {
-            let frags = &engine.download()?.fragments;
-            if k == 0 {
-                files.obj.append(|w| base.write_obj(w, frags))?;
-            }
-            if range.contains(&k) {
-                encode_frame(kind, frags, &mut block);
-                files
-                    .cache
-                    .append(|w| std::io::Write::write_all(w, &block))?;
-            }
+        if range.contains(&k) {
+            encode_frame(kind, frags, &mut block);
+            files
+                .cache
+                .append(|w| std::io::Write::write_all(w, &block))?;
         }
-        bar.set_position(k + 1);
-    }
-    bar.finish_and_clear();
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Prints what was written.

@@ -23,8 +23,7 @@ use exploder_sim::{Fragments, LoadedScene};
 
 use super::files::{Pending, refuse_existing};
 use super::usda_look::UsdLook;
-use super::{ExportArgs, ExportError};
-use crate::frames::progress_bar;
+use super::{ExportArgs, ExportError, each_frame};
 use crate::usage::UsageError;
 
 /// Estimated bytes of one point in a sample, `(x, y, z), ` with shortest round-trip
@@ -274,22 +273,12 @@ fn stream(
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
-    let bar = progress_bar(range.end, "frames simulated");
     let mut line = String::new();
-    for k in 0..range.end {
-        if let Some(s) = interrupt.signal() {
-            bar.finish_and_clear();
-            return Err(ExportError::Stopped(s));
-        }
-        engine.advance_to_step(steps(k))?;
-        if range.contains(&k) {
-            encode_sample(k, &engine.download()?.fragments, &mut line);
-            file.append(|w| w.write_all(line.as_bytes()))?;
-        }
-        bar.set_position(k + 1);
-    }
-    bar.finish_and_clear();
-    Ok(())
+    let wanted = |k: u64| range.contains(&k);
+    each_frame(engine, range.end, steps, interrupt, wanted, |k, frags| {
+        encode_sample(k, frags, &mut line);
+        file.append(|w| w.write_all(line.as_bytes()))
+    })
 }
 
 /// Prints what was written.
