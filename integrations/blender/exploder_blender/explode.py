@@ -263,7 +263,7 @@ def _reuse_materials(result: bpy.types.Object, source: bpy.types.Object) -> None
 
 
 class EXPLODER_OT_add_bomb(bpy.types.Operator):
-    """Add an Empty at the 3D cursor as a bomb, with the SPEC's default parameters"""
+    """Add an Empty at the 3D cursor as a bomb, with the model's default parameters"""
 
     bl_idname = "exploder.add_bomb"
     bl_label = "Add bomb"

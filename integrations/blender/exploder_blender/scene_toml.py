@@ -1,5 +1,5 @@
 """The scene TOML the Explode panel writes (keys and defaults: the README's "Scene
-files", SPEC §6). No bpy here."""
+files", docs/model.md §2 and §6). No bpy here."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import struct
 from dataclasses import dataclass
 
-# The SPEC's bomb defaults: start t, duration ε, attenuation a, b, c, expansion p.
+# The bomb defaults of docs/model.md §2: start t, duration ε, attenuation a, b, c, expansion p.
 BOMB_DEFAULTS: dict[str, float] = {"t": 0.0, "ε": 0.4, "a": 1.0, "b": 0.0, "c": 0.05, "p": 4.0}
 BOMB_KEYS: dict[str, str] = {
     "t": "start",
@@ -21,7 +21,7 @@ BOMB_KEYS: dict[str, str] = {
 
 @dataclass
 class Bomb:
-    """One `[[bomb]]`: position (Y up) and the SPEC's parameters by their symbols."""
+    """One `[[bomb]]`: position (Y up) and the model's parameters by their symbols."""
 
     position: tuple[float, float, float]
     params: dict[str, float]

@@ -253,7 +253,7 @@ def tiny_scene(eps: float = 0.3) -> bpy.types.Object:
     bomb.location = (0.3, -0.2, 0.1)
     bomb["ε"] = eps
     bomb["p"] = 10.0
-    bpy.ops.exploder.add_bomb()  # a second one, later, with the SPEC's defaults
+    bpy.ops.exploder.add_bomb()  # a second one, later, with the model's defaults
     second = bpy.context.scene.objects["Bomb.001"]
     second.location, second["t"] = (-0.4, 0.3, 0.5), 0.1
     s = bpy.context.scene.exploder
