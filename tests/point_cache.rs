@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use exploder_tests::cli::{run_in_root, text};
+use exploder_tests::cli::{interrupted_debris_export, run_in_root, text};
 use exploder_tests::files::listing;
 use exploder_tests::gpu::{gpu, repo_root};
 use exploder_tests::point_cache::{FRAGMENTS, grid_scene, obj_vertices, read_mdd, read_pc2};
@@ -344,31 +344,7 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
 fn a_stopped_export_leaves_nothing_behind() {
     let tmp = tempfile::tempdir().expect("a temporary folder");
     let dir = tmp.path().join("out");
-    let pc2 = dir.join("debris.pc2");
-    let scene = repo_root().join("assets/scenes/debris.toml");
-    // Far more frames than are written before the signal lands.
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
-        .args(["export", &scene.display().to_string(), "-o"])
-        .arg(&pc2)
-        .args(["--engine", "cpu", "--frames", "20000", "--thickness", "0"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("exploder starts");
-    // The signal goes once the cache's temporary file holds frames (past one buffer).
-    let tmp_cache = dir.join(format!(".debris.pc2.tmp-{}", child.id()));
-    let start = std::time::Instant::now();
-    while std::fs::metadata(&tmp_cache).map_or(0, |m| m.len()) == 0 {
-        assert!(child.try_wait().expect("waits").is_none(), "ended early");
-        assert!(start.elapsed().as_secs() < 120, "no frame written");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    let sent = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill runs");
-    assert!(sent.success());
-    let o = child.wait_with_output().expect("exploder ends");
+    let o = interrupted_debris_export(env!("CARGO_BIN_EXE_exploder-e2e"), &dir.join("debris.pc2"));
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),

@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use exploder_tests::cli::{run_in_root, stdout, text};
+use exploder_tests::cli::{interrupted_debris_export, run_in_root, stdout, text};
 use exploder_tests::files::listing;
 use exploder_tests::gpu::in_ci;
 use exploder_tests::point_cache::{FRAGMENTS, grid_scene, obj_vertices};
@@ -350,30 +350,7 @@ fn binary_usd_and_existing_layers_are_refused() {
 fn a_stopped_export_leaves_nothing_behind() {
     let tmp = tempfile::tempdir().expect("a temporary folder");
     let dir = tmp.path().join("out");
-    let usda = dir.join("debris.usda");
-    let scene = exploder_tests::gpu::repo_root().join("assets/scenes/debris.toml");
-    // Far more frames than are written before the signal lands.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
-        .args(["export", &scene.display().to_string(), "-o"])
-        .arg(&usda)
-        .args(["--engine", "cpu", "--frames", "20000", "--thickness", "0"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("exploder starts");
-    let tmp_layer = dir.join(format!(".debris.usda.tmp-{}", child.id()));
-    let start = std::time::Instant::now();
-    while std::fs::metadata(&tmp_layer).map_or(0, |m| m.len()) == 0 {
-        assert!(child.try_wait().expect("waits").is_none(), "ended early");
-        assert!(start.elapsed().as_secs() < 120, "nothing written");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    let sent = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill runs");
-    assert!(sent.success());
-    let o = child.wait_with_output().expect("exploder ends");
+    let o = interrupted_debris_export(env!("CARGO_BIN_EXE_exploder-e2e"), &dir.join("debris.usda"));
     assert_eq!(o.status.code(), Some(130), "{}", text(&o));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),

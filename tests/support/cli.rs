@@ -59,3 +59,33 @@ pub fn assert_user_error(o: &Output, file: &str, what: &str) {
         "no panic: {err}"
     );
 }
+
+/// Starts `bin export` of the debris scene for far more frames than it reaches (CPU
+/// engine, flat) into `out`, sends SIGINT once the output's temporary file holds bytes
+/// (past one write buffer), and waits for it to exit.
+pub fn interrupted_debris_export(bin: &str, out: &std::path::Path) -> Output {
+    let scene = repo_root().join("assets/scenes/debris.toml");
+    let mut child = Command::new(bin)
+        .args(["export", &scene.display().to_string(), "-o"])
+        .arg(out)
+        .args(["--engine", "cpu", "--frames", "20000", "--thickness", "0"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("exploder starts");
+    let name = out.file_name().expect("a file name").to_string_lossy();
+    let dir = out.parent().expect("a folder");
+    let tmp = dir.join(format!(".{name}.tmp-{}", child.id()));
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&tmp).map_or(0, |m| m.len()) == 0 {
+        assert!(child.try_wait().expect("waits").is_none(), "ended early");
+        assert!(start.elapsed().as_secs() < 120, "nothing written");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    child.wait_with_output().expect("exploder ends")
+}
