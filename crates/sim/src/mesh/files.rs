@@ -8,7 +8,9 @@
 
 use std::io::Read as _;
 use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
 
+use super::memory::{MemoryFiles, not_found};
 use crate::error::{Result, SimError};
 
 /// The default of [`LoadOptions::max_file_bytes`]: 2 GiB.
@@ -24,6 +26,9 @@ pub struct LoadOptions {
     /// The most triangles a mesh may hold before degenerate ones are dropped; a scene sets
     /// it from its memory limit so a huge mesh is refused before it is decoded.
     pub max_triangles: u64,
+    /// Read the mesh and what it names from these files instead of the disk (paths are
+    /// looked up by [`super::memory::key_of`]); the caps and the folder rule still apply.
+    pub files: Option<Arc<MemoryFiles>>,
 }
 
 impl Default for LoadOptions {
@@ -32,6 +37,7 @@ impl Default for LoadOptions {
             allow_outside_paths: false,
             max_file_bytes: DEFAULT_MAX_FILE_BYTES,
             max_triangles: u64::MAX,
+            files: None,
         }
     }
 }
@@ -105,6 +111,10 @@ pub fn lexically_inside(path: &Path) -> Option<PathBuf> {
 pub fn read_ref(model: &Path, file: &FileRef, options: &LoadOptions) -> Result<Vec<u8>> {
     let folder = model.parent().unwrap_or_else(|| Path::new(""));
     let full = folder.join(&file.path);
+    if options.files.is_some() {
+        // In memory there are no links to follow: the lexical check was the whole rule.
+        return read_model(&full, options);
+    }
     if file.inside && !options.allow_outside_paths {
         let canonical = |path: &Path| {
             let path = if path.as_os_str().is_empty() {
@@ -124,6 +134,29 @@ pub fn read_ref(model: &Path, file: &FileRef, options: &LoadOptions) -> Result<V
         }
     }
     read_capped(&full, options.max_file_bytes)
+}
+
+/// Reads the mesh file (or a file it names) at `path`: from [`LoadOptions::files`] when
+/// set, else from disk by [`read_capped`]; either way at most `max_file_bytes`.
+pub fn read_model(path: &Path, options: &LoadOptions) -> Result<Vec<u8>> {
+    let Some(files) = &options.files else {
+        return read_capped(path, options.max_file_bytes);
+    };
+    let bytes = files.get(path).ok_or_else(|| SimError::Io {
+        path: path.to_owned(),
+        source: not_found(),
+    })?;
+    let max = options.max_file_bytes;
+    if bytes.len() as u64 > max {
+        return Err(SimError::mesh(
+            path,
+            format!(
+                "the file has {} bytes, over the limit of {max} bytes for mesh files",
+                bytes.len()
+            ),
+        ));
+    }
+    Ok(bytes.to_vec())
 }
 
 /// Reads a whole mesh file after checking, before opening it, that it is a regular file

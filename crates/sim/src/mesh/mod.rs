@@ -3,6 +3,7 @@
 pub(crate) mod files;
 mod gltf_loader;
 mod gltf_look;
+pub mod memory;
 mod obj_loader;
 mod obj_mtl;
 pub mod surface;
@@ -16,8 +17,10 @@ use crate::error::{Result, SimError};
 pub use surface::{Material, NO_MATERIAL, Surface, Texture};
 
 pub use files::{
-    DEFAULT_MAX_FILE_BYTES, FileRef, LoadOptions, lexically_inside, read_capped, read_ref,
+    DEFAULT_MAX_FILE_BYTES, FileRef, LoadOptions, lexically_inside, read_capped, read_model,
+    read_ref,
 };
+pub use memory::MemoryFiles;
 
 /// The name in errors of a mesh loaded from memory.
 pub const IN_MEMORY: &str = "<memory>";
@@ -132,7 +135,7 @@ impl Mesh {
     /// opened, and files it names must stay inside its folder.
     pub fn load_with(path: &Path, options: &LoadOptions) -> Result<(Mesh, LoadReport)> {
         let format = Format::of(path)?;
-        let bytes = read_capped(path, options.max_file_bytes)?;
+        let bytes = read_model(path, options)?;
         let parsed = match format {
             Format::Obj => obj_loader::parse(&bytes, path, options, true)?,
             Format::Gltf => {

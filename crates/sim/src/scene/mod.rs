@@ -444,6 +444,16 @@ impl LoadedScene {
         })
     }
 
+    /// Parses and validates scene text that `path` names (in errors, and as the folder
+    /// its mesh path is relative to), e.g. a scene handed to a page with its files in
+    /// [`crate::mesh::LoadOptions::files`].
+    pub fn from_text(text: &str, path: &Path) -> Result<LoadedScene> {
+        Ok(LoadedScene {
+            scene: Scene::from_toml_str(text, path)?,
+            path: path.to_owned(),
+        })
+    }
+
     /// The mesh file, resolved against the scene file's folder. It may lie anywhere
     /// (absolute, or `..` out of the folder): the scene is the user's own file, and the
     /// folder rule applies to what the mesh names in turn.
