@@ -7,3 +7,4 @@ pub mod gpu;
 pub mod js;
 pub mod point_cache;
 pub mod random_scene;
+pub mod web;
