@@ -85,8 +85,9 @@ fn webgpu_on_swiftshader_computes_exactly() {
     assert_eq!(loaded["fragments"], FRAGMENTS, "{}", r.output);
     assert_eq!(loaded["engines"], json!(["cpu", "gpu"]), "{}", r.output);
     assert_eq!(loaded["fileBytes"], OBJ.len(), "the mesh arrived whole");
+    // GPUAdapterInfo.description, unmasked by the driver's WebGPU developer features.
     let adapter = loaded["adapter"].as_str().unwrap();
-    assert!(!adapter.is_empty() && adapter != "none", "{}", r.output);
+    assert!(adapter.contains("SwiftShader"), "{}", r.output);
     let bytes = (FRAGMENTS * 9 * 4) as u64;
     assert_eq!(
         r.result["steps"][1],

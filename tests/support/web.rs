@@ -167,8 +167,19 @@ fn respond(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
     Ok(())
 }
 
-/// `tests/web` with its npm packages: `npm ci` runs once per test process when
-/// `node_modules` is missing or was installed from another `package-lock.json`.
+/// The packages `lockfile` (a `package-lock.json`) lists, without the root package:
+/// what npm's record of an installed tree, `node_modules/.package-lock.json`, lists.
+fn locked_packages(lockfile: &Path) -> Option<serde_json::Value> {
+    let text = std::fs::read_to_string(lockfile).ok()?;
+    let mut lock: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let packages = lock.get_mut("packages")?.as_object_mut()?;
+    packages.remove("");
+    Some(serde_json::Value::Object(std::mem::take(packages)))
+}
+
+/// `tests/web` with its npm packages: `npm ci` runs once per test process unless
+/// `node_modules` holds exactly the packages of `package-lock.json` (as after `.ci/run`'s
+/// own `npm ci`).
 pub fn web_dir() -> PathBuf {
     let dir = repo_root().join("tests/web");
     static INSTALLED: OnceLock<()> = OnceLock::new();
@@ -179,10 +190,12 @@ pub fn web_dir() -> PathBuf {
             "node is missing ({node:?}): install nodejs and npm (Debian: apt-get install \
              nodejs npm), then run `npm ci` in tests/web"
         );
-        let lock = std::fs::read(dir.join("package-lock.json")).expect("tests/web's lockfile");
-        // Written after a successful `npm ci`: the lockfile it installed.
-        let stamp = dir.join("node_modules/.exploder-package-lock.json");
-        if std::fs::read(&stamp).ok().as_ref() == Some(&lock) {
+        let want = locked_packages(&dir.join("package-lock.json"));
+        assert!(
+            want.is_some(),
+            "tests/web/package-lock.json lists no packages"
+        );
+        if locked_packages(&dir.join("node_modules/.package-lock.json")) == want {
             return;
         }
         let npm = Command::new("npm")
@@ -195,7 +208,6 @@ pub fn web_dir() -> PathBuf {
             dir.display(),
             npm.as_ref().map(text).unwrap_or_else(|e| e.to_string())
         );
-        std::fs::write(&stamp, &lock).expect("the npm stamp is written");
     });
     dir
 }

@@ -16,13 +16,16 @@ import puppeteer from 'puppeteer-core';
 // without a GPU. Without --enable-unsafe-webgpu Chromium on Linux has no adapter at all.
 // ANGLE must run on SwiftShader too: with the default ANGLE the GPU process finds no
 // shared-image backing for a WebGPU canvas and loses every device at the first
-// configured canvas; with ANGLE on Vulkan, WebGL2 contexts fail.
+// configured canvas; with ANGLE on Vulkan, WebGL2 contexts fail. The developer
+// features unmask GPUAdapterInfo.description, which wgpu reports as the adapter's name
+// (empty otherwise).
 const WEBGPU_FLAGS = [
   '--enable-unsafe-webgpu',
   '--enable-features=Vulkan',
   '--use-vulkan=swiftshader',
   '--use-webgpu-adapter=swiftshader',
   '--use-angle=swiftshader',
+  '--enable-webgpu-developer-features',
 ];
 // Root in CI containers: Chromium's sandbox refuses to start as root. Software WebGL
 // (SwiftShader) is opt-in since Chromium 128; without the flag it still works today
@@ -172,10 +175,12 @@ async function main() {
   let browser;
   try {
     browser = await puppeteer.launch({
-      executablePath, headless: true, args, protocolTimeout: timeoutMs,
+      executablePath, headless: true, protocolTimeout: timeoutMs,
       // Chromium's own stderr, for debugging a failed launch or a crashed GPU process.
       dumpio: Boolean(process.env.EXPLODER_DRIVE_DUMPIO),
       defaultViewport: plan.viewport ?? { width: 800, height: 600 },
+      // A copy: puppeteer takes --enable-features out of the list it is given.
+      args: [...args],
     });
     log.browser = await browser.version();
     lap('launch');
