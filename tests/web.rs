@@ -1,8 +1,8 @@
 //! The web build's test harness in real headless Chromium, against the stub page in
 //! `tests/web/stub` (a plain-JS `window.exploder` with the web build's calls): WebGPU on
 //! SwiftShader runs a WGSL compute shader whose readback is exact, and without the
-//! WebGPU flags there is no adapter while WebGL2 still draws. Also the static file
-//! server's answers. Without Chromium the browser tests print a skip notice; under CI
+//! WebGPU flags there is no adapter while WebGL2 still draws and a wasm module streams
+//! from the server. Also the static file server's answers. Without Chromium the browser tests print a skip notice; under CI
 //! they fail.
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)]
@@ -56,6 +56,10 @@ fn centre_pixel(path: &Path, size: u32) -> [u8; 4] {
 }
 
 const WEBGL2: &str = "!!document.createElement('canvas').getContext('webgl2')";
+/// `add.wasm` (41 bytes: `add(i32, i32) -> i32`) compiled while it streams, which
+/// Chromium allows only for `application/wasm`.
+const WASM_ADD: &str =
+    "(await WebAssembly.instantiateStreaming(fetch('add.wasm'))).instance.exports.add(2, 3)";
 const ADAPTER: &str = "navigator.gpu ? await navigator.gpu.requestAdapter() : null";
 
 #[test]
@@ -120,15 +124,16 @@ fn without_webgpu_flags_no_adapter_but_webgl2() {
             {"eval": ADAPTER},
             {"eval": WEBGL2},
             {"screenshot": shot, "selector": "#view"},
+            {"eval": WASM_ADD},
             positions_step("gpu", &dir.path().join("none.bin")),
         ],
     });
     let r = drive(&browser, &plan);
     assert_eq!(r.result["ok"], false, "{}", r.output);
-    assert_eq!(r.result["failed_step"], 5, "{}", r.output);
+    assert_eq!(r.result["failed_step"], 6, "{}", r.output);
     let error = r.result["error"].as_str().unwrap();
     assert!(error.contains("no WebGPU adapter"), "{}", r.output);
-    assert_eq!(r.result["steps"].as_array().unwrap().len(), 5);
+    assert_eq!(r.result["steps"].as_array().unwrap().len(), 6);
     assert_eq!(r.result["console_errors"], json!([]), "{}", r.output);
     let loaded = r.value(0);
     assert_eq!(loaded["adapter"], "none", "{}", r.output);
