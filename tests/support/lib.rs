@@ -8,3 +8,4 @@ pub mod js;
 pub mod point_cache;
 pub mod random_scene;
 pub mod web;
+pub mod web_site;

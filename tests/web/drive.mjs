@@ -65,7 +65,7 @@ function encodeArg(v) {
 
 // Runs in the page: decodes the arguments, awaits the call, keeps the value under
 // `as` and returns it as JSON, typed arrays as base64 of their little-endian bytes.
-async function pageStep(kind, target, args, as) {
+async function pageStep(kind, target, args, as, catching) {
   const kept = (window.__drive ??= {});
   const decode = (v) => {
     if (Array.isArray(v)) return v.map(decode);
@@ -89,7 +89,14 @@ async function pageStep(kind, target, args, as) {
     let self = window.exploder;
     for (const p of path) self = self?.[p];
     if (typeof self?.[name] !== 'function') throw new Error(`exploder.${target} is not a function`);
-    value = await self[name](...decode(args));
+    const call = self[name](...decode(args));
+    // "catch": a rejection is the step's value, `{rejected: message, error: is an Error}`.
+    value = catching
+      ? await Promise.resolve(call).then(
+          (v) => v,
+          (e) => ({ rejected: e instanceof Error ? e.message : String(e), error: e instanceof Error }),
+        )
+      : await call;
   }
   if (as) kept[as] = value;
   if (value instanceof ArrayBuffer) value = new Uint8Array(value);
@@ -131,7 +138,7 @@ async function runStep(page, step, timeoutMs) {
   if (!kind) throw new Error('a step has one of "call", "eval", "wait", "screenshot"');
   const args = encodeArg(step.args ?? []);
   if (!Array.isArray(args)) throw new Error('"args" is a list');
-  const r = await page.evaluate(pageStep, kind, target, args, step.as ?? null);
+  const r = await page.evaluate(pageStep, kind, target, args, step.as ?? null, step.catch === true);
   if (r.base64 === undefined) return r;
   const bytes = Buffer.from(r.base64, 'base64');
   const out = { typed: r.typed, length: r.length, bytes: bytes.length };
