@@ -4,6 +4,7 @@
 use std::borrow::Cow;
 use std::sync::Arc;
 
+use exploder_gpu::platform::wait;
 use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation};
 use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
@@ -11,14 +12,23 @@ use crate::kind::{EngineKind, decide};
 
 /// The GPU context `kind` runs on with backend `choice`: `None` for the CPU engine.
 /// `auto` falls back to the CPU engine with a notice on stderr ([`decide`]).
+/// [`open_context_async`], waited for (native targets).
 pub fn open_context(
+    kind: EngineKind,
+    choice: BackendChoice,
+) -> Result<Option<Arc<GpuContext>>, GpuError> {
+    wait("open_context", open_context_async(kind, choice))
+}
+
+/// [`open_context`] for the web, where the adapter and device arrive asynchronously.
+pub async fn open_context_async(
     kind: EngineKind,
     choice: BackendChoice,
 ) -> Result<Option<Arc<GpuContext>>, GpuError> {
     if kind == EngineKind::Cpu {
         return Ok(None);
     }
-    let ctx = GpuContext::new(choice);
+    let ctx = GpuContext::new_async(choice).await;
     let decision = decide(kind, ctx.as_ref().map(|c| &c.summary))?;
     decision.announce();
     Ok(match ctx {
@@ -60,6 +70,16 @@ impl Engine {
         sim: &Simulation,
     ) -> Result<Engine, GpuError> {
         let ctx = open_context(kind, choice)?;
+        Self::with_context(ctx, sim)
+    }
+
+    /// [`Engine::new`] for the web ([`open_context_async`]).
+    pub async fn new_async(
+        kind: EngineKind,
+        choice: BackendChoice,
+        sim: &Simulation,
+    ) -> Result<Engine, GpuError> {
+        let ctx = open_context_async(kind, choice).await?;
         Self::with_context(ctx, sim)
     }
 
@@ -147,7 +167,8 @@ impl Engine {
         Ok(())
     }
 
-    /// Waits until the GPU has finished everything submitted (no-op on the CPU).
+    /// Waits until the GPU has finished everything submitted (no-op on the CPU; on the
+    /// web it only reports errors so far: readbacks wait by themselves there).
     pub fn finish(&self) -> Result<(), GpuError> {
         if let Some((ctx, _)) = &self.gpu {
             ctx.wait_idle()?;
@@ -155,38 +176,57 @@ impl Engine {
         Ok(())
     }
 
-    /// Bombs spawned by the ball and the colliders so far.
-    pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
+    /// Bombs spawned by the ball and the colliders so far (a readback with the GPU
+    /// engine).
+    pub async fn spawned_bomb_count_async(&self) -> Result<usize, GpuError> {
         Ok(match &self.gpu {
-            Some((_, g)) => g.spawned_bomb_count()?,
+            Some((_, g)) => g.spawned_bomb_count_async().await?,
             None => self.cpu.spawned_bombs().len(),
         })
     }
 
+    /// [`Engine::spawned_bomb_count_async`], waited for.
+    pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
+        wait("spawned_bomb_count", self.spawned_bomb_count_async())
+    }
+
     /// How many times the angular speed cap or the turn limit acted so far (docs/model.md §5.6;
     /// a readback of the spin blocks with the GPU engine).
-    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
+    pub async fn capped_spin_steps_async(&self) -> Result<u64, GpuError> {
         match &self.gpu {
-            Some((_, g)) => g.capped_spin_steps(),
+            Some((_, g)) => g.capped_spin_steps_async().await,
             None => Ok(self.cpu.fragments.capped_spin_steps()),
         }
     }
 
+    /// [`Engine::capped_spin_steps_async`], waited for.
+    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
+        wait("capped_spin_steps", self.capped_spin_steps_async())
+    }
+
     /// BVH nodes whose box the collider passes tested so far (docs/model.md §8), over
     /// every collider: the CPU's `PassCounts::nodes`, or the GPU's count (a readback).
-    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+    pub async fn collider_nodes_visited_async(&self) -> Result<u64, GpuError> {
         match &self.gpu {
-            Some((_, g)) => g.collider_nodes_visited(),
+            Some((_, g)) => g.collider_nodes_visited_async().await,
             None => Ok(self.cpu.collider_counts().nodes),
         }
     }
 
+    /// [`Engine::collider_nodes_visited_async`], waited for.
+    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+        wait(
+            "collider_nodes_visited",
+            self.collider_nodes_visited_async(),
+        )
+    }
+
     /// The bombs spawned by the ball and the colliders so far (read back from the GPU
     /// only when the scene has contacts).
-    pub fn spawned_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
+    pub async fn spawned_bombs_async(&self) -> Result<Vec<Bomb>, GpuError> {
         match &self.gpu {
             Some((_, g)) if self.cpu.has_contacts() => {
-                let mut all = g.download_bombs()?;
+                let mut all = g.download_bombs_async().await?;
                 all.drain(..self.cpu.given_bombs().len().min(all.len()));
                 Ok(all)
             }
@@ -195,25 +235,56 @@ impl Engine {
         }
     }
 
+    /// [`Engine::spawned_bombs_async`], waited for.
+    pub fn spawned_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
+        wait("spawned_bombs", self.spawned_bombs_async())
+    }
+
     /// The current state as a CPU simulation (reads the GPU state back with the GPU
     /// engine).
-    pub fn download(&mut self) -> Result<&Simulation, GpuError> {
+    pub async fn download_async(&mut self) -> Result<&Simulation, GpuError> {
         if let Some((_, g)) = &self.gpu {
-            g.read_state(&mut self.cpu)?;
+            g.read_state_async(&mut self.cpu).await?;
         }
         Ok(&self.cpu)
     }
 
+    /// [`Engine::download_async`], waited for.
+    pub fn download(&mut self) -> Result<&Simulation, GpuError> {
+        wait("download", self.download_async())
+    }
+
     /// The fragments as they are now (a readback with the GPU engine).
-    pub fn fragments(&self) -> Result<Cow<'_, Fragments>, GpuError> {
+    pub async fn fragments_async(&self) -> Result<Cow<'_, Fragments>, GpuError> {
         match &self.gpu {
             Some((_, g)) => {
                 let mut f = self.cpu.fragments.clone();
-                g.read_fragments(&mut f)?;
+                g.read_fragments_async(&mut f).await?;
                 Ok(Cow::Owned(f))
             }
             None => Ok(Cow::Borrowed(&self.cpu.fragments)),
         }
+    }
+
+    /// [`Engine::fragments_async`], waited for.
+    pub fn fragments(&self) -> Result<Cow<'_, Fragments>, GpuError> {
+        wait("fragments", self.fragments_async())
+    }
+
+    /// The three corners of every fragment as they are now, flat for a JS
+    /// `Float32Array`: 9 floats per fragment (x, y, z of each corner, in
+    /// `Fragments::vertices` order), fragments in order (a readback with the GPU engine).
+    pub async fn corners_async(&self) -> Result<Vec<f32>, GpuError> {
+        let f = self.fragments_async().await?;
+        Ok((0..f.len())
+            .flat_map(|i| f.vertices(i))
+            .flat_map(|v| v.to_array())
+            .collect())
+    }
+
+    /// [`Engine::corners_async`], waited for.
+    pub fn corners(&self) -> Result<Vec<f32>, GpuError> {
+        wait("corners", self.corners_async())
     }
 
     /// The CPU simulation (with the GPU engine: as of the last [`Engine::download`]

@@ -10,9 +10,13 @@
 //! | --- | --- |
 //! | [`kind`] | [`EngineKind`], the auto rule [`decide`] and its notice |
 //! | [`engine`] | [`Engine`]: open, step, read back, restore |
+//!
+//! Every read back is an `async fn` (`…_async`, what the web awaits); the method of
+//! the same name without the suffix waits for it on native targets
+//! ([`exploder_gpu::platform::wait`]).
 
 pub mod engine;
 pub mod kind;
 
-pub use engine::{Engine, open_context, select_context};
+pub use engine::{Engine, open_context, open_context_async, select_context};
 pub use kind::{Decision, EngineKind, decide};

@@ -1,11 +1,10 @@
 //! Timing of the GPU step loop, for `exploder bench`.
 
-use std::time::Instant;
-
 use exploder_sim::Simulation;
 
 use crate::context::{AdapterSummary, GpuContext};
 use crate::error::GpuError;
+use crate::platform::Instant;
 use crate::simulation::{GpuOptions, GpuSimulation};
 
 /// How fast the GPU stepped a scene.

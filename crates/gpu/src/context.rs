@@ -10,6 +10,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::error::GpuError;
 use crate::kernels::Kernels;
+use crate::platform;
 use crate::variant::KernelVariant;
 
 /// Which graphics API to run on.
@@ -219,7 +220,11 @@ pub fn best_adapter<'a>(
 }
 
 /// The message for "no adapter": what was looked for and what to install.
-fn no_adapter_hint(backends: wgpu::Backends, name: Option<&str>, seen: &[String]) -> GpuError {
+pub(crate) fn no_adapter_hint(
+    backends: wgpu::Backends,
+    name: Option<&str>,
+    seen: &[String],
+) -> GpuError {
     let mut hint = String::from(
         "install a GPU driver or a software one: on Debian/Ubuntu `apt-get install mesa-vulkan-drivers` \
          (lavapipe, Vulkan) or `libegl1 libgl1-mesa-dri` (llvmpipe, GL); on Fedora `dnf install mesa-vulkan-drivers`",
@@ -254,28 +259,36 @@ pub use crate::variant::workload_features;
 
 impl GpuContext {
     /// Picks an adapter for `choice` and creates a device with the limits the
-    /// simulation needs. Blocks until the device is ready.
+    /// simulation needs ([`GpuContext::new_async`], waited for). Native targets only:
+    /// on the web it gives [`GpuError::WouldBlock`].
     pub fn new(choice: BackendChoice) -> Result<GpuContext, GpuError> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        platform::wait("GpuContext::new", Self::new_async(choice))
+    }
+
+    /// Picks an adapter for `choice` and creates a device with the limits the
+    /// simulation needs. Native targets rank every adapter ([`rank`]); the web asks
+    /// the browser for its WebGPU adapter (`choice` does not apply there).
+    pub async fn new_async(choice: BackendChoice) -> Result<GpuContext, GpuError> {
         let backends = choice.backends();
-        desc.backends = backends;
-        let instance = wgpu::Instance::new(desc);
-        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
-        let name = wanted_adapter_name();
-        let seen: Vec<String> = adapters
-            .iter()
-            .map(|a| AdapterSummary::of(&a.get_info()).to_string())
-            .collect();
-        let adapter = best_adapter(&adapters, name.as_deref(), |a| {
-            backends.contains(a.get_info().backend.into())
-        })
-        .cloned()
-        .ok_or_else(|| no_adapter_hint(backends, name.as_deref(), &seen))?;
-        Self::with_adapter(instance, adapter)
+        let instance = platform::instance(backends);
+        let adapter = platform::adapter(&instance, backends).await?;
+        Self::with_adapter_async(instance, adapter).await
+    }
+
+    /// Creates the device on an adapter already chosen ([`GpuContext::with_adapter_async`],
+    /// waited for; native targets only).
+    pub fn with_adapter(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+    ) -> Result<GpuContext, GpuError> {
+        platform::wait(
+            "GpuContext::with_adapter",
+            Self::with_adapter_async(instance, adapter),
+        )
     }
 
     /// Creates the device on an adapter already chosen.
-    pub fn with_adapter(
+    pub async fn with_adapter_async(
         instance: wgpu::Instance,
         adapter: wgpu::Adapter,
     ) -> Result<GpuContext, GpuError> {
@@ -287,7 +300,9 @@ impl GpuContext {
             memory_hints: wgpu::MemoryHints::Performance,
             trace: wgpu::Trace::Off,
         };
-        let (device, queue) = pollster::block_on(adapter.request_device(&desc))
+        let (device, queue) = adapter
+            .request_device(&desc)
+            .await
             .map_err(|e| GpuError::RequestDevice(e.to_string()))?;
         let ctx = Self::from_existing(instance, adapter, device, queue);
         let errors = ctx.errors.clone();
@@ -347,7 +362,8 @@ impl GpuContext {
         self.device.limits()
     }
 
-    /// Blocks until all submitted work is done.
+    /// Blocks until all submitted work is done (native; on the web it only reports
+    /// errors recorded so far, the browser runs the queue by itself).
     pub fn wait_idle(&self) -> Result<(), GpuError> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -362,18 +378,18 @@ impl GpuContext {
     }
 }
 
-/// [`GpuContext::scoped`] for code that holds the device and error sink only.
+/// [`GpuContext::scoped`] for code that holds the device and error sink only. On the
+/// web the scopes' errors arrive later and are reported by the next check of `errors`
+/// ([`platform`]).
 pub fn scoped<T>(
     device: &wgpu::Device,
-    errors: &ErrorSink,
+    errors: &Arc<ErrorSink>,
     f: impl FnOnce() -> T,
 ) -> Result<T, GpuError> {
     let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
     let val = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let out = f();
-    let v = pollster::block_on(val.pop());
-    let o = pollster::block_on(oom.pop());
-    if let Some(e) = v.or(o) {
+    if let Some(e) = platform::settle_scopes(errors, val, oom) {
         return Err(convert_error(e));
     }
     errors.check()?;

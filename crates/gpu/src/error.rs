@@ -39,6 +39,10 @@ pub enum GpuError {
         /// The most that fit.
         max: u64,
     },
+    /// A blocking call on the web, where the device's answer comes only after the
+    /// browser's event loop has run: the `async` form of the call must be used.
+    #[error("{0} would block the browser's event loop: use its async form")]
+    WouldBlock(String),
     /// Mapping a buffer for readback failed.
     #[error("GPU readback failed: {0}")]
     Readback(String),

@@ -14,6 +14,10 @@
 //! its BVH in `collider_contact_count`, and `collider_contact_scatter` moves its hits
 //! and appends their bombs the same way. The driver-specific kernel variant is chosen in [`variant`]. The bomb count lives on the GPU, so
 //! steps follow each other without a CPU round trip.
+//!
+//! Everything that waits for the device (context creation, readbacks) is one `async fn`
+//! (`…_async`) for every target; the blocking forms wait for it on native targets.
+//! What differs on the web (wasm32, WebGPU) is confined to [`platform`].
 
 pub mod bench;
 pub mod bindings;
@@ -24,6 +28,7 @@ pub mod error;
 pub mod kernels;
 pub mod layout;
 pub mod plan;
+pub mod platform;
 pub mod probe;
 pub mod readback;
 pub mod simulation;

@@ -172,6 +172,8 @@ impl GpuSimulation {
     /// ([`crate::plan`]). Steps are batched into submissions ([`GpuOptions`]); nothing
     /// is read back unless the spawn capacity is bounded.
     /// Returns once the work is submitted, except on GL, where it waits batch by batch.
+    /// With a bounded spawn buffer it then reads the bomb count back (native targets;
+    /// on the web the next download reports an overflow).
     pub fn run_steps(&mut self, n: u64) -> Result<(), GpuError> {
         self.errors.check()?;
         let mut done = 0;
@@ -197,7 +199,7 @@ impl GpuSimulation {
             done += batch;
         }
         self.steps += n;
-        if self.limits.bounded && self.has_contacts() && n > 0 {
+        if self.checks_capacity_after_steps() && n > 0 {
             self.check_capacity()?;
         }
         Ok(())
@@ -208,7 +210,8 @@ impl GpuSimulation {
         self.ball.is_some() || !self.buffers.colliders.is_empty()
     }
 
-    /// Blocks until the submitted steps are done; reports device errors.
+    /// Blocks until the submitted steps are done (native; a no-op wait on the web);
+    /// reports device errors.
     pub fn wait_idle(&self) -> Result<(), GpuError> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())

@@ -1,5 +1,6 @@
-//! Reading a [`GpuSimulation`] back: bombs, state, rotational state, hit flags (each
-//! call waits for the GPU).
+//! Reading a [`GpuSimulation`] back: bombs, state, rotational state, hit flags. Each
+//! read is one `async fn` (`…_async`, for the web); the blocking form of the same name
+//! without the suffix waits for it ([`platform::wait`], native targets).
 
 use exploder_sim::fragments::{Fragments, LANES, SpinBlock, StateBlock};
 use exploder_sim::{Bomb, Simulation};
@@ -7,11 +8,23 @@ use exploder_sim::{Bomb, Simulation};
 use super::GpuSimulation;
 use crate::error::GpuError;
 use crate::layout::{CULL_GRID, Control, CullHeader};
-use crate::readback::read_pod;
+use crate::platform::{self, wait};
+use crate::readback::read_pod_async;
 
 impl GpuSimulation {
-    pub(super) fn check_capacity(&self) -> Result<u64, GpuError> {
-        let count = self.bomb_count()?;
+    /// `count` values at the start of `buf`.
+    async fn read<T: bytemuck::Pod>(
+        &self,
+        buf: &wgpu::Buffer,
+        count: usize,
+    ) -> Result<Vec<T>, GpuError> {
+        read_pod_async(&self.device, &self.queue, &self.errors, buf, 0, count).await
+    }
+
+    /// Given plus spawned bombs as the GPU counts them, an error past the capacity.
+    pub(super) async fn check_capacity_async(&self) -> Result<u64, GpuError> {
+        let c: Vec<Control> = self.read(&self.buffers.control, 1).await?;
+        let count = c.first().map_or(0, |c| u64::from(c.bomb_count));
         if count > self.limits.bomb_capacity {
             return Err(GpuError::SpawnCapacity {
                 needed: count,
@@ -21,31 +34,21 @@ impl GpuSimulation {
         Ok(count)
     }
 
-    /// Given plus spawned bombs as the GPU counts them (a 16-byte readback).
-    fn bomb_count(&self) -> Result<u64, GpuError> {
-        let c: Vec<Control> = read_pod(
-            &self.device,
-            &self.queue,
-            &self.errors,
-            &self.buffers.control,
-            0,
-            1,
-        )?;
-        Ok(c.first().map_or(0, |c| u64::from(c.bomb_count)))
+    /// [`GpuSimulation::check_capacity_async`], waited for.
+    pub(super) fn check_capacity(&self) -> Result<u64, GpuError> {
+        wait("check_capacity", self.check_capacity_async())
     }
 
-    /// The reach grid's header as the last GPU-planned ball step left it (waits for
-    /// the GPU; tests and benchmarks): its `mode` says whether that step was culled.
-    pub fn download_cull_header(&self) -> Result<CullHeader, GpuError> {
-        let h: Vec<CullHeader> = read_pod(
-            &self.device,
-            &self.queue,
-            &self.errors,
-            &self.buffers.cull.lists,
-            0,
-            1,
-        )?;
+    /// The reach grid's header as the last GPU-planned ball step left it (tests and
+    /// benchmarks): its `mode` says whether that step was culled.
+    pub async fn download_cull_header_async(&self) -> Result<CullHeader, GpuError> {
+        let h: Vec<CullHeader> = self.read(&self.buffers.cull.lists, 1).await?;
         Ok(h.first().copied().unwrap_or_default())
+    }
+
+    /// [`GpuSimulation::download_cull_header_async`], waited for.
+    pub fn download_cull_header(&self) -> Result<CullHeader, GpuError> {
+        wait("download_cull_header", self.download_cull_header_async())
     }
 
     /// Ball steps so far whose reach grid would not have fitted its buffers, so they
@@ -60,85 +63,84 @@ impl GpuSimulation {
     /// are ascending and miss no bomb). Empty when culling is off or the step did not
     /// read the grid.
     pub fn download_cull_cells(&self) -> Result<Vec<Vec<u32>>, GpuError> {
-        let h = self.download_cull_header()?;
-        let Some((starts, entries)) = &self.buffers.cull.cells else {
-            return Ok(Vec::new());
-        };
-        if h.mode != CULL_GRID {
-            return Ok(Vec::new());
-        }
-        let cells = h.cells as usize;
-        let read = |buf, n| read_pod::<u32>(&self.device, &self.queue, &self.errors, buf, 0, n);
-        let starts = read(starts, cells + 1)?;
-        let entries = read(entries, starts[cells] as usize)?;
-        Ok(starts
-            .windows(2)
-            .map(|w| {
-                let list = entries.get(w[0] as usize..w[1] as usize);
-                list.map(<[u32]>::to_vec).unwrap_or_default()
-            })
-            .collect())
+        wait("download_cull_cells", async {
+            let h = self.download_cull_header_async().await?;
+            let Some((starts, entries)) = &self.buffers.cull.cells else {
+                return Ok(Vec::new());
+            };
+            if h.mode != CULL_GRID {
+                return Ok(Vec::new());
+            }
+            let cells = h.cells as usize;
+            let starts = self.read::<u32>(starts, cells + 1).await?;
+            let entries = self.read::<u32>(entries, starts[cells] as usize).await?;
+            Ok(starts
+                .windows(2)
+                .map(|w| {
+                    let list = entries.get(w[0] as usize..w[1] as usize);
+                    list.map(<[u32]>::to_vec).unwrap_or_default()
+                })
+                .collect())
+        })
     }
 
-    /// Bombs spawned so far (waits for the GPU). An error if more were spawned than
-    /// the buffer holds.
+    /// Bombs spawned so far. An error if more were spawned than the buffer holds.
+    pub async fn spawned_bomb_count_async(&self) -> Result<usize, GpuError> {
+        Ok((self.check_capacity_async().await? as usize).saturating_sub(self.given_bombs))
+    }
+
+    /// [`GpuSimulation::spawned_bomb_count_async`], waited for.
     pub fn spawned_bomb_count(&self) -> Result<usize, GpuError> {
-        Ok((self.check_capacity()? as usize).saturating_sub(self.given_bombs))
+        wait("spawned_bomb_count", self.spawned_bomb_count_async())
     }
 
-    /// Every bomb, given then spawned, in order (waits for the GPU).
+    /// Every bomb, given then spawned, in order.
+    pub async fn download_bombs_async(&self) -> Result<Vec<Bomb>, GpuError> {
+        let count = self.check_capacity_async().await? as usize;
+        self.read(&self.buffers.bombs, count).await
+    }
+
+    /// [`GpuSimulation::download_bombs_async`], waited for.
     pub fn download_bombs(&self) -> Result<Vec<Bomb>, GpuError> {
-        let count = self.check_capacity()? as usize;
-        read_pod(
-            &self.device,
-            &self.queue,
-            &self.errors,
-            &self.buffers.bombs,
-            0,
-            count,
-        )
+        wait("download_bombs", self.download_bombs_async())
     }
 
-    /// The state of every fragment block, in fragment order (waits for the GPU).
-    pub fn download_state(&self) -> Result<Vec<StateBlock>, GpuError> {
+    /// The state of every fragment block, in fragment order.
+    pub async fn download_state_async(&self) -> Result<Vec<StateBlock>, GpuError> {
         let mut out = Vec::new();
         for c in &self.buffers.chunks {
-            out.extend(read_pod::<StateBlock>(
-                &self.device,
-                &self.queue,
-                &self.errors,
-                &c.state,
-                0,
-                c.blocks as usize,
-            )?);
+            out.extend(self.read::<StateBlock>(&c.state, c.blocks as usize).await?);
         }
         Ok(out)
     }
 
-    /// The rotational state of every fragment block, in fragment order (waits for the
-    /// GPU); empty without rotation.
-    pub fn download_spin(&self) -> Result<Vec<SpinBlock>, GpuError> {
+    /// [`GpuSimulation::download_state_async`], waited for.
+    pub fn download_state(&self) -> Result<Vec<StateBlock>, GpuError> {
+        wait("download_state", self.download_state_async())
+    }
+
+    /// The rotational state of every fragment block, in fragment order; empty without
+    /// rotation.
+    pub async fn download_spin_async(&self) -> Result<Vec<SpinBlock>, GpuError> {
         let mut out = Vec::new();
         for c in &self.buffers.chunks {
             if let Some(spin) = &c.spin {
-                out.extend(read_pod::<SpinBlock>(
-                    &self.device,
-                    &self.queue,
-                    &self.errors,
-                    spin,
-                    0,
-                    c.blocks as usize,
-                )?);
+                out.extend(self.read::<SpinBlock>(spin, c.blocks as usize).await?);
             }
         }
         Ok(out)
     }
 
+    /// [`GpuSimulation::download_spin_async`], waited for.
+    pub fn download_spin(&self) -> Result<Vec<SpinBlock>, GpuError> {
+        wait("download_spin", self.download_spin_async())
+    }
+
     /// How many times the angular speed cap or the turn limit acted so far, summed over
-    /// every fragment (docs/model.md §5.6; waits for the GPU, reading the spin blocks). 0 without
-    /// rotation. [`Fragments::capped_spin_steps`] on the CPU counts the same.
-    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
-        let spin = self.download_spin()?;
+    /// every fragment (docs/model.md §5.6; reads the spin blocks). 0 without rotation.
+    /// [`Fragments::capped_spin_steps`] on the CPU counts the same.
+    pub async fn capped_spin_steps_async(&self) -> Result<u64, GpuError> {
+        let spin = self.download_spin_async().await?;
         Ok((0..self.fragments)
             .map(|i| {
                 spin.get(i / LANES)
@@ -147,72 +149,86 @@ impl GpuSimulation {
             .sum())
     }
 
+    /// [`GpuSimulation::capped_spin_steps_async`], waited for.
+    pub fn capped_spin_steps(&self) -> Result<u64, GpuError> {
+        wait("capped_spin_steps", self.capped_spin_steps_async())
+    }
+
     /// The hit flags by block, as the CPU stores them (bit `lane` per fragment).
-    pub fn download_hit(&self) -> Result<Vec<u8>, GpuError> {
+    pub async fn download_hit_async(&self) -> Result<Vec<u8>, GpuError> {
         let mut out = Vec::new();
         for c in &self.buffers.chunks {
-            let words: Vec<u32> = read_pod(
-                &self.device,
-                &self.queue,
-                &self.errors,
-                &c.hit,
-                0,
-                c.blocks as usize,
-            )?;
+            let words: Vec<u32> = self.read(&c.hit, c.blocks as usize).await?;
             out.extend(words.into_iter().map(|w| (w & 0xff) as u8));
         }
         Ok(out)
     }
 
+    /// [`GpuSimulation::download_hit_async`], waited for.
+    pub fn download_hit(&self) -> Result<Vec<u8>, GpuError> {
+        wait("download_hit", self.download_hit_async())
+    }
+
     /// Each collider's hit flags by block, in scene order, as the CPU's
-    /// `ColliderState::hit` (waits for the GPU).
+    /// `ColliderState::hit`.
+    pub async fn download_collider_hits_async(&self) -> Result<Vec<Vec<u8>>, GpuError> {
+        let mut all = Vec::with_capacity(self.buffers.colliders.len());
+        for d in &self.buffers.colliders {
+            let mut out = Vec::new();
+            for (cc, c) in d.chunks.iter().zip(&self.buffers.chunks) {
+                let words: Vec<u32> = self.read(&cc.hit, c.blocks as usize).await?;
+                out.extend(words.into_iter().map(|w| (w & 0xff) as u8));
+            }
+            all.push(out);
+        }
+        Ok(all)
+    }
+
+    /// [`GpuSimulation::download_collider_hits_async`], waited for.
     pub fn download_collider_hits(&self) -> Result<Vec<Vec<u8>>, GpuError> {
-        self.buffers
-            .colliders
-            .iter()
-            .map(|d| {
-                let mut out = Vec::new();
-                for (cc, c) in d.chunks.iter().zip(&self.buffers.chunks) {
-                    let words: Vec<u32> = read_pod(
-                        &self.device,
-                        &self.queue,
-                        &self.errors,
-                        &cc.hit,
-                        0,
-                        c.blocks as usize,
-                    )?;
-                    out.extend(words.into_iter().map(|w| (w & 0xff) as u8));
-                }
-                Ok(out)
-            })
-            .collect()
+        wait(
+            "download_collider_hits",
+            self.download_collider_hits_async(),
+        )
     }
 
     /// BVH nodes whose box the collider passes tested so far, over every collider
-    /// (the CPU's `PassCounts::nodes`; waits for the GPU).
-    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+    /// (the CPU's `PassCounts::nodes`).
+    pub async fn collider_nodes_visited_async(&self) -> Result<u64, GpuError> {
         let mut total = 0u64;
         for d in &self.buffers.colliders {
             for cc in &d.chunks {
-                let w: Vec<u32> =
-                    read_pod(&self.device, &self.queue, &self.errors, &cc.contacts, 0, 2)?;
+                let w: Vec<u32> = self.read(&cc.contacts, 2).await?;
                 total += u64::from(w[0]) | (u64::from(w[1]) << 32);
             }
         }
         Ok(total)
     }
 
-    /// State blocks and the spawned bombs, in order (waits for the GPU).
-    pub fn download(&self) -> Result<(Vec<StateBlock>, Vec<Bomb>), GpuError> {
-        let state = self.download_state()?;
-        let mut bombs = self.download_bombs()?;
+    /// [`GpuSimulation::collider_nodes_visited_async`], waited for.
+    pub fn collider_nodes_visited(&self) -> Result<u64, GpuError> {
+        wait(
+            "collider_nodes_visited",
+            self.collider_nodes_visited_async(),
+        )
+    }
+
+    /// State blocks and the spawned bombs, in order.
+    pub async fn download_async(&self) -> Result<(Vec<StateBlock>, Vec<Bomb>), GpuError> {
+        let state = self.download_state_async().await?;
+        let mut bombs = self.download_bombs_async().await?;
         bombs.drain(..self.given_bombs.min(bombs.len()));
         Ok((state, bombs))
     }
 
+    /// [`GpuSimulation::download_async`], waited for.
+    pub fn download(&self) -> Result<(Vec<StateBlock>, Vec<Bomb>), GpuError> {
+        wait("download", self.download_async())
+    }
+
     /// Makes `into` (the simulation this one was created from, or a copy) equal to the
-    /// GPU's: fragment state, hit flags, spawned bombs and step count. Waits for the GPU.
-    pub fn read_state(&self, into: &mut Simulation) -> Result<(), GpuError> {
+    /// GPU's: fragment state, hit flags, spawned bombs and step count.
+    pub async fn read_state_async(&self, into: &mut Simulation) -> Result<(), GpuError> {
         if into.fragments.len() != self.fragments || into.given_bombs().len() != self.given_bombs {
             return Err(GpuError::Readback(format!(
                 "read_state into a different simulation: {} fragments and {} given bombs here, {} and {} there",
@@ -227,10 +243,10 @@ impl GpuSimulation {
                 "read_state into a simulation with other physics".into(),
             ));
         }
-        let (state, spawned) = self.download()?;
-        let hit = self.download_hit()?;
-        let spin = self.download_spin()?;
-        let collider_hits = self.download_collider_hits()?;
+        let (state, spawned) = self.download_async().await?;
+        let hit = self.download_hit_async().await?;
+        let spin = self.download_spin_async().await?;
+        let collider_hits = self.download_collider_hits_async().await?;
         if collider_hits.len() != into.colliders().len() {
             return Err(GpuError::Readback(
                 "read_state into a simulation with other colliders".into(),
@@ -243,8 +259,13 @@ impl GpuSimulation {
         Ok(())
     }
 
+    /// [`GpuSimulation::read_state_async`], waited for.
+    pub fn read_state(&self, into: &mut Simulation) -> Result<(), GpuError> {
+        wait("read_state", self.read_state_async(into))
+    }
+
     /// Copies the GPU's fragment state and hit flags into `into` (same fragment count).
-    pub fn read_fragments(&self, into: &mut Fragments) -> Result<(), GpuError> {
+    pub async fn read_fragments_async(&self, into: &mut Fragments) -> Result<(), GpuError> {
         if into.len() != self.fragments {
             return Err(GpuError::Readback(format!(
                 "fragment count differs: GPU {}, destination {}",
@@ -257,10 +278,22 @@ impl GpuSimulation {
                 "read_fragments into fragments with other physics".into(),
             ));
         }
-        into.state = self.download_state()?;
-        into.hit = self.download_hit()?;
-        into.spin = self.download_spin()?;
+        into.state = self.download_state_async().await?;
+        into.hit = self.download_hit_async().await?;
+        into.spin = self.download_spin_async().await?;
         Ok(())
+    }
+
+    /// [`GpuSimulation::read_fragments_async`], waited for.
+    pub fn read_fragments(&self, into: &mut Fragments) -> Result<(), GpuError> {
+        wait("read_fragments", self.read_fragments_async(into))
+    }
+
+    /// Whether [`GpuSimulation::run_steps`] ends with a readback of the bomb count:
+    /// when spawning may overflow a bounded buffer, and only where a readback may
+    /// block (on the web the next download checks the count instead).
+    pub(super) fn checks_capacity_after_steps(&self) -> bool {
+        platform::CAN_BLOCK && self.limits.bounded && self.has_contacts()
     }
 
     /// Spin blocks on the device: one per block with rotation, else none.
