@@ -21,7 +21,9 @@ fn is_inf(x: f32) -> bool {
 }
 
 // The largest f32: the reach limit of a bomb with `p = +inf` (every finite distance).
-const EVERYWHERE: f32 = 3.40282347e38;
+// Its exact value: the linker prints literals in full, and Tint (the browser's WebGPU)
+// rejects a literal above it even where it rounds to it.
+const EVERYWHERE: f32 = 3.4028234663852886e38;
 
 // The reach limit of a bomb of expansion `p` at age `delta`: `delta·p`, or EVERYWHERE.
 fn reach_limit(delta: f32, p: f32) -> f32 {

@@ -73,8 +73,9 @@ fn window_plan() {
             lists.items[at] = bitcast<u32>(b.ox);
             lists.items[at + 1u] = bitcast<u32>(b.oy);
             lists.items[at + 2u] = bitcast<u32>(b.oz);
-            // Infinite reach (p = ∞, or δ·p overflowing) marks a global bomb.
-            let r = select(step_reach(b), bitcast<f32>(0x7f800000u), is_inf(b.expansion));
+            // Infinite reach (p = ∞, or δ·p overflowing) marks a global bomb. `|p|` is
+            // +∞ there: Tint (the browser's WebGPU) rejects a constant infinity.
+            let r = select(step_reach(b), abs(b.expansion), is_inf(b.expansion));
             lists.items[at + 3u] = bitcast<u32>(r);
         }
         count += 1u;
