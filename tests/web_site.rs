@@ -50,6 +50,14 @@ fn debris(dir: &Path) -> PathBuf {
     scene_copy(dir, "debris.toml", |t| t)
 }
 
+/// The ball smashing the bunny (3 674 fragments, contacts spawn bombs).
+fn ball(dir: &Path) -> PathBuf {
+    scene_copy(dir, "ball_collision.toml", |t| t)
+}
+
+/// The GPU parity tolerance: 1e-4 × the bounding radius (1: the scenes normalise).
+const GPU_TOLERANCE: f32 = 1e-4;
+
 /// The native CPU engine's `--dump-obj` at `t` as little-endian f32 bytes.
 fn native_dump(scene: &Path, t: f32, engine: &str) -> Vec<u8> {
     let dump = scene.with_extension(format!("{engine}-{t}.obj"));
@@ -128,6 +136,41 @@ fn assert_cpu_equals_native(scene: &Path, fragments: u64) {
         assert_eq!(first, None, "t = {t}: the first differing byte");
         assert_eq!(web.len(), native.len());
     }
+}
+
+fn floats(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+fn assert_gpu_matches_native_cpu(scene: &Path, fragments: u64) {
+    let Some((loaded, web)) = browser_positions(true, scene, "gpu") else {
+        return;
+    };
+    assert_eq!(loaded["fragments"], fragments);
+    assert_eq!(loaded["engines"], json!(["gpu", "cpu"]));
+    let adapter = loaded["adapter"].as_str().unwrap();
+    assert!(adapter.contains("SwiftShader"), "adapter {adapter:?}");
+    for (t, web) in TIMES.iter().zip(&web) {
+        let (web, native) = (floats(web), floats(&native_dump(scene, *t, "cpu")));
+        assert_eq!(web.len(), native.len(), "t = {t}");
+        let worst = web
+            .iter()
+            .zip(&native)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(worst <= GPU_TOLERANCE, "t = {t}: worst corner difference {worst}");
+    }
+}
+
+#[test]
+fn gpu_in_the_browser_matches_native_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_gpu_matches_native_cpu(&two_bombs(dir.path()), 14_696);
+    assert_gpu_matches_native_cpu(&debris(dir.path()), 3_674);
+    assert_gpu_matches_native_cpu(&ball(dir.path()), 3_674);
 }
 
 #[test]

@@ -4,14 +4,46 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
+use std::sync::Arc;
+
+use exploder_gpu::{BackendChoice, GpuContext};
 use exploder_sim::mesh::MemoryFiles;
 use js_sys::{Array, Float32Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use crate::session::{WebError, WebScene};
 
+/// The page's WebGPU device, asked for once: `None` inside when the browser gives no
+/// adapter (the CPU engine then runs alone).
+type Gpu = Option<(Arc<GpuContext>, String)>;
+
 thread_local! {
-    static SCENES: RefCell<Vec<Option<Rc<RefCell<WebScene>>>>> = const { RefCell::new(Vec::new()) };
+    static SCENES: RefCell<Vec<Option<Slot>>> = const { RefCell::new(Vec::new()) };
+    static GPU: RefCell<Option<Gpu>> = const { RefCell::new(None) };
+}
+
+/// The page's GPU context and adapter name, opened on first use.
+async fn gpu() -> Gpu {
+    if let Some(gpu) = GPU.with_borrow(Clone::clone) {
+        return gpu;
+    }
+    let opened = match GpuContext::new_async(BackendChoice::Auto).await {
+        Ok(ctx) => {
+            let s = &ctx.summary;
+            // Browsers may hide the adapter's description (wgpu's name) from pages.
+            let name = if s.name.is_empty() {
+                format!("{} {}", s.backend, s.device_type)
+            } else {
+                s.name.clone()
+            };
+            Some((Arc::new(ctx), name))
+        }
+        Err(e) => {
+            web_sys::console::info_1(&format!("no WebGPU engine: {e}").into());
+            None
+        }
+    };
+    GPU.with_borrow_mut(|g| g.get_or_insert(opened).clone())
 }
 
 fn js_error(e: WebError) -> JsError {
@@ -62,19 +94,27 @@ pub async fn load_scene(
         "fragments",
         &JsValue::from(scene.fragments() as f64),
     )?;
+    let gpu = gpu().await;
     let engines = Array::new();
+    if gpu.is_some() {
+        engines.push(&JsValue::from_str("gpu"));
+    }
     engines.push(&JsValue::from_str("cpu"));
     set(&result, "engines", &engines)?;
-    set(&result, "adapter", &JsValue::from_str("none"))?;
+    let adapter = gpu.as_ref().map_or("none", |(_, name)| name.as_str());
+    set(&result, "adapter", &JsValue::from_str(adapter))?;
     let id = SCENES.with_borrow_mut(|s| {
-        s.push(Some(Rc::new(RefCell::new(scene))));
+        s.push(Some(Rc::new(RefCell::new(Some(scene)))));
         s.len() - 1
     });
     set(&result, "id", &JsValue::from(id as f64))?;
     Ok(result.into())
 }
 
-fn scene(id: u32) -> Result<Rc<RefCell<WebScene>>, JsError> {
+/// Scene `id`'s slot; the scene itself is out of it while a call works on it.
+type Slot = Rc<RefCell<Option<WebScene>>>;
+
+fn slot(id: u32) -> Result<Slot, JsError> {
     SCENES
         .with_borrow(|s| s.get(id as usize).cloned().flatten())
         .ok_or_else(|| JsError::new(&format!("scene {id}: no such scene (it was dropped)")))
@@ -84,19 +124,30 @@ fn scene(id: u32) -> Result<Rc<RefCell<WebScene>>, JsError> {
 /// per fragment, in the vertex order of `exploder simulate --dump-obj`.
 #[wasm_bindgen]
 pub async fn positions(id: u32, t: f64, engine: String) -> Result<Float32Array, JsError> {
-    let scene = scene(id)?;
-    let mut scene = scene
-        .try_borrow_mut()
-        .map_err(|_| JsError::new(&format!("scene {id}: busy with another call")))?;
-    let corners = match engine.as_str() {
-        "cpu" => scene.cpu_positions(t).map_err(js_error)?,
-        other => {
-            return Err(JsError::new(&format!(
-                "engine: {other:?} is not available here (engines: cpu)"
-            )));
-        }
-    };
-    Ok(Float32Array::from(corners.as_slice()))
+    let slot = slot(id)?;
+    // Taken out for the call (a GPU readback awaits), so an overlapping call is refused
+    // rather than stepping the same engine twice.
+    let taken = slot.borrow_mut().take();
+    let mut scene =
+        taken.ok_or_else(|| JsError::new(&format!("scene {id}: busy with another call")))?;
+    let corners = corners_of(&mut scene, t, &engine).await;
+    *slot.borrow_mut() = Some(scene);
+    Ok(Float32Array::from(corners?.as_slice()))
+}
+
+async fn corners_of(scene: &mut WebScene, t: f64, engine: &str) -> Result<Vec<f32>, JsError> {
+    match engine {
+        "cpu" => scene.cpu_positions(t).map_err(js_error),
+        "gpu" => match gpu().await {
+            Some((ctx, _)) => scene.gpu_positions(&ctx, t).await.map_err(js_error),
+            None => Err(JsError::new(
+                "engine: \"gpu\" needs a WebGPU adapter and the browser gives none (engines: cpu)",
+            )),
+        },
+        other => Err(JsError::new(&format!(
+            "engine: {other:?} is not an engine (\"gpu\" or \"cpu\")"
+        ))),
+    }
 }
 
 /// Forgets scene `id` (its memory is freed).

@@ -6,6 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use exploder_engine::Engine;
+use exploder_gpu::GpuContext;
 use exploder_sim::mesh::{LoadOptions, MemoryFiles};
 use exploder_sim::scene::{BuiltScene, MAX_SCENE_BYTES};
 use exploder_sim::{Fragments, LoadedScene, SimError};
@@ -65,6 +66,7 @@ pub struct WebScene {
     loaded: LoadedScene,
     built: BuiltScene,
     cpu: Option<Engine>,
+    gpu: Option<Engine>,
 }
 
 impl WebScene {
@@ -88,6 +90,7 @@ impl WebScene {
             loaded,
             built,
             cpu: None,
+            gpu: None,
         })
     }
 
@@ -127,6 +130,23 @@ impl WebScene {
         engine.advance_to_step(steps)?;
         let fragments = engine.fragments()?;
         Ok(corners(&fragments))
+    }
+
+    /// The corners at time `t` on the GPU engine on `ctx` (the same WGSL kernels as on
+    /// native); the readback is awaited, so it never blocks a page.
+    pub async fn gpu_positions(
+        &mut self,
+        ctx: &Arc<GpuContext>,
+        t: f64,
+    ) -> Result<Positions, WebError> {
+        let steps = self.steps_until(t)?;
+        let engine = match self.gpu.take() {
+            Some(e) if e.steps() <= steps => e,
+            _ => Engine::with_context(Some(ctx.clone()), &self.built.simulation)?,
+        };
+        let engine = self.gpu.insert(engine);
+        engine.advance_to_step(steps)?;
+        Ok(engine.corners_async().await?)
     }
 }
 
