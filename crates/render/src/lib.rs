@@ -24,10 +24,10 @@
 //! | [`renderer`] | pipelines' per-frame use, the render pass |
 //! | [`target`] | the offscreen target |
 //! | [`readback`] | padded texture readback, pipelined |
-//! | [`output`] | PNG / GIF files written atomically |
-//! | [`sink`] | PNG encoder threads and the GIF thread for headless runs |
+//! | `output` | PNG / GIF files written atomically (not on the web) |
+//! | `sink` | PNG encoder threads and the GIF thread for headless runs (not on the web) |
 //! | [`motion_blur`] | sub-frames over the shutter, summed in linear light |
-//! | [`frame_loop`] | the frame loop of `exploder render` and the viewer's export: engine → frames → files |
+//! | `frame_loop` | the frame loop of `exploder render` and the viewer's export: engine → frames → files (not on the web) |
 //! | [`compare`] | image differences with a tolerance |
 //!
 //! Shaders: `shaders/render/*.wesl`, linked by `exploder-shaders`.
@@ -38,32 +38,39 @@ pub mod colliders;
 pub mod compare;
 pub mod error;
 pub mod frame;
-pub mod frame_loop;
 pub mod grid;
 pub mod headless;
 pub mod look;
 pub mod motion_blur;
-pub mod output;
 mod pipelines;
 pub mod readback;
 pub mod renderer;
 pub mod shadow;
-pub mod sink;
 pub mod source;
 mod sphere_mesh;
 pub mod style;
 pub mod target;
 pub mod uniforms;
 
+// Threads, signals and files: native only, so the browser build (wasm32) leaves out the
+// frame loop of `exploder render` and the viewer's export with what only it uses.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod frame_loop;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod output;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod sink;
+#[cfg(not(target_arch = "wasm32"))]
+pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_frames};
+
 pub use camera::Camera;
 pub use colliders::{ColliderDraw, frame_colliders};
 pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
-pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_frames};
 pub use headless::Offscreen;
 pub use motion_blur::MotionBlur;
 pub use readback::{Image, Readback};
-pub use renderer::{ChunkBinding, Renderer, View};
+pub use renderer::{ChunkBinding, Renderer, View, unsupported};
 pub use source::{CpuFragments, gpu_bindings};
 pub use style::Style;
 pub use target::{RenderTarget, TARGET_FORMAT, supported_sample_count};

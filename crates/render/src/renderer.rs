@@ -127,6 +127,31 @@ pub fn vertices_per_fragment(thickness: f32) -> u32 {
     if thickness > 0.0 { 24 } else { 3 }
 }
 
+/// Storage buffers the vertex stage reads at most: a rigid chunk's three and the look's
+/// two corner attribute buffers.
+pub const VERTEX_STORAGE_BUFFERS: u32 = 5;
+
+/// Why `device` (on `adapter`) cannot run the renderer, if it cannot: fragments are pulled
+/// from storage buffers in the vertex stage, which WebGL 2 (and GL before 4.3) lack. Checked
+/// before the pipelines are built, since a failed build is only reported asynchronously
+/// in a browser.
+pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<String> {
+    let vertex_storage = adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::VERTEX_STORAGE);
+    let buffers = device.limits().max_storage_buffers_per_shader_stage;
+    if !vertex_storage || buffers < VERTEX_STORAGE_BUFFERS {
+        let info = adapter.get_info();
+        Some(format!(
+            "{} ({:?}) cannot read storage buffers in vertex shaders ({buffers} per stage, {VERTEX_STORAGE_BUFFERS} needed): the 3D view needs WebGPU, Vulkan, Metal, DX12 or GL 4.3",
+            info.name, info.backend
+        ))
+    } else {
+        None
+    }
+}
+
 impl Renderer {
     /// Builds the pipelines for `samples` samples per pixel (see
     /// [`crate::supported_sample_count`]).

@@ -86,7 +86,7 @@ pub fn relative_to(target: &Path, base: &Path) -> PathBuf {
 }
 
 /// The folder a scene file's relative paths start from.
-fn scene_dir(scene_file: &Path) -> PathBuf {
+pub(crate) fn scene_dir(scene_file: &Path) -> PathBuf {
     match scene_file.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
         _ => PathBuf::from("."),
@@ -122,29 +122,10 @@ pub fn moved_to(loaded: &LoadedScene, path: &Path) -> LoadedScene {
     }
 }
 
-/// Writes `loaded` (already [`moved_to`] its file) as TOML: first to a temporary file
-/// beside it, then renamed, so a failed write never leaves half a scene.
+/// Writes `loaded` (already [`moved_to`] its file) as TOML, atomically; refused in a
+/// browser, which downloads [`crate::ExploderApp::scene_toml`] instead.
 pub fn write_scene(loaded: &LoadedScene) -> Result<(), String> {
-    let path = &loaded.path;
-    let text = loaded.scene.to_toml_string();
-    let dir = scene_dir(path);
-    if !dir.is_dir() {
-        return Err(format!(
-            "{}: folder {} does not exist",
-            path.display(),
-            dir.display()
-        ));
-    }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scene.toml".into());
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{}: {e}", path.display())
-    })
+    crate::platform::write_scene(loaded)
 }
 
 #[cfg(test)]

@@ -5,54 +5,18 @@
 //! the window's device (or a new one when there is none). The UI polls
 //! [`ExportJob::progress`] and stays responsive; [`ExportJob::cancel`] stops after
 //! the current frame. SIGINT or SIGTERM during an export stops it the same way and then
-//! ends the viewer with exit code 130 or 143 (see [`Signals`]); more than
-//! [`DEFAULT_MAX_FRAMES`] frames are refused before it starts.
+//! ends the viewer with exit code 130 or 143; more than
+//! `exploder_render::frame_loop::DEFAULT_MAX_FRAMES` frames are refused before it starts.
+//! The thread itself is the desktop's (`platform`): a browser build refuses to export.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use exploder_engine::Engine;
-use exploder_gpu::{BackendChoice, GpuContext};
-use exploder_render::frame_loop::{
-    DEFAULT_MAX_FRAMES, Existing, FrameJob, FrameLoopError, FrameProgress, Interrupt,
-    check_frame_count, render_frames,
-};
-use exploder_render::{MotionBlur, View};
+use exploder_gpu::GpuContext;
+use exploder_render::View;
 use exploder_sim::{Scene, Simulation};
-
-/// The viewer's SIGINT and SIGTERM handling, installed with the first export: while an
-/// export runs, a signal stops it cleanly (finished frames whole, no temporary file)
-/// and the export thread then ends the process; while none runs, a signal ends the
-/// viewer at once with the same exit code, as before any export.
-#[derive(Debug)]
-struct Signals {
-    interrupt: Interrupt,
-    /// True while no export runs: a signal then ends the process directly.
-    idle: Arc<AtomicBool>,
-}
-
-impl Signals {
-    /// The process's handlers, installed on first use; `None` if that failed (exports
-    /// then run without them, and a signal kills the viewer as it always did).
-    fn get() -> Option<&'static Signals> {
-        static SIGNALS: OnceLock<Option<Signals>> = OnceLock::new();
-        SIGNALS
-            .get_or_init(|| {
-                let idle = Arc::new(AtomicBool::new(true));
-                // First, so that a signal still ends an idle viewer if what follows fails.
-                for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-                    let code = i32::from(Interrupt::exit_code(sig));
-                    signal_hook::flag::register_conditional_shutdown(sig, code, idle.clone())
-                        .ok()?;
-                }
-                let interrupt = Interrupt::install().ok()?;
-                Some(Signals { interrupt, idle })
-            })
-            .as_ref()
-    }
-}
 
 /// How far an export is.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -111,41 +75,14 @@ impl ExportJob {
             ..Progress::default()
         }));
         let cancel = Arc::new(AtomicBool::new(false));
-        let (p, c) = (progress.clone(), cancel.clone());
-        let signals = Signals::get();
-        let spawned = std::thread::Builder::new()
-            .name("exploder-export".into())
-            .spawn(move || {
-                if let Some(s) = signals {
-                    s.idle.store(false, Ordering::SeqCst);
-                }
-                let interrupt = signals.map(|s| &s.interrupt);
-                let result = export(spec, &p, &c, interrupt, repaint.as_ref());
-                if let Some(sig) = interrupt.and_then(Interrupt::signal) {
-                    // Stopped by a signal: the files are in order, the viewer ends as
-                    // the signal asked, without running other threads' exit handlers.
-                    signal_hook::low_level::exit(i32::from(Interrupt::exit_code(sig)));
-                }
-                if let Some(s) = signals {
-                    s.idle.store(true, Ordering::SeqCst);
-                }
-                if let Ok(mut g) = p.lock() {
-                    g.finished = true;
-                    g.cancelled = c.load(Ordering::Relaxed);
-                    if let Err(e) = result {
-                        g.error = Some(e);
-                    }
-                }
-                if let Some(ctx) = repaint {
-                    ctx.request_repaint();
-                }
-            });
+        let spawned =
+            crate::platform::spawn_export(spec, progress.clone(), cancel.clone(), repaint);
         let handle = match spawned {
             Ok(h) => Some(h),
             Err(e) => {
                 if let Ok(mut g) = progress.lock() {
                     g.finished = true;
-                    g.error = Some(format!("could not start the export thread: {e}"));
+                    g.error = Some(e);
                 }
                 None
             }
@@ -190,88 +127,6 @@ impl Drop for ExportJob {
             let _ = h.join();
         }
     }
-}
-
-/// The export thread's progress reports and cancel flag.
-struct Report<'a> {
-    progress: &'a Mutex<Progress>,
-    cancel: &'a AtomicBool,
-    interrupt: Option<&'a Interrupt>,
-    repaint: Option<&'a egui::Context>,
-}
-
-impl FrameProgress for Report<'_> {
-    fn frame_done(&mut self, done: u64, _total: u64) {
-        if let Ok(mut g) = self.progress.lock() {
-            g.done = done;
-        }
-        if let Some(ctx) = self.repaint {
-            ctx.request_repaint();
-        }
-    }
-
-    fn cancelled(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed) || self.interrupt.is_some_and(Interrupt::stopped)
-    }
-}
-
-fn export(
-    spec: ExportSpec,
-    progress: &Mutex<Progress>,
-    cancel: &AtomicBool,
-    interrupt: Option<&Interrupt>,
-    repaint: Option<&egui::Context>,
-) -> Result<(), String> {
-    // Before a device is opened (the frame loop checks again).
-    check_frame_count(spec.frames, DEFAULT_MAX_FRAMES).map_err(|e| too_many(&e, spec.frames))?;
-    let ctx = match spec.device {
-        Some(ctx) => ctx,
-        None => Arc::new(GpuContext::new(BackendChoice::Auto).map_err(|e| e.to_string())?),
-    };
-    let job = FrameJob {
-        dir: spec.dir,
-        frames: spec.frames,
-        first: 0,
-        fps: spec.scene.simulation.fps,
-        size: (spec.size[0], spec.size[1]),
-        samples: 4,
-        view: spec.view,
-        gif: None,
-        existing: if spec.overwrite {
-            Existing::Replace
-        } else {
-            Existing::Refuse
-        },
-        max_frames: DEFAULT_MAX_FRAMES,
-        profile: false,
-        // The scene's settings (the document's, edited live in the viewer).
-        motion_blur: MotionBlur::of_scene(&spec.scene),
-        scene: spec.scene,
-    };
-    let mut engine = Engine::cpu_engine(spec.start);
-    let mut report = Report {
-        progress,
-        cancel,
-        interrupt,
-        repaint,
-    };
-    match render_frames(&ctx, &mut engine, &job, &mut report) {
-        Ok(_) => Ok(()),
-        Err(e @ FrameLoopError::TooManyFrames { frames, .. }) => Err(too_many(&e, frames)),
-        Err(e) => {
-            if matches!(e, FrameLoopError::Exists { .. })
-                && let Ok(mut g) = progress.lock()
-            {
-                g.refused = true;
-            }
-            Err(e.to_string())
-        }
-    }
-}
-
-/// The frame cap's refusal, with the way round it.
-fn too_many(e: &FrameLoopError, frames: u64) -> String {
-    format!("{e}: shorten the scene, or render it with `exploder render --max-frames {frames}`")
 }
 
 #[cfg(test)]

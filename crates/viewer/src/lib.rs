@@ -8,7 +8,8 @@
 //! Scenes are opened by path or by dropping a file, saved as the TOML the command line
 //! reads, and animations are exported as PNG frames in the background.
 //!
-//! Entry points: [`run`] opens the window; [`ExploderApp`] is the whole application
+//! Entry points: `run` opens the window, `web::start` (wasm32) draws into a page's
+//! canvas; [`ExploderApp`] is the whole application
 //! state with an [`ExploderApp::ui`] method, usable without a window (tests drive it
 //! through `egui_kittest`).
 //!
@@ -22,7 +23,9 @@
 //! | [`pick`] | ray casts against fragments and markers |
 //! | [`viewport`] | the 3D view: offscreen render shown as an egui texture, mouse |
 //! | [`panels`] | side panel sections and the timeline bar |
-//! | [`export`] | PNG frame export on a background thread |
+//! | [`export`] | PNG frame export on a background thread (desktop only) |
+//! | `platform` | what differs between the desktop and the browser build |
+//! | `web` | the browser's entry point (wasm32) |
 
 pub mod app;
 pub mod camera;
@@ -33,10 +36,21 @@ pub mod export;
 pub mod keyframes;
 pub mod panels;
 pub mod pick;
-mod run;
+mod platform;
 pub mod timeline;
 pub mod viewport;
 
 pub use app::{AppConfig, ExploderApp};
 pub use error::ViewerError;
-pub use run::{ViewOptions, default_scene_path, device_descriptor, run, run_with};
+pub use platform::GPU_ENGINE;
+
+// The entry point: a window on the desktop, a canvas handed in by a page in a browser.
+#[cfg(not(target_arch = "wasm32"))]
+mod run;
+#[cfg(not(target_arch = "wasm32"))]
+pub use run::{ViewOptions, default_scene_path, run, run_with};
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+mod device;
+pub use device::device_descriptor;

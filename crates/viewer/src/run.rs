@@ -70,20 +70,6 @@ fn pick_adapter(
     })
 }
 
-/// The device the viewer asks for on `adapter`: limits high enough for the GPU engine
-/// and for the renderer's storage buffers (egui's own default asks a GL adapter for
-/// WebGL 2 limits, which have none), textures up to 8192 pixels.
-pub fn device_descriptor(adapter: &wgpu::Adapter) -> wgpu::DeviceDescriptor<'static> {
-    let mut limits = exploder_gpu::context::workload_limits(&adapter.limits());
-    limits.max_texture_dimension_2d = adapter.limits().max_texture_dimension_2d.min(8192);
-    wgpu::DeviceDescriptor {
-        label: Some("exploder viewer"),
-        required_features: exploder_gpu::context::workload_features(adapter),
-        required_limits: limits,
-        ..Default::default()
-    }
-}
-
 /// The wgpu setup of the window: the chosen backends, the adapter of [`pick_adapter`]
 /// and the device of [`device_descriptor`].
 fn wgpu_setup(backend: Option<&str>) -> Result<egui_wgpu::WgpuConfiguration, ViewerError> {
@@ -94,7 +80,7 @@ fn wgpu_setup(backend: Option<&str>) -> Result<egui_wgpu::WgpuConfiguration, Vie
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
     setup.instance_descriptor.backends = choice.backends();
     setup.native_adapter_selector = Some(Arc::new(pick_adapter));
-    setup.device_descriptor = Arc::new(device_descriptor);
+    setup.device_descriptor = Arc::new(crate::device_descriptor);
     let present_mode = match std::env::var("EXPLODER_PRESENT_MODE").as_deref() {
         Ok("novsync") => wgpu::PresentMode::AutoNoVsync,
         Ok("mailbox") => wgpu::PresentMode::Mailbox,
@@ -125,7 +111,7 @@ pub fn run_with(opts: ViewOptions, config: AppConfig) -> Result<(), ViewerError>
     };
     let loaded = LoadedScene::load(&path)?;
     // Fail before the window opens when the mesh is broken.
-    loaded.build()?;
+    loaded.build_with(&config.load)?;
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 720.0])

@@ -9,7 +9,9 @@
 //! back when a keyframe slot is passed and uploaded again to seek.
 
 use std::borrow::Cow;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use crate::platform::Instant;
 
 use exploder_engine::{Engine, EngineKind};
 use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};

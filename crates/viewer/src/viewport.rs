@@ -138,9 +138,13 @@ impl Viewport {
                 None if software => 1,
                 None => supported,
             };
+            if let Some(why) = exploder_render::unsupported(&state.adapter, &state.device) {
+                error = Some(why);
+                return None;
+            }
             let scope = state.device.push_error_scope(wgpu::ErrorFilter::Validation);
             let renderer = Renderer::new(&state.device, samples);
-            if let Some(e) = pollster::block_on(scope.pop()) {
+            if let Some(e) = crate::platform::scope_error(scope.pop()) {
                 error = Some(format!("the renderer could not be created: {e}"));
                 return None;
             }
@@ -421,7 +425,7 @@ impl Gpu {
             }
         };
         // Popped before any error returns: the scope must not outlive this frame.
-        if let Some(e) = pollster::block_on(scope.pop()) {
+        if let Some(e) = crate::platform::scope_error(scope.pop()) {
             return Err(format!("drawing the 3D view failed: {e}"));
         }
         drawn?;

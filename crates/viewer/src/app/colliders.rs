@@ -6,7 +6,6 @@ use std::path::Path;
 use std::sync::Arc;
 
 use exploder_sim::Collider;
-use exploder_sim::mesh::LoadOptions;
 use exploder_sim::scene::{ColliderSpec, load_collider_shape};
 
 use super::ExploderApp;
@@ -118,8 +117,7 @@ impl ExploderApp {
                     Some(c) => c.collider.shape.clone(),
                     None => {
                         let path = self.doc.collider_path(i);
-                        let options = LoadOptions::default();
-                        let shape = load_collider_shape(&path, spec.radius, &options);
+                        let shape = load_collider_shape(&path, spec.radius, &self.config.load);
                         Arc::new(shape.map_err(|e| e.to_string())?)
                     }
                 };

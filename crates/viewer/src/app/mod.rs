@@ -7,15 +7,19 @@
 
 mod blur;
 mod colliders;
+mod embed;
 mod input;
 mod messages;
 mod sync;
 mod timing;
 
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use crate::platform::Instant;
 
 use egui::RichText;
+use exploder_sim::mesh::LoadOptions;
 use exploder_sim::{Fragments, LoadedScene, Scene};
 use glam::Vec3;
 
@@ -54,6 +58,10 @@ pub struct AppConfig {
     pub msaa: Option<u32>,
     /// Start over at the end of the animation.
     pub looping: bool,
+    /// How the mesh and colliders are read: from disk, or from the files a page handed
+    /// in ([`LoadOptions::files`]). Kept for every rebuild (the Mesh section's Apply,
+    /// colliders); opening another scene from memory replaces it.
+    pub load: LoadOptions,
 }
 
 impl Default for AppConfig {
@@ -63,10 +71,15 @@ impl Default for AppConfig {
             autoplay: false,
             keyframe_budget: DEFAULT_KEYFRAME_BUDGET,
             sim_budget: Duration::from_millis(25),
-            engine: EngineKind::Auto,
+            engine: if crate::platform::GPU_ENGINE {
+                EngineKind::Auto
+            } else {
+                EngineKind::Cpu
+            },
             print_stats: false,
             msaa: None,
             looping: false,
+            load: LoadOptions::default(),
         }
     }
 }
@@ -137,6 +150,7 @@ impl ExploderApp {
             config.engine,
             render_state.as_ref(),
             config.keyframe_budget,
+            &config.load,
         )?;
         let camera = sync::initial_camera(&loaded.scene, built.applied.bounds, 16.0 / 9.0);
         let viewport = Viewport::new(render_state, camera, config.msaa);
@@ -368,7 +382,7 @@ impl ExploderApp {
         egui::CollapsingHeader::new("Simulation")
             .default_open(true)
             .show(ui, |ui| {
-                let gpu = self.viewport.render_state().is_some();
+                let gpu = self.viewport.render_state().is_some() && crate::platform::GPU_ENGINE;
                 let change =
                     crate::panels::simulation::ui(ui, &mut self.doc.scene, self.engine.kind(), gpu);
                 if let Some(kind) = change.engine {
@@ -464,27 +478,6 @@ impl ExploderApp {
     pub fn pending_frames(&self) -> u64 {
         self.target.abs_diff(self.engine.frame())
     }
-
-    /// Prints the frame-time summary (when configured) — called when the window closes.
-    pub fn report(&self) {
-        if self.config.print_stats {
-            eprintln!(
-                "exploder view: {} fragments, {} 3D renders; {}",
-                self.engine.fragment_count(),
-                self.viewport.renders(),
-                self.timing.summary(30)
-            );
-            if let Some(w) = self.timing.work {
-                eprintln!(
-                    "exploder view: viewer work per frame {:.1} ms",
-                    w.as_secs_f64() * 1e3
-                );
-            }
-            if let Some(st) = self.engine.step_time() {
-                eprintln!("exploder view: RK4 step {:.2} ms", st.as_secs_f64() * 1e3);
-            }
-        }
-    }
 }
 
 impl eframe::App for ExploderApp {
@@ -494,5 +487,10 @@ impl eframe::App for ExploderApp {
 
     fn on_exit(&mut self) {
         self.report();
+    }
+
+    /// The page's handle reaches the app through this (`eframe::WebRunner::app_mut`).
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
     }
 }

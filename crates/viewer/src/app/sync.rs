@@ -3,11 +3,14 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use crate::platform::Instant;
 
 use exploder_engine::{EngineKind, decide};
 use exploder_gpu::{AdapterSummary, GpuContext};
 use exploder_render::look::LookRef;
+use exploder_sim::mesh::LoadOptions;
 use exploder_sim::scene::{ColliderSpec, MeshSpec, SimulationSpec, Subdivision};
 use exploder_sim::{Ball, Bomb, LoadedScene, Physics, Scene, Simulation};
 use glam::Vec3;
@@ -85,7 +88,11 @@ fn make_engine(
     budget: usize,
 ) -> Result<Timeline, String> {
     let ctx = match (kind, render_state) {
+        (EngineKind::Gpu, _) if !crate::platform::GPU_ENGINE => {
+            return Err("the GPU engine is not in this build: it runs on the CPU".into());
+        }
         (EngineKind::Cpu, _) | (EngineKind::Auto, None) => None,
+        (EngineKind::Auto, Some(_)) if !crate::platform::GPU_ENGINE => None,
         (EngineKind::Gpu, None) => {
             return Err("the GPU engine needs the window's wgpu device".into());
         }
@@ -106,16 +113,17 @@ fn make_engine(
     Timeline::on(ctx, start, sim.substeps, frames, budget).map_err(|e| format!("GPU engine: {e}"))
 }
 
-/// Validates, loads and subdivides `loaded` and makes its engine.
+/// Validates, loads (under `options`) and subdivides `loaded` and makes its engine.
 pub(super) fn build(
     loaded: &LoadedScene,
     kind: EngineKind,
     render_state: Option<&egui_wgpu::RenderState>,
     budget: usize,
+    options: &LoadOptions,
 ) -> Result<Built, String> {
     let scene = &loaded.scene;
     scene.validate(&loaded.path).map_err(|e| e.to_string())?;
-    let built = loaded.build().map_err(|e| e.to_string())?;
+    let built = loaded.build_with(options).map_err(|e| e.to_string())?;
     let applied = Applied {
         mesh: scene.mesh.clone(),
         mesh_file: absolute_lexical(&built.mesh_path),
@@ -275,29 +283,34 @@ impl ExploderApp {
         what: &str,
         new_camera: bool,
     ) -> bool {
+        let options = self.config.load.clone();
+        self.try_replace_with(candidate, options, what, new_camera)
+    }
+
+    /// [`Self::try_replace`] reading the files under `options`, which the app keeps
+    /// when the scene builds.
+    pub(super) fn try_replace_with(
+        &mut self,
+        candidate: LoadedScene,
+        options: LoadOptions,
+        what: &str,
+        new_camera: bool,
+    ) -> bool {
         let rs = self.viewport.render_state().cloned();
-        let built = build(
-            &candidate,
-            self.engine.kind(),
-            rs.as_ref(),
-            self.config.keyframe_budget,
-        )
-        .or_else(|e| {
-            if self.engine.kind() == EngineKind::Gpu {
-                // Retry on the CPU before giving up: the GPU may be what failed.
-                build(
-                    &candidate,
-                    EngineKind::Cpu,
-                    rs.as_ref(),
-                    self.config.keyframe_budget,
-                )
-                .map_err(|_| e)
-            } else {
-                Err(e)
-            }
-        });
+        let budget = self.config.keyframe_budget;
+        let built = build(&candidate, self.engine.kind(), rs.as_ref(), budget, &options)
+            .or_else(|e| {
+                if self.engine.kind() == EngineKind::Gpu {
+                    // Retry on the CPU before giving up: the GPU may be what failed.
+                    build(&candidate, EngineKind::Cpu, rs.as_ref(), budget, &options)
+                        .map_err(|_| e)
+                } else {
+                    Err(e)
+                }
+            });
         match built {
             Ok(b) => {
+                self.config.load = options;
                 if new_camera {
                     self.viewport.camera =
                         initial_camera(&candidate.scene, b.applied.bounds, self.viewport.aspect());

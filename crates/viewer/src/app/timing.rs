@@ -1,7 +1,9 @@
 //! Frame timing: smoothed for the Stats section, every interval kept for the summary
 //! printed at exit.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use crate::platform::Instant;
 
 /// Frame timing, smoothed for the stats panel and summed for a final report.
 #[derive(Clone, Debug, Default)]
@@ -53,5 +55,28 @@ impl Timing {
             pct(0.5),
             pct(0.95)
         )
+    }
+}
+
+impl super::ExploderApp {
+    /// Prints the frame-time summary (when configured) — called when the window closes.
+    pub fn report(&self) {
+        if self.config.print_stats {
+            eprintln!(
+                "exploder view: {} fragments, {} 3D renders; {}",
+                self.engine.fragment_count(),
+                self.viewport.renders(),
+                self.timing.summary(30)
+            );
+            if let Some(w) = self.timing.work {
+                eprintln!(
+                    "exploder view: viewer work per frame {:.1} ms",
+                    w.as_secs_f64() * 1e3
+                );
+            }
+            if let Some(st) = self.engine.step_time() {
+                eprintln!("exploder view: RK4 step {:.2} ms", st.as_secs_f64() * 1e3);
+            }
+        }
     }
 }

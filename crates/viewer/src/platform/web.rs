@@ -1,0 +1,46 @@
+//! The browser's side of [`crate::platform`]: no threads, no files, no blocking.
+
+use std::future::Future;
+use std::pin::pin;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+use std::task::{Context, Poll, Waker};
+use std::thread::JoinHandle;
+
+use exploder_sim::LoadedScene;
+
+use crate::export::{ExportSpec, Progress};
+
+/// Whether the GPU engine may run: not until `exploder-gpu` stops blocking on its
+/// buffer maps, which a browser cannot do. Setting this is the one switch to it.
+pub const GPU_ENGINE: bool = false;
+
+/// Frame export needs threads and a folder to write to.
+pub(crate) fn spawn_export(
+    _spec: ExportSpec,
+    _progress: Arc<Mutex<Progress>>,
+    _cancel: Arc<AtomicBool>,
+    _repaint: Option<egui::Context>,
+) -> Result<JoinHandle<()>, String> {
+    Err("exporting frames needs the desktop viewer (`exploder view`) or `exploder render`".into())
+}
+
+/// A page cannot write files: it downloads the scene's TOML instead.
+pub(crate) fn write_scene(loaded: &LoadedScene) -> Result<(), String> {
+    Err(format!(
+        "{}: the browser cannot write files; download the scene instead",
+        loaded.path.display()
+    ))
+}
+
+/// The error of a popped wgpu error scope when it is known at once (WebGL 2 reports
+/// synchronously); WebGPU's arrives later, and the browser's console shows it.
+pub(crate) fn scope_error<F>(popped: F) -> Option<wgpu::Error>
+where
+    F: Future<Output = Option<wgpu::Error>>,
+{
+    match pin!(popped).poll(&mut Context::from_waker(Waker::noop())) {
+        Poll::Ready(e) => e,
+        Poll::Pending => None,
+    }
+}
