@@ -25,6 +25,20 @@ pub struct WebHandle {
     ctx: Rc<RefCell<Option<egui::Context>>>,
 }
 
+/// The app as the page's runner holds it: [`ExploderApp`] reachable from the handle
+/// (`eframe::WebRunner::app_mut`, which needs `as_any_mut`, a wasm32-only method).
+struct PageApp(ExploderApp);
+
+impl eframe::App for PageApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.0.ui(ui);
+    }
+
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
+    }
+}
+
 /// eframe's wgpu setup for a page: WebGPU first (in a secure context), WebGL 2 when the
 /// browser has no WebGPU adapter, and the viewer's device on either.
 fn web_options() -> eframe::WebOptions {
@@ -62,7 +76,7 @@ pub async fn start(
             Box::new(move |cc| {
                 slot.replace(Some(cc.egui_ctx.clone()));
                 let app = ExploderApp::from_creation_context(cc, loaded, config)?;
-                Ok(Box::new(app))
+                Ok(Box::new(PageApp(app)))
             }),
         )
         .await?;
@@ -78,8 +92,8 @@ impl WebHandle {
     /// Runs `f` on the app and asks for a repaint; fails once the viewer has stopped.
     fn with_app<R>(&self, f: impl FnOnce(&mut ExploderApp) -> R) -> Result<R, JsValue> {
         let r = {
-            let mut app = self.runner.app_mut::<ExploderApp>().ok_or_else(gone)?;
-            f(&mut app)
+            let mut app = self.runner.app_mut::<PageApp>().ok_or_else(gone)?;
+            f(&mut app.0)
         };
         self.draw();
         Ok(r)

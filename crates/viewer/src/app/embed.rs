@@ -19,7 +19,9 @@ impl ExploderApp {
         let loaded = match exploder_sim::LoadedScene::from_text(text, path) {
             Ok(l) => l,
             Err(e) => {
-                self.error = Some(format!("could not open {what} (kept the previous scene): {e}"));
+                self.error = Some(format!(
+                    "could not open {what} (kept the previous scene): {e}"
+                ));
                 return false;
             }
         };

@@ -488,9 +488,4 @@ impl eframe::App for ExploderApp {
     fn on_exit(&mut self) {
         self.report();
     }
-
-    /// The page's handle reaches the app through this (`eframe::WebRunner::app_mut`).
-    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
-        Some(self)
-    }
 }

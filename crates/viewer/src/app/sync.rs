@@ -298,16 +298,21 @@ impl ExploderApp {
     ) -> bool {
         let rs = self.viewport.render_state().cloned();
         let budget = self.config.keyframe_budget;
-        let built = build(&candidate, self.engine.kind(), rs.as_ref(), budget, &options)
-            .or_else(|e| {
-                if self.engine.kind() == EngineKind::Gpu {
-                    // Retry on the CPU before giving up: the GPU may be what failed.
-                    build(&candidate, EngineKind::Cpu, rs.as_ref(), budget, &options)
-                        .map_err(|_| e)
-                } else {
-                    Err(e)
-                }
-            });
+        let built = build(
+            &candidate,
+            self.engine.kind(),
+            rs.as_ref(),
+            budget,
+            &options,
+        )
+        .or_else(|e| {
+            if self.engine.kind() == EngineKind::Gpu {
+                // Retry on the CPU before giving up: the GPU may be what failed.
+                build(&candidate, EngineKind::Cpu, rs.as_ref(), budget, &options).map_err(|_| e)
+            } else {
+                Err(e)
+            }
+        });
         match built {
             Ok(b) => {
                 self.config.load = options;
