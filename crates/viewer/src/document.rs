@@ -43,16 +43,22 @@ impl FileKind {
 }
 
 /// `path` made absolute (against the current folder) with `.` and `..` resolved
-/// lexically; the file need not exist.
+/// lexically; the file need not exist. Where there is no current folder (a browser) the
+/// path stays relative, and a `..` with nothing before it is kept.
 pub fn absolute_lexical(path: &Path) -> PathBuf {
     let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
     let mut out = PathBuf::new();
     for c in abs.components() {
         match c {
             Component::CurDir => {}
-            Component::ParentDir => {
-                out.pop();
-            }
+            Component::ParentDir => match out.components().next_back() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                None | Some(Component::ParentDir) => out.push(".."),
+                // `..` of the root is the root.
+                Some(_) => {}
+            },
             other => out.push(other),
         }
     }
@@ -142,6 +148,14 @@ mod tests {
         assert_eq!(r, PathBuf::from("/x/mesh.obj"));
         let r = relative_to(Path::new("/a/b/../m.obj"), Path::new("/a/./c"));
         assert_eq!(r, PathBuf::from("../m.obj"));
+    }
+
+    #[test]
+    fn lexical_parents_stop_at_the_root() {
+        assert_eq!(
+            absolute_lexical(Path::new("/a/../../b")),
+            PathBuf::from("/b")
+        );
     }
 
     #[test]
