@@ -96,8 +96,12 @@ impl ExploderApp {
         let engine = crate::panels::simulation::label(self.engine.kind()).to_lowercase();
         let adapter = match (self.viewport.render_state(), self.viewport.error()) {
             (Some(rs), _) => {
+                // Browsers may leave the WebGPU adapter's name empty.
                 let i = rs.adapter.get_info();
-                format!("adapter {} ({:?})", i.name, i.backend)
+                match i.name.as_str() {
+                    "" => format!("adapter ({:?})", i.backend),
+                    name => format!("adapter {name} ({:?})", i.backend),
+                }
             }
             (None, Some(e)) => format!("no 3D view: {e}"),
             (None, None) => "no 3D view".to_owned(),
