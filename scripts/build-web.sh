@@ -30,9 +30,23 @@ wasm=${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/$dir/exploder_web.wasm
 rm -rf "$out"
 mkdir -p "$out/pkg" "$out/assets"
 wasm-bindgen --target web --no-typescript --out-dir "$out/pkg" "$wasm"
-if command -v wasm-opt > /dev/null; then
-  wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int \
-    -o "$out/pkg/exploder_web_bg.wasm" "$out/pkg/exploder_web_bg.wasm"
+# binaryen's wasm-opt from npm (crates/web/tools, `npm ci` there), else one on PATH:
+# -Os takes the module under the 10 MB a page should download (IEEE float semantics are
+# kept: no --fast-math). Its result is cached by the input's hash: it takes minutes.
+opt=crates/web/tools/node_modules/.bin/wasm-opt
+command -v "$opt" > /dev/null || opt=$(command -v wasm-opt || true)
+if [[ -n "$opt" ]]; then
+  cache=${CARGO_TARGET_DIR:-target}/wasm-opt-cache
+  mkdir -p "$cache"
+  key=$cache/$(sha256sum "$out/pkg/exploder_web_bg.wasm" | cut -c1-32).wasm
+  if [[ ! -f "$key" ]]; then
+    "$opt" -Os --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+      --enable-mutable-globals -o "$key.tmp" "$out/pkg/exploder_web_bg.wasm"
+    mv "$key.tmp" "$key"
+  fi
+  cp "$key" "$out/pkg/exploder_web_bg.wasm"
+else
+  echo "note: no wasm-opt (npm ci --prefix crates/web/tools): the .wasm is not optimised for size" >&2
 fi
 cp crates/web/www/*.html crates/web/www/*.js "$out/"
 

@@ -10,6 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use exploder_render::output::read_png;
 use exploder_tests::cli::text;
 use exploder_tests::gpu::repo_root;
 use exploder_tests::point_cache::obj_vertices;
@@ -161,7 +162,10 @@ fn assert_gpu_matches_native_cpu(scene: &Path, fragments: u64) {
             .zip(&native)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0f32, f32::max);
-        assert!(worst <= GPU_TOLERANCE, "t = {t}: worst corner difference {worst}");
+        assert!(
+            worst <= GPU_TOLERANCE,
+            "t = {t}: worst corner difference {worst}"
+        );
     }
 }
 
@@ -257,4 +261,107 @@ fn bad_input_rejects_with_the_cli_message_and_the_page_stays_usable() {
         );
     }
     assert_eq!(run.value(expected.len())["fragments"], 14_696);
+}
+
+/// Waits until the viewer has drawn a frame after the last step: asks for one and polls
+/// `framesDrawn`.
+const DRAWN: &str = "(async () => { const v = window.exploder.viewer; const n = v.framesDrawn(); \
+    v.draw(); while (v.framesDrawn() < n + 2) await new Promise(r => setTimeout(r, 50)); \
+    return performance.now(); })()";
+
+/// The viewer page on `scene`: waits for it, steps to each of `times` and screenshots the
+/// canvas into `dir`; the drive's values and the shots.
+fn viewer_shots(
+    webgpu: bool,
+    scene: &str,
+    times: &[f32],
+    dir: &Path,
+) -> Option<(Value, Vec<PathBuf>)> {
+    let browser = chromium()?;
+    let server = StaticServer::serve(&site()?);
+    let mut steps = vec![
+        json!({"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000}),
+        json!({"eval": DRAWN}),
+        json!({"eval": "window.exploderStatus"}),
+    ];
+    let mut shots = Vec::new();
+    for t in times {
+        let shot = dir.join(format!("viewer-{t}.png"));
+        steps.push(json!({"eval": format!("window.exploder.viewer.stepTo({t})")}));
+        steps.push(json!({"eval": DRAWN}));
+        steps.push(json!({"screenshot": shot, "selector": "#viewer"}));
+        shots.push(shot);
+    }
+    let plan = json!({
+        "url": server.url(&format!("index.html?scene={scene}")),
+        "webgpu": webgpu,
+        "viewport": {"width": 1280, "height": 800},
+        "timeout_ms": 300_000,
+        "steps": steps,
+    });
+    let run = drive(&browser, &plan);
+    run.assert_clean();
+    Some((run.result["steps"].clone(), shots))
+}
+
+/// Pixels of the 3D view (right of the side panel, above the timeline) that differ
+/// between two screenshots, and the distinct colours of the first.
+fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
+    let (a, b) = (read_png(a).unwrap(), read_png(b).unwrap());
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let mut changed = 0;
+    let mut colours = std::collections::HashSet::new();
+    for y in 40..a.height - 40 {
+        for x in 360..a.width {
+            let i = ((y * a.width + x) * 4) as usize;
+            colours.insert(&a.rgba[i..i + 3]);
+            if a.rgba[i..i + 3] != b.rgba[i..i + 3] {
+                changed += 1;
+            }
+        }
+    }
+    (changed, colours.len())
+}
+
+#[test]
+fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], dir.path()) else {
+        return;
+    };
+    let status = steps[2]["value"].as_str().unwrap();
+    assert!(status.contains("SwiftShader"), "status {status:?}");
+    assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
+    assert_eq!(steps[6]["value"], 30, "t = 0.5 s is frame 30 at 60 fps");
+    let (changed, colours) = view_changes(&shots[0], &shots[1]);
+    // The bunny is shaded (many colours), and by 0.5 s the first bomb has moved fragments.
+    assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
+    assert!(
+        changed > 2_000,
+        "only {changed} view pixels changed from t = 0 to 0.5 s"
+    );
+}
+
+#[test]
+fn without_webgpu_the_page_runs_the_cpu_engine_and_says_why_the_view_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.5], dir.path()) else {
+        return;
+    };
+    let status = steps[2]["value"].as_str().unwrap();
+    assert!(
+        status.starts_with("cpu engine; no 3D view:"),
+        "status {status:?}"
+    );
+    assert!(
+        status.contains("(Gl) cannot read storage buffers"),
+        "{status:?}"
+    );
+    assert_eq!(
+        steps[3]["value"], 30,
+        "the timeline steps on the CPU engine"
+    );
+    // The panels draw on WebGL2: the canvas is not blank.
+    let (_, colours) = view_changes(&shots[0], &shots[0]);
+    assert!(colours > 1, "a uniform canvas");
 }

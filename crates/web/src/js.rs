@@ -51,7 +51,7 @@ fn js_error(e: WebError) -> JsError {
 }
 
 /// `files` (an object mapping keys to `Uint8Array`s) as in-memory files.
-fn memory_files(files: &JsValue) -> Result<MemoryFiles, WebError> {
+pub(crate) fn memory_files(files: &JsValue) -> Result<MemoryFiles, WebError> {
     let mut out = MemoryFiles::new();
     if files.is_undefined() || files.is_null() {
         return Ok(out);

@@ -9,5 +9,7 @@ pub mod session;
 
 #[cfg(target_arch = "wasm32")]
 mod js;
+#[cfg(target_arch = "wasm32")]
+mod viewer;
 
 pub use session::{Positions, WebError, WebScene};

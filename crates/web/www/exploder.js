@@ -54,6 +54,16 @@ const exploder = {
   // The shipped scenes: { scenes: [file names], files: {key: Uint8Array} }.
   shipped: shippedFiles,
 
+  // Starts the viewer in the canvas `canvasId` on shipped scene `name`; resolves to the
+  // viewer (describe, stepTo, draw, framesDrawn, openScene, replaceMesh, sceneToml, error).
+  async startViewer(canvasId, name = "two_bombs.toml") {
+    await ready;
+    const [{ files }, text] = await Promise.all([shippedFiles(), exploder.sceneText(name)]);
+    const viewer = await wasm.startViewer(canvasId, text, name, files);
+    exploder.viewer = viewer;
+    return viewer;
+  },
+
   // The text of shipped scene `name` (e.g. "two_bombs.toml").
   async sceneText(name) {
     const response = await fetch(`assets/scenes/${encodeURIComponent(name)}`);
