@@ -68,7 +68,10 @@ fn kernels_for(ctx: &GpuContext, opts: &GpuOptions) -> Result<Arc<Kernels>, GpuE
         ctx.subgroup_window(),
         opts.subgroup_window,
         opts.four_lanes,
-    );
+    )
+    .with_unrolled_windows(crate::variant::unrolled_windows_fit(
+        &ctx.adapter.get_info(),
+    ));
     ctx.kernels(variant)
 }
 

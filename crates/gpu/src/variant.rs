@@ -16,6 +16,12 @@
 //! steps where some fragment of a subgroup may be near the ground, since such drivers
 //! execute both sides of every branch and jump only at the end of a loop.
 //!
+//! - **dynamic windows** (SwiftShader only, [`unrolled_windows_fit`]): every window runs
+//!   on the `DYNAMIC_COUNT` pipeline, never on one specialised to its bomb count, since
+//!   SwiftShader's compiler (in Chromium's GPU process) grows without bound on the
+//!   `rigid_window` specialised to two bombs and the GPU process dies
+//!   (docs/decisions.md).
+//!
 //! The variants give the same bits as the plain kernels (tests/fused_steps.rs,
 //! tests/rigid_parity.rs).
 
@@ -38,6 +44,9 @@ pub struct KernelVariant {
     /// block row for four fragments) rather than one (see
     /// `FragmentChunk::window_groups`, which sizes the dispatch).
     pub four_lanes: bool,
+    /// Whether windows of up to `UNROLLED_MAX` bombs run on a pipeline specialised to
+    /// their count (`BOMBS`); otherwise on the one that reads the count from the plan.
+    pub unrolled_windows: bool,
 }
 
 impl KernelVariant {
@@ -45,6 +54,7 @@ impl KernelVariant {
     pub const PLAIN: KernelVariant = KernelVariant {
         sums: RK4Variant::Plain,
         four_lanes: false,
+        unrolled_windows: true,
     };
 
     /// The variant for a device: subgroup sums where `subgroup_sums_fit` and the caller
@@ -63,7 +73,23 @@ impl KernelVariant {
                 RK4Variant::Plain
             },
             four_lanes: four_lanes.unwrap_or(software),
+            unrolled_windows: true,
         }
+    }
+
+    /// This variant with windows specialised to their bomb count or not (see
+    /// [`unrolled_windows_fit`]).
+    pub fn with_unrolled_windows(self, unrolled_windows: bool) -> KernelVariant {
+        KernelVariant {
+            unrolled_windows,
+            ..self
+        }
+    }
+
+    /// The pipeline a window of `unrolled` bombs runs on (`WindowKernel::pipeline`):
+    /// the count itself, or `None` (any count) where windows are not unrolled.
+    pub fn window_count(self, unrolled: Option<usize>) -> Option<usize> {
+        unrolled.filter(|_| self.unrolled_windows)
     }
 
     /// `rk4_window` as linked in this variant.
@@ -85,6 +111,13 @@ pub fn subgroup_sums_fit(info: &wgpu::AdapterInfo, device_features: wgpu::Featur
     info.device_type == wgpu::DeviceType::Cpu
         && info.subgroup_min_size >= 8
         && device_features.contains(wgpu::Features::SUBGROUP)
+}
+
+/// Whether windows may run on pipelines specialised to their bomb count: everywhere but
+/// SwiftShader, whose compiler runs out of memory on the `rigid_window` specialised to
+/// two bombs (docs/decisions.md). The dynamic pipeline gives the same bits.
+pub fn unrolled_windows_fit(info: &wgpu::AdapterInfo) -> bool {
+    !(info.device_type == wgpu::DeviceType::Cpu && info.name.contains("SwiftShader"))
 }
 
 /// The device features the variant needs: subgroups on software adapters that have
@@ -110,7 +143,8 @@ mod tests {
             v(true, true, true, None),
             KernelVariant {
                 sums: sub,
-                four_lanes: true
+                four_lanes: true,
+                unrolled_windows: true,
             }
         );
         assert_eq!(v(false, false, true, None), KernelVariant::PLAIN);
@@ -123,10 +157,38 @@ mod tests {
     }
 
     #[test]
+    fn swiftshader_runs_every_window_on_the_dynamic_pipeline() {
+        let info = |name: &str, device_type| wgpu::AdapterInfo {
+            name: name.into(),
+            ..wgpu::AdapterInfo::new(device_type, wgpu::Backend::Vulkan)
+        };
+        let cpu = wgpu::DeviceType::Cpu;
+        assert!(!unrolled_windows_fit(&info(
+            "SwiftShader Device (Subzero)",
+            cpu
+        )));
+        assert!(unrolled_windows_fit(&info(
+            "llvmpipe (LLVM 15.0.7, 256 bits)",
+            cpu
+        )));
+        let gpu = wgpu::DeviceType::DiscreteGpu;
+        assert!(unrolled_windows_fit(&info("NVIDIA H100", gpu)));
+        let dynamic = KernelVariant::PLAIN.with_unrolled_windows(false);
+        assert_eq!(dynamic.window_count(Some(2)), None);
+        assert_eq!(KernelVariant::PLAIN.window_count(Some(2)), Some(2));
+        assert_eq!(KernelVariant::PLAIN.window_count(None), None);
+    }
+
+    #[test]
     fn each_variant_links_its_own_rk4_window() {
         for sums in [RK4Variant::Plain, RK4Variant::Subgroup] {
             for four_lanes in [false, true] {
-                let src = KernelVariant { sums, four_lanes }.rk4_window().wgsl;
+                let v = KernelVariant {
+                    sums,
+                    four_lanes,
+                    unrolled_windows: true,
+                };
+                let src = v.rk4_window().wgsl;
                 assert_eq!(
                     src.contains("subgroupBroadcast"),
                     sums == RK4Variant::Subgroup
@@ -134,9 +196,7 @@ mod tests {
                 assert_eq!(src.contains("fn load_quad"), four_lanes);
                 assert!(src.contains("fn rk4_window("));
                 for rotation in [false, true] {
-                    let rigid = KernelVariant { sums, four_lanes }
-                        .rigid_window(rotation)
-                        .wgsl;
+                    let rigid = v.rigid_window(rotation).wgsl;
                     assert_eq!(rigid.contains("subgroupAny"), sums == RK4Variant::Subgroup);
                     assert!(rigid.contains("fn rigid_window("));
                 }

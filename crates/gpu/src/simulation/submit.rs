@@ -193,7 +193,8 @@ impl GpuSimulation {
     /// the ground contact after each step, with §5 extensions).
     fn record_plan(&self, pass: &mut wgpu::ComputePass<'_>, plan: &StepPlan, offset: u32) {
         let k = self.step_kernels();
-        pass.set_pipeline(k.window().pipeline(&self.device, plan.unrolled()));
+        let count = self.kernels.variant.window_count(plan.unrolled());
+        pass.set_pipeline(k.window().pipeline(&self.device, count));
         // Plans exist only when `max_fused_steps > 0`, and then so do the bind groups.
         for c in &self.buffers.chunks {
             if let Some((_, Some((host_plans, _)))) = k.binds(c) {
