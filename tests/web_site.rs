@@ -173,9 +173,8 @@ fn assert_gpu_matches_native_cpu(scene: &Path, fragments: u64) {
 fn gpu_in_the_browser_matches_native_cpu() {
     let dir = tempfile::tempdir().unwrap();
     assert_gpu_matches_native_cpu(&two_bombs(dir.path()), 14_696);
+    assert_gpu_matches_native_cpu(&debris(dir.path()), 3_674);
     assert_gpu_matches_native_cpu(&ball(dir.path()), 3_674);
-    // Not the debris scene: two bombs active at once crash Chromium's SwiftShader GPU
-    // process (docs/decisions.md, "Two overlapping bombs on SwiftShader WebGPU").
 }
 
 #[test]
