@@ -137,7 +137,7 @@ pub async fn positions(id: u32, t: f64, engine: String) -> Result<Float32Array, 
 
 async fn corners_of(scene: &mut WebScene, t: f64, engine: &str) -> Result<Vec<f32>, JsError> {
     match engine {
-        "cpu" => scene.cpu_positions(t).map_err(js_error),
+        "cpu" => scene.cpu_positions(t).await.map_err(js_error),
         "gpu" => match gpu().await {
             Some((ctx, _)) => scene.gpu_positions(&ctx, t).await.map_err(js_error),
             None => Err(JsError::new(

@@ -9,7 +9,7 @@ use exploder_engine::Engine;
 use exploder_gpu::GpuContext;
 use exploder_sim::mesh::{LoadOptions, MemoryFiles};
 use exploder_sim::scene::{BuiltScene, MAX_SCENE_BYTES};
-use exploder_sim::{Fragments, LoadedScene, SimError};
+use exploder_sim::{LoadedScene, SimError};
 
 /// What a page is told when something fails: the message the command line prints after
 /// `error: `, with the file's key where the command line names its path.
@@ -120,7 +120,7 @@ impl WebScene {
     }
 
     /// The corners at time `t` on the CPU engine (single-threaded in wasm).
-    pub fn cpu_positions(&mut self, t: f64) -> Result<Positions, WebError> {
+    pub async fn cpu_positions(&mut self, t: f64) -> Result<Positions, WebError> {
         let steps = self.steps_until(t)?;
         let engine = match self.cpu.take() {
             Some(e) if e.steps() <= steps => e,
@@ -128,8 +128,7 @@ impl WebScene {
         };
         let engine = self.cpu.insert(engine);
         engine.advance_to_step(steps)?;
-        let fragments = engine.fragments()?;
-        Ok(corners(&fragments))
+        Ok(engine.corners_async().await?)
     }
 
     /// The corners at time `t` on the GPU engine on `ctx` (the same WGSL kernels as on
@@ -148,15 +147,4 @@ impl WebScene {
         engine.advance_to_step(steps)?;
         Ok(engine.corners_async().await?)
     }
-}
-
-/// Every fragment's current corners, flattened.
-pub fn corners(fragments: &Fragments) -> Positions {
-    let mut out = Vec::with_capacity(fragments.len() * 9);
-    for i in 0..fragments.len() {
-        for v in fragments.vertices(i) {
-            out.extend_from_slice(&[v.x, v.y, v.z]);
-        }
-    }
-    out
 }
