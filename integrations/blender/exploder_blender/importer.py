@@ -11,6 +11,11 @@ from bpy_extras.io_utils import ImportHelper
 
 from . import cache, objio
 
+# Blender < 4.1 recomputes custom split normals (Auto Smooth) at every evaluation, so each
+# frame change of a big cache pays for them (docs/decisions.md, "Custom normals on
+# Blender 3.x"); above this many faces they are kept but Auto Smooth starts off.
+AUTO_SMOOTH_FACES = 20_000
+
 
 class ImportError_(Exception):
     """An import that cannot go on, with the message for the user."""
@@ -42,13 +47,16 @@ def _build_mesh(name: str, m: objio.ObjMesh) -> bpy.types.Mesh:
     if m.normal is not None:
         me.polygons.foreach_set("use_smooth", [True] * m.face_count)
         if bpy.app.version < (4, 1, 0):
-            # Blender < 4.1 uses custom normals only with auto smooth on (removed in 4.1).
+            # Blender < 4.1 uses custom normals only with Auto Smooth on (removed in 4.1);
+            # they are set either way, so ticking it brings the look back.
             me.use_auto_smooth = True
         me.normals_split_custom_set(
             m.normal.reshape(-1, 3)
             if hasattr(m.normal, "reshape")
             else [m.normal[i : i + 3] for i in range(0, len(m.normal), 3)]
         )
+        if bpy.app.version < (4, 1, 0) and m.face_count > AUTO_SMOOTH_FACES:
+            me.use_auto_smooth = False
     return me
 
 
@@ -166,7 +174,12 @@ class EXPLODER_OT_import_cache(bpy.types.Operator, ImportHelper):
         except (ImportError_, cache.CacheError, OSError, ValueError) as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Imported {ob.name}: {len(ob.data.vertices) // 3} fragments")
+        note = ""
+        if getattr(ob.data, "has_custom_normals", False) and not getattr(
+            ob.data, "use_auto_smooth", True
+        ):
+            note = " (Auto Smooth off for fast frame changes: tick it for the source's normals)"
+        self.report({"INFO"}, f"Imported {ob.name}: {len(ob.data.vertices) // 3} fragments{note}")
         return {"FINISHED"}
 
 

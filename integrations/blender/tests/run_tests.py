@@ -144,6 +144,25 @@ def import_one(path: str) -> bpy.types.Object:
     return new[0]
 
 
+def check_auto_smooth_limit(path: str) -> None:
+    """The same cache imported with the limit below its face count."""
+    from exploder_blender import importer
+
+    limit = importer.AUTO_SMOOTH_FACES
+    importer.AUTO_SMOOTH_FACES = 1000
+    try:
+        ob = import_one(path)
+    finally:
+        importer.AUTO_SMOOTH_FACES = limit
+    me = ob.data
+    assert me.has_custom_normals
+    if bpy.app.version < (4, 1, 0):
+        assert not me.use_auto_smooth
+    else:
+        assert not hasattr(me, "use_auto_smooth")
+    bpy.data.objects.remove(ob)
+
+
 def test_import_pc2_textured() -> None:
     """A chunk (frames 4..=9) of the textured scene: look and frames."""
     fresh()
@@ -186,6 +205,10 @@ def test_import_pc2_textured() -> None:
     for c in (0, 1, len(vt) - 1):
         assert abs(uv[2 * c] - float(vt[c][0])) + abs(uv[2 * c + 1] - float(vt[c][1])) < 1e-6
     assert me.has_custom_normals
+    # Blender < 4.1: Auto Smooth on at this size (19 872 faces); above the importer's
+    # limit the normals stay but Auto Smooth starts off (fast frame changes).
+    assert getattr(me, "use_auto_smooth", True)
+    check_auto_smooth_limit(path)
     mats = [m for m in me.materials if m is not None]
     assert len(mats) >= 1, list(me.materials)
     tex = [n for n in mats[0].node_tree.nodes if n.type == "TEX_IMAGE"]
