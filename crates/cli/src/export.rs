@@ -11,18 +11,15 @@
 //! path fails at once) and renamed into place when complete.
 
 pub mod base_mesh;
-pub mod bin;
 pub mod cache_layout;
-pub mod colliders;
-pub mod document;
 pub mod files;
 pub mod format;
-pub mod layout;
-pub mod look;
 pub mod point_cache;
-pub mod prism;
 pub mod usda;
 pub mod usda_look;
+
+// The glTF document and buffer are built in `exploder-export` (shared with the web build).
+pub use exploder_export::{bin, colliders, document, layout, look, prism};
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -36,14 +33,10 @@ use exploder_sim::{Fragments, LoadedScene};
 use crate::engine_args::{BackendArgs, EngineArgs};
 use crate::frames::{FrameRangeArgs, TimingArgs, progress_bar};
 use bin::Bin;
-use document::Geometry;
+use exploder_export::{GltfError, GltfOptions, GltfPlan};
 use files::{Outputs, Pending};
-use layout::{Layout, Shape, glb_len};
 
-/// The largest export written unless `--max-size` allows more, in MiB: the whole
-/// buffer is held in memory, a GLB cannot exceed 4 GiB (32-bit lengths), and
-/// three.js reads a file into one `ArrayBuffer`.
-pub const DEFAULT_MAX_SIZE_MIB: u64 = 2048;
+pub use exploder_export::DEFAULT_MAX_SIZE_MIB;
 
 /// The largest point cache written unless `--max-size` allows more, in MiB: caches are
 /// streamed, so this only guards the disk against a mistyped frame count.
@@ -113,12 +106,9 @@ pub struct ExportArgs {
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     /// The export would be larger than the limit.
-    #[error(
-        "the export would be {} MiB ({fragments} fragments × {frames} frames), more than \
-         --max-size {limit_mib} MiB; pass --max-size {} (or more), or export fewer frames \
-         (--frames, --fps, --start-frame/--end-frame)",
-        bytes.div_ceil(1 << 20), bytes.div_ceil(1 << 20)
-    )]
+    #[error("{}", exploder_export::TooLarge {
+        bytes: *bytes, limit_mib: *limit_mib, fragments: *fragments, frames: *frames
+    })]
     TooLarge {
         /// Bytes the export would have.
         bytes: u64,
@@ -146,6 +136,20 @@ pub enum ExportError {
     /// Stopped by SIGINT or SIGTERM before anything was written.
     #[error("stopped by {}: nothing written", Interrupt::name(*.0))]
     Stopped(i32),
+}
+
+impl From<GltfError> for ExportError {
+    fn from(e: GltfError) -> Self {
+        match e {
+            GltfError::TooLarge(t) => ExportError::TooLarge {
+                bytes: t.bytes,
+                limit_mib: t.limit_mib,
+                fragments: t.fragments,
+                frames: t.frames,
+            },
+            GltfError::Json(e) => ExportError::Json(e),
+        }
+    }
 }
 
 impl ExportError {
@@ -194,48 +198,24 @@ fn run_gltf(args: &ExportArgs, outputs: Outputs) -> anyhow::Result<()> {
     let loaded = LoadedScene::load(&args.scene)?;
     let (fps, range) = frames_and_outputs(args, &loaded, &outputs)?;
     let built = loaded.build_with(&args.load.options())?;
-    let frags = &built.simulation.fragments;
-    let thickness = args
-        .thickness
-        .unwrap_or_else(|| loaded.scene.render.as_ref().map_or(0.0, |r| r.thickness));
-    let mut geometry = Geometry::of(frags, built.look.as_deref());
-    if thickness > 0.0 {
-        geometry = prism::thicken(geometry, thickness);
-    }
-    let shape = Shape {
-        fragments: frags.len() as u64,
-        frames: range.end - range.start,
-        rotation: frags.rotates(),
-        corners: geometry.kinds(),
-        triangles: geometry.triangles as u64,
+    let options = GltfOptions {
+        fps,
+        range: range.clone(),
+        thickness: args.thickness,
+        bin_uri: outputs.bin_uri(),
+        max_size_mib: args.max_size_mib(false),
     };
-    let times: Vec<f32> = range.clone().map(|k| k as f32 / fps).collect();
-    let tracks = colliders::tracks(built.simulation.colliders(), &times, |i| {
-        loaded.scene.collider_color(i)
-    });
-    let counts = colliders::triangle_counts(&tracks);
-    let layout = Layout::new(shape, &counts, &geometry.materials.image_lens())
-        .ok_or_else(|| too_large(u64::MAX, args, shape))?;
-    let root = document::build(&geometry, &tracks, &layout, &times, outputs.bin_uri());
-    let json = root
-        .to_vec()
-        .map_err(|e| ExportError::Json(e.to_string()))?;
-    let bytes = match args.gltf {
-        true => json.len() as u64 + layout.len,
-        false => glb_len(json.len() as u64, layout.len),
-    };
-    if bytes > args.max_size_mib(false).saturating_mul(1 << 20) {
-        return Err(too_large(bytes, args, shape).into());
-    }
+    let plan = GltfPlan::new(&loaded.scene, &built, &options).map_err(ExportError::from)?;
+    let (shape, times, bytes, thickness) = (plan.shape, &plan.times, plan.bytes, plan.thickness);
     let pending: Vec<Pending> = outputs
         .all()
         .map(Pending::create)
         .collect::<Result<_, _>>()?;
     let mut engine = args.engine.open(&args.backend, &built.simulation)?;
-    let mut bin = Bin::new(layout, &geometry, &tracks, &times);
+    let mut bin = plan.bin();
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     simulate(&mut engine, &mut bin, range.clone(), steps, &interrupt)?;
-    write(pending, &json, &bin.bytes)?;
+    write(pending, &plan.json, &bin.bytes)?;
     let extra = outputs
         .bin
         .as_ref()
@@ -261,8 +241,8 @@ fn run_gltf(args: &ExportArgs, outputs: Outputs) -> anyhow::Result<()> {
     if thickness > 0.0 {
         outln!("thickness   {thickness} (each fragment a prism of 8 triangles)");
     }
-    if !tracks.is_empty() {
-        outln!("colliders   {} (a node each)", tracks.len());
+    if !plan.tracks.is_empty() {
+        outln!("colliders   {} (a node each)", plan.tracks.len());
     }
     outln!("engine      {}", engine.name());
     outln!("wall time   {:.2} s", start.elapsed().as_secs_f64());
@@ -338,15 +318,6 @@ fn parse_thickness(s: &str) -> Result<f32, String> {
     }
 }
 
-fn too_large(bytes: u64, args: &ExportArgs, shape: Shape) -> ExportError {
-    ExportError::TooLarge {
-        bytes,
-        limit_mib: args.max_size_mib(false),
-        fragments: shape.fragments,
-        frames: shape.frames,
-    }
-}
-
 /// Writes the files: a GLB (`pending` is one file), or the `.gltf` and its `.bin`.
 fn write(pending: Vec<Pending>, json: &[u8], bin: &[u8]) -> Result<(), ExportError> {
     let mut files = pending.into_iter();
@@ -359,16 +330,9 @@ fn write(pending: Vec<Pending>, json: &[u8], bin: &[u8]) -> Result<(), ExportErr
             main.commit(|w| std::io::Write::write_all(w, json).map_err(|e| e.to_string()))
         }
         None => main.commit(|w| {
-            let glb = gltf::binary::Glb {
-                header: gltf::binary::Header {
-                    magic: *b"glTF",
-                    version: 2,
-                    length: glb_len(json.len() as u64, bin.len() as u64) as u32,
-                },
-                json: json.into(),
-                bin: Some(bin.into()),
-            };
-            glb.to_writer(w).map_err(|e| e.to_string())
+            exploder_export::glb(json, bin)
+                .to_writer(w)
+                .map_err(|e| e.to_string())
         }),
     }
 }

@@ -4,7 +4,7 @@
 
 use std::ops::Range;
 
-use exploder_render::frame_loop::check_frame_count;
+use exploder_export::{FrameRange, Timing};
 use exploder_sim::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -29,7 +29,7 @@ pub struct TimingArgs {
 impl TimingArgs {
     /// The output's frame rate and the frames of the run this call produces (`range`
     /// of the whole run); a run of more than `max_frames` frames is refused, with a
-    /// hint that ends "to `verb` them".
+    /// hint that ends "to `verb` them" ([`exploder_export::Timing::resolve`]).
     pub fn resolve(
         &self,
         scene: &Scene,
@@ -37,41 +37,14 @@ impl TimingArgs {
         max_frames: u64,
         verb: &str,
     ) -> Result<(f32, Range<u64>), UsageError> {
-        let fps = self.fps(scene)?;
-        let total = self.frame_count(fps, scene)?;
-        check_frame_count(total, max_frames).map_err(|e| {
-            UsageError(format!(
-                "{e}; pass --max-frames {total} (or more) to {verb} them"
-            ))
-        })?;
-        Ok((fps, range.resolve(total)?))
-    }
-
-    /// The frame rate of the output: `--fps`, else the scene's.
-    fn fps(&self, scene: &Scene) -> Result<f32, UsageError> {
-        let fps = self.fps.unwrap_or(scene.simulation.fps);
-        if !fps.is_finite() || fps <= 0.0 {
-            return Err(UsageError(format!(
-                "--fps: must be a positive number, got {fps}"
-            )));
-        }
-        Ok(fps)
-    }
-
-    /// Frames of the whole run: `--frames N`, else `duration · fps + 1` (frame 0 at
-    /// t = 0 and the last at `duration`), the duration being `--duration` or the
-    /// scene's.
-    fn frame_count(&self, fps: f32, scene: &Scene) -> Result<u64, UsageError> {
-        match (self.frames, self.duration) {
-            (Some(0), _) => Err(UsageError("--frames: must be at least 1".into())),
-            (Some(n), _) => Ok(n),
-            (None, Some(d)) if !d.is_finite() || d < 0.0 => Err(UsageError(format!(
-                "--duration: must be a time ≥ 0 in seconds, got {d}"
-            ))),
-            (None, d) => {
-                Ok((d.unwrap_or(scene.simulation.duration) as f64 * fps as f64).round() as u64 + 1)
-            }
-        }
+        let timing = Timing {
+            frames: self.frames,
+            duration: self.duration,
+            fps: self.fps,
+        };
+        timing
+            .resolve(scene, &range.frames(), max_frames, verb)
+            .map_err(|e| UsageError(e.0))
     }
 }
 
@@ -106,20 +79,14 @@ impl FrameRangeArgs {
 
     /// The frames to produce out of a run of `total` frames (`0..total` by default).
     pub fn resolve(&self, total: u64) -> Result<Range<u64>, UsageError> {
-        let last = total.saturating_sub(1);
-        let start = self.start_frame.unwrap_or(0);
-        let end = self.end_frame.unwrap_or(last);
-        if end > last {
-            return Err(UsageError(format!(
-                "--end-frame: the run has frames 0 to {last} (--frames, --duration, --fps), got {end}"
-            )));
+        self.frames().resolve(total).map_err(|e| UsageError(e.0))
+    }
+
+    fn frames(&self) -> FrameRange {
+        FrameRange {
+            start_frame: self.start_frame,
+            end_frame: self.end_frame,
         }
-        if start > end {
-            return Err(UsageError(format!(
-                "--start-frame: must be at most the end frame {end}, got {start}"
-            )));
-        }
-        Ok(start..end + 1)
     }
 }
 

@@ -64,16 +64,7 @@ impl Outputs {
             .file_name()?
             .to_string_lossy()
             .into_owned();
-        let mut uri = String::new();
-        for b in name.bytes() {
-            match b {
-                b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => {
-                    uri.push(b as char)
-                }
-                _ => uri.push_str(&format!("%{b:02X}")),
-            }
-        }
-        Some(uri)
+        Some(exploder_export::bin_uri(&name))
     }
 
     /// The overwrite rule: with [`Existing::Refuse`], an error naming the first output
