@@ -104,6 +104,23 @@ mod tests {
     }
 
     #[test]
+    fn the_frame_cap_is_the_frame_loops() {
+        use exploder_render::frame_loop::{DEFAULT_MAX_FRAMES, check_frame_count};
+        assert_eq!(exploder_export::DEFAULT_MAX_FRAMES, DEFAULT_MAX_FRAMES);
+        let scene: Scene = toml::from_str("[mesh]\npath = \"m.obj\"\n").unwrap();
+        let timing = TimingArgs {
+            frames: Some(11),
+            ..Default::default()
+        };
+        let e = timing.resolve(&scene, &range(None, None), 10, "render");
+        let words = check_frame_count(11, 10).unwrap_err().to_string();
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            format!("{words}; pass --max-frames 11 (or more) to render them")
+        );
+    }
+
+    #[test]
     fn ranges_are_inclusive_and_checked_against_the_run() {
         assert_eq!(range(None, None).resolve(20).unwrap(), 0..20);
         assert_eq!(range(Some(10), None).resolve(20).unwrap(), 10..20);

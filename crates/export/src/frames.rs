@@ -5,8 +5,12 @@
 
 use std::ops::Range;
 
-use exploder_render::frame_loop::check_frame_count;
 use exploder_sim::Scene;
+
+/// The most frames a run starts unless told otherwise (`--max-frames`): a duration or
+/// rate typed wrong should not start a job of days. `exploder_render::frame_loop` (not
+/// built for wasm) has the same limit; the command line's tests hold the two equal.
+pub const DEFAULT_MAX_FRAMES: u64 = 100_000;
 
 /// A mistake in the timing or the frame range (a usage error: exit code 2).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -46,11 +50,13 @@ impl Timing {
     ) -> Result<(f32, Range<u64>), FramesError> {
         let fps = self.fps(scene)?;
         let total = self.frame_count(fps, scene)?;
-        check_frame_count(total, max_frames).map_err(|e| {
-            FramesError(format!(
-                "{e}; pass --max-frames {total} (or more) to {verb} them"
-            ))
-        })?;
+        // The words of `exploder_render::frame_loop::check_frame_count`.
+        if total > max_frames {
+            return Err(FramesError(format!(
+                "{total} frames requested, more than the limit of {max_frames}; \
+                 pass --max-frames {total} (or more) to {verb} them"
+            )));
+        }
         Ok((fps, range.resolve(total)?))
     }
 

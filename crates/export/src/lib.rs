@@ -17,5 +17,5 @@ pub mod look;
 pub mod plan;
 pub mod prism;
 
-pub use frames::{FrameRange, FramesError, Timing};
+pub use frames::{DEFAULT_MAX_FRAMES, FrameRange, FramesError, Timing};
 pub use plan::{DEFAULT_MAX_SIZE_MIB, GltfError, GltfOptions, GltfPlan, TooLarge, bin_uri, glb};

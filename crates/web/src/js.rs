@@ -11,6 +11,7 @@ use exploder_sim::mesh::MemoryFiles;
 use js_sys::{Array, Float32Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
 
+use crate::export::{GltfFiles, GltfRequest, GltfRun};
 use crate::session::{WebError, WebScene};
 
 /// The page's WebGPU device, asked for once: `None` inside when the browser gives no
@@ -148,6 +149,125 @@ async fn corners_of(scene: &mut WebScene, t: f64, engine: &str) -> Result<Vec<f3
             "engine: {other:?} is not an engine (\"gpu\" or \"cpu\")"
         ))),
     }
+}
+
+/// Property `key` of `options` as a whole number ≥ 0 (`None` when unset).
+fn whole(options: &JsValue, key: &str) -> Result<Option<u64>, WebError> {
+    let Some(v) = number(options, key)? else {
+        return Ok(None);
+    };
+    if v.fract() != 0.0 || !(0.0..=u64::MAX as f64).contains(&v) {
+        return Err(WebError::new(format!(
+            "{key}: must be a whole number ≥ 0, got {v}"
+        )));
+    }
+    Ok(Some(v as u64))
+}
+
+/// Property `key` of `options` as a number (`None` when unset).
+fn number(options: &JsValue, key: &str) -> Result<Option<f64>, WebError> {
+    let v = property(options, key);
+    if v.is_undefined() || v.is_null() {
+        return Ok(None);
+    }
+    v.as_f64()
+        .map(Some)
+        .ok_or_else(|| WebError::new(format!("{key}: must be a number")))
+}
+
+fn property(options: &JsValue, key: &str) -> JsValue {
+    match options.is_object() {
+        true => Reflect::get(options, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED),
+        false => JsValue::UNDEFINED,
+    }
+}
+
+/// `exportGltf`'s options as `exploder export`'s flags.
+fn gltf_request(options: &JsValue) -> Result<GltfRequest, WebError> {
+    let binary = property(options, "binary");
+    let separate_bin = match binary.as_bool() {
+        _ if binary.is_undefined() || binary.is_null() => None,
+        Some(true) => None,
+        Some(false) => Some(
+            property(options, "binName")
+                .as_string()
+                .unwrap_or_else(|| "scene.bin".to_owned()),
+        ),
+        None => return Err(WebError::new("binary: must be true or false")),
+    };
+    let f32_of = |key| number(options, key).map(|v| v.map(|v| v as f32));
+    Ok(GltfRequest {
+        separate_bin,
+        timing: exploder_export::Timing {
+            frames: whole(options, "frames")?,
+            duration: f32_of("duration")?,
+            fps: f32_of("fps")?,
+        },
+        range: exploder_export::FrameRange {
+            start_frame: whole(options, "startFrame")?,
+            end_frame: whole(options, "endFrame")?,
+        },
+        thickness: f32_of("thickness")?,
+        max_frames: whole(options, "maxFrames")?,
+        max_size_mib: whole(options, "maxSize")?,
+    })
+}
+
+/// Waits for a macrotask (`setTimeout(0)`), so that the page repaints during a long call.
+async fn yield_to_page() {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(w) = web_sys::window() {
+            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 0);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
+/// Scene `id`'s glTF export (`exploder export`'s bytes for the same options) on a CPU
+/// engine of its own: a `Uint8Array` of the `.glb`, or `{ gltf, bin }` with
+/// `binary: false`. `options.onProgress(simulated, frames)` is called as it goes.
+#[wasm_bindgen(js_name = exportGltf)]
+pub async fn export_gltf(id: u32, options: JsValue) -> Result<JsValue, JsError> {
+    let request = gltf_request(&options).map_err(js_error)?;
+    let progress = property(&options, "onProgress")
+        .dyn_into::<js_sys::Function>()
+        .ok();
+    let slot = slot(id)?;
+    let taken = slot.borrow_mut().take();
+    let scene =
+        taken.ok_or_else(|| JsError::new(&format!("scene {id}: busy with another call")))?;
+    let files = run_export(&scene, &request, progress.as_ref()).await;
+    *slot.borrow_mut() = Some(scene);
+    match files.map_err(js_error)? {
+        GltfFiles::Glb(glb) => Ok(Uint8Array::from(glb.as_slice()).into()),
+        GltfFiles::Gltf { json, bin } => {
+            let result = Object::new();
+            set(&result, "gltf", &Uint8Array::from(json.as_slice()))?;
+            set(&result, "bin", &Uint8Array::from(bin.as_slice()))?;
+            Ok(result.into())
+        }
+    }
+}
+
+/// Steps `request`'s export frame by frame, yielding to the page about every 50 ms.
+async fn run_export(
+    scene: &WebScene,
+    request: &GltfRequest,
+    progress: Option<&js_sys::Function>,
+) -> Result<GltfFiles, WebError> {
+    let mut run = GltfRun::new(scene, request)?;
+    let mut since = js_sys::Date::now();
+    while run.step()? {
+        if js_sys::Date::now() - since > 50.0 {
+            if let Some(f) = progress {
+                let (k, n) = (run.simulated() as f64, run.frames() as f64);
+                let _ = f.call2(&JsValue::NULL, &k.into(), &n.into());
+            }
+            yield_to_page().await;
+            since = js_sys::Date::now();
+        }
+    }
+    run.finish()
 }
 
 /// Forgets scene `id` (its memory is freed).

@@ -5,6 +5,7 @@
 //! [`session`] is plain Rust and tested natively; [`js`] is the wasm-bindgen layer, the
 //! crate's one target gate.
 
+pub mod export;
 pub mod session;
 
 #[cfg(target_arch = "wasm32")]
@@ -12,4 +13,5 @@ mod js;
 #[cfg(target_arch = "wasm32")]
 mod viewer;
 
+pub use export::{GltfFiles, GltfRequest, GltfRun};
 pub use session::{Positions, WebError, WebScene};

@@ -46,6 +46,16 @@ const exploder = {
     return wasm.positions(id, t, engine);
   },
 
+  // The scene's glTF export, byte for byte `exploder export`'s for the same options
+  // ({binary, startFrame, endFrame, frames, duration, fps, thickness, maxFrames, maxSize,
+  // binName, onProgress}; docs/web.md), simulated on a CPU engine of its own. Resolves to
+  // a Uint8Array of the .glb, or to {gltf, bin} with binary: false.
+  async exportGltf(scene, options = {}) {
+    await ready;
+    const id = typeof scene === "number" ? scene : scene.id;
+    return wasm.exportGltf(id, options);
+  },
+
   // Frees a scene returned by `load`.
   drop(scene) {
     wasm.dropScene(typeof scene === "number" ? scene : scene.id);
