@@ -365,3 +365,86 @@ fn without_webgpu_the_page_runs_the_cpu_engine_and_says_why_the_view_is_missing(
     let (_, colours) = view_changes(&shots[0], &shots[0]);
     assert!(colours > 1, "a uniform canvas");
 }
+
+/// `exploder export SCENE -o OUT.glb` with `flags` on the native CPU engine: the file's
+/// bytes.
+fn native_glb(scene: &Path, name: &str, flags: &[&str]) -> Vec<u8> {
+    let out = scene.with_extension(format!("{name}.glb"));
+    let (scene_arg, out_arg) = (scene.display().to_string(), out.display().to_string());
+    let mut args = vec!["export", &scene_arg, "-o", &out_arg, "--engine", "cpu"];
+    args.extend_from_slice(flags);
+    let o = exploder_in(scene.parent().unwrap(), &args);
+    assert!(o.status.success(), "{}", text(&o));
+    std::fs::read(&out).unwrap()
+}
+
+/// What `exploder export` prints after `error: ` for `scene` with `flags` (a usage error).
+fn export_message(scene: &Path, flags: &[&str]) -> String {
+    let (scene_arg, out) = (scene.display().to_string(), scene.with_extension("bad.glb"));
+    let out_arg = out.display().to_string();
+    let mut args = vec!["export", &scene_arg, "-o", &out_arg, "--engine", "cpu"];
+    args.extend_from_slice(flags);
+    let o = exploder_in(scene.parent().unwrap(), &args);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(!out.exists());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("error: "))
+        .unwrap_or_else(|| panic!("no error line: {stderr}"));
+    line.trim_start_matches("error: ").to_owned()
+}
+
+/// `exportGltf` of a loaded scene with `options`, its bytes written to `out`.
+fn export_step(options: Value, out: &Path) -> Value {
+    json!({"call": "exportGltf", "args": [{"$ref": "scene"}, options], "out": out})
+}
+
+fn assert_same_bytes(web: &[u8], native: &[u8], what: &str) {
+    let first = web.iter().zip(native).position(|(a, b)| a != b);
+    assert_eq!(first, None, "{what}: the first differing byte");
+    assert_eq!(web.len(), native.len(), "{what}: the length");
+    assert_eq!(&web[..4], b"glTF", "{what}");
+}
+
+#[test]
+fn export_gltf_in_the_browser_is_the_cli_export_byte_for_byte() {
+    let Some(browser) = chromium() else { return };
+    let Some(site) = site() else { return };
+    let server = StaticServer::serve(&site);
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("bunny.obj");
+    // Two bombs with every default (181 frames), and the rigid debris (rotation keys,
+    // prisms of its `[render] thickness`, the ground collider) over frames 30 ..= 90.
+    let bombs = two_bombs(dir.path());
+    let debris = debris(dir.path());
+    let outs = [
+        dir.path().join("bombs-web.glb"),
+        dir.path().join("debris-web.glb"),
+    ];
+    let mut steps = vec![load_step(&bombs, &mesh)];
+    steps.push(export_step(json!({"binary": true}), &outs[0]));
+    steps.push(json!({
+        "call": "exportGltf",
+        "args": [{"$ref": "scene"}, {"endFrame": 500}],
+        "catch": true,
+    }));
+    steps.push(json!({
+        "call": "exportGltf",
+        "args": [{"$ref": "scene"}, {"maxSize": 1}],
+        "catch": true,
+    }));
+    steps.push(load_step(&debris, &mesh));
+    steps.push(export_step(json!({"startFrame": 30, "endFrame": 90}), &outs[1]));
+    let run = drive(&browser, &page(&server, false, steps));
+    run.assert_clean();
+    assert_eq!(run.result["steps"][1]["typed"], "Uint8Array");
+    let web = std::fs::read(&outs[0]).unwrap();
+    assert_same_bytes(&web, &native_glb(&bombs, "native", &[]), "two_bombs");
+    let native = native_glb(&debris, "native", &["--start-frame", "30", "--end-frame", "90"]);
+    assert_same_bytes(&std::fs::read(&outs[1]).unwrap(), &native, "debris");
+    for (step, flags) in [(2, ["--end-frame", "500"]), (3, ["--max-size", "1"])] {
+        let cli = export_message(&bombs, &flags);
+        assert_eq!(run.value(step), &json!({"rejected": cli, "error": true}), "{flags:?}");
+    }
+}
