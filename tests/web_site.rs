@@ -435,16 +435,70 @@ fn export_gltf_in_the_browser_is_the_cli_export_byte_for_byte() {
         "catch": true,
     }));
     steps.push(load_step(&debris, &mesh));
-    steps.push(export_step(json!({"startFrame": 30, "endFrame": 90}), &outs[1]));
+    steps.push(export_step(
+        json!({"startFrame": 30, "endFrame": 90}),
+        &outs[1],
+    ));
     let run = drive(&browser, &page(&server, false, steps));
     run.assert_clean();
     assert_eq!(run.result["steps"][1]["typed"], "Uint8Array");
     let web = std::fs::read(&outs[0]).unwrap();
     assert_same_bytes(&web, &native_glb(&bombs, "native", &[]), "two_bombs");
-    let native = native_glb(&debris, "native", &["--start-frame", "30", "--end-frame", "90"]);
+    let native = native_glb(
+        &debris,
+        "native",
+        &["--start-frame", "30", "--end-frame", "90"],
+    );
     assert_same_bytes(&std::fs::read(&outs[1]).unwrap(), &native, "debris");
     for (step, flags) in [(2, ["--end-frame", "500"]), (3, ["--max-size", "1"])] {
         let cli = export_message(&bombs, &flags);
-        assert_eq!(run.value(step), &json!({"rejected": cli, "error": true}), "{flags:?}");
+        assert_eq!(
+            run.value(step),
+            &json!({"rejected": cli, "error": true}),
+            "{flags:?}"
+        );
     }
+}
+
+/// Catches the page's downloads: the link's file name and its Blob, instead of saving.
+const CATCH_DOWNLOADS: &str = "(() => { window.__downloads = []; \
+    const url = URL.createObjectURL; \
+    URL.createObjectURL = (blob) => { window.__blob = blob; return url(blob); }; \
+    HTMLAnchorElement.prototype.click = function () { window.__downloads.push(this.download); }; \
+    return true; })()";
+
+#[test]
+fn the_export_gltf_button_downloads_the_cli_glb() {
+    let Some(browser) = chromium() else { return };
+    let Some(site) = site() else { return };
+    let server = StaticServer::serve(&site);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("page.glb");
+    let done = "/^(exported|error)/.test(window.exploderStatus)";
+    let plan = json!({
+        "url": server.url("index.html?scene=debris.toml"),
+        "webgpu": false,
+        "timeout_ms": 300_000,
+        "steps": [
+            {"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000},
+            {"eval": CATCH_DOWNLOADS},
+            {"eval": "(document.getElementById('export').click(), true)"},
+            {"wait": done, "timeout_ms": 300_000},
+            {"eval": "window.exploderStatus"},
+            {"eval": "window.__downloads"},
+            {"eval": "window.__blob.arrayBuffer()", "out": out},
+        ],
+    });
+    let run = drive(&browser, &plan);
+    run.assert_clean();
+    let status = run.value(4).as_str().unwrap();
+    assert!(status.starts_with("exported debris.glb ("), "{status}");
+    assert_eq!(run.value(5), &json!(["debris.glb"]));
+    // The viewer's TOML of the shipped scene (its camera aside) is the scene itself.
+    let native = native_glb(&debris(dir.path()), "native", &[]);
+    assert_same_bytes(
+        &std::fs::read(&out).unwrap(),
+        &native,
+        "the page's debris.glb",
+    );
 }
