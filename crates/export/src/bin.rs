@@ -24,6 +24,15 @@ pub(super) fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
     }
 }
 
+/// `q·(1/|q|)` as (x, y, z, w), `|q|²` summed as `(x² + z²) + (y² + w²)`: the order of
+/// glam's SSE2 `Quat::length`, written out so that wasm (glam's scalar path, another
+/// order) gives the native file's bytes.
+fn unit(q: glam::Quat) -> [f32; 4] {
+    let [x, y, z, w] = q.to_array();
+    let inv = 1.0 / ((x * x + z * z) + (y * y + w * w)).sqrt();
+    [x * inv, y * inv, z * inv, w * inv]
+}
+
 impl Bin {
     /// The buffer with its times and geometry written and every pose zero.
     /// `layout.len` must fit in memory (the size limit is checked before).
@@ -84,10 +93,7 @@ impl Bin {
                 .par_chunks_mut(l.rotation_track() as usize)
                 .take(n)
                 .enumerate()
-                .for_each(|(i, track)| {
-                    let q = frags.orientation(i);
-                    put(track, 16 * k, &(q * (1.0 / q.length())).to_array());
-                });
+                .for_each(|(i, track)| put(track, 16 * k, &unit(frags.orientation(i))));
         }
     }
 }
