@@ -97,3 +97,29 @@ impl Bin {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Quat;
+
+    use super::unit;
+
+    /// On x86-64 glam's `Quat::length` is its SSE2 one: `unit` is bit for bit what the
+    /// exporter wrote before it spelled the order out.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn unit_is_glams_sse2_normalisation_bit_for_bit() {
+        let mut seed = 0x2545_f491_u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let q = Quat::from_xyzw(next(), next(), next(), next());
+            let glam = (q * (1.0 / q.length())).to_array();
+            assert_eq!(unit(q).map(f32::to_bits), glam.map(f32::to_bits), "{q}");
+        }
+    }
+}
