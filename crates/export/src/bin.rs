@@ -98,15 +98,14 @@ impl Bin {
     }
 }
 
-#[cfg(test)]
+// On x86-64 glam's `Quat::length` is its SSE2 one.
+#[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use glam::Quat;
 
     use super::unit;
 
-    /// On x86-64 glam's `Quat::length` is its SSE2 one: `unit` is bit for bit what the
-    /// exporter wrote before it spelled the order out.
-    #[cfg(target_arch = "x86_64")]
+    /// `unit` is bit for bit what the exporter wrote before it spelled the order out.
     #[test]
     fn unit_is_glams_sse2_normalisation_bit_for_bit() {
         let mut seed = 0x2545_f491_u32;
