@@ -1,8 +1,9 @@
 //! The web build in real headless Chromium (`scripts/build-web.sh`'s site, served on
 //! 127.0.0.1): the CPU engine in wasm gives the native CPU engine's `--dump-obj` bytes,
 //! the GPU engine on SwiftShader WebGPU matches it within the parity tolerance, without
-//! WebGPU the page falls back to the CPU, and bad input rejects with the command line's
-//! message while the page stays usable. Without Chromium or the web toolchain the tests
+//! WebGPU the page falls back to the CPU, bad input rejects with the command line's
+//! message while the page stays usable, and `exportGltf` (and the page's *Export glTF*
+//! button) gives `exploder export`'s `.glb` byte for byte. Without Chromium or the web toolchain the tests
 //! print a skip notice; under CI they fail.
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)]
