@@ -3,8 +3,8 @@
 //! the GPU engine on SwiftShader WebGPU matches it within the parity tolerance, without
 //! WebGPU the page falls back to the CPU, bad input rejects with the command line's
 //! message while the page stays usable, and `exportGltf` (and the page's *Export glTF*
-//! button) gives `exploder export`'s `.glb` byte for byte. Without Chromium or the web toolchain the tests
-//! print a skip notice; under CI they fail.
+//! button) gives `exploder export`'s `.glb` byte for byte. Without Chromium or the web
+//! toolchain the tests print a skip notice; under CI they fail.
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)]
 
