@@ -24,6 +24,15 @@ pub(super) fn put(bytes: &mut [u8], at: usize, values: &[f32]) {
     }
 }
 
+/// `q·(1/|q|)` as (x, y, z, w), `|q|²` summed as `(x² + z²) + (y² + w²)`: the order of
+/// glam's SSE2 `Quat::length`, written out so that wasm (glam's scalar path, another
+/// order) gives the native file's bytes.
+fn unit(q: glam::Quat) -> [f32; 4] {
+    let [x, y, z, w] = q.to_array();
+    let inv = 1.0 / ((x * x + z * z) + (y * y + w * w)).sqrt();
+    [x * inv, y * inv, z * inv, w * inv]
+}
+
 impl Bin {
     /// The buffer with its times and geometry written and every pose zero.
     /// `layout.len` must fit in memory (the size limit is checked before).
@@ -84,10 +93,32 @@ impl Bin {
                 .par_chunks_mut(l.rotation_track() as usize)
                 .take(n)
                 .enumerate()
-                .for_each(|(i, track)| {
-                    let q = frags.orientation(i);
-                    put(track, 16 * k, &(q * (1.0 / q.length())).to_array());
-                });
+                .for_each(|(i, track)| put(track, 16 * k, &unit(frags.orientation(i))));
+        }
+    }
+}
+
+// On x86-64 glam's `Quat::length` is its SSE2 one.
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use glam::Quat;
+
+    use super::unit;
+
+    /// `unit` is bit for bit what the exporter wrote before it spelled the order out.
+    #[test]
+    fn unit_is_glams_sse2_normalisation_bit_for_bit() {
+        let mut seed = 0x2545_f491_u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let q = Quat::from_xyzw(next(), next(), next(), next());
+            let glam = (q * (1.0 / q.length())).to_array();
+            assert_eq!(unit(q).map(f32::to_bits), glam.map(f32::to_bits), "{q}");
         }
     }
 }
