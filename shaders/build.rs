@@ -199,6 +199,7 @@ fn link_render() {
     link("package::render::ground", "render_ground", &["render"]);
     link("package::render::spheres", "render_spheres", &["render"]);
     link("package::render::grid", "render_grid", &["render"]);
+    link("package::render::corners", "render_corners", &["render"]);
     link(
         "package::render::colliders",
         "render_colliders",

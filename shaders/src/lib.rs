@@ -229,6 +229,9 @@ pub mod render {
     pub const SPHERES: &str = linked!("render_spheres");
     /// `vs_grid`, `fs_grid`.
     pub const GRID: &str = linked!("render_grid");
+    /// `vs_corners`, `fs_corners`: fragments from a vertex buffer of their current
+    /// corners (the vertex-buffer draw path: no storage buffers, for WebGL2).
+    pub const CORNERS: &str = linked!("render_corners");
     /// `vs_colliders`, `fs_colliders`: colliders' triangles (docs/model.md §8).
     pub const COLLIDERS: &str = linked!("render_colliders");
     /// `cs_accumulate`, `vs_resolve`, `fs_resolve`: motion blur's sum of sub-frames in
@@ -263,6 +266,7 @@ pub fn all() -> Vec<Linked> {
         ("render_ground", render::GROUND),
         ("render_spheres", render::SPHERES),
         ("render_grid", render::GRID),
+        ("render_corners", render::CORNERS),
         ("render_colliders", render::COLLIDERS),
     ]
     .map(|(name, source)| Linked {

@@ -57,9 +57,19 @@ impl ChunkBinding {
                 resource: spin.as_entire_binding(),
             });
         }
+        // A renderer of the vertex-buffer path has no chunk layout: one made here fails
+        // wgpu's validation on such a device, which reports it like any other.
+        let own;
+        let layout = match renderer.chunk_layout(spin.is_some()) {
+            Some(layout) => layout,
+            None => {
+                own = crate::pipelines::chunk_layout(device, spin.is_some());
+                &own
+            }
+        };
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("exploder fragment chunk"),
-            layout: renderer.chunk_layout(spin.is_some()),
+            layout,
             entries: &entries,
         });
         ChunkBinding {

@@ -22,6 +22,7 @@
 //! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
 //! | [`look`] | the source's look: corner attributes and materials on the GPU |
 //! | [`renderer`] | pipelines' per-frame use, the render pass |
+//! | [`corners`] | the vertex-buffer draw path (WebGL2): fragments' corners from the CPU |
 //! | [`target`] | the offscreen target |
 //! | [`readback`] | padded texture readback, pipelined |
 //! | `output` | PNG / GIF files written atomically (not on the web) |
@@ -36,6 +37,7 @@ pub mod camera;
 mod chunk;
 pub mod colliders;
 pub mod compare;
+pub mod corners;
 pub mod error;
 pub mod frame;
 pub mod grid;
@@ -65,6 +67,7 @@ pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_f
 
 pub use camera::Camera;
 pub use colliders::{ColliderDraw, frame_colliders};
+pub use corners::{CornerBuffer, DrawPath};
 pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
 pub use headless::Offscreen;

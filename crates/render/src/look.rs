@@ -56,7 +56,10 @@ impl Renderer {
         chunks: &mut [ChunkBinding],
         look: &Look,
     ) {
-        let pipelines = self.textured_pipelines(device);
+        // The vertex-buffer path draws no textures: the chunks stay flat.
+        let Some(pipelines) = self.textured_pipelines(device) else {
+            return;
+        };
         let flags = [
             f32::from(u8::from(look.uv.is_some())),
             f32::from(u8::from(look.normal.is_some())),

@@ -1,6 +1,7 @@
 //! Shader module, bind group layouts and the render pipelines; the textured ones
 //! ([`TexturedPipelines`]) are built on first use, for scenes with a look.
 
+use crate::corners::{DrawPath, corners_pipeline};
 use crate::target::{DEPTH_FORMAT, TARGET_FORMAT};
 
 use exploder_shaders::render;
@@ -30,14 +31,11 @@ const SPHERE_INSTANCE: [wgpu::VertexAttribute; 3] =
 pub struct Pipelines {
     /// Group 0: the frame uniforms.
     pub frame_layout: wgpu::BindGroupLayout,
-    /// Group 1: rest and state storage buffers of one chunk.
-    pub chunk_layout: wgpu::BindGroupLayout,
-    /// Group 1 for rigid fragments: rest, state and spin storage buffers of one chunk.
-    pub spin_chunk_layout: wgpu::BindGroupLayout,
-    /// Fragments pulled from storage buffers.
-    pub fragments: wgpu::RenderPipeline,
-    /// Rigid fragments (docs/model.md §5.3), drawn rotated by their spin blocks.
-    pub spin_fragments: wgpu::RenderPipeline,
+    /// The fragments' pipelines of the storage-buffer path; `None` on the vertex-buffer
+    /// path, whose device cannot create them.
+    pub storage: Option<StoragePipelines>,
+    /// The fragments' pipeline of the vertex-buffer path (crate::corners).
+    pub corners: Option<wgpu::RenderPipeline>,
     /// The ground plane (docs/model.md §5.5).
     pub ground: wgpu::RenderPipeline,
     /// Instanced spheres (markers, ball).
@@ -48,6 +46,35 @@ pub struct Pipelines {
     pub grid: wgpu::RenderPipeline,
     /// The layout of the pipelines that bind only the frame uniforms.
     pub frame_only: wgpu::PipelineLayout,
+}
+
+/// The fragments' pipelines of the storage-buffer path and their chunk layouts.
+#[derive(Debug)]
+pub struct StoragePipelines {
+    /// Group 1: rest and state storage buffers of one chunk.
+    pub chunk_layout: wgpu::BindGroupLayout,
+    /// Group 1 for rigid fragments: rest, state and spin storage buffers of one chunk.
+    pub spin_chunk_layout: wgpu::BindGroupLayout,
+    /// Fragments pulled from storage buffers.
+    pub fragments: wgpu::RenderPipeline,
+    /// Rigid fragments (docs/model.md §5.3), drawn rotated by their spin blocks.
+    pub spin_fragments: wgpu::RenderPipeline,
+}
+
+/// Group 1 of the storage-buffer path: a chunk's rest and state buffers, and with `spin`
+/// its spin buffer.
+pub(crate) fn chunk_layout(device: &wgpu::Device, spin: bool) -> wgpu::BindGroupLayout {
+    if spin {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder rigid fragment chunk"),
+            entries: &[storage_entry(0), storage_entry(1), storage_entry(2)],
+        })
+    } else {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exploder fragment chunk"),
+            entries: &[storage_entry(0), storage_entry(1)],
+        })
+    }
 }
 
 /// The pipelines of fragments with the source's look (`render_textured`), paper and
@@ -65,21 +92,21 @@ pub struct TexturedPipelines {
 }
 
 impl TexturedPipelines {
-    /// Builds them for `samples` samples per pixel, sharing `base`'s layouts of groups 0
-    /// and 1.
-    pub fn new(device: &wgpu::Device, samples: u32, base: &Pipelines) -> TexturedPipelines {
+    /// Builds them for `samples` samples per pixel, sharing the layouts of group 0
+    /// (`frame_layout`) and group 1 (`base`'s).
+    pub fn new(
+        device: &wgpu::Device,
+        samples: u32,
+        frame_layout: &wgpu::BindGroupLayout,
+        base: &StoragePipelines,
+    ) -> TexturedPipelines {
         let attributes_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("exploder corner attributes"),
             entries: &[storage_entry(0), storage_entry(1)],
         });
         let material_layout = material_layout(device);
         let make = |label, chunk: &wgpu::BindGroupLayout, source: &'static str| {
-            let groups = [
-                &base.frame_layout,
-                chunk,
-                &attributes_layout,
-                &material_layout,
-            ];
+            let groups = [frame_layout, chunk, &attributes_layout, &material_layout];
             let layout = pipeline_layout(device, label, &groups);
             let module = module(device, label, source);
             // Two-sided, like the flat fragments.
@@ -316,20 +343,45 @@ impl Raster {
 const PREMULTIPLIED: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
 
 impl Pipelines {
-    /// Compiles the shaders and builds the pipelines for `samples` samples per pixel.
-    pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
+    /// Compiles the shaders and builds the pipelines of `path` for `samples` samples per
+    /// pixel.
+    pub fn new(device: &wgpu::Device, samples: u32, path: DrawPath) -> Pipelines {
         let frame_layout = frame_layout(device);
-        let chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exploder fragment chunk"),
-            entries: &[storage_entry(0), storage_entry(1)],
-        });
-        let spin_chunk_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exploder rigid fragment chunk"),
-            entries: &[storage_entry(0), storage_entry(1), storage_entry(2)],
-        });
+        let frame_only = pipeline_layout(device, "exploder frame-only layout", &[&frame_layout]);
+        let (storage, corners) = match path {
+            DrawPath::StorageBuffers => (
+                Some(StoragePipelines::new(device, samples, &frame_layout)),
+                None,
+            ),
+            DrawPath::VertexBuffers => (None, Some(corners_pipeline(device, samples, &frame_only))),
+        };
+        let overlays = Overlays::new(device, samples, &frame_only);
+        Pipelines {
+            frame_layout,
+            storage,
+            corners,
+            ground: overlays.ground,
+            spheres: overlays.spheres,
+            hidden_spheres: overlays.hidden_spheres,
+            grid: overlays.grid,
+            frame_only,
+        }
+    }
+}
+
+impl StoragePipelines {
+    fn new(
+        device: &wgpu::Device,
+        samples: u32,
+        frame_layout: &wgpu::BindGroupLayout,
+    ) -> StoragePipelines {
+        let (chunk_layout, spin_chunk_layout) = (
+            self::chunk_layout(device, false),
+            self::chunk_layout(device, true),
+        );
         // Fragments are two-sided: no culling.
         let fragments_on = |label, chunk: &wgpu::BindGroupLayout, name, source| {
-            let layout = pipeline_layout(device, label, &[&frame_layout, chunk]);
+            let layout = pipeline_layout(device, label, &[frame_layout, chunk]);
             let module = module(device, name, source);
             let desc = PipelineDesc {
                 label,
@@ -355,19 +407,11 @@ impl Pipelines {
             "render_fragments_spin",
             render::FRAGMENTS_SPIN,
         );
-        let frame_only = pipeline_layout(device, "exploder frame-only layout", &[&frame_layout]);
-        let overlays = Overlays::new(device, samples, &frame_only);
-        Pipelines {
-            frame_layout,
+        StoragePipelines {
             chunk_layout,
             spin_chunk_layout,
             fragments,
             spin_fragments,
-            ground: overlays.ground,
-            spheres: overlays.spheres,
-            hidden_spheres: overlays.hidden_spheres,
-            grid: overlays.grid,
-            frame_only,
         }
     }
 }

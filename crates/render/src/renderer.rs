@@ -10,6 +10,7 @@ use wgpu::util::DeviceExt;
 use crate::camera::{Camera, bounds_radius};
 pub use crate::chunk::ChunkBinding;
 use crate::colliders::{COLLIDER_BUFFERS, ColliderDraw, ColliderMeshes};
+use crate::corners::{CornerBuffer, DrawPath};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
 use crate::look::LookRef;
@@ -93,9 +94,9 @@ pub struct Renderer {
     uniforms: wgpu::Buffer,
     /// Group 0 of the frame's pass: uniforms, shadow map, sampler (rebuilt with the map).
     frame_bind: wgpu::BindGroup,
-    /// Group 0 of the shadow pass: the uniforms alone.
-    light_bind: wgpu::BindGroup,
-    shadow_pipelines: ShadowPipelines,
+    /// The shadow pass's pipelines and its group 0 (the uniforms alone); `None` on the
+    /// vertex-buffer path, which draws no shadows.
+    shadow_pass: Option<(ShadowPipelines, wgpu::BindGroup)>,
     shadow_map: ShadowMap,
     /// Whether this frame draws the shadow pass (the style's `shadows`).
     shadows: bool,
@@ -153,30 +154,40 @@ pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<Str
 }
 
 impl Renderer {
-    /// Builds the pipelines for `samples` samples per pixel (see
-    /// [`crate::supported_sample_count`]).
+    /// Builds the pipelines of the storage-buffer path for `samples` samples per pixel
+    /// (see [`crate::supported_sample_count`]).
     pub fn new(device: &wgpu::Device, samples: u32) -> Renderer {
-        let pipelines = Pipelines::new(device, samples);
+        Renderer::with_path(device, samples, DrawPath::StorageBuffers)
+    }
+
+    /// Builds the pipelines of `path` ([`DrawPath::for_device`] picks it) for `samples`
+    /// samples per pixel. On [`DrawPath::VertexBuffers`], fragments are drawn with
+    /// [`Renderer::encode_corners`].
+    pub fn with_path(device: &wgpu::Device, samples: u32, path: DrawPath) -> Renderer {
+        let pipelines = Pipelines::new(device, samples, path);
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("exploder frame uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let shadow_pipelines = ShadowPipelines::new(
-            device,
-            &pipelines.chunk_layout,
-            &pipelines.spin_chunk_layout,
-            &COLLIDER_BUFFERS,
-            &SPHERE_BUFFERS,
-        );
-        let light_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("exploder shadow pass uniforms"),
-            layout: &shadow_pipelines.light_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
+        let shadow_pass = pipelines.storage.as_ref().map(|storage| {
+            let shadow_pipelines = ShadowPipelines::new(
+                device,
+                &storage.chunk_layout,
+                &storage.spin_chunk_layout,
+                &COLLIDER_BUFFERS,
+                &SPHERE_BUFFERS,
+            );
+            let light_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("exploder shadow pass uniforms"),
+                layout: &shadow_pipelines.light_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                }],
+            });
+            (shadow_pipelines, light_bind)
         });
         let shadow_map = ShadowMap::new(device, 1);
         let frame_bind = frame_bind_group(device, &pipelines.frame_layout, &uniforms, &shadow_map);
@@ -191,8 +202,7 @@ impl Renderer {
             textured: std::sync::OnceLock::new(),
             uniforms,
             frame_bind,
-            light_bind,
-            shadow_pipelines,
+            shadow_pass,
             shadow_map,
             shadows: false,
             sphere_fine: SphereMesh::new(device, 24, 14),
@@ -229,17 +239,31 @@ impl Renderer {
         RenderTarget::new(device, width, height, self.samples)
     }
 
-    pub(crate) fn textured_pipelines(&self, device: &wgpu::Device) -> &TexturedPipelines {
-        self.textured
-            .get_or_init(|| TexturedPipelines::new(device, self.samples, &self.pipelines))
+    /// How this renderer draws fragments.
+    pub fn path(&self) -> DrawPath {
+        if self.pipelines.storage.is_some() {
+            DrawPath::StorageBuffers
+        } else {
+            DrawPath::VertexBuffers
+        }
     }
 
-    pub(crate) fn chunk_layout(&self, spin: bool) -> &wgpu::BindGroupLayout {
-        if spin {
-            &self.pipelines.spin_chunk_layout
+    /// The textured pipelines, built on first use; `None` on the vertex-buffer path.
+    pub(crate) fn textured_pipelines(&self, device: &wgpu::Device) -> Option<&TexturedPipelines> {
+        let storage = self.pipelines.storage.as_ref()?;
+        Some(self.textured.get_or_init(|| {
+            TexturedPipelines::new(device, self.samples, &self.pipelines.frame_layout, storage)
+        }))
+    }
+
+    /// Group 1's layout of the storage-buffer path; `None` on the vertex-buffer path.
+    pub(crate) fn chunk_layout(&self, spin: bool) -> Option<&wgpu::BindGroupLayout> {
+        let storage = self.pipelines.storage.as_ref()?;
+        Some(if spin {
+            &storage.spin_chunk_layout
         } else {
-            &self.pipelines.chunk_layout
-        }
+            &storage.chunk_layout
+        })
     }
 
     /// Writes the frame's uniforms and sphere instances (queue writes, so they apply to
@@ -252,6 +276,20 @@ impl Renderer {
         spheres: &[Sphere],
         aspect: f32,
     ) {
+        // The vertex-buffer path has no shadow pass: its frames are lit unshadowed.
+        let unshadowed;
+        let view = if view.style.shadows && self.shadow_pass.is_none() {
+            unshadowed = View {
+                style: Style {
+                    shadows: false,
+                    ..view.style.clone()
+                },
+                ..view.clone()
+            };
+            &unshadowed
+        } else {
+            view
+        };
         let style = &view.style;
         let side = ShadowMap::side_for(device, style.shadows, style.shadow_resolution);
         if side != self.shadow_map.side {
@@ -360,6 +398,27 @@ impl Renderer {
         if self.shadows {
             self.encode_shadow_pass(encoder, chunks);
         }
+        self.encode_frame(encoder, target, Drawn::Chunks(chunks));
+    }
+
+    /// [`Renderer::encode`] on the vertex-buffer path: the fragments of `corners`
+    /// (nothing on the storage-buffer path), no shadow pass.
+    pub fn encode_corners(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget,
+        corners: &CornerBuffer,
+    ) {
+        self.encode_frame(encoder, target, Drawn::Corners(corners));
+    }
+
+    /// The render pass of [`Renderer::encode`] with `fragments`.
+    fn encode_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &RenderTarget,
+        fragments: Drawn<'_>,
+    ) {
         let (color, resolve) = target.color_attachment();
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("exploder frame"),
@@ -387,7 +446,11 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.frame_bind, &[]);
-        self.draw_fragments(&mut pass, chunks);
+        match (fragments, &self.pipelines.corners) {
+            (Drawn::Chunks(chunks), _) => self.draw_fragments(&mut pass, chunks),
+            (Drawn::Corners(corners), Some(pipeline)) => corners.draw(&mut pass, pipeline),
+            (Drawn::Corners(_), None) => {}
+        }
         // Opaque like the fragments: before the blended ground, grid and spheres.
         self.colliders.draw(&mut pass);
         if self.ground {
@@ -418,9 +481,11 @@ impl Renderer {
     /// The shadow map's depth: every chunk's fragments (with the look or not: depth only),
     /// the colliders and the casting spheres.
     fn encode_shadow_pass(&self, encoder: &mut wgpu::CommandEncoder, chunks: &[ChunkBinding]) {
+        let Some((p, light_bind)) = &self.shadow_pass else {
+            return;
+        };
         let mut pass = self.shadow_map.begin(encoder);
-        pass.set_bind_group(0, &self.light_bind, &[]);
-        let p = &self.shadow_pipelines;
+        pass.set_bind_group(0, light_bind, &[]);
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
             pass.set_pipeline(if chunk.rotates() {
                 &p.spin_fragments
@@ -442,6 +507,9 @@ impl Renderer {
     /// The fragments of `chunks`, each with the pipeline of its kind (rigid or not,
     /// with the source's look or flat), one draw per material run.
     fn draw_fragments(&self, pass: &mut wgpu::RenderPass<'_>, chunks: &[ChunkBinding]) {
+        let Some(storage) = &self.pipelines.storage else {
+            return;
+        };
         let mut pipeline = None;
         let per = self.per_fragment;
         for chunk in chunks.iter().filter(|c| c.fragments() > 0) {
@@ -452,8 +520,8 @@ impl Renderer {
                 pass.set_pipeline(match (textured, chunk.spin) {
                     (Some(t), true) => &t.spin_fragments,
                     (Some(t), false) => &t.fragments,
-                    (None, true) => &self.pipelines.spin_fragments,
-                    (None, false) => &self.pipelines.fragments,
+                    (None, true) => &storage.spin_fragments,
+                    (None, false) => &storage.fragments,
                 });
             }
             pass.set_bind_group(1, chunk.bind_group(), &[]);
@@ -469,6 +537,13 @@ impl Renderer {
             }
         }
     }
+}
+
+/// The fragments of a frame's pass: storage-buffer chunks or a corner buffer.
+#[derive(Clone, Copy)]
+enum Drawn<'a> {
+    Chunks(&'a [ChunkBinding]),
+    Corners(&'a CornerBuffer),
 }
 
 /// Group 0 of the frame's pass over `uniforms` and `map`.

@@ -9,7 +9,9 @@ use egui::{PointerButton, Rect, Sense, TextureId, Vec2 as EVec2, pos2};
 use exploder_gpu::GpuSimulation;
 use exploder_render::look::LookRef;
 use exploder_render::motion_blur::Accumulator;
-use exploder_render::{ChunkBinding, CpuFragments, RenderTarget, Renderer, View};
+use exploder_render::{
+    ChunkBinding, CornerBuffer, CpuFragments, DrawPath, RenderTarget, Renderer, View,
+};
 use exploder_sim::Fragments;
 use glam::{Vec2, Vec3};
 
@@ -92,6 +94,8 @@ struct Gpu {
     texture: Option<TextureId>,
     cpu: Option<(u64, CpuFragments)>,
     gpu: Option<(u64, Vec<ChunkBinding>)>,
+    /// The fragments' corners, on the vertex-buffer path (`renderer.path()`).
+    corners: CornerBuffer,
     uploaded: Option<(u64, u64)>,
     /// The look the draw buffers were given.
     look: Option<LookRef>,
@@ -138,12 +142,11 @@ impl Viewport {
                 None if software => 1,
                 None => supported,
             };
-            if let Some(why) = exploder_render::unsupported(&state.adapter, &state.device) {
-                error = Some(why);
-                return None;
-            }
+            // Where the vertex stage cannot read storage buffers (WebGL2), fragments are
+            // drawn from their corners computed on the CPU.
+            let path = DrawPath::for_device(&state.adapter, &state.device);
             let scope = state.device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let renderer = Renderer::new(&state.device, samples);
+            let renderer = Renderer::with_path(&state.device, samples, path);
             if let Some(e) = crate::platform::scope_error(scope.pop()) {
                 error = Some(format!("the renderer could not be created: {e}"));
                 return None;
@@ -156,6 +159,7 @@ impl Viewport {
                 texture: None,
                 cpu: None,
                 gpu: None,
+                corners: CornerBuffer::new(),
                 uploaded: None,
                 look: None,
                 last: None,
@@ -191,6 +195,12 @@ impl Viewport {
     /// A renderer problem to show, if any.
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref()
+    }
+
+    /// What the view leaves out on its draw path (the vertex-buffer path's missing
+    /// features), if anything.
+    pub fn notice(&self) -> Option<&'static str> {
+        self.gpu.as_ref()?.renderer.path().limitations()
     }
 
     /// Frames drawn so far (for stats).

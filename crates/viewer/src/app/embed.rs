@@ -91,7 +91,8 @@ impl ExploderApp {
     }
 
     /// The engine in use and what draws: `"cpu engine; adapter <name> (<backend>)"`, with
-    /// why the 3D view is not drawn when it is not.
+    /// why the 3D view is not drawn when it is not, and what the draw path leaves out
+    /// (WebGL2's vertex-buffer path).
     pub fn backend_summary(&self) -> String {
         let engine = crate::panels::simulation::label(self.engine.kind()).to_lowercase();
         let adapter = match (self.viewport.render_state(), self.viewport.error()) {
@@ -106,6 +107,9 @@ impl ExploderApp {
             (None, Some(e)) => format!("no 3D view: {e}"),
             (None, None) => "no 3D view".to_owned(),
         };
-        format!("{engine} engine; {adapter}")
+        match self.viewport.notice() {
+            Some(notice) => format!("{engine} engine; {adapter}; {notice}"),
+            None => format!("{engine} engine; {adapter}"),
+        }
     }
 }

@@ -341,7 +341,8 @@ impl ExploderApp {
     }
 
     /// Rings around the markers (bombs inside the mesh stay findable), the selected
-    /// one highlighted; the help line; the renderer's error; a drop hint.
+    /// one highlighted; the help line; the renderer's error or its draw path's notice; a
+    /// drop hint.
     fn overlay(&self, ui: &egui::Ui, markers: &[Marker]) {
         let rect = self.viewport.rect();
         let painter = ui.painter_at(rect);
@@ -375,14 +376,22 @@ impl ExploderApp {
         let help_rect = egui::Rect::from_min_size(rect.min + egui::vec2(8.0, 6.0), galley.size());
         painter.rect_filled(help_rect.expand(3.0), 3.0, Color32::from_black_alpha(110));
         painter.galley(help_rect.min, galley, Color32::from_gray(210));
+        let pos = egui::pos2(rect.min.x + 8.0, help_rect.max.y + 8.0);
         if let Some(e) = self.viewport.error() {
-            let pos = egui::pos2(rect.min.x + 8.0, help_rect.max.y + 8.0);
             painter.text(
                 pos,
                 egui::Align2::LEFT_TOP,
                 e,
                 font,
                 ui.visuals().error_fg_color,
+            );
+        } else if let Some(notice) = self.viewport.notice() {
+            painter.text(
+                pos,
+                egui::Align2::LEFT_TOP,
+                notice,
+                font,
+                ui.visuals().warn_fg_color,
             );
         }
         if ui.input(|i| !i.raw.hovered_files.is_empty()) {

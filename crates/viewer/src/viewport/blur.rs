@@ -2,8 +2,8 @@
 //! averaged in linear light on the GPU, as `exploder render` does
 //! (`exploder_render::motion_blur`), into the view's own target.
 
-use exploder_render::View;
 use exploder_render::motion_blur::Accumulator;
+use exploder_render::{DrawPath, View};
 
 use super::{DrawSource, Gpu, Overlays, drawn_chunks};
 
@@ -44,6 +44,9 @@ impl Gpu {
         scene: Overlays<'_>,
         frames: &mut dyn SubFrames,
     ) -> Result<(), String> {
+        if self.renderer.path() == DrawPath::VertexBuffers {
+            return self.draw_middle(view, scene, frames);
+        }
         let device = self.state.device.clone();
         let queue = self.state.queue.clone();
         if self.sum.is_none()
@@ -74,6 +77,28 @@ impl Gpu {
                 display.copy_from(&mut encoder, target);
             }
             queue.submit([encoder.finish()]);
+            Ok(())
+        })
+    }
+
+    /// The vertex-buffer path has no motion blur (its sum is a compute pass): the middle
+    /// sub-frame is drawn sharp.
+    fn draw_middle(
+        &mut self,
+        view: &View,
+        scene: Overlays<'_>,
+        frames: &mut dyn SubFrames,
+    ) -> Result<(), String> {
+        let device = self.state.device.clone();
+        let queue = self.state.queue.clone();
+        let middle = frames.count() / 2;
+        let mut i = 0;
+        frames.each(&mut |source, _| {
+            if i == middle {
+                let version = self.sync_source(&device, &queue, Some(source), view.look.as_ref());
+                self.draw_sharp(view, scene, version);
+            }
+            i += 1;
             Ok(())
         })
     }

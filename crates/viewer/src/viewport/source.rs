@@ -1,8 +1,9 @@
 //! The state the view draws: the draw buffers kept in step with the engine's state, and
 //! the chunks to draw for a version of it.
 
+use exploder_render::corners::fragment_corners;
 use exploder_render::look::LookRef;
-use exploder_render::{ChunkBinding, CpuFragments, View, gpu_bindings};
+use exploder_render::{ChunkBinding, CpuFragments, DrawPath, View, gpu_bindings};
 
 use super::{DrawSource, Gpu, Overlays};
 
@@ -21,8 +22,16 @@ impl Gpu {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("exploder viewer frame"),
         });
-        let chunks = drawn_chunks(&self.cpu, &self.gpu, version);
-        self.renderer.encode(&mut encoder, target, chunks);
+        match self.renderer.path() {
+            DrawPath::StorageBuffers => {
+                let chunks = drawn_chunks(&self.cpu, &self.gpu, version);
+                self.renderer.encode(&mut encoder, target, chunks);
+            }
+            DrawPath::VertexBuffers => {
+                self.renderer
+                    .encode_corners(&mut encoder, target, &self.corners)
+            }
+        }
         display.copy_from(&mut encoder, target);
         queue.submit([encoder.finish()]);
     }
@@ -36,6 +45,9 @@ impl Gpu {
         source: Option<DrawSource<'_>>,
         look: Option<&LookRef>,
     ) -> u64 {
+        if self.renderer.path() == DrawPath::VertexBuffers {
+            return self.sync_corners(device, queue, source);
+        }
         let new_look = self.look.as_ref() != look;
         self.look = look.cloned();
         match source {
@@ -82,6 +94,38 @@ impl Gpu {
                     self.gpu = Some((generation, bindings));
                 }
                 (generation << 32 ^ version) | GPU_BIT
+            }
+        }
+    }
+}
+
+impl Gpu {
+    /// [`Gpu::sync_source`] on the vertex-buffer path: the CPU state's corners (what the
+    /// CPU engine's `Engine::corners` gives) uploaded when its version changes. A GPU
+    /// source draws nothing: no device of this path runs the GPU engine's compute.
+    fn sync_corners(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        source: Option<DrawSource<'_>>,
+    ) -> u64 {
+        match source {
+            Some(DrawSource::Cpu {
+                fragments,
+                key,
+                version,
+            }) => {
+                if self.uploaded != Some((key, version)) {
+                    self.corners
+                        .upload(device, queue, &fragment_corners(fragments));
+                    self.uploaded = Some((key, version));
+                }
+                (key << 32 ^ version) & !GPU_BIT
+            }
+            _ => {
+                self.corners.upload(device, queue, &[]);
+                self.uploaded = None;
+                0
             }
         }
     }
