@@ -140,6 +140,11 @@ impl CornerBuffer {
         self.fragments
     }
 
+    /// Vertex buffers they are split into.
+    pub fn buffers(&self) -> usize {
+        self.chunks.len()
+    }
+
     /// Draws every fragment with `pipeline` (the pass's group 0 already bound).
     pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
         if self.chunks.is_empty() {

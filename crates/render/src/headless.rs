@@ -1,11 +1,12 @@
 //! Offscreen rendering without a window: a renderer, its target and a readback ring,
 //! for the command line and the tests.
 
+use crate::corners::{CornerBuffer, DrawPath};
 use crate::error::RenderError;
 use crate::frame::Sphere;
 use crate::motion_blur::SubFrameDraw;
 use crate::readback::{Image, Pending, Readback};
-use crate::renderer::{ChunkBinding, Renderer, View};
+use crate::renderer::{ChunkBinding, Drawn, Renderer, View};
 use crate::target::{RenderTarget, supported_sample_count};
 
 /// Renders frames of one size and reads them back, `slots` frames in flight at most.
@@ -50,7 +51,22 @@ impl Offscreen {
         view: View,
         slots: usize,
     ) -> Result<Offscreen, RenderError> {
-        let renderer = Renderer::new(device, samples);
+        let path = DrawPath::StorageBuffers;
+        Self::with_path(device, samples, width, height, view, slots, path)
+    }
+
+    /// [`Offscreen::with_samples`] drawing fragments on `path`: on
+    /// [`DrawPath::VertexBuffers`] with [`Offscreen::render_corners`].
+    pub fn with_path(
+        device: &wgpu::Device,
+        samples: u32,
+        width: u32,
+        height: u32,
+        view: View,
+        slots: usize,
+        path: DrawPath,
+    ) -> Result<Offscreen, RenderError> {
+        let renderer = Renderer::with_path(device, samples, path);
         let target = renderer.create_target(device, width, height)?;
         Ok(Offscreen {
             renderer,
@@ -74,7 +90,8 @@ impl Offscreen {
         chunks: &[ChunkBinding],
         spheres: &[Sphere],
     ) -> Result<Pending, RenderError> {
-        let pending = self.record(device, queue, chunks, spheres, |_| {}, true)?;
+        let fragments = Drawn::Chunks(chunks);
+        let pending = self.record(device, queue, fragments, spheres, |_| {}, true)?;
         pending.ok_or_else(|| RenderError::Readback("no readback was recorded".into()))
     }
 
@@ -96,7 +113,7 @@ impl Offscreen {
                 sub.sum.resolve(encoder);
             }
         };
-        self.record(device, queue, chunks, spheres, add, sub.last)
+        self.record(device, queue, Drawn::Chunks(chunks), spheres, add, sub.last)
     }
 
     /// Prepares and draws the frame, then `after` records more into the same encoder;
@@ -105,7 +122,7 @@ impl Offscreen {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        chunks: &[ChunkBinding],
+        fragments: Drawn<'_>,
         spheres: &[Sphere],
         after: impl FnOnce(&mut wgpu::CommandEncoder),
         read: bool,
@@ -116,7 +133,13 @@ impl Offscreen {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("exploder offscreen frame"),
         });
-        self.renderer.encode(&mut encoder, &self.target, chunks);
+        match fragments {
+            Drawn::Chunks(chunks) => self.renderer.encode(&mut encoder, &self.target, chunks),
+            Drawn::Corners(corners) => {
+                self.renderer
+                    .encode_corners(&mut encoder, &self.target, corners)
+            }
+        }
         after(&mut encoder);
         let pending = if read {
             Some(self.readback.copy(&mut encoder, &self.target)?)
@@ -151,6 +174,27 @@ impl Offscreen {
         spheres: &[Sphere],
     ) -> Result<Image, RenderError> {
         let pending = self.submit(device, queue, chunks, spheres)?;
+        self.finish(device, pending)
+    }
+
+    /// [`Offscreen::render`] on the vertex-buffer path: the fragments of `corners`.
+    pub fn render_corners(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        corners: &CornerBuffer,
+        spheres: &[Sphere],
+    ) -> Result<Image, RenderError> {
+        let pending = self.record(
+            device,
+            queue,
+            Drawn::Corners(corners),
+            spheres,
+            |_| {},
+            true,
+        )?;
+        let pending =
+            pending.ok_or_else(|| RenderError::Readback("no readback was recorded".into()))?;
         self.finish(device, pending)
     }
 }

@@ -541,7 +541,7 @@ impl Renderer {
 
 /// The fragments of a frame's pass: storage-buffer chunks or a corner buffer.
 #[derive(Clone, Copy)]
-enum Drawn<'a> {
+pub(crate) enum Drawn<'a> {
     Chunks(&'a [ChunkBinding]),
     Corners(&'a CornerBuffer),
 }
