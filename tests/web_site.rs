@@ -270,11 +270,12 @@ const DRAWN: &str = "(async () => { const v = window.exploder.viewer; const n = 
     return performance.now(); })()";
 
 /// The viewer page on `scene`: waits for it, steps to each of `times` and screenshots the
-/// canvas into `dir`; the drive's values and the shots.
+/// canvas into `dir`, then runs the steps of `after`; the drive's values and the shots.
 fn viewer_shots(
     webgpu: bool,
     scene: &str,
     times: &[f32],
+    after: &[Value],
     dir: &Path,
 ) -> Option<(Value, Vec<PathBuf>)> {
     let browser = chromium()?;
@@ -292,6 +293,7 @@ fn viewer_shots(
         steps.push(json!({"screenshot": shot, "selector": "#viewer"}));
         shots.push(shot);
     }
+    steps.extend_from_slice(after);
     let plan = json!({
         "url": server.url(&format!("index.html?scene={scene}")),
         "webgpu": webgpu,
@@ -326,7 +328,8 @@ fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
 #[test]
 fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], dir.path()) else {
+    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], &[], dir.path())
+    else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
@@ -342,26 +345,73 @@ fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
     );
 }
 
+/// The `adapter` that `exploder.load` reports for shipped scene `name`.
+fn adapter_step(name: &str) -> Value {
+    json!({"eval": format!(
+        "(async () => {{ const {{ files }} = await window.exploder.shipped(); \
+         const s = await window.exploder.load(await window.exploder.sceneText({name:?}), files, {name:?}); \
+         window.exploder.drop(s); return s.adapter; }})()"
+    )})
+}
+
+/// Pixels of the 3D view in the first screenshot brighter than the ground and the
+/// background can be (luma over 100 of 255): the lit mesh.
+fn bright_view_pixels(a: &Path) -> usize {
+    let a = read_png(a).unwrap();
+    let mut n = 0;
+    for y in 40..a.height - 40 {
+        for x in 360..a.width {
+            let i = ((y * a.width + x) * 4) as usize;
+            let p = &a.rgba[i..i + 3];
+            let luma = 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
+            n += usize::from(luma > 100.0);
+        }
+    }
+    n
+}
+
 #[test]
-fn without_webgpu_the_page_runs_the_cpu_engine_and_says_why_the_view_is_missing() {
+fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.5], dir.path()) else {
+    let after = [adapter_step("debris.toml")];
+    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.0, 0.5], &after, dir.path())
+    else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
     assert!(
-        status.starts_with("cpu engine; no 3D view:"),
+        status.starts_with("cpu engine; adapter "),
         "status {status:?}"
     );
+    // The vertex-buffer draw path, and what it leaves out, on WebGL2's GL backend.
     assert!(
-        status.contains("(Gl) cannot read storage buffers"),
+        status.contains("(Gl); vertex-buffer draw path"),
         "{status:?}"
     );
+    assert!(
+        status.contains("no shadows, textures, prisms or motion blur"),
+        "{status:?}"
+    );
+    assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
     assert_eq!(
-        steps[3]["value"], 30,
+        steps[6]["value"], 30,
         "the timeline steps on the CPU engine"
     );
-    // The panels draw on WebGL2: the canvas is not blank.
-    let (_, colours) = view_changes(&shots[0], &shots[0]);
-    assert!(colours > 1, "a uniform canvas");
+    assert_eq!(
+        steps[9]["value"], "none",
+        "the page's API has no WebGPU adapter"
+    );
+    // The bunny is drawn: lit (bright, many shades) at t = 0, and by 0.5 s both bombs
+    // have thrown its fragments about.
+    let (changed, colours) = view_changes(&shots[0], &shots[1]);
+    let bright = bright_view_pixels(&shots[0]);
+    assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
+    assert!(
+        bright > 5_000,
+        "{bright} bright pixels in the 3D view at t = 0"
+    );
+    assert!(
+        changed > 2_000,
+        "only {changed} view pixels changed from t = 0 to 0.5 s"
+    );
 }

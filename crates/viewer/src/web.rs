@@ -1,8 +1,9 @@
 //! The browser's entry point (wasm32): the viewer in a page's canvas through
 //! `eframe::WebRunner`, on the device the desktop viewer asks for
-//! ([`crate::device_descriptor`]), WebGPU where the browser has it, else WebGL 2 (which
-//! shows the panels but cannot draw the 3D view: the renderer reads storage buffers in
-//! its vertex shaders). The engine is the CPU's, single-threaded ([`crate::GPU_ENGINE`]).
+//! ([`crate::device_descriptor`]), WebGPU where the browser has it, else WebGL 2 (where
+//! the 3D view takes the renderer's vertex-buffer path, `exploder_render::DrawPath`: no
+//! shadows, textures, prisms or motion blur). The engine is the CPU's, single-threaded
+//! ([`crate::GPU_ENGINE`]).
 //!
 //! The page's own JS API (`#[wasm_bindgen]`) lives in `crates/web`; this module gives it
 //! [`start`] and a [`WebHandle`] of plain Rust methods.
