@@ -306,15 +306,19 @@ fn viewer_shots(
     Some((run.result["steps"].clone(), shots))
 }
 
-/// Pixels of the 3D view (right of the side panel, above the timeline) that differ
-/// between two screenshots, and the distinct colours of the first.
+/// Where the 3D view's picture starts in a 1280 × 800 screenshot of the page: right of
+/// the 400-point side panel, below the view's help and notice lines.
+const VIEW_CORNER: (u32, u32) = (410, 100);
+
+/// Pixels of the 3D view (from [`VIEW_CORNER`], above the timeline) that differ between
+/// two screenshots, and the distinct colours of the first.
 fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
     let (a, b) = (read_png(a).unwrap(), read_png(b).unwrap());
     assert_eq!((a.width, a.height), (b.width, b.height));
     let mut changed = 0;
     let mut colours = std::collections::HashSet::new();
-    for y in 40..a.height - 40 {
-        for x in 360..a.width {
+    for y in VIEW_CORNER.1..a.height - 40 {
+        for x in VIEW_CORNER.0..a.width {
             let i = ((y * a.width + x) * 4) as usize;
             colours.insert(&a.rgba[i..i + 3]);
             if a.rgba[i..i + 3] != b.rgba[i..i + 3] {
@@ -354,17 +358,17 @@ fn adapter_step(name: &str) -> Value {
     )})
 }
 
-/// Pixels of the 3D view in the first screenshot brighter than the ground and the
-/// background can be (luma over 100 of 255): the lit mesh.
+/// Pixels of the 3D view in screenshot `a` brighter than the ground, grid and background
+/// are drawn (luma over 150 of 255): the lit mesh's.
 fn bright_view_pixels(a: &Path) -> usize {
     let a = read_png(a).unwrap();
     let mut n = 0;
-    for y in 40..a.height - 40 {
-        for x in 360..a.width {
+    for y in VIEW_CORNER.1..a.height - 40 {
+        for x in VIEW_CORNER.0..a.width {
             let i = ((y * a.width + x) * 4) as usize;
             let p = &a.rgba[i..i + 3];
             let luma = 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
-            n += usize::from(luma > 100.0);
+            n += usize::from(luma > 150.0);
         }
     }
     n

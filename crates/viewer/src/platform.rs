@@ -8,6 +8,7 @@
 //! | frame export | background thread, SIGINT / SIGTERM stop it | refused |
 //! | saving the scene | TOML file written atomically | refused: the page downloads [`crate::ExploderApp::scene_toml`] |
 //! | wgpu error scopes | waited for | read when already known, else left to the console |
+//! | the view's display copy on GL | texture to texture | through a buffer ([`GL_COPY_VIA_BUFFER`]) |
 //!
 //! Clocks everywhere are `web_time`'s: `std::time::Instant` itself on the desktop, the
 //! page's `performance.now()` in a browser (where `std`'s panics).

@@ -407,7 +407,8 @@ impl Gpu {
                 .renderer
                 .create_target(&device, px[0], px[1])
                 .map_err(|e| e.to_string())?;
-            let display = Display::new(&device, &target);
+            let gl = self.state.adapter.get_info().backend == wgpu::Backend::Gl;
+            let display = Display::new(&device, &target, gl && crate::platform::GL_COPY_VIA_BUFFER);
             let mut egui_renderer = self.state.renderer.write();
             match self.texture {
                 Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(

@@ -20,6 +20,10 @@ use crate::export::{ExportSpec, Progress};
 /// Whether the GPU engine may run (`auto` and `gpu` in the Simulation section).
 pub const GPU_ENGINE: bool = true;
 
+/// Whether the view's display copy goes through a buffer on wgpu's GL backend: desktop
+/// GL copies between the sRGB and plain formats directly.
+pub const GL_COPY_VIA_BUFFER: bool = false;
+
 /// The viewer's SIGINT and SIGTERM handling, installed with the first export: while an
 /// export runs, a signal stops it cleanly (finished frames whole, no temporary file)
 /// and the export thread then ends the process; while none runs, a signal ends the

@@ -15,6 +15,10 @@ use crate::export::{ExportSpec, Progress};
 /// buffer maps, which a browser cannot do. Setting this is the one switch to it.
 pub const GPU_ENGINE: bool = false;
 
+/// Whether the view's display copy goes through a buffer on wgpu's GL backend: WebGL2
+/// (GLES 3.0) refuses to copy an sRGB texture into a plain one directly.
+pub const GL_COPY_VIA_BUFFER: bool = true;
+
 /// Frame export needs threads and a folder to write to.
 pub(crate) fn spawn_export(
     _spec: ExportSpec,
