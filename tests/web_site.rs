@@ -409,6 +409,7 @@ fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2
     // have thrown its fragments about.
     let (changed, colours) = view_changes(&shots[0], &shots[1]);
     let bright = bright_view_pixels(&shots[0]);
+    eprintln!("3D view: {colours} colours, {bright} bright pixels, {changed} changed");
     assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
     assert!(
         bright > 5_000,
