@@ -132,10 +132,11 @@ pub fn vertices_per_fragment(thickness: f32) -> u32 {
 /// two corner attribute buffers.
 pub const VERTEX_STORAGE_BUFFERS: u32 = 5;
 
-/// Why `device` (on `adapter`) cannot run the renderer, if it cannot: fragments are pulled
-/// from storage buffers in the vertex stage, which WebGL 2 (and GL before 4.3) lack. Checked
-/// before the pipelines are built, since a failed build is only reported asynchronously
-/// in a browser.
+/// Why `device` (on `adapter`) cannot run the storage-buffer draw path, if it cannot:
+/// fragments are pulled from storage buffers in the vertex stage, which WebGL 2 (and GL
+/// before 4.3) lack; such a device draws on [`DrawPath::VertexBuffers`] instead
+/// ([`DrawPath::for_device`]). Checked before the pipelines are built, since a failed
+/// build is only reported asynchronously in a browser.
 pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<String> {
     let vertex_storage = adapter
         .get_downlevel_capabilities()
@@ -145,7 +146,7 @@ pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<Str
     if !vertex_storage || buffers < VERTEX_STORAGE_BUFFERS {
         let info = adapter.get_info();
         Some(format!(
-            "{} ({:?}) cannot read storage buffers in vertex shaders ({buffers} per stage, {VERTEX_STORAGE_BUFFERS} needed): the 3D view needs WebGPU, Vulkan, Metal, DX12 or GL 4.3",
+            "{} ({:?}) cannot read storage buffers in vertex shaders ({buffers} per stage, {VERTEX_STORAGE_BUFFERS} needed): the storage-buffer draw path needs WebGPU, Vulkan, Metal, DX12 or GL 4.3",
             info.name, info.backend
         ))
     } else {
