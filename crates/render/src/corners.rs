@@ -11,6 +11,32 @@ use glam::Vec3;
 
 use crate::pipelines::{PipelineDesc, Raster, module, render_pipeline};
 
+/// Storage buffers the vertex stage reads at most: a rigid chunk's three and the look's
+/// two corner attribute buffers.
+pub const VERTEX_STORAGE_BUFFERS: u32 = 5;
+
+/// Why `device` (on `adapter`) cannot run the storage-buffer draw path, if it cannot:
+/// fragments are pulled from storage buffers in the vertex stage, which WebGL 2 (and GL
+/// before 4.3) lack; such a device draws on [`DrawPath::VertexBuffers`] instead
+/// ([`DrawPath::for_device`]). Checked before the pipelines are built, since a failed
+/// build is only reported asynchronously in a browser.
+pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<String> {
+    let vertex_storage = adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::VERTEX_STORAGE);
+    let buffers = device.limits().max_storage_buffers_per_shader_stage;
+    if !vertex_storage || buffers < VERTEX_STORAGE_BUFFERS {
+        let info = adapter.get_info();
+        Some(format!(
+            "{} ({:?}) cannot read storage buffers in vertex shaders ({buffers} per stage, {VERTEX_STORAGE_BUFFERS} needed): the storage-buffer draw path needs WebGPU, Vulkan, Metal, DX12 or GL 4.3",
+            info.name, info.backend
+        ))
+    } else {
+        None
+    }
+}
+
 /// How fragments reach the vertex stage.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DrawPath {
@@ -21,10 +47,10 @@ pub enum DrawPath {
 }
 
 impl DrawPath {
-    /// The storage-buffer path where the device can run it ([`crate::unsupported`]
-    /// says nothing), else the vertex-buffer path.
+    /// The storage-buffer path where the device can run it ([`unsupported`] says
+    /// nothing), else the vertex-buffer path.
     pub fn for_device(adapter: &wgpu::Adapter, device: &wgpu::Device) -> DrawPath {
-        match crate::unsupported(adapter, device) {
+        match unsupported(adapter, device) {
             None => DrawPath::StorageBuffers,
             Some(_) => DrawPath::VertexBuffers,
         }

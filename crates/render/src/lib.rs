@@ -21,6 +21,7 @@
 //! | [`grid`] | the ground grid's lines |
 //! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
 //! | [`look`] | the source's look: corner attributes and materials on the GPU |
+//! | [`view`] | camera, style, bounds and look of an animation |
 //! | [`renderer`] | pipelines' per-frame use, the render pass |
 //! | [`corners`] | the vertex-buffer draw path (WebGL2): fragments' corners from the CPU |
 //! | [`target`] | the offscreen target |
@@ -53,6 +54,7 @@ mod sphere_mesh;
 pub mod style;
 pub mod target;
 pub mod uniforms;
+pub mod view;
 
 // Threads, signals and files: native only, so the browser build (wasm32) leaves out the
 // frame loop of `exploder render` and the viewer's export with what only it uses.

@@ -7,81 +7,22 @@ use std::ops::Range;
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-use crate::camera::{Camera, bounds_radius};
 pub use crate::chunk::ChunkBinding;
 use crate::colliders::{COLLIDER_BUFFERS, ColliderDraw, ColliderMeshes};
 use crate::corners::{CornerBuffer, DrawPath};
+pub use crate::corners::{VERTEX_STORAGE_BUFFERS, unsupported};
 use crate::frame::Sphere;
 use crate::grid::grid_lines;
-use crate::look::LookRef;
 use crate::pipelines::{Pipelines, SPHERE_BUFFERS, SPHERE_INSTANCE_BYTES, TexturedPipelines};
 use crate::shadow::{ShadowMap, ShadowPipelines};
 use crate::sphere_mesh::SphereMesh;
 use crate::style::Style;
 use crate::target::RenderTarget;
 use crate::uniforms::FrameUniforms;
+pub use crate::view::View;
 
 /// Spheres smaller than this fraction of the mesh's bounding radius use the coarse mesh.
 const SMALL_SPHERE: f32 = 0.02;
-
-/// What stays the same for a whole animation: camera, style and the rest mesh's bounds
-/// (they place the grid and size the markers).
-#[derive(Clone, Debug, PartialEq)]
-pub struct View {
-    /// The camera.
-    pub camera: Camera,
-    /// Colours and sizes.
-    pub style: Style,
-    /// Bounds (min, max) of the rest mesh.
-    pub bounds: (Vec3, Vec3),
-    /// The source's look (texture coordinates, normals, materials), when it has one;
-    /// chunks are given it with [`Renderer::attach_look`].
-    pub look: Option<LookRef>,
-    /// The mean rest area of a fragment ([`exploder_sim::scene::BuiltScene::mean_fragment_area`]):
-    /// the middle of the size ramp (`[render] color_by = "size"`); 0 when not known.
-    pub fragment_area: f32,
-}
-
-impl View {
-    /// The view of a scene: its `[camera]` (or a framing of `bounds` for `aspect`) and
-    /// its `[render]` style.
-    pub fn for_scene(scene: &exploder_sim::Scene, bounds: (Vec3, Vec3), aspect: f32) -> View {
-        View {
-            camera: Camera::for_scene(scene.camera.as_ref(), bounds, aspect),
-            style: Style::of_scene(scene),
-            bounds,
-            look: None,
-            fragment_area: 0.0,
-        }
-    }
-
-    /// The view of a built scene: [`View::for_scene`] with its rest bounds, its look
-    /// and its mean fragment area.
-    pub fn for_built(
-        scene: &exploder_sim::Scene,
-        built: &exploder_sim::scene::BuiltScene,
-        aspect: f32,
-    ) -> View {
-        View {
-            fragment_area: built.mean_fragment_area(),
-            ..View::for_scene(scene, built.mesh.bounds(), aspect).with_look(built.look.clone())
-        }
-    }
-
-    /// This view with the source's look of a built scene
-    /// ([`exploder_sim::scene::BuiltScene::look`]).
-    pub fn with_look(self, look: Option<std::sync::Arc<exploder_sim::subdivide::Look>>) -> View {
-        View {
-            look: look.map(LookRef),
-            ..self
-        }
-    }
-
-    /// The mesh's bounding radius (markers are sized relative to it).
-    pub fn scale(&self) -> f32 {
-        bounds_radius(self.bounds)
-    }
-}
 
 /// Pipelines and per-frame buffers on one device. Draws into any [`RenderTarget`] made
 /// with the same sample count.
@@ -126,32 +67,6 @@ pub struct Renderer {
 /// in shaders/render/prism.wesl.
 pub fn vertices_per_fragment(thickness: f32) -> u32 {
     if thickness > 0.0 { 24 } else { 3 }
-}
-
-/// Storage buffers the vertex stage reads at most: a rigid chunk's three and the look's
-/// two corner attribute buffers.
-pub const VERTEX_STORAGE_BUFFERS: u32 = 5;
-
-/// Why `device` (on `adapter`) cannot run the storage-buffer draw path, if it cannot:
-/// fragments are pulled from storage buffers in the vertex stage, which WebGL 2 (and GL
-/// before 4.3) lack; such a device draws on [`DrawPath::VertexBuffers`] instead
-/// ([`DrawPath::for_device`]). Checked before the pipelines are built, since a failed
-/// build is only reported asynchronously in a browser.
-pub fn unsupported(adapter: &wgpu::Adapter, device: &wgpu::Device) -> Option<String> {
-    let vertex_storage = adapter
-        .get_downlevel_capabilities()
-        .flags
-        .contains(wgpu::DownlevelFlags::VERTEX_STORAGE);
-    let buffers = device.limits().max_storage_buffers_per_shader_stage;
-    if !vertex_storage || buffers < VERTEX_STORAGE_BUFFERS {
-        let info = adapter.get_info();
-        Some(format!(
-            "{} ({:?}) cannot read storage buffers in vertex shaders ({buffers} per stage, {VERTEX_STORAGE_BUFFERS} needed): the storage-buffer draw path needs WebGPU, Vulkan, Metal, DX12 or GL 4.3",
-            info.name, info.backend
-        ))
-    } else {
-        None
-    }
 }
 
 impl Renderer {
