@@ -43,13 +43,14 @@ fn validate_linked(l: &Linked) -> naga::Module {
 #[test]
 fn every_linked_module_and_variant_validates() {
     let all = exploder_shaders::all();
-    // 12 kernels (with the reach grid's six), the probe, 8 render modules (fragments
-    // and textured fragments, each also rigid, spheres, grid, ground, colliders), rk4_window in 4
+    // 12 kernels (with the reach grid's six), the probe, 9 render modules (fragments
+    // and textured fragments, each also rigid, spheres, grid, the vertex-buffer path's
+    // corners, ground, colliders), rk4_window in 4
     // variants; the 3 rigid kernels with and without rotation, rigid_step culled and
     // rigid_window's software variant with and without rotation, the 2 contact kernels
     // with rotation; the 2 collider contact kernels with and without rotation and
     // their probe.
-    assert_eq!(all.len(), 41);
+    assert_eq!(all.len(), 42);
     for l in &all {
         let module = validate_linked(l);
         if l.name.starts_with("render_") {
