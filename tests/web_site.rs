@@ -271,11 +271,12 @@ const DRAWN: &str = "(async () => { const v = window.exploder.viewer; const n = 
     return performance.now(); })()";
 
 /// The viewer page on `scene`: waits for it, steps to each of `times` and screenshots the
-/// canvas into `dir`; the drive's values and the shots.
+/// canvas into `dir`, then runs the steps of `after`; the drive's values and the shots.
 fn viewer_shots(
     webgpu: bool,
     scene: &str,
     times: &[f32],
+    after: &[Value],
     dir: &Path,
 ) -> Option<(Value, Vec<PathBuf>)> {
     let browser = chromium()?;
@@ -293,6 +294,7 @@ fn viewer_shots(
         steps.push(json!({"screenshot": shot, "selector": "#viewer"}));
         shots.push(shot);
     }
+    steps.extend_from_slice(after);
     let plan = json!({
         "url": server.url(&format!("index.html?scene={scene}")),
         "webgpu": webgpu,
@@ -305,15 +307,19 @@ fn viewer_shots(
     Some((run.result["steps"].clone(), shots))
 }
 
-/// Pixels of the 3D view (right of the side panel, above the timeline) that differ
-/// between two screenshots, and the distinct colours of the first.
+/// Where the 3D view's picture starts in a 1280 × 800 screenshot of the page: right of
+/// the 400-point side panel, below the view's help and notice lines.
+const VIEW_CORNER: (u32, u32) = (410, 100);
+
+/// Pixels of the 3D view (from [`VIEW_CORNER`], above the timeline) that differ between
+/// two screenshots, and the distinct colours of the first.
 fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
     let (a, b) = (read_png(a).unwrap(), read_png(b).unwrap());
     assert_eq!((a.width, a.height), (b.width, b.height));
     let mut changed = 0;
     let mut colours = std::collections::HashSet::new();
-    for y in 40..a.height - 40 {
-        for x in 360..a.width {
+    for y in VIEW_CORNER.1..a.height - 40 {
+        for x in VIEW_CORNER.0..a.width {
             let i = ((y * a.width + x) * 4) as usize;
             colours.insert(&a.rgba[i..i + 3]);
             if a.rgba[i..i + 3] != b.rgba[i..i + 3] {
@@ -327,7 +333,8 @@ fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
 #[test]
 fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], dir.path()) else {
+    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], &[], dir.path())
+    else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
@@ -343,28 +350,76 @@ fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
     );
 }
 
+/// The `adapter` that `exploder.load` reports for shipped scene `name`.
+fn adapter_step(name: &str) -> Value {
+    json!({"eval": format!(
+        "(async () => {{ const {{ files }} = await window.exploder.shipped(); \
+         const s = await window.exploder.load(await window.exploder.sceneText({name:?}), files, {name:?}); \
+         window.exploder.drop(s); return s.adapter; }})()"
+    )})
+}
+
+/// Pixels of the 3D view in screenshot `a` brighter than the ground, grid and background
+/// are drawn (luma over 150 of 255): the lit mesh's.
+fn bright_view_pixels(a: &Path) -> usize {
+    let a = read_png(a).unwrap();
+    let mut n = 0;
+    for y in VIEW_CORNER.1..a.height - 40 {
+        for x in VIEW_CORNER.0..a.width {
+            let i = ((y * a.width + x) * 4) as usize;
+            let p = &a.rgba[i..i + 3];
+            let luma = 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
+            n += usize::from(luma > 150.0);
+        }
+    }
+    n
+}
+
 #[test]
-fn without_webgpu_the_page_runs_the_cpu_engine_and_says_why_the_view_is_missing() {
+fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.5], dir.path()) else {
+    let after = [adapter_step("debris.toml")];
+    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.0, 0.5], &after, dir.path())
+    else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
     assert!(
-        status.starts_with("cpu engine; no 3D view:"),
+        status.starts_with("cpu engine; adapter "),
         "status {status:?}"
     );
+    // The vertex-buffer draw path, and what it leaves out, on WebGL2's GL backend.
     assert!(
-        status.contains("(Gl) cannot read storage buffers"),
+        status.contains("(Gl); vertex-buffer draw path"),
         "{status:?}"
     );
+    assert!(
+        status.contains("no shadows, textures, prisms or motion blur"),
+        "{status:?}"
+    );
+    assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
     assert_eq!(
-        steps[3]["value"], 30,
+        steps[6]["value"], 30,
         "the timeline steps on the CPU engine"
     );
-    // The panels draw on WebGL2: the canvas is not blank.
-    let (_, colours) = view_changes(&shots[0], &shots[0]);
-    assert!(colours > 1, "a uniform canvas");
+    assert_eq!(
+        steps[9]["value"], "none",
+        "the page's API has no WebGPU adapter"
+    );
+    // The bunny is drawn: lit (bright, many shades) at t = 0, and by 0.5 s both bombs
+    // have thrown its fragments about.
+    let (changed, colours) = view_changes(&shots[0], &shots[1]);
+    let bright = bright_view_pixels(&shots[0]);
+    eprintln!("3D view: {colours} colours, {bright} bright pixels, {changed} changed");
+    assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
+    assert!(
+        bright > 5_000,
+        "{bright} bright pixels in the 3D view at t = 0"
+    );
+    assert!(
+        changed > 2_000,
+        "only {changed} view pixels changed from t = 0 to 0.5 s"
+    );
 }
 
 /// `exploder export SCENE -o OUT.glb` with `flags` on the native CPU engine: the file's

@@ -21,7 +21,9 @@
 //! | [`grid`] | the ground grid's lines |
 //! | [`source`] | fragment buffers: GPU chunks or CPU uploads |
 //! | [`look`] | the source's look: corner attributes and materials on the GPU |
+//! | [`view`] | camera, style, bounds and look of an animation |
 //! | [`renderer`] | pipelines' per-frame use, the render pass |
+//! | [`corners`] | the vertex-buffer draw path (WebGL2): fragments' corners from the CPU |
 //! | [`target`] | the offscreen target |
 //! | [`readback`] | padded texture readback, pipelined |
 //! | `output` | PNG / GIF files written atomically (not on the web) |
@@ -36,6 +38,7 @@ pub mod camera;
 mod chunk;
 pub mod colliders;
 pub mod compare;
+pub mod corners;
 pub mod error;
 pub mod frame;
 pub mod grid;
@@ -51,6 +54,7 @@ mod sphere_mesh;
 pub mod style;
 pub mod target;
 pub mod uniforms;
+pub mod view;
 
 // Threads, signals and files: native only, so the browser build (wasm32) leaves out the
 // frame loop of `exploder render` and the viewer's export with what only it uses.
@@ -65,6 +69,7 @@ pub use frame_loop::{FrameJob, FrameLoopError, FrameProgress, Rendered, render_f
 
 pub use camera::Camera;
 pub use colliders::{ColliderDraw, frame_colliders};
+pub use corners::{CornerBuffer, DrawPath};
 pub use error::RenderError;
 pub use frame::{Sphere, frame_spheres};
 pub use headless::Offscreen;
