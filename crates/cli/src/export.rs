@@ -2,7 +2,8 @@
 //! with its triangle in its rest frame and LINEAR translation (and, with docs/model.md
 //! §5.3 rotation, rotation) keys at every frame, times in seconds; or, with `--format
 //! pc2|mdd` or such an extension, a point cache plus its base mesh ([`point_cache`]);
-//! with `--format usda` or `.usda`, a text USD layer ([`usda`]).
+//! with `--format usda` or `.usda`, a text USD layer ([`usda`]); with `--format usd`,
+//! `.usd` or `.usdc`, the same stage as a binary crate file ([`usdc`]).
 //! Frame `k` is the state `render` draws as `frame_k.png` (step `steps_until(k / fps)`).
 //! Each collider is a mesh node of its own with translation keys ([`colliders`]).
 //!
@@ -23,6 +24,11 @@ pub mod point_cache;
 pub mod prism;
 pub mod usda;
 pub mod usda_look;
+pub mod usdc;
+pub mod usdc_crate;
+pub mod usdc_look;
+pub mod usdc_prim;
+pub mod usdc_sections;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -66,11 +72,12 @@ pub struct ExportArgs {
     /// Scene file (.toml).
     pub scene: PathBuf,
     /// Output file: .glb (default out/<scene file stem>.glb), .gltf with --gltf, or a
-    /// point cache .pc2 / .mdd (its base mesh FILE.obj + FILE.mtl beside it), or a text
-    /// USD layer .usda.
+    /// point cache .pc2 / .mdd (its base mesh FILE.obj + FILE.mtl beside it), or a
+    /// binary USD layer .usd / .usdc or a text one .usda.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// The format (default: from -o's extension, else gltf): gltf, pc2, mdd or usda.
+    /// The format (default: from -o's extension, else gltf): gltf, pc2, mdd, usd
+    /// (binary) or usda (text).
     #[arg(long, value_enum, value_name = "FORMAT")]
     pub format: Option<format::FormatArg>,
     /// Write JSON (FILE.gltf) plus its buffer (FILE.bin) instead of one .glb.
@@ -183,7 +190,8 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     match target {
         format::Target::Gltf(outputs) => run_gltf(args, outputs),
         format::Target::Cache(kind, path) => point_cache::run(args, kind, &path),
-        format::Target::Usda(path) => usda::run(args, &path),
+        format::Target::Usda(path) => usda::run(args, &path, false),
+        format::Target::Usdc(path) => usda::run(args, &path, true),
     }
 }
 

@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 use super::files::Outputs;
 use crate::usage::UsageError;
 
-/// `--format`'s values. `usd` is accepted by the parser so that it gets its own
-/// message rather than clap's list.
+/// `--format`'s values.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FormatArg {
     /// glTF 2.0: `.glb`, or `.gltf` plus `.bin` with `--gltf`.
@@ -18,7 +17,7 @@ pub enum FormatArg {
     Mdd,
     /// USD as a text layer (`.usda`).
     Usda,
-    /// Binary USD (crate files): not built yet.
+    /// Binary USD (a crate file: `.usd` or `.usdc`).
     Usd,
 }
 
@@ -50,10 +49,12 @@ pub enum Target {
     Cache(CacheKind, PathBuf),
     /// A text USD layer at this path.
     Usda(PathBuf),
+    /// A binary USD layer (crate file) at this path.
+    Usdc(PathBuf),
 }
 
-const USD: &str = "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet; \
-                   write a text layer with -o FILE.usda or --format usda";
+const USDZ: &str = "-o {}: USDZ packages (.usdz) are not written; write a crate file \
+                    with -o FILE.usdc (its texture beside it) or a text layer with -o FILE.usda";
 
 /// The target of `--format`, `--gltf` and `-o` for `scene` (whose stem names the
 /// default output).
@@ -74,13 +75,18 @@ pub fn target(
             Some("pc2") => FormatArg::Pc2,
             Some("mdd") => FormatArg::Mdd,
             Some("usda") => FormatArg::Usda,
-            Some("usd" | "usdc" | "usdz") => FormatArg::Usd,
+            Some("usd" | "usdc") => FormatArg::Usd,
+            Some("usdz") => {
+                let p = out.map_or(PathBuf::new(), Path::to_path_buf);
+                return Err(UsageError(USDZ.replace("{}", &p.display().to_string())));
+            }
             other => {
                 let got =
                     other.map_or("no extension".into(), |e| format!("unknown extension .{e}"));
                 return Err(UsageError(format!(
                     "-o {}: {got}; the file name must end in .glb, .gltf (with \
-                     --gltf), .pc2, .mdd or .usda, or pass --format gltf|pc2|mdd|usda",
+                     --gltf), .pc2, .mdd, .usd, .usdc or .usda, or pass --format \
+                     gltf|pc2|mdd|usd|usda",
                     out.map_or(PathBuf::new(), Path::to_path_buf).display()
                 )));
             }
@@ -88,8 +94,8 @@ pub fn target(
     };
     let kind = match format {
         FormatArg::Gltf => return Ok(Target::Gltf(Outputs::new(out, scene, gltf)?)),
-        FormatArg::Usd => return Err(UsageError(USD.into())),
-        FormatArg::Usda => return usda(gltf, out, ext.as_deref(), scene),
+        FormatArg::Usd => return usd(true, gltf, out, ext.as_deref(), scene),
+        FormatArg::Usda => return usd(false, gltf, out, ext.as_deref(), scene),
         FormatArg::Pc2 => CacheKind::Pc2,
         FormatArg::Mdd => CacheKind::Mdd,
     };
@@ -119,33 +125,46 @@ pub fn target(
     Ok(Target::Cache(kind, path))
 }
 
-/// The target of `--format usda` (or a `.usda` output).
-fn usda(
+/// The target of `--format usd` or `usda` (`binary`: the former), or a `.usd`, `.usdc`
+/// or `.usda` output.
+fn usd(
+    binary: bool,
     gltf: bool,
     out: Option<&Path>,
     ext: Option<&str>,
     scene: &Path,
 ) -> Result<Target, UsageError> {
+    let (name, exts) = match binary {
+        true => ("usd", &["usd", "usdc"][..]),
+        false => ("usda", &["usda"][..]),
+    };
     if gltf {
-        return Err(UsageError(
-            "--gltf: writes glTF, but the format is usda".into(),
-        ));
+        return Err(UsageError(format!(
+            "--gltf: writes glTF, but the format is {name}"
+        )));
     }
-    match out {
-        Some(p) if ext != Some("usda") => Err(UsageError(format!(
-            "-o {}: the file name must end in .usda (--format usda)",
-            p.display()
-        ))),
-        Some(p) => Ok(Target::Usda(p.to_owned())),
+    let path = match out {
+        Some(p) if !ext.is_some_and(|e| exts.contains(&e)) => {
+            let want = exts.iter().map(|e| format!(".{e}")).collect::<Vec<_>>();
+            return Err(UsageError(format!(
+                "-o {}: the file name must end in {} (--format {name})",
+                p.display(),
+                want.join(" or ")
+            )));
+        }
+        Some(p) => p.to_owned(),
         None => {
             let stem = scene
                 .file_stem()
                 .map_or("scene".into(), |s| s.to_string_lossy());
-            Ok(Target::Usda(
-                PathBuf::from("out").join(format!("{stem}.usda")),
-            ))
+            let ext = if binary { "usdc" } else { "usda" };
+            PathBuf::from("out").join(format!("{stem}.{ext}"))
         }
-    }
+    };
+    Ok(match binary {
+        true => Target::Usdc(path),
+        false => Target::Usda(path),
+    })
 }
 
 #[cfg(test)]
@@ -188,10 +207,23 @@ mod tests {
         assert!(e.contains("x: no extension;"), "{e}");
         let e = t(Some(FormatArg::Mdd), false, Some("x.pc2")).unwrap_err();
         assert!(e.contains("must end in .mdd"), "{e}");
-        let e = t(None, false, Some("x.usdc")).unwrap_err();
-        assert!(e.starts_with("binary USD (.usd, .usdc"), "{e}");
-        let e = t(Some(FormatArg::Usd), false, None).unwrap_err();
-        assert!(e.contains("write a text layer with -o FILE.usda"), "{e}");
+        let usdc = |p: &str| Ok(Target::Usdc(PathBuf::from(p)));
+        assert_eq!(t(None, false, Some("a/x.usdc")), usdc("a/x.usdc"));
+        assert_eq!(t(None, false, Some("x.USD")), usdc("x.USD"));
+        assert_eq!(
+            t(Some(FormatArg::Usd), false, None),
+            usdc("out/debris.usdc")
+        );
+        let e = t(None, false, Some("x.usdz")).unwrap_err();
+        assert!(
+            e.starts_with("-o x.usdz: USDZ packages (.usdz) are not written"),
+            "{e}"
+        );
+        let e = t(Some(FormatArg::Usd), false, Some("x.usda")).unwrap_err();
+        assert!(
+            e.contains("x.usda: the file name must end in .usd or .usdc"),
+            "{e}"
+        );
         assert_eq!(
             t(None, false, Some("a/x.USDA")),
             Ok(Target::Usda(PathBuf::from("a/x.USDA")))

@@ -40,16 +40,17 @@ pub struct Plan<'a> {
     pub fps: f32,
     /// Face-varying texture coordinates, the look's (glTF's v down).
     pub uv: Option<&'a [[f32; 2]]>,
-    /// Face-varying normals, only when the fragments do not rotate: rotating fragments'
-    /// normals would need samples of their own.
+    /// Face-varying normals of the rest pose.
     pub normal: Option<&'a [[f32; 3]]>,
+    /// Whether the fragments rotate: their normals then change every frame (the crate
+    /// layer samples them, the text layer leaves them out).
+    pub rotates: bool,
     /// The materials and their subsets.
     pub look: UsdLook,
 }
 
 impl<'a> Plan<'a> {
-    /// The plan of the layer at `path` for `fragments` of `look`; `rotates` drops the
-    /// normals.
+    /// The plan of the layer at `path` for `fragments` of `look`, which `rotate` or not.
     pub fn new(
         path: &Path,
         look: Option<&'a Look>,
@@ -65,7 +66,7 @@ impl<'a> Plan<'a> {
             .map(Vec::as_slice);
         let normal = look
             .and_then(|l| l.normal.as_ref())
-            .filter(|v| v.len() == corners && !rotates)
+            .filter(|v| v.len() == corners)
             .map(Vec::as_slice);
         Plan {
             fragments,
@@ -73,17 +74,36 @@ impl<'a> Plan<'a> {
             fps,
             uv,
             normal,
+            rotates,
             look: UsdLook::plan(path, look, fragments, uv.is_some()),
         }
     }
 
-    /// About how many bytes the layer takes.
-    pub fn estimated_len(&self) -> u64 {
+    /// The normals the text layer holds: none when the fragments rotate.
+    fn static_normals(&self) -> Option<&'a [[f32; 3]]> {
+        self.normal.filter(|_| !self.rotates)
+    }
+
+    /// The layer's `doc`.
+    pub fn doc(&self) -> String {
+        format!(
+            "exploder export: {} fragments, point 3i+j = corner j of fragment i",
+            self.fragments
+        )
+    }
+
+    /// About how many bytes the layer takes, text or `binary`.
+    pub fn estimated_len(&self, binary: bool) -> u64 {
         let corners = 3 * self.fragments as u64;
         let frames = self.range.end - self.range.start;
         let per_corner = 16 + if self.uv.is_some() { 32 } else { 0 } + 48;
+        let per_point = match (binary, self.rotates && self.normal.is_some()) {
+            (false, _) => POINT_TEXT,
+            (true, false) => super::usdc::POINT_BYTES,
+            (true, true) => 2 * super::usdc::POINT_BYTES,
+        };
         corners
-            .saturating_mul(POINT_TEXT)
+            .saturating_mul(per_point)
             .saturating_mul(frames)
             .saturating_add(corners * per_corner + 4096)
             .saturating_add(self.look.estimated_len())
@@ -96,11 +116,7 @@ impl<'a> Plan<'a> {
         writeln!(w, "#usda 1.0")?;
         writeln!(w, "(")?;
         writeln!(w, "    defaultPrim = \"explosion\"")?;
-        writeln!(
-            w,
-            "    doc = \"exploder export: {} fragments, point 3i+j = corner j of fragment i\"",
-            self.fragments
-        )?;
+        writeln!(w, "    doc = \"{}\"", self.doc())?;
         writeln!(w, "    endTimeCode = {b}")?;
         writeln!(w, "    framesPerSecond = {fps}")?;
         // Scene units are written as they are: one unit is one metre.
@@ -116,7 +132,7 @@ impl<'a> Plan<'a> {
         writeln!(w)?;
         write_list(w, "    int[] faceVertexIndices", 0..3 * n)?;
         writeln!(w)?;
-        if let Some(normal) = self.normal {
+        if let Some(normal) = self.static_normals() {
             let items = normal.iter().map(|[x, y, z]| format!("({x}, {y}, {z})"));
             write_list(w, "    normal3f[] normals", items)?;
             writeln!(w, "{FACE_VARYING}")?;
@@ -169,8 +185,8 @@ pub fn encode_sample(k: u64, frags: &Fragments, line: &mut String) {
 /// The end of the samples, the prim and the layer.
 pub const TAIL: &str = "    }\n}\n";
 
-/// Writes the USDA layer `path`.
-pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
+/// Writes the USD layer `path`: text, or a crate file when `binary`.
+pub fn run(args: &ExportArgs, path: &Path, binary: bool) -> anyhow::Result<()> {
     let start = Instant::now();
     let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
     if args.thickness.is_some_and(|t| t > 0.0) {
@@ -199,7 +215,7 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     );
     let n = frags.len() as u64;
     let frames = range.end - range.start;
-    let bytes = plan.estimated_len();
+    let bytes = plan.estimated_len(binary);
     let limit = args.max_size_mib(true);
     if bytes > limit.saturating_mul(1 << 20) {
         return Err(ExportError::TooLarge {
@@ -222,13 +238,18 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
              holds flat triangles"
         );
     }
-    file.append(|w| plan.write_head(w))?;
     let mut engine = args.engine.open(&args.backend, &built.simulation)?;
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
-    stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
-    file.append(|w| w.write_all(TAIL.as_bytes()))?;
+    match binary {
+        true => super::usdc::write(&plan, &mut engine, &mut file, steps, &interrupt)?,
+        false => {
+            file.append(|w| plan.write_head(w))?;
+            stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
+            file.append(|w| w.write_all(TAIL.as_bytes()))?;
+        }
+    }
     finish(file, textures)?;
-    report(path, &plan, &engine, start);
+    report(path, &plan, &engine, start, binary);
     if !built.simulation.colliders().is_empty() {
         outln!(
             "colliders   {} (not in the layer: it holds the fragments only)",
@@ -282,24 +303,27 @@ fn stream(
 }
 
 /// Prints what was written.
-fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant) {
+fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant, binary: bool) {
     let n = plan.fragments;
     let (a, b) = (plan.range.start, plan.range.end - 1);
     outln!(
         "exported    {n} fragments ({} points) × {} frames (frames {a}..={b}, t = {} … {} s) \
-         to {} (USDA)",
+         to {} ({})",
         3 * n,
         b - a + 1,
         a as f32 / plan.fps,
         b as f32 / plan.fps,
         path.display(),
+        if binary { "USDC" } else { "USDA" },
     );
     let mut extra = Vec::new();
     if plan.uv.is_some() {
         extra.push("st");
     }
-    if plan.normal.is_some() {
-        extra.push("normals");
+    match (plan.normal.is_some(), plan.rotates, binary) {
+        (true, false, _) => extra.push("normals"),
+        (true, true, true) => extra.push("normals (time-sampled)"),
+        _ => {}
     }
     let extra = match extra.is_empty() {
         true => String::new(),
@@ -338,6 +362,7 @@ mod tests {
             fps: 24.0,
             uv: Some(&uv),
             normal: None,
+            rotates: false,
             look: UsdLook::default(),
         };
         let mut out = Vec::new();

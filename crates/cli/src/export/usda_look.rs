@@ -62,6 +62,28 @@ impl UsdLook {
         images + 8 * self.materials.of_fragment.len() as u64 + 2048 * self.names.len() as u64
     }
 
+    /// The materials as both layers describe them, in `Looks` order.
+    pub fn entries(&self) -> Vec<Entry<'_>> {
+        let of = &self.materials.of_fragment;
+        self.names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                let m = &self.materials.materials[k];
+                Entry {
+                    name,
+                    faces: (0..of.len()).filter(|&i| of[i] == Some(k)).collect(),
+                    factor: m.base_color_factor,
+                    texture: m.image.map(|i| {
+                        self.textures[i]
+                            .file_name()
+                            .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+                    }),
+                }
+            })
+            .collect()
+    }
+
     /// Writes the subsets and the `Looks` scope, inside the mesh's braces.
     pub fn write(&self, w: &mut impl Write) -> std::io::Result<()> {
         if self.names.is_empty() {
@@ -71,13 +93,9 @@ impl UsdLook {
             w,
             "    uniform token subsetFamily:materialBind:familyType = \"nonOverlapping\""
         )?;
-        for (k, name) in self.names.iter().enumerate() {
-            let faces = (0..self.materials.of_fragment.len())
-                .filter(|&i| self.materials.of_fragment[i] == Some(k));
-            let mut faces = faces.peekable();
-            if faces.peek().is_none() {
-                continue;
-            }
+        let entries = self.entries();
+        for e in entries.iter().filter(|e| !e.faces.is_empty()) {
+            let name = e.name;
             writeln!(w, "\n    def GeomSubset \"{name}\" (")?;
             writeln!(
                 w,
@@ -86,7 +104,7 @@ impl UsdLook {
             writeln!(w, "        uniform token elementType = \"face\"")?;
             writeln!(w, "        uniform token familyName = \"materialBind\"")?;
             write!(w, "        int[] indices = [")?;
-            for (n, i) in faces.enumerate() {
+            for (n, i) in e.faces.iter().enumerate() {
                 match n {
                     0 => write!(w, "{i}")?,
                     _ => write!(w, ", {i}")?,
@@ -99,78 +117,87 @@ impl UsdLook {
             )?;
         }
         writeln!(w, "\n    def Scope \"Looks\"\n    {{")?;
-        for k in 0..self.names.len() {
-            self.write_material(w, k)?;
+        for e in &entries {
+            write_material(w, e)?;
         }
         writeln!(w, "    }}\n")
     }
+}
 
-    /// Writes material `k`: its surface and, with a texture, the texture and its reader.
-    fn write_material(&self, w: &mut impl Write, k: usize) -> std::io::Result<()> {
-        let m = &self.materials.materials[k];
-        let at = format!("/explosion/Looks/{}", self.names[k]);
-        let [r, g, b, a] = m.base_color_factor;
-        writeln!(w, "        def Material \"{}\"\n        {{", self.names[k])?;
-        writeln!(
+/// One material of the layer: its prim name, its faces (the subset's indices), its base
+/// colour factor and its texture's file name beside the layer.
+pub struct Entry<'a> {
+    /// A unique USD identifier.
+    pub name: &'a str,
+    /// The faces (fragments) bound to it.
+    pub faces: Vec<usize>,
+    /// Linear RGBA.
+    pub factor: [f32; 4],
+    /// The base colour texture's file name.
+    pub texture: Option<String>,
+}
+
+/// Writes material `e`: its surface and, with a texture, the texture and its reader.
+fn write_material(w: &mut impl Write, e: &Entry) -> std::io::Result<()> {
+    let at = format!("/explosion/Looks/{}", e.name);
+    let [r, g, b, a] = e.factor;
+    writeln!(w, "        def Material \"{}\"\n        {{", e.name)?;
+    writeln!(
+        w,
+        "            token outputs:surface.connect = <{at}/surface.outputs:surface>"
+    )?;
+    writeln!(w, "\n            def Shader \"surface\"\n            {{")?;
+    writeln!(
+        w,
+        "                uniform token info:id = \"UsdPreviewSurface\""
+    )?;
+    match e.texture {
+        Some(_) => writeln!(
             w,
-            "            token outputs:surface.connect = <{at}/surface.outputs:surface>"
-        )?;
-        writeln!(w, "\n            def Shader \"surface\"\n            {{")?;
-        writeln!(
+            "                color3f inputs:diffuseColor.connect = <{at}/texture.outputs:rgb>"
+        )?,
+        None => writeln!(
             w,
-            "                uniform token info:id = \"UsdPreviewSurface\""
-        )?;
-        match m.image {
-            Some(_) => writeln!(
-                w,
-                "                color3f inputs:diffuseColor.connect = <{at}/texture.outputs:rgb>"
-            )?,
-            None => writeln!(
-                w,
-                "                color3f inputs:diffuseColor = ({r}, {g}, {b})"
-            )?,
-        }
-        writeln!(w, "                float inputs:opacity = {a}")?;
-        writeln!(w, "                token outputs:surface\n            }}")?;
-        if let Some(image) = m.image {
-            let file = self.textures[image]
-                .file_name()
-                .map_or(String::new(), |n| n.to_string_lossy().into_owned());
-            writeln!(w, "\n            def Shader \"st\"\n            {{")?;
-            writeln!(
-                w,
-                "                uniform token info:id = \"UsdPrimvarReader_float2\""
-            )?;
-            writeln!(w, "                string inputs:varname = \"st\"")?;
-            writeln!(w, "                float2 outputs:result\n            }}")?;
-            writeln!(w, "\n            def Shader \"texture\"\n            {{")?;
-            writeln!(
-                w,
-                "                uniform token info:id = \"UsdUVTexture\""
-            )?;
-            writeln!(
-                w,
-                "                asset inputs:file = {}",
-                asset_path(&file)
-            )?;
-            writeln!(
-                w,
-                "                float4 inputs:scale = ({r}, {g}, {b}, {a})"
-            )?;
-            writeln!(
-                w,
-                "                token inputs:sourceColorSpace = \"sRGB\""
-            )?;
-            writeln!(
-                w,
-                "                float2 inputs:st.connect = <{at}/st.outputs:result>"
-            )?;
-            writeln!(w, "                token inputs:wrapS = \"repeat\"")?;
-            writeln!(w, "                token inputs:wrapT = \"repeat\"")?;
-            writeln!(w, "                float3 outputs:rgb\n            }}")?;
-        }
-        writeln!(w, "        }}")
+            "                color3f inputs:diffuseColor = ({r}, {g}, {b})"
+        )?,
     }
+    writeln!(w, "                float inputs:opacity = {a}")?;
+    writeln!(w, "                token outputs:surface\n            }}")?;
+    if let Some(file) = &e.texture {
+        writeln!(w, "\n            def Shader \"st\"\n            {{")?;
+        writeln!(
+            w,
+            "                uniform token info:id = \"UsdPrimvarReader_float2\""
+        )?;
+        writeln!(w, "                string inputs:varname = \"st\"")?;
+        writeln!(w, "                float2 outputs:result\n            }}")?;
+        writeln!(w, "\n            def Shader \"texture\"\n            {{")?;
+        writeln!(
+            w,
+            "                uniform token info:id = \"UsdUVTexture\""
+        )?;
+        writeln!(
+            w,
+            "                asset inputs:file = {}",
+            asset_path(file)
+        )?;
+        writeln!(
+            w,
+            "                float4 inputs:scale = ({r}, {g}, {b}, {a})"
+        )?;
+        writeln!(
+            w,
+            "                token inputs:sourceColorSpace = \"sRGB\""
+        )?;
+        writeln!(
+            w,
+            "                float2 inputs:st.connect = <{at}/st.outputs:result>"
+        )?;
+        writeln!(w, "                token inputs:wrapS = \"repeat\"")?;
+        writeln!(w, "                token inputs:wrapT = \"repeat\"")?;
+        writeln!(w, "                float3 outputs:rgb\n            }}")?;
+    }
+    writeln!(w, "        }}")
 }
 
 /// A USD prim name for `name`: letters, digits and `_`, not starting with a digit.
