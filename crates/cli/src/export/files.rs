@@ -161,6 +161,14 @@ impl Pending {
         self.append(|w| w.flush())
     }
 
+    /// Appends the content of `other` (a side file never renamed into place, removed
+    /// when dropped), read back from its temporary file.
+    pub fn append_from(&mut self, mut other: Pending) -> Result<(), ExportError> {
+        other.flush()?;
+        let read = File::open(&other.tmp);
+        self.append(|w| read.and_then(|mut r| std::io::copy(&mut r, w).map(drop)))
+    }
+
     /// Flushes the content written so far and renames the file into place.
     pub fn finish(mut self) -> Result<(), ExportError> {
         self.flush()?;

@@ -20,6 +20,7 @@ use exploder_engine::Engine;
 use exploder_render::frame_loop::Interrupt;
 use exploder_sim::subdivide::Look;
 use exploder_sim::{Fragments, LoadedScene};
+use glam::Vec3;
 
 use super::files::{Pending, refuse_existing};
 use super::usda_look::UsdLook;
@@ -79,9 +80,14 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// The normals the text layer holds: none when the fragments rotate.
+    /// The normals written once: none when the fragments rotate.
     fn static_normals(&self) -> Option<&'a [[f32; 3]]> {
         self.normal.filter(|_| !self.rotates)
+    }
+
+    /// The rest normals that are turned and sampled every frame: the fragments rotate.
+    pub fn sampled_normals(&self) -> Option<&'a [[f32; 3]]> {
+        self.normal.filter(|_| self.rotates)
     }
 
     /// The layer's `doc`.
@@ -97,10 +103,13 @@ impl<'a> Plan<'a> {
         let corners = 3 * self.fragments as u64;
         let frames = self.range.end - self.range.start;
         let per_corner = 16 + if self.uv.is_some() { 32 } else { 0 } + 48;
-        let per_point = match (binary, self.rotates && self.normal.is_some()) {
-            (false, _) => POINT_TEXT,
-            (true, false) => super::usdc::POINT_BYTES,
-            (true, true) => 2 * super::usdc::POINT_BYTES,
+        let per_point = match binary {
+            false => POINT_TEXT,
+            true => super::usdc::POINT_BYTES,
+        };
+        let per_point = match self.sampled_normals() {
+            Some(_) => 2 * per_point,
+            None => per_point,
         };
         corners
             .saturating_mul(per_point)
@@ -137,6 +146,10 @@ impl<'a> Plan<'a> {
             write_list(w, "    normal3f[] normals", items)?;
             writeln!(w, "{FACE_VARYING}")?;
         }
+        if self.sampled_normals().is_some() {
+            // Declared in its place; its samples follow the points'.
+            writeln!(w, "    normal3f[] normals{FACE_VARYING}")?;
+        }
         if let Some(uv) = self.uv {
             // The look keeps glTF's convention (v down); USD's st has v up.
             let items = uv.iter().map(|[u, v]| format!("({u}, {})", 1.0 - v));
@@ -171,15 +184,31 @@ fn write_list<T: std::fmt::Display>(
 /// Formats time code `k`'s sample of every fragment's corners into `line` (replacing
 /// it): `        k: [(x, y, z), …],` with shortest round-trip f32 (exact when read).
 pub fn encode_sample(k: u64, frags: &Fragments, line: &mut String) {
+    let corners = (0..frags.len()).flat_map(|i| frags.vertices(i));
+    encode_vectors(k, corners, line);
+}
+
+/// Formats time code `k`'s sample of `v` into `line` (replacing it).
+fn encode_vectors(k: u64, v: impl Iterator<Item = Vec3>, line: &mut String) {
     line.clear();
     let _ = write!(line, "        {k}: [");
-    for i in 0..frags.len() {
-        for (j, v) in frags.vertices(i).iter().enumerate() {
-            let sep = if i == 0 && j == 0 { "" } else { ", " };
-            let _ = write!(line, "{sep}({}, {}, {})", v.x, v.y, v.z);
-        }
+    for (n, v) in v.enumerate() {
+        let sep = if n == 0 { "" } else { ", " };
+        let _ = write!(line, "{sep}({}, {}, {})", v.x, v.y, v.z);
     }
     line.push_str("],\n");
+}
+
+/// Each corner's rest normal turned by its fragment's orientation `R(q̂)`, renormalised
+/// (the engine's rotation of the flat normal, applied to the source's corner normals).
+pub fn turned_normals<'a>(
+    frags: &'a Fragments,
+    rest: &'a [[f32; 3]],
+) -> impl Iterator<Item = Vec3> + 'a {
+    (0..frags.len()).flat_map(move |i| {
+        let q = frags.orientation(i).normalize();
+        (0..3).map(move |j| (q * Vec3::from(rest[3 * i + j])).normalize_or_zero())
+    })
 }
 
 /// The end of the samples, the prim and the layer.
@@ -244,7 +273,23 @@ pub fn run(args: &ExportArgs, path: &Path, binary: bool) -> anyhow::Result<()> {
         true => super::usdc::write(&plan, &mut engine, &mut file, steps, &interrupt)?,
         false => {
             file.append(|w| plan.write_head(w))?;
-            stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
+            // The normals' samples wait in a side file, appended after the points'.
+            let side = match plan.sampled_normals() {
+                Some(rest) => Some((Pending::create(&path.with_extension("normals"))?, rest)),
+                None => None,
+            };
+            let side = stream(
+                &mut engine,
+                &mut file,
+                side,
+                range.clone(),
+                steps,
+                &interrupt,
+            )?;
+            if let Some(side) = side {
+                file.append(|w| w.write_all(b"    }\n    normal3f[] normals.timeSamples = {\n"))?;
+                file.append_from(side)?;
+            }
             file.append(|w| w.write_all(TAIL.as_bytes()))?;
         }
     }
@@ -286,20 +331,27 @@ fn finish(mut file: Pending, mut textures: Vec<Pending>) -> Result<(), ExportErr
 }
 
 /// Advances `engine` frame by frame up to the end of `range`, appending each frame of
-/// `range` to the samples as it is reached.
+/// `range` to the samples as it is reached, and its turned normals to `side`'s file.
 fn stream(
     engine: &mut Engine,
     file: &mut Pending,
+    mut side: Option<(Pending, &[[f32; 3]])>,
     range: Range<u64>,
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
-) -> Result<(), ExportError> {
+) -> Result<Option<Pending>, ExportError> {
     let mut line = String::new();
     let wanted = |k: u64| range.contains(&k);
     each_frame(engine, range.end, steps, interrupt, wanted, |k, frags| {
         encode_sample(k, frags, &mut line);
-        file.append(|w| w.write_all(line.as_bytes()))
-    })
+        file.append(|w| w.write_all(line.as_bytes()))?;
+        if let Some((normals, rest)) = &mut side {
+            encode_vectors(k, turned_normals(frags, rest), &mut line);
+            normals.append(|w| w.write_all(line.as_bytes()))?;
+        }
+        Ok(())
+    })?;
+    Ok(side.map(|s| s.0))
 }
 
 /// Prints what was written.
@@ -320,9 +372,9 @@ fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant, binary: boo
     if plan.uv.is_some() {
         extra.push("st");
     }
-    match (plan.normal.is_some(), plan.rotates, binary) {
-        (true, false, _) => extra.push("normals"),
-        (true, true, true) => extra.push("normals (time-sampled)"),
+    match (plan.normal.is_some(), plan.rotates) {
+        (true, false) => extra.push("normals"),
+        (true, true) => extra.push("normals (time-sampled)"),
         _ => {}
     }
     let extra = match extra.is_empty() {

@@ -14,11 +14,9 @@ use std::io::{self, Write};
 
 use exploder_engine::Engine;
 use exploder_render::frame_loop::Interrupt;
-use exploder_sim::Fragments;
-use glam::Vec3;
 
 use super::files::Pending;
-use super::usda::Plan;
+use super::usda::{Plan, turned_normals};
 use super::usdc_crate::{Crate, PathId, ROOT, Rep};
 use super::usdc_prim::{Prim, define};
 use super::{ExportError, each_frame};
@@ -74,17 +72,6 @@ pub fn write(
         })
     })?;
     file.append(|w| tail(&mut c, w, plan, sampled, &points, &normals))
-}
-
-/// Each corner's rest normal turned by its fragment's orientation `R(q̂)`.
-fn turned_normals<'a>(
-    frags: &'a Fragments,
-    rest: &'a [[f32; 3]],
-) -> impl Iterator<Item = Vec3> + 'a {
-    (0..frags.len()).flat_map(move |i| {
-        let q = frags.orientation(i).normalize();
-        (0..3).map(move |j| (q * Vec3::from(rest[3 * i + j])).normalize_or_zero())
-    })
 }
 
 /// Describes everything known before simulating: the mesh's topology, `st`, its static
