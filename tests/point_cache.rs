@@ -313,12 +313,12 @@ fn caches_that_cannot_or_must_not_be_written_are_refused() {
             "--thickness: a point cache (pc2) holds flat triangles",
         ),
         (
-            vec!["-o".into(), never("y.usdc")],
-            "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet",
+            vec!["-o".into(), never("y.usdz")],
+            "y.usdz: USDZ packages (.usdz) are not written; write a crate file",
         ),
         (
             vec!["--format".into(), "usd".into()],
-            "binary USD (.usd, .usdc, .usdz, --format usd) is not built yet",
+            "never.pc2: the file name must end in .usd or .usdc (--format usd)",
         ),
         (
             vec!["-o".into(), never("y.pc2"), "--format".into(), "mdd".into()],

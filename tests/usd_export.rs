@@ -1,5 +1,5 @@
-//! `exploder export -o FILE.usda` end to end, read by our own parser of the text and by
-//! real readers: Pixar's `usd-core` (`pxr.Usd.Stage.Open`, the Python named by
+//! `exploder export -o FILE.usda` and `-o FILE.usdc` end to end, the text read by our
+//! own parser, both layers by real readers: Pixar's `usd-core` (`pxr.Usd.Stage.Open`, the Python named by
 //! `EXPLODER_USD_PYTHON`) and Blender 5.0's USD importer (`bpy.ops.wm.usd_import`, the
 //! Python named by `EXPLODER_BPY_PYTHON`). Every check compares points with
 //! `simulate --until t --dump-obj` as f32 bit patterns (the same engine readback, so
@@ -9,59 +9,20 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::{Command, Output};
 
-use exploder_tests::cli::{interrupted_debris_export, run_in_root, stdout, text};
+use exploder_tests::cli::interrupted_debris_export;
+use exploder_tests::cli::text;
 use exploder_tests::files::listing;
-use exploder_tests::gpu::in_ci;
-use exploder_tests::point_cache::{FRAGMENTS, grid_scene, obj_vertices};
+use exploder_tests::point_cache::FRAGMENTS;
+use exploder_tests::usd::{FRAMES, bits, export_grid, reader, run_reader, simulated, want_json};
 
-const FPS: f32 = 60.0;
-const FRAMES: u64 = 12;
-/// The frames whose points every reader compares with the simulation.
-const CHECKED: [u64; 3] = [0, FRAMES / 2, FRAMES - 1];
+const BIN: &str = env!("CARGO_BIN_EXE_exploder-e2e");
 
-fn exploder(args: &[&str]) -> Output {
-    run_in_root(env!("CARGO_BIN_EXE_exploder-e2e"), args)
-}
-
-/// Exports the grid scene to `dir/grid.usda` (frames 0..FRAMES on the CPU engine) and
-/// returns the layer's path, the scene and the simulation's points at [`CHECKED`].
-fn export_grid(dir: &Path) -> (std::path::PathBuf, String, BTreeMap<u64, Vec<[f32; 3]>>) {
-    let scene = grid_scene(dir);
-    let usda = dir.join("out/grid.usda");
-    let frames = FRAMES.to_string();
-    let o = exploder(&[
-        "export",
-        &scene,
-        "-o",
-        &usda.display().to_string(),
-        "--engine",
-        "cpu",
-        "--frames",
-        &frames,
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    assert!(stdout(&o).contains("(USDA)"), "{}", text(&o));
-    let mut want = BTreeMap::new();
-    for k in CHECKED {
-        let path = dir.join(format!("dump-{k}.obj"));
-        let t = (k as f32 / FPS).to_string();
-        let p = path.display().to_string();
-        let o = exploder(&[
-            "simulate",
-            &scene,
-            "--engine",
-            "cpu",
-            "--until",
-            &t,
-            "--dump-obj",
-            &p,
-        ]);
-        assert!(o.status.success(), "{}", text(&o));
-        want.insert(k, obj_vertices(&path));
-    }
-    (usda, scene, want)
+/// Exports the grid to `dir/out/grid.EXT`; returns the layer and the simulation's
+/// points at the checked frames.
+fn grid(dir: &Path, ext: &str) -> (std::path::PathBuf, BTreeMap<u64, Vec<[f32; 3]>>) {
+    let (layer, scene) = export_grid(BIN, dir, ext);
+    (layer, simulated(BIN, dir, &scene))
 }
 
 /// The layer's samples as our parser reads them: time code → points.
@@ -91,14 +52,10 @@ fn samples(text: &str) -> BTreeMap<u64, Vec<[f32; 3]>> {
     out
 }
 
-fn bits(points: &[[f32; 3]]) -> Vec<u32> {
-    points.iter().flatten().map(|c| c.to_bits()).collect()
-}
-
 #[test]
 fn the_layer_holds_every_frame_as_the_simulation() {
     let tmp = tempfile::tempdir().expect("a temporary folder");
-    let (usda, _, want) = export_grid(tmp.path());
+    let (usda, want) = grid(tmp.path(), "usda");
     let text = std::fs::read_to_string(&usda).expect("the layer reads");
     let head = "#usda 1.0\n(\n    defaultPrim = \"explosion\"\n    doc = \"exploder export: \
                 200 fragments, point 3i+j = corner j of fragment i\"\n    endTimeCode = 11\n    \
@@ -116,7 +73,15 @@ fn the_layer_holds_every_frame_as_the_simulation() {
     let indices: Vec<String> = (0..3 * FRAGMENTS).map(|i| i.to_string()).collect();
     let got = line("    int[] faceVertexIndices = [");
     assert_eq!(got, format!("{}]", indices.join(", ")));
-    // The grid has texture coordinates; its fragments rotate, so no normals.
+    // The grid has texture coordinates and normals; its fragments rotate, so the
+    // normals are declared in their place and sampled after the points.
+    assert!(text.contains(
+        "    normal3f[] normals (\n        interpolation = \"faceVarying\"\n    )\n    \
+         texCoord2f[] primvars:st = ["
+    ));
+    assert!(
+        text.contains("    }\n    normal3f[] normals.timeSamples = {\n        0: [(0, 0, 1), ")
+    );
     assert_eq!(
         line("    texCoord2f[] primvars:st = [")
             .split("), (")
@@ -124,7 +89,6 @@ fn the_layer_holds_every_frame_as_the_simulation() {
         600
     );
     assert!(text.contains("] (\n        interpolation = \"faceVarying\"\n    )\n"));
-    assert!(!text.contains("normals"), "rotating fragments: no normals");
     assert!(text.contains("    uniform token subdivisionScheme = \"none\"\n"));
     // The grid's first 50 triangles have no material, the next 100 the checker, the last
     // 50 the plain red one: a subset each, bound to its material.
@@ -160,46 +124,6 @@ fn the_layer_holds_every_frame_as_the_simulation() {
     let png = std::fs::read(tmp.path().join("out/grid_0.png")).expect("the texture");
     let source = std::fs::read(tmp.path().join("checker.png")).expect("the source");
     assert!(png == source, "the texture's bytes as read");
-}
-
-/// The Python named by `var`, or None (skip) outside CI.
-fn reader(var: &str) -> Option<String> {
-    match std::env::var(var) {
-        Ok(v) if !v.is_empty() => Some(v),
-        _ if in_ci() => panic!("CI=true and {var} is not set: .ci/run sets it"),
-        _ => {
-            eprintln!("SKIPPED: set {var} to read the USD export with it");
-            None
-        }
-    }
-}
-
-/// Writes what a reader must find to `dir/want.json`: the frame range, fps, point count
-/// and the checked frames' points as f32 bit patterns.
-fn want_json(dir: &Path, want: &BTreeMap<u64, Vec<[f32; 3]>>) -> std::path::PathBuf {
-    let frames: serde_json::Map<String, serde_json::Value> = want
-        .iter()
-        .map(|(k, p)| (k.to_string(), serde_json::json!(bits(p))))
-        .collect();
-    let json = serde_json::json!({
-        "start": 0, "end": FRAMES - 1, "fps": FPS, "points": 3 * FRAGMENTS, "frames": frames,
-    });
-    let path = dir.join("want.json");
-    std::fs::write(&path, json.to_string()).expect("want.json is written");
-    path
-}
-
-/// Runs `python -c script usda want.json`, which must print `ok`.
-fn run_reader(python: &str, script: &str, usda: &Path, want: &Path) {
-    let o = Command::new(python)
-        .arg("-c")
-        .arg(script)
-        .arg(usda)
-        .arg(want)
-        .output()
-        .expect("the reader's Python starts");
-    assert!(o.status.success(), "{}", text(&o));
-    assert!(stdout(&o).lines().any(|l| l == "ok"), "{}", text(&o));
 }
 
 const PXR_CHECK: &str = r#"
@@ -244,13 +168,15 @@ print("ok")
 "#;
 
 #[test]
-fn usd_core_reads_the_layer() {
+fn usd_core_reads_both_layers() {
     let Some(python) = reader("EXPLODER_USD_PYTHON") else {
         return;
     };
-    let tmp = tempfile::tempdir().expect("a temporary folder");
-    let (usda, _, want) = export_grid(tmp.path());
-    run_reader(&python, PXR_CHECK, &usda, &want_json(tmp.path(), &want));
+    for ext in ["usda", "usdc"] {
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let (layer, want) = grid(tmp.path(), ext);
+        run_reader(&python, PXR_CHECK, &[&layer, &want_json(tmp.path(), &want)]);
+    }
 }
 
 /// Blender's importer turns the Y-up stage Z-up with the object's transform (+90° about
@@ -282,81 +208,34 @@ print("ok")
 "#;
 
 #[test]
-fn blender_imports_the_layer() {
+fn blender_imports_both_layers() {
     let Some(python) = reader("EXPLODER_BPY_PYTHON") else {
         return;
     };
-    let tmp = tempfile::tempdir().expect("a temporary folder");
-    let (usda, _, want) = export_grid(tmp.path());
-    run_reader(&python, BLENDER_CHECK, &usda, &want_json(tmp.path(), &want));
-}
-
-#[test]
-fn binary_usd_and_existing_layers_are_refused() {
-    let tmp = tempfile::tempdir().expect("a temporary folder");
-    let scene = grid_scene(tmp.path());
-    let dir = tmp.path().join("out");
-    std::fs::create_dir(&dir).expect("a folder");
-    let usda = dir.join("x.usda");
-    std::fs::write(&usda, b"mine").expect("a file");
-    let p = usda.display().to_string();
-    let cases: [(Vec<&str>, &str); 5] = [
-        (vec!["-o", &p], "x.usda: already exists; pass --overwrite"),
-        (
-            vec!["-o", "y.usdc"],
-            "binary USD (.usd, .usdc, .usdz, --format usd) is not built",
-        ),
-        (
-            vec!["-o", "y.usdz"],
-            "write a text layer with -o FILE.usda or --format usda",
-        ),
-        (vec!["--format", "usd"], "binary USD"),
-        (
-            vec!["--format", "usda", "-o", "y.pc2"],
-            "y.pc2: the file name must end in .usda",
-        ),
-    ];
-    for (extra, needle) in cases {
-        let mut a = vec!["export", &scene, "--engine", "cpu"];
-        a.extend(extra);
-        let o = exploder(&a);
-        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(
-            err.starts_with("error: ") && err.contains(needle),
-            "{needle}: {}",
-            text(&o)
+    for ext in ["usda", "usdc"] {
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let (layer, want) = grid(tmp.path(), ext);
+        run_reader(
+            &python,
+            BLENDER_CHECK,
+            &[&layer, &want_json(tmp.path(), &want)],
         );
     }
-    assert_eq!(std::fs::read(&usda).expect("kept"), b"mine");
-    let o = exploder(&[
-        "export",
-        &scene,
-        "-o",
-        &p,
-        "--engine",
-        "cpu",
-        "--frames",
-        "2",
-        "--overwrite",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let s = samples(&std::fs::read_to_string(&usda).expect("the layer"));
-    assert_eq!(s.keys().copied().collect::<Vec<_>>(), [0, 1]);
-    assert_eq!(listing(&dir), ["x.usda", "x_0.png"]);
 }
 
 #[test]
 fn a_stopped_export_leaves_nothing_behind() {
-    let tmp = tempfile::tempdir().expect("a temporary folder");
-    let dir = tmp.path().join("out");
-    let o = interrupted_debris_export(env!("CARGO_BIN_EXE_exploder-e2e"), &dir.join("debris.usda"));
-    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),
-        "{}",
-        text(&o)
-    );
-    let empty: [&str; 0] = [];
-    assert_eq!(listing(&dir), empty, "no layer, texture or temporary file");
+    for ext in ["usda", "usdc"] {
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let dir = tmp.path().join("out");
+        let o = interrupted_debris_export(BIN, &dir.join(format!("debris.{ext}")));
+        assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("stopped by SIGINT: nothing written"),
+            "{}",
+            text(&o)
+        );
+        let empty: [&str; 0] = [];
+        assert_eq!(listing(&dir), empty, "no layer, texture or temporary file");
+    }
 }
