@@ -271,27 +271,7 @@ pub fn run(args: &ExportArgs, path: &Path, binary: bool) -> anyhow::Result<()> {
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
     match binary {
         true => super::usdc::write(&plan, &mut engine, &mut file, steps, &interrupt)?,
-        false => {
-            file.append(|w| plan.write_head(w))?;
-            // The normals' samples wait in a side file, appended after the points'.
-            let side = match plan.sampled_normals() {
-                Some(rest) => Some((Pending::create(&path.with_extension("normals"))?, rest)),
-                None => None,
-            };
-            let side = stream(
-                &mut engine,
-                &mut file,
-                side,
-                range.clone(),
-                steps,
-                &interrupt,
-            )?;
-            if let Some(side) = side {
-                file.append(|w| w.write_all(b"    }\n    normal3f[] normals.timeSamples = {\n"))?;
-                file.append_from(side)?;
-            }
-            file.append(|w| w.write_all(TAIL.as_bytes()))?;
-        }
+        false => write_text(&plan, path, &mut engine, &mut file, steps, &interrupt)?,
     }
     finish(file, textures)?;
     report(path, &plan, &engine, start, binary);
@@ -328,6 +308,30 @@ fn finish(mut file: Pending, mut textures: Vec<Pending>) -> Result<(), ExportErr
         t.finish()?;
     }
     file.finish()
+}
+
+/// Writes the text layer of `plan` to `file`, simulating with `engine`. Rotating
+/// fragments' normal samples wait in a side file beside `path` (removed when dropped),
+/// appended after the points' samples: memory stays one frame's line.
+fn write_text(
+    plan: &Plan,
+    path: &Path,
+    engine: &mut Engine,
+    file: &mut Pending,
+    steps: impl Fn(u64) -> u64,
+    interrupt: &Interrupt,
+) -> Result<(), ExportError> {
+    file.append(|w| plan.write_head(w))?;
+    let side = match plan.sampled_normals() {
+        Some(rest) => Some((Pending::create(&path.with_extension("normals"))?, rest)),
+        None => None,
+    };
+    let side = stream(engine, file, side, plan.range.clone(), steps, interrupt)?;
+    if let Some(side) = side {
+        file.append(|w| w.write_all(b"    }\n    normal3f[] normals.timeSamples = {\n"))?;
+        file.append_from(side)?;
+    }
+    file.append(|w| w.write_all(TAIL.as_bytes()))
 }
 
 /// Advances `engine` frame by frame up to the end of `range`, appending each frame of

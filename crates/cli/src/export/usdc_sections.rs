@@ -45,6 +45,9 @@ pub fn encode_ints(values: &[i32]) -> Vec<u8> {
     out
 }
 
+/// Writes one section at the crate's offset.
+type WriteSection = fn(&mut Crate, &mut dyn Write) -> io::Result<()>;
+
 impl Crate {
     /// Writes `values` integer-compressed, after their compressed size.
     fn put_ints(&mut self, w: &mut impl Write, values: &[i32]) -> io::Result<()> {
@@ -57,7 +60,7 @@ impl Crate {
     /// offset to it; the file ends there.
     pub fn finish(&mut self, w: &mut (impl Write + Seek)) -> io::Result<()> {
         let mut toc: Vec<(&str, u64, u64)> = Vec::new();
-        let sections: [(&str, fn(&mut Crate, &mut dyn Write) -> io::Result<()>); 6] = [
+        let sections: [(&str, WriteSection); 6] = [
             ("TOKENS", |c, w| c.write_tokens(w)),
             ("STRINGS", |c, w| c.write_strings(w)),
             ("FIELDS", |c, w| c.write_fields(w)),
