@@ -139,10 +139,10 @@ impl Pending {
 
     /// Writes more of the content through `write` (a streamed file: the rest follows);
     /// still under the temporary name.
-    pub fn append<E: ToString>(
+    pub fn append<T, E: ToString>(
         &mut self,
-        write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
-    ) -> Result<(), ExportError> {
+        write: impl FnOnce(&mut BufWriter<File>) -> Result<T, E>,
+    ) -> Result<T, ExportError> {
         let path = &self.path;
         let err = |reason: String| ExportError::Write {
             path: path.clone(),

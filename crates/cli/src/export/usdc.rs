@@ -42,18 +42,10 @@ pub fn write(
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
     let mut c = Crate::new("explosion");
-    let mut sampled = None;
-    file.append(|w| -> io::Result<()> {
+    let sampled = file.append(|w| -> io::Result<Sampled> {
         c.bootstrap(w)?;
-        sampled = Some(head(&mut c, w, plan)?);
-        Ok(())
+        head(&mut c, w, plan)
     })?;
-    let Some(sampled) = sampled else {
-        return Err(ExportError::Write {
-            path: std::path::PathBuf::new(),
-            reason: "the layer's head was not written".into(),
-        });
-    };
     let rest = plan.normal.filter(|_| sampled.normals.is_some());
     let (mut points, mut normals) = (Vec::new(), Vec::new());
     let mut buf = Vec::new();
