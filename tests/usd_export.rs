@@ -181,7 +181,8 @@ fn usd_core_reads_both_layers() {
 
 /// Blender's importer turns the Y-up stage Z-up with the object's transform (+90° about
 /// x), keeps the points as the mesh's vertices and plays `points` through a Mesh
-/// Sequence Cache modifier, time code k at frame k.
+/// Sequence Cache modifier, time code k at frame k; the look keeps its UV set `st` and the
+/// checker material reads the texture copied beside the layer.
 const BLENDER_CHECK: &str = r#"
 import json, struct, sys
 import bpy
@@ -196,6 +197,10 @@ names = sorted(m.name for m in o.data.materials if m)
 assert names == ["checker", "plain"], names
 faces = [o.data.materials[p.material_index].name for p in o.data.polygons[50:]]
 assert faces == ["checker"] * 100 + ["plain"] * 50, faces[:3]
+assert [u.name for u in o.data.uv_layers] == ["st"], list(o.data.uv_layers)
+nodes = bpy.data.materials["checker"].node_tree.nodes
+images = [n.image.filepath for n in nodes if n.type == "TEX_IMAGE" and n.image]
+assert len(images) == 1 and images[0].endswith("/grid_0.png"), images
 for k, b in want["frames"].items():
     bpy.context.scene.frame_set(int(k))
     e = o.evaluated_get(bpy.context.evaluated_depsgraph_get())
