@@ -364,3 +364,44 @@ impl Crate {
         Ok(rep)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    #[test]
+    fn time_samples_jump_to_the_times_then_to_one_rep_per_sample() {
+        let mut c = Crate::new("a");
+        let mut out = Vec::new();
+        c.bootstrap(&mut out).unwrap();
+        assert_eq!(out[..16], *b"PXR-USDC\0\x08\0\0\0\0\0\0");
+        assert_eq!(out.len(), 88);
+        let rep = c
+            .time_samples(&mut out, &[0.0, 1.0], &[Rep(7), Rep(9)])
+            .unwrap();
+        // The times at 88 (a double vector), the samples after them at 112.
+        assert_eq!(rep, Rep(46 << 48 | 112));
+        let u = |at: usize| u64::from_le_bytes(out[at..at + 8].try_into().unwrap());
+        assert_eq!([u(88), u(96), u(104)], [2, 0f64.to_bits(), 1f64.to_bits()]);
+        let samples = [u(112), u(120), u(128), u(136), u(144), u(152)];
+        assert_eq!(samples, [8, 48 << 48 | 88, 8, 2, 7, 9]);
+        assert_eq!(out.len(), 160);
+    }
+
+    #[test]
+    fn small_values_are_inlined_and_arrays_written_after_their_count() {
+        let mut c = Crate::new("a");
+        assert_eq!(c.token_value("a"), Rep(1 << 62 | 11 << 48));
+        assert_eq!(Crate::float(1.0), Rep(1 << 62 | 8 << 48 | 0x3f80_0000));
+        let mut out = vec![0u8; 3];
+        c.pos = 3;
+        let rep = c.ints(&mut out, [5, -1].into_iter()).unwrap();
+        assert_eq!(rep, Rep(1 << 63 | 3 << 48 | 8), "aligned to 8");
+        assert_eq!(
+            out[8..],
+            [2, 0, 0, 0, 0, 0, 0, 0, 5, 0, 0, 0, 255, 255, 255, 255]
+        );
+    }
+}
