@@ -8,6 +8,11 @@
 //! `points.timeSamples` comes last in the prim: each frame is appended as the engine
 //! reaches it, and memory stays one frame's line whatever the frame count. The file is
 //! written under a temporary name and renamed into place when complete, as the caches.
+//! Rotating fragments' normals are declared in their place and their samples, kept in a
+//! side file meanwhile, follow the points'.
+//!
+//! The [`Plan`] (what the stage holds) and [`run`] (the checks, files and report) are
+//! shared with the binary layer ([`super::usdc`]), which writes the same stage.
 
 use std::fmt::Write as _;
 use std::io::Write;
