@@ -130,10 +130,10 @@ impl Pending {
 
     /// Writes more of the content through `write` (a streamed file: the rest follows);
     /// still under the temporary name.
-    pub fn append<E: ToString>(
+    pub fn append<T, E: ToString>(
         &mut self,
-        write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
-    ) -> Result<(), ExportError> {
+        write: impl FnOnce(&mut BufWriter<File>) -> Result<T, E>,
+    ) -> Result<T, ExportError> {
         let path = &self.path;
         let err = |reason: String| ExportError::Write {
             path: path.clone(),
@@ -150,6 +150,14 @@ impl Pending {
     /// here, so a set of files can all be flushed before any is renamed).
     pub fn flush(&mut self) -> Result<(), ExportError> {
         self.append(|w| w.flush())
+    }
+
+    /// Appends the content of `other` (a side file never renamed into place, removed
+    /// when dropped), read back from its temporary file.
+    pub fn append_from(&mut self, mut other: Pending) -> Result<(), ExportError> {
+        other.flush()?;
+        let read = File::open(&other.tmp);
+        self.append(|w| read.and_then(|mut r| std::io::copy(&mut r, w).map(drop)))
     }
 
     /// Flushes the content written so far and renames the file into place.

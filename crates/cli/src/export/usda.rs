@@ -8,6 +8,11 @@
 //! `points.timeSamples` comes last in the prim: each frame is appended as the engine
 //! reaches it, and memory stays one frame's line whatever the frame count. The file is
 //! written under a temporary name and renamed into place when complete, as the caches.
+//! Rotating fragments' normals are declared in their place and their samples, kept in a
+//! side file meanwhile, follow the points'.
+//!
+//! The [`Plan`] (what the stage holds) and [`run`] (the checks, files and report) are
+//! shared with the binary layer ([`super::usdc`]), which writes the same stage.
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -20,6 +25,7 @@ use exploder_engine::Engine;
 use exploder_render::frame_loop::Interrupt;
 use exploder_sim::subdivide::Look;
 use exploder_sim::{Fragments, LoadedScene};
+use glam::Vec3;
 
 use super::files::{Pending, refuse_existing};
 use super::usda_look::UsdLook;
@@ -40,16 +46,17 @@ pub struct Plan<'a> {
     pub fps: f32,
     /// Face-varying texture coordinates, the look's (glTF's v down).
     pub uv: Option<&'a [[f32; 2]]>,
-    /// Face-varying normals, only when the fragments do not rotate: rotating fragments'
-    /// normals would need samples of their own.
+    /// Face-varying normals of the rest pose.
     pub normal: Option<&'a [[f32; 3]]>,
+    /// Whether the fragments rotate: their normals then change every frame (the crate
+    /// layer samples them, the text layer leaves them out).
+    pub rotates: bool,
     /// The materials and their subsets.
     pub look: UsdLook,
 }
 
 impl<'a> Plan<'a> {
-    /// The plan of the layer at `path` for `fragments` of `look`; `rotates` drops the
-    /// normals.
+    /// The plan of the layer at `path` for `fragments` of `look`, which `rotate` or not.
     pub fn new(
         path: &Path,
         look: Option<&'a Look>,
@@ -65,7 +72,7 @@ impl<'a> Plan<'a> {
             .map(Vec::as_slice);
         let normal = look
             .and_then(|l| l.normal.as_ref())
-            .filter(|v| v.len() == corners && !rotates)
+            .filter(|v| v.len() == corners)
             .map(Vec::as_slice);
         Plan {
             fragments,
@@ -73,17 +80,44 @@ impl<'a> Plan<'a> {
             fps,
             uv,
             normal,
+            rotates,
             look: UsdLook::plan(path, look, fragments, uv.is_some()),
         }
     }
 
-    /// About how many bytes the layer takes.
-    pub fn estimated_len(&self) -> u64 {
+    /// The normals written once: none when the fragments rotate.
+    fn static_normals(&self) -> Option<&'a [[f32; 3]]> {
+        self.normal.filter(|_| !self.rotates)
+    }
+
+    /// The rest normals that are turned and sampled every frame: the fragments rotate.
+    pub fn sampled_normals(&self) -> Option<&'a [[f32; 3]]> {
+        self.normal.filter(|_| self.rotates)
+    }
+
+    /// The layer's `doc`.
+    pub fn doc(&self) -> String {
+        format!(
+            "exploder export: {} fragments, point 3i+j = corner j of fragment i",
+            self.fragments
+        )
+    }
+
+    /// About how many bytes the layer takes, text or `binary`.
+    pub fn estimated_len(&self, binary: bool) -> u64 {
         let corners = 3 * self.fragments as u64;
         let frames = self.range.end - self.range.start;
         let per_corner = 16 + if self.uv.is_some() { 32 } else { 0 } + 48;
+        let per_point = match binary {
+            false => POINT_TEXT,
+            true => super::usdc::POINT_BYTES,
+        };
+        let per_point = match self.sampled_normals() {
+            Some(_) => 2 * per_point,
+            None => per_point,
+        };
         corners
-            .saturating_mul(POINT_TEXT)
+            .saturating_mul(per_point)
             .saturating_mul(frames)
             .saturating_add(corners * per_corner + 4096)
             .saturating_add(self.look.estimated_len())
@@ -96,11 +130,7 @@ impl<'a> Plan<'a> {
         writeln!(w, "#usda 1.0")?;
         writeln!(w, "(")?;
         writeln!(w, "    defaultPrim = \"explosion\"")?;
-        writeln!(
-            w,
-            "    doc = \"exploder export: {} fragments, point 3i+j = corner j of fragment i\"",
-            self.fragments
-        )?;
+        writeln!(w, "    doc = \"{}\"", self.doc())?;
         writeln!(w, "    endTimeCode = {b}")?;
         writeln!(w, "    framesPerSecond = {fps}")?;
         // Scene units are written as they are: one unit is one metre.
@@ -116,10 +146,14 @@ impl<'a> Plan<'a> {
         writeln!(w)?;
         write_list(w, "    int[] faceVertexIndices", 0..3 * n)?;
         writeln!(w)?;
-        if let Some(normal) = self.normal {
+        if let Some(normal) = self.static_normals() {
             let items = normal.iter().map(|[x, y, z]| format!("({x}, {y}, {z})"));
             write_list(w, "    normal3f[] normals", items)?;
             writeln!(w, "{FACE_VARYING}")?;
+        }
+        if self.sampled_normals().is_some() {
+            // Declared in its place; its samples follow the points'.
+            writeln!(w, "    normal3f[] normals{FACE_VARYING}")?;
         }
         if let Some(uv) = self.uv {
             // The look keeps glTF's convention (v down); USD's st has v up.
@@ -155,22 +189,38 @@ fn write_list<T: std::fmt::Display>(
 /// Formats time code `k`'s sample of every fragment's corners into `line` (replacing
 /// it): `        k: [(x, y, z), …],` with shortest round-trip f32 (exact when read).
 pub fn encode_sample(k: u64, frags: &Fragments, line: &mut String) {
+    let corners = (0..frags.len()).flat_map(|i| frags.vertices(i));
+    encode_vectors(k, corners, line);
+}
+
+/// Formats time code `k`'s sample of `v` into `line` (replacing it).
+fn encode_vectors(k: u64, v: impl Iterator<Item = Vec3>, line: &mut String) {
     line.clear();
     let _ = write!(line, "        {k}: [");
-    for i in 0..frags.len() {
-        for (j, v) in frags.vertices(i).iter().enumerate() {
-            let sep = if i == 0 && j == 0 { "" } else { ", " };
-            let _ = write!(line, "{sep}({}, {}, {})", v.x, v.y, v.z);
-        }
+    for (n, v) in v.enumerate() {
+        let sep = if n == 0 { "" } else { ", " };
+        let _ = write!(line, "{sep}({}, {}, {})", v.x, v.y, v.z);
     }
     line.push_str("],\n");
+}
+
+/// Each corner's rest normal turned by its fragment's orientation `R(q̂)`, renormalised
+/// (the engine's rotation of the flat normal, applied to the source's corner normals).
+pub fn turned_normals<'a>(
+    frags: &'a Fragments,
+    rest: &'a [[f32; 3]],
+) -> impl Iterator<Item = Vec3> + 'a {
+    (0..frags.len()).flat_map(move |i| {
+        let q = frags.orientation(i).normalize();
+        (0..3).map(move |j| (q * Vec3::from(rest[3 * i + j])).normalize_or_zero())
+    })
 }
 
 /// The end of the samples, the prim and the layer.
 pub const TAIL: &str = "    }\n}\n";
 
-/// Writes the USDA layer `path`.
-pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
+/// Writes the USD layer `path`: text, or a crate file when `binary`.
+pub fn run(args: &ExportArgs, path: &Path, binary: bool) -> anyhow::Result<()> {
     let start = Instant::now();
     let interrupt = Interrupt::install().context("cannot install the signal handlers")?;
     if args.thickness.is_some_and(|t| t > 0.0) {
@@ -199,7 +249,7 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
     );
     let n = frags.len() as u64;
     let frames = range.end - range.start;
-    let bytes = plan.estimated_len();
+    let bytes = plan.estimated_len(binary);
     let limit = args.max_size_mib(true);
     if bytes > limit.saturating_mul(1 << 20) {
         return Err(ExportError::TooLarge {
@@ -222,13 +272,14 @@ pub fn run(args: &ExportArgs, path: &Path) -> anyhow::Result<()> {
              holds flat triangles"
         );
     }
-    file.append(|w| plan.write_head(w))?;
     let mut engine = args.engine.open(&args.backend, &built.simulation)?;
     let steps = |k: u64| loaded.scene.steps_until(k as f32 / fps);
-    stream(&mut engine, &mut file, range.clone(), steps, &interrupt)?;
-    file.append(|w| w.write_all(TAIL.as_bytes()))?;
+    match binary {
+        true => super::usdc::write(&plan, &mut engine, &mut file, steps, &interrupt)?,
+        false => write_text(&plan, path, &mut engine, &mut file, steps, &interrupt)?,
+    }
     finish(file, textures)?;
-    report(path, &plan, &engine, start);
+    report(path, &plan, &engine, start, binary);
     if !built.simulation.colliders().is_empty() {
         outln!(
             "colliders   {} (not in the layer: it holds the fragments only)",
@@ -264,42 +315,76 @@ fn finish(mut file: Pending, mut textures: Vec<Pending>) -> Result<(), ExportErr
     file.finish()
 }
 
-/// Advances `engine` frame by frame up to the end of `range`, appending each frame of
-/// `range` to the samples as it is reached.
-fn stream(
+/// Writes the text layer of `plan` to `file`, simulating with `engine`. Rotating
+/// fragments' normal samples wait in a side file beside `path` (removed when dropped),
+/// appended after the points' samples: memory stays one frame's line.
+fn write_text(
+    plan: &Plan,
+    path: &Path,
     engine: &mut Engine,
     file: &mut Pending,
-    range: Range<u64>,
     steps: impl Fn(u64) -> u64,
     interrupt: &Interrupt,
 ) -> Result<(), ExportError> {
+    file.append(|w| plan.write_head(w))?;
+    let side = match plan.sampled_normals() {
+        Some(rest) => Some((Pending::create(&path.with_extension("normals"))?, rest)),
+        None => None,
+    };
+    let side = stream(engine, file, side, plan.range.clone(), steps, interrupt)?;
+    if let Some(side) = side {
+        file.append(|w| w.write_all(b"    }\n    normal3f[] normals.timeSamples = {\n"))?;
+        file.append_from(side)?;
+    }
+    file.append(|w| w.write_all(TAIL.as_bytes()))
+}
+
+/// Advances `engine` frame by frame up to the end of `range`, appending each frame of
+/// `range` to the samples as it is reached, and its turned normals to `side`'s file.
+fn stream(
+    engine: &mut Engine,
+    file: &mut Pending,
+    mut side: Option<(Pending, &[[f32; 3]])>,
+    range: Range<u64>,
+    steps: impl Fn(u64) -> u64,
+    interrupt: &Interrupt,
+) -> Result<Option<Pending>, ExportError> {
     let mut line = String::new();
     let wanted = |k: u64| range.contains(&k);
     each_frame(engine, range.end, steps, interrupt, wanted, |k, frags| {
         encode_sample(k, frags, &mut line);
-        file.append(|w| w.write_all(line.as_bytes()))
-    })
+        file.append(|w| w.write_all(line.as_bytes()))?;
+        if let Some((normals, rest)) = &mut side {
+            encode_vectors(k, turned_normals(frags, rest), &mut line);
+            normals.append(|w| w.write_all(line.as_bytes()))?;
+        }
+        Ok(())
+    })?;
+    Ok(side.map(|s| s.0))
 }
 
 /// Prints what was written.
-fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant) {
+fn report(path: &Path, plan: &Plan, engine: &Engine, start: Instant, binary: bool) {
     let n = plan.fragments;
     let (a, b) = (plan.range.start, plan.range.end - 1);
     outln!(
         "exported    {n} fragments ({} points) × {} frames (frames {a}..={b}, t = {} … {} s) \
-         to {} (USDA)",
+         to {} ({})",
         3 * n,
         b - a + 1,
         a as f32 / plan.fps,
         b as f32 / plan.fps,
         path.display(),
+        if binary { "USDC" } else { "USDA" },
     );
     let mut extra = Vec::new();
     if plan.uv.is_some() {
         extra.push("st");
     }
-    if plan.normal.is_some() {
-        extra.push("normals");
+    match (plan.normal.is_some(), plan.rotates) {
+        (true, false) => extra.push("normals"),
+        (true, true) => extra.push("normals (time-sampled)"),
+        _ => {}
     }
     let extra = match extra.is_empty() {
         true => String::new(),
@@ -338,6 +423,7 @@ mod tests {
             fps: 24.0,
             uv: Some(&uv),
             normal: None,
+            rotates: false,
             look: UsdLook::default(),
         };
         let mut out = Vec::new();
