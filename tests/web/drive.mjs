@@ -10,6 +10,7 @@
 // Chromium: $EXPLODER_CHROMIUM, else /usr/bin/chromium.
 
 import { readFileSync, writeFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import puppeteer from 'puppeteer-core';
 
 // WebGPU on SwiftShader (Vulkan on the CPU), headless: the only adapter on a machine
@@ -132,10 +133,24 @@ async function runStep(page, step, timeoutMs) {
     await page.waitForFunction(step.wait, { timeout: step.timeout_ms ?? timeoutMs, polling: 50 });
     return { value: true };
   }
+  if (Array.isArray(step.click)) {
+    // A real mouse press and release at page pixel (x, y), as a user's click.
+    const [x, y] = step.click;
+    await page.mouse.click(x, y);
+    return { value: true };
+  }
+  if (typeof step.upload === 'string') {
+    // The files picked in the <input type=file> matching the selector (its change event fires).
+    const input = await page.$(step.upload);
+    if (!input) throw new Error(`no element matches ${step.upload}`);
+    // Normalised: Chromium picks no file for a path with `..` in it.
+    await input.uploadFile(...(step.files ?? []).map((f) => resolve(f)));
+    return { value: true };
+  }
   const [kind, target] =
     typeof step.call === 'string' ? ['call', step.call] :
     typeof step.eval === 'string' ? ['eval', step.eval] : [null, null];
-  if (!kind) throw new Error('a step has one of "call", "eval", "wait", "screenshot"');
+  if (!kind) throw new Error('a step has one of "call", "eval", "wait", "click", "upload", "screenshot"');
   const args = encodeArg(step.args ?? []);
   if (!Array.isArray(args)) throw new Error('"args" is a list');
   const r = await page.evaluate(pageStep, kind, target, args, step.as ?? null, step.catch === true);
