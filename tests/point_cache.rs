@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use exploder_tests::cli::{interrupted_debris_export, run_in_root, text};
+use exploder_tests::cli::{assert_usage_error, interrupted_debris_export, run_in_root, text};
 use exploder_tests::files::listing;
 use exploder_tests::gpu::{gpu, repo_root};
 use exploder_tests::point_cache::{FRAGMENTS, grid_scene, obj_vertices, read_mdd, read_pc2};
@@ -232,16 +232,6 @@ fn chunks_concatenated_are_the_whole_export() {
     assert_eq!([a.times.clone(), b.times.clone()].concat(), whole.times);
     assert_eq!(b.times[0], 7.0 / FPS);
     assert!([a.data, b.data].concat() == whole.data);
-}
-
-fn assert_usage_error(o: &Output, needle: &str) {
-    assert_eq!(o.status.code(), Some(2), "{}", text(o));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.starts_with("error: ") && err.contains(needle),
-        "{needle}: {}",
-        text(o)
-    );
 }
 
 #[test]

@@ -6,9 +6,7 @@
 //! runs `usd-core` and Blender's importer on both layers.
 #![allow(missing_docs)]
 
-use std::process::Output;
-
-use exploder_tests::cli::text;
+use exploder_tests::cli::assert_usage_error;
 use exploder_tests::files::listing;
 use exploder_tests::point_cache::{FRAGMENTS, grid_scene};
 use exploder_tests::usd::{FRAMES, exploder, export, export_grid, reader, run_reader, simulated};
@@ -179,16 +177,6 @@ fn frame_range_chunks_are_the_whole_export() {
         &["--start-frame", "7", "--end-frame", "11"],
     );
     run_reader(&python, CHUNKS, &[&whole, &a, &b]);
-}
-
-fn assert_usage_error(o: &Output, needle: &str) {
-    assert_eq!(o.status.code(), Some(2), "{}", text(o));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.starts_with("error: ") && err.contains(needle),
-        "{needle}: {}",
-        text(o)
-    );
 }
 
 #[test]

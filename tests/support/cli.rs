@@ -40,6 +40,17 @@ pub fn success_json(o: &Output) -> serde_json::Value {
     serde_json::from_str(stdout(o).trim()).expect("one JSON object on stdout")
 }
 
+/// A usage error (exit 2) whose message starts with `error: ` and contains `needle`.
+pub fn assert_usage_error(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", text(o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.starts_with("error: ") && err.contains(needle),
+        "{needle}: {}",
+        text(o)
+    );
+}
+
 /// `o` failed as bad user input does: exit code 2 and `error: <file>: …` naming `what`,
 /// no panic.
 pub fn assert_user_error(o: &Output, file: &str, what: &str) {

@@ -10,7 +10,7 @@ mod support;
 
 use egui_kittest::Harness;
 use exploder_sim::LoadedScene;
-use exploder_viewer::{AppConfig, ExploderApp};
+use exploder_viewer::ExploderApp;
 use support::*;
 
 /// The harness as [`harness`] makes it, on a device with WebGL2's limits.
@@ -31,15 +31,7 @@ fn webgl2_harness(loaded: LoadedScene) -> Harness<'static, ExploderApp> {
         state.device.limits().max_storage_buffers_per_shader_stage,
         0
     );
-    let app = ExploderApp::new(Some(state.clone()), loaded, AppConfig::default()).unwrap();
-    let mut h = Harness::builder()
-        .with_size([1280.0, 720.0])
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            state,
-        ))
-        .build_ui_state(|ui, app: &mut ExploderApp| app.ui(ui), app);
-    settle(&mut h);
-    h
+    harness_on(state, loaded)
 }
 
 /// The view's pixels (below its help and notice lines) that differ from the

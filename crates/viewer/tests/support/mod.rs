@@ -49,6 +49,14 @@ pub fn harness(loaded: LoadedScene) -> Harness<'static, ExploderApp> {
     }
     let state =
         egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE);
+    harness_on(state, loaded)
+}
+
+/// The harness drawing with `state`'s device, the app on the same device, settled.
+pub fn harness_on(
+    state: egui_wgpu::RenderState,
+    loaded: LoadedScene,
+) -> Harness<'static, ExploderApp> {
     let app = ExploderApp::new(Some(state.clone()), loaded, AppConfig::default()).unwrap();
     let mut h = Harness::builder()
         .with_size([1280.0, 720.0])
