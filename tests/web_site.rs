@@ -1,9 +1,9 @@
 //! The web build in real headless Chromium (`scripts/build-web.sh`'s site, served on
 //! 127.0.0.1): the CPU engine in wasm gives the native CPU engine's `--dump-obj` bytes,
-//! the GPU engine on SwiftShader WebGPU matches it within the parity tolerance, without
-//! WebGPU the page falls back to the CPU, bad input rejects with the command line's
-//! message while the page stays usable, and `exportGltf` (and the page's *Export glTF*
-//! button) gives `exploder export`'s `.glb` byte for byte. Without Chromium or the web
+//! the GPU engine on SwiftShader WebGPU matches it within the parity tolerance, bad input
+//! rejects with the command line's message while the page stays usable, and `exportGltf`
+//! (and the page's *Export glTF* button) gives `exploder export`'s `.glb` byte for byte.
+//! The viewer's own tests are in `tests/web_ui.rs`. Without Chromium or the web
 //! toolchain the tests print a skip notice; under CI they fail.
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)]
@@ -11,7 +11,6 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use exploder_render::output::read_png;
 use exploder_tests::cli::text;
 use exploder_tests::gpu::repo_root;
 use exploder_tests::point_cache::obj_vertices;
@@ -262,164 +261,6 @@ fn bad_input_rejects_with_the_cli_message_and_the_page_stays_usable() {
         );
     }
     assert_eq!(run.value(expected.len())["fragments"], 14_696);
-}
-
-/// Waits until the viewer has drawn a frame after the last step: asks for one and polls
-/// `framesDrawn`.
-const DRAWN: &str = "(async () => { const v = window.exploder.viewer; const n = v.framesDrawn(); \
-    v.draw(); while (v.framesDrawn() < n + 2) await new Promise(r => setTimeout(r, 50)); \
-    return performance.now(); })()";
-
-/// The viewer page on `scene`: waits for it, steps to each of `times` and screenshots the
-/// canvas into `dir`, then runs the steps of `after`; the drive's values and the shots.
-fn viewer_shots(
-    webgpu: bool,
-    scene: &str,
-    times: &[f32],
-    after: &[Value],
-    dir: &Path,
-) -> Option<(Value, Vec<PathBuf>)> {
-    let browser = chromium()?;
-    let server = StaticServer::serve(&site()?);
-    let mut steps = vec![
-        json!({"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000}),
-        json!({"eval": DRAWN}),
-        json!({"eval": "window.exploderStatus"}),
-    ];
-    let mut shots = Vec::new();
-    for t in times {
-        let shot = dir.join(format!("viewer-{t}.png"));
-        steps.push(json!({"eval": format!("window.exploder.viewer.stepTo({t})")}));
-        steps.push(json!({"eval": DRAWN}));
-        steps.push(json!({"screenshot": shot, "selector": "#viewer"}));
-        shots.push(shot);
-    }
-    steps.extend_from_slice(after);
-    let plan = json!({
-        "url": server.url(&format!("index.html?scene={scene}")),
-        "webgpu": webgpu,
-        "viewport": {"width": 1280, "height": 800},
-        "timeout_ms": 300_000,
-        "steps": steps,
-    });
-    let run = drive(&browser, &plan);
-    run.assert_clean();
-    Some((run.result["steps"].clone(), shots))
-}
-
-/// Where the 3D view's picture starts in a 1280 × 800 screenshot of the page: right of
-/// the 400-point side panel, below the view's help and notice lines.
-const VIEW_CORNER: (u32, u32) = (410, 100);
-
-/// Pixels of the 3D view (from [`VIEW_CORNER`], above the timeline) that differ between
-/// two screenshots, and the distinct colours of the first.
-fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
-    let (a, b) = (read_png(a).unwrap(), read_png(b).unwrap());
-    assert_eq!((a.width, a.height), (b.width, b.height));
-    let mut changed = 0;
-    let mut colours = std::collections::HashSet::new();
-    for y in VIEW_CORNER.1..a.height - 40 {
-        for x in VIEW_CORNER.0..a.width {
-            let i = ((y * a.width + x) * 4) as usize;
-            colours.insert(&a.rgba[i..i + 3]);
-            if a.rgba[i..i + 3] != b.rgba[i..i + 3] {
-                changed += 1;
-            }
-        }
-    }
-    (changed, colours.len())
-}
-
-#[test]
-fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
-    let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], &[], dir.path())
-    else {
-        return;
-    };
-    let status = steps[2]["value"].as_str().unwrap();
-    assert!(status.contains("SwiftShader"), "status {status:?}");
-    assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
-    assert_eq!(steps[6]["value"], 30, "t = 0.5 s is frame 30 at 60 fps");
-    let (changed, colours) = view_changes(&shots[0], &shots[1]);
-    // The bunny is shaded (many colours), and by 0.5 s the first bomb has moved fragments.
-    assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
-    assert!(
-        changed > 2_000,
-        "only {changed} view pixels changed from t = 0 to 0.5 s"
-    );
-}
-
-/// The `adapter` that `exploder.load` reports for shipped scene `name`.
-fn adapter_step(name: &str) -> Value {
-    json!({"eval": format!(
-        "(async () => {{ const {{ files }} = await window.exploder.shipped(); \
-         const s = await window.exploder.load(await window.exploder.sceneText({name:?}), files, {name:?}); \
-         window.exploder.drop(s); return s.adapter; }})()"
-    )})
-}
-
-/// Pixels of the 3D view in screenshot `a` brighter than the ground, grid and background
-/// are drawn (luma over 150 of 255): the lit mesh's.
-fn bright_view_pixels(a: &Path) -> usize {
-    let a = read_png(a).unwrap();
-    let mut n = 0;
-    for y in VIEW_CORNER.1..a.height - 40 {
-        for x in VIEW_CORNER.0..a.width {
-            let i = ((y * a.width + x) * 4) as usize;
-            let p = &a.rgba[i..i + 3];
-            let luma = 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
-            n += usize::from(luma > 150.0);
-        }
-    }
-    n
-}
-
-#[test]
-fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2() {
-    let dir = tempfile::tempdir().unwrap();
-    let after = [adapter_step("debris.toml")];
-    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.0, 0.5], &after, dir.path())
-    else {
-        return;
-    };
-    let status = steps[2]["value"].as_str().unwrap();
-    assert!(
-        status.starts_with("cpu engine; adapter "),
-        "status {status:?}"
-    );
-    // The vertex-buffer draw path, and what it leaves out, on WebGL2's GL backend.
-    assert!(
-        status.contains("(Gl); vertex-buffer draw path"),
-        "{status:?}"
-    );
-    assert!(
-        status.contains("no shadows, textures, prisms or motion blur"),
-        "{status:?}"
-    );
-    assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
-    assert_eq!(
-        steps[6]["value"], 30,
-        "the timeline steps on the CPU engine"
-    );
-    assert_eq!(
-        steps[9]["value"], "none",
-        "the page's API has no WebGPU adapter"
-    );
-    // The bunny is drawn: lit (bright, many shades) at t = 0, and by 0.5 s both bombs
-    // have thrown its fragments about.
-    let (changed, colours) = view_changes(&shots[0], &shots[1]);
-    let bright = bright_view_pixels(&shots[0]);
-    eprintln!("3D view: {colours} colours, {bright} bright pixels, {changed} changed");
-    assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
-    assert!(
-        bright > 5_000,
-        "{bright} bright pixels in the 3D view at t = 0"
-    );
-    assert!(
-        changed > 2_000,
-        "only {changed} view pixels changed from t = 0 to 0.5 s"
-    );
 }
 
 /// `exploder export SCENE -o OUT.glb` with `flags` on the native CPU engine: the file's
