@@ -5,7 +5,9 @@ use std::borrow::Cow;
 use std::sync::Arc;
 
 use exploder_gpu::platform::wait;
-use exploder_gpu::{AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation};
+use exploder_gpu::{
+    AdapterSummary, BackendChoice, GpuContext, GpuError, GpuSimulation, GpuSnapshot,
+};
 use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
 use crate::kind::{EngineKind, decide};
@@ -291,6 +293,71 @@ impl Engine {
     /// or [`Engine::restore`]).
     pub fn cpu(&self) -> &Simulation {
         &self.cpu
+    }
+
+    /// With the GPU engine, the progress so far copied on the device (nothing waits:
+    /// [`GpuSimulation::snapshot`]); `None` with the CPU engine, whose keyframes are
+    /// [`Engine::cpu`] itself.
+    pub fn snapshot(&self) -> Result<Option<GpuSnapshot>, GpuError> {
+        self.gpu.as_ref().map(|(_, g)| g.snapshot()).transpose()
+    }
+
+    /// Puts a [`Engine::snapshot`] back, with this engine's given bombs (a GPU engine
+    /// of the same fragments, physics and colliders).
+    pub fn restore_snapshot(&mut self, snap: &GpuSnapshot) -> Result<(), GpuError> {
+        match &mut self.gpu {
+            Some((_, g)) => g.restore_snapshot(snap, self.cpu.given_bombs()),
+            None => Err(GpuError::Limits(
+                "a GPU snapshot cannot be put into the CPU engine".into(),
+            )),
+        }
+    }
+
+    /// The fragments as they are now, as a future that owns what it reads: with the
+    /// GPU engine a device copy made now, resolved once the device has answered (on
+    /// the web after the page's event loop has run), so it may outlive `&self`.
+    pub fn fragments_later(
+        &self,
+    ) -> Result<impl Future<Output = Result<Fragments, GpuError>> + 'static, GpuError> {
+        let snap = self.snapshot()?;
+        let fragments = self.cpu.fragments.clone();
+        Ok(async move {
+            match snap {
+                Some(s) => s.fragments_async(fragments).await,
+                None => Ok(fragments),
+            }
+        })
+    }
+
+    /// [`Engine::spawned_bombs`] as a future that owns what it reads
+    /// ([`Engine::fragments_later`]).
+    pub fn spawned_bombs_later(
+        &self,
+    ) -> Result<impl Future<Output = Result<Vec<Bomb>, GpuError>> + 'static, GpuError> {
+        let snap = match &self.gpu {
+            Some((_, g)) if self.cpu.has_contacts() => Some(g.spawned_snapshot()?),
+            _ => None,
+        };
+        let now = match &self.gpu {
+            Some(_) => Vec::new(),
+            None => self.cpu.spawned_bombs().to_vec(),
+        };
+        Ok(async move {
+            match snap {
+                Some(s) => s.spawned_bombs_async().await,
+                None => Ok(now),
+            }
+        })
+    }
+
+    /// Calls `done` once the device has finished everything submitted so far (at once
+    /// with the CPU engine; with the GPU engine from the device's callback, which on
+    /// native targets runs inside [`Engine::finish`]).
+    pub fn on_work_done(&self, done: impl FnOnce() + Send + 'static) {
+        match &self.gpu {
+            Some((ctx, _)) => ctx.queue.on_submitted_work_done(done),
+            None => done(),
+        }
     }
 
     /// Sets the state through `f` (a saved state put back, for example) and, with the

@@ -39,4 +39,4 @@ pub use chunk::FragmentChunk;
 pub use context::{AdapterSummary, BackendChoice, GpuContext};
 pub use error::GpuError;
 pub use probe::probe_acceleration;
-pub use simulation::{GpuOptions, GpuSimulation};
+pub use simulation::{GpuOptions, GpuSimulation, GpuSnapshot};

@@ -22,12 +22,14 @@ mod cull;
 mod download;
 mod limits;
 mod options;
+mod snapshot;
 mod submit;
 mod window;
 
 pub use cull::GRID_BYTES_PER_SLOT;
 pub use limits::{STORAGE_BUFFERS_NEEDED, SceneSize, SimLimits, device_bytes_per_fragment};
 pub use options::{CULL_ENTRIES_PER_BOMB, CULL_MIN_BOMBS, CULL_WIDE, FUSED_STEP_COST, GpuOptions};
+pub use snapshot::GpuSnapshot;
 
 use buffers::SimBuffers;
 use submit::Dispatch;

@@ -9,9 +9,14 @@
 //! [`Simulation::overwrite`], into a simulation that may have *other* given bombs:
 //! that is what makes partial re-simulation possible. Keyframes before
 //! [`change_time`] of an edit are bitwise what a fresh run would compute.
+//!
+//! With the GPU engine a keyframe stays on the device ([`Held::Device`], a
+//! [`GpuSnapshot`]): taking and restoring it are buffer copies that never wait for the
+//! GPU, which the web cannot do. Frame 0 is always held on the host.
 
 use std::collections::BTreeMap;
 
+use exploder_gpu::GpuSnapshot;
 use exploder_sim::fragments::{SpinBlock, StateBlock};
 use exploder_sim::{Ball, Bomb, Simulation};
 
@@ -73,6 +78,26 @@ impl Keyframe {
     }
 }
 
+/// A keyframe where it is kept: on the host (the CPU engine, and frame 0), or on the
+/// GPU engine's device.
+#[derive(Debug)]
+pub enum Held {
+    /// Host memory.
+    Host(Keyframe),
+    /// Device memory.
+    Device(GpuSnapshot),
+}
+
+impl Held {
+    /// Bytes it takes (on the host or on the device).
+    pub fn bytes(&self) -> usize {
+        match self {
+            Held::Host(k) => k.bytes(),
+            Held::Device(s) => s.bytes(),
+        }
+    }
+}
+
 /// The earliest time at which going from `old` to `new` bombs and ball can change
 /// anything: the earliest start of a bomb that was removed, added or changed, or of
 /// the ball if it changed. `+inf` when nothing changed; `−inf` when the bombs that
@@ -111,11 +136,14 @@ pub fn change_time(old: (&[Bomb], Option<&Ball>), new: (&[Bomb], Option<&Ball>))
 }
 
 /// Keyframes by frame number.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Keyframes {
-    map: BTreeMap<u64, Keyframe>,
+    map: BTreeMap<u64, Held>,
     interval: u64,
     budget: usize,
+    frames: u64,
+    /// The largest keyframe seen, in bytes: the spacing assumes every one is as large.
+    largest: usize,
 }
 
 impl Keyframes {
@@ -126,9 +154,11 @@ impl Keyframes {
             interval: 1,
             budget,
             map: BTreeMap::new(),
+            frames,
+            largest: first.bytes(),
         };
-        k.interval = k.interval_for(first.bytes(), frames);
-        k.map.insert(0, first);
+        k.interval = k.interval_for(k.largest, frames);
+        k.map.insert(0, Held::Host(first));
         k
     }
 
@@ -159,11 +189,11 @@ impl Keyframes {
 
     /// Memory they take, in bytes.
     pub fn memory(&self) -> usize {
-        self.map.values().map(Keyframe::bytes).sum()
+        self.map.values().map(Held::bytes).sum()
     }
 
     /// The latest keyframe at or before `frame`.
-    pub fn at_or_before(&self, frame: u64) -> Option<(u64, &Keyframe)> {
+    pub fn at_or_before(&self, frame: u64) -> Option<(u64, &Held)> {
         self.map.range(..=frame).next_back().map(|(&f, k)| (f, k))
     }
 
@@ -177,9 +207,30 @@ impl Keyframes {
         (frame / self.interval + 1) * self.interval
     }
 
-    /// Stores the keyframe of `frame`.
-    pub fn insert(&mut self, frame: u64, kf: Keyframe) {
-        self.map.insert(frame, kf);
+    /// Stores the keyframe of `frame`. One larger than any before (spawned bombs grow
+    /// them) spaces them out so that they stay within the budget.
+    pub fn insert(&mut self, frame: u64, kf: Held) {
+        if kf.bytes() > self.largest {
+            self.largest = kf.bytes();
+            self.respace();
+        }
+        if frame.is_multiple_of(self.interval) {
+            self.map.insert(frame, kf);
+        }
+    }
+
+    /// Spacing for the largest keyframe over the frames; those off it go. A wider
+    /// spacing is a multiple of the old one, so that the keyframes on it stay.
+    fn respace(&mut self) {
+        let needed = self.interval_for(self.largest, self.frames);
+        let interval = match needed > self.interval {
+            true => needed.div_ceil(self.interval) * self.interval,
+            false => needed,
+        };
+        if interval != self.interval {
+            self.interval = interval;
+            self.map.retain(|&f, _| f.is_multiple_of(interval));
+        }
     }
 
     /// Drops every keyframe whose run may have seen something that changed at time
@@ -189,15 +240,16 @@ impl Keyframes {
             .retain(|&f, _| f == 0 || ((f as f64 * seconds_per_frame) as f32 + 2.0 * h) < t);
     }
 
+    /// Keeps frame 0 and the keyframes that `keep` accepts.
+    pub fn retain(&mut self, mut keep: impl FnMut(&Held) -> bool) {
+        self.map.retain(|&f, k| f == 0 || keep(k));
+    }
+
     /// The animation now has `frames` frames: keyframes past the end go, and the
     /// spacing follows the budget.
     pub fn set_frame_count(&mut self, frames: u64) {
-        let bytes = self.map.get(&0).map_or(1, Keyframe::bytes);
-        let interval = self.interval_for(bytes, frames);
-        if interval != self.interval {
-            self.interval = interval;
-            self.map.retain(|&f, _| f.is_multiple_of(interval));
-        }
+        self.frames = frames.max(1);
+        self.respace();
         self.map.retain(|&f, _| f < frames.max(1));
     }
 }

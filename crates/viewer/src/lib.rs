@@ -35,6 +35,7 @@ pub mod error;
 pub mod export;
 pub mod keyframes;
 pub mod panels;
+mod pending;
 pub mod pick;
 mod platform;
 pub mod timeline;

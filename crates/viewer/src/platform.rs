@@ -4,7 +4,7 @@
 //!
 //! | | desktop | browser |
 //! | --- | --- | --- |
-//! | engine | `auto`: GPU on a hardware adapter, else CPU | CPU ([`GPU_ENGINE`]) |
+//! | engine | `auto`: GPU on a hardware adapter, else CPU | the same on WebGPU ([`GPU_ENGINE`]); CPU on WebGL 2 |
 //! | frame export | background thread, SIGINT / SIGTERM stop it | refused |
 //! | saving the scene | TOML file written atomically | refused: the page downloads [`crate::ExploderApp::scene_toml`] |
 //! | wgpu error scopes | waited for | read when already known, else left to the console |

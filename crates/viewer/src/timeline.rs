@@ -5,10 +5,17 @@
 //! Work is bounded by a deadline: [`Timeline::advance_toward`] stops after the first
 //! batch of frames that passes it, so the UI stays responsive while a long
 //! re-simulation catches up over several UI frames. The GPU engine keeps its state on
-//! the device (the renderer draws straight from its buffers); its keyframes are read
-//! back when a keyframe slot is passed and uploaded again to seek.
+//! the device (the renderer draws straight from its buffers), and its keyframes too
+//! ([`Held::Device`]): nothing in stepping or seeking waits for a readback.
+//!
+//! Where the host cannot wait for the device (the web, `platform::CAN_BLOCK`), a paced
+//! advance submits one batch of frames and submits the next only once the device has
+//! finished it, so queued work never runs far ahead of the UI.
 
 use std::borrow::Cow;
+use std::future::Future;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use crate::platform::Instant;
@@ -16,7 +23,16 @@ use crate::platform::Instant;
 use exploder_engine::{Engine, EngineKind};
 use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
-use crate::keyframes::{Keyframe, Keyframes, change_time};
+use crate::keyframes::{Held, Keyframe, Keyframes, change_time};
+
+/// Frames of a paced batch: how many are on the device unfinished, and the size and
+/// device time of the last batch finished.
+#[derive(Debug, Default)]
+struct Pacing {
+    in_flight: Arc<AtomicU64>,
+    last: Arc<Mutex<Option<(u64, Duration)>>>,
+    batch: u64,
+}
 
 /// The simulation of a scene over the frames of its animation.
 #[derive(Debug)]
@@ -30,9 +46,7 @@ pub struct Timeline {
     frames: u64,
     keyframes: Keyframes,
     step_time: Option<Duration>,
-    /// Bombs spawned up to `spawned_frame` (a GPU readback, cached).
-    spawned: Vec<Bomb>,
-    spawned_frame: Option<u64>,
+    pacing: Pacing,
 }
 
 /// Errors of the engine as the viewer shows them.
@@ -80,8 +94,7 @@ impl Timeline {
             substeps: u64::from(substeps.max(1)),
             frames,
             step_time: None,
-            spawned: Vec::new(),
-            spawned_frame: Some(0),
+            pacing: Pacing::default(),
         }
     }
 
@@ -163,11 +176,15 @@ impl Timeline {
         self.start = Simulation::new(fragments, bombs.clone(), ball, h)
             .with_colliders(colliders)
             .with_physics(physics);
+        let given = bombs.len();
         self.engine.set_dynamics(bombs, ball).map_err(text)?;
         let was = std::mem::replace(&mut self.frame, 0);
-        self.spawned_frame = None;
         let spf = self.seconds_per_frame();
         self.keyframes.invalidate_from(t, spf, h);
+        self.keyframes.retain(|k| match k {
+            Held::Device(s) => s.fits_given(given),
+            Held::Host(_) => true,
+        });
         self.restore_at_or_before(was)?;
         Ok(self.frame)
     }
@@ -184,7 +201,6 @@ impl Timeline {
         let budget = self.keyframes.budget();
         self.keyframes = Keyframes::new(Keyframe::of(&self.start), self.frames, budget);
         self.frame = 0;
-        self.spawned_frame = None;
         Ok(0)
     }
 
@@ -197,24 +213,28 @@ impl Timeline {
         let budget = self.keyframes.budget();
         self.keyframes = Keyframes::new(Keyframe::of(&self.start), self.frames, budget);
         self.frame = 0;
-        self.spawned_frame = None;
         Ok(0)
     }
 
     /// Puts the latest keyframe at or before `frame` into the working engine.
     fn restore_at_or_before(&mut self, frame: u64) -> Result<(), String> {
         if let Some((f, kf)) = self.keyframes.at_or_before(frame) {
-            self.engine
-                .restore(|sim| kf.restore_into(sim))
-                .map_err(text)?;
+            match kf {
+                Held::Host(kf) => self.engine.restore(|sim| kf.restore_into(sim)),
+                Held::Device(s) => self.engine.restore_snapshot(s),
+            }
+            .map_err(text)?;
             self.frame = f;
         }
         Ok(())
     }
 
-    /// The engine's progress as a keyframe (a readback with the GPU engine).
-    fn keyframe(&mut self) -> Result<Keyframe, String> {
-        Ok(Keyframe::of(self.engine.download().map_err(text)?))
+    /// The engine's progress as a keyframe (a device copy with the GPU engine).
+    fn keyframe(&mut self) -> Result<Held, String> {
+        Ok(match self.engine.snapshot().map_err(text)? {
+            Some(s) => Held::Device(s),
+            None => Held::Host(Keyframe::of(self.engine.cpu())),
+        })
     }
 
     /// Moves the working simulation toward frame `target` (clamped to the animation):
@@ -222,32 +242,47 @@ impl Timeline {
     /// storing keyframes on the way, until `target` is reached or `deadline` has
     /// passed (at least one frame is always simulated). The CPU engine steps frame by
     /// frame; the GPU engine submits whole frames in batches that double while the
-    /// deadline allows, cut at keyframe slots. Returns true when at `target`.
+    /// deadline allows, cut at keyframe slots. Where the host cannot wait for the
+    /// device, one batch is submitted per call, and none while the last is unfinished.
+    /// Returns true when at `target`.
     pub fn advance_toward(&mut self, target: u64, deadline: Instant) -> Result<bool, String> {
+        let paced = self.engine.gpu().is_some() && !exploder_gpu::platform::CAN_BLOCK;
+        self.advance(target, deadline, paced)
+    }
+
+    fn advance(&mut self, target: u64, deadline: Instant, paced: bool) -> Result<bool, String> {
         let target = target.min(self.frames - 1);
+        if paced && self.pacing.in_flight.load(Ordering::Acquire) > 0 {
+            return Ok(false);
+        }
         if let Some((kf, _)) = self.keyframes.at_or_before(target)
             && (self.frame > target || kf > self.frame)
         {
             self.restore_at_or_before(target)?;
         }
         let batches = self.engine.gpu().is_some();
-        let mut batch = 1u64;
+        let mut batch = if paced { self.paced_batch(deadline) } else { 1 };
         while self.frame < target {
             let n = batch
                 .min(target - self.frame)
                 .min(self.keyframes.next_slot(self.frame) - self.frame);
             let t0 = Instant::now();
             self.engine.run_steps(n * self.substeps).map_err(text)?;
+            if paced {
+                self.on_done(n, t0);
+            }
             self.engine.finish().map_err(text)?;
-            let dt = t0.elapsed() / (n * self.substeps) as u32;
-            self.step_time = Some(self.step_time.map_or(dt, |p| (p * 7 + dt) / 8));
+            if !paced {
+                let dt = t0.elapsed() / (n * self.substeps) as u32;
+                self.step_time = Some(self.step_time.map_or(dt, |p| (p * 7 + dt) / 8));
+            }
             self.frame += n;
             if self.keyframes.wants(self.frame) {
                 let kf = self.keyframe()?;
                 self.keyframes.insert(self.frame, kf);
             }
             let now = Instant::now();
-            if now >= deadline {
+            if paced || now >= deadline {
                 break;
             }
             if batches && now + t0.elapsed() * 2 < deadline {
@@ -257,9 +292,48 @@ impl Timeline {
         Ok(self.frame == target)
     }
 
-    /// Runs to `target` without a deadline.
+    /// The size of the next paced batch: twice the last when the device finished it
+    /// in under half the time to `deadline`, half when it took longer than that time.
+    fn paced_batch(&mut self, deadline: Instant) -> u64 {
+        let room = deadline.saturating_duration_since(Instant::now());
+        let last = self.pacing.last.lock().map_or(None, |mut l| l.take());
+        if let Some((frames, took)) = last {
+            let dt = took / (frames * self.substeps).max(1) as u32;
+            self.step_time = Some(self.step_time.map_or(dt, |p| (p * 7 + dt) / 8));
+            self.pacing.batch = if took * 2 < room {
+                (frames * 2).min(1 << 10)
+            } else if took > room {
+                (frames / 2).max(1)
+            } else {
+                frames
+            };
+        }
+        self.pacing.batch.max(1)
+    }
+
+    /// Counts `frames` submitted at `t0` as unfinished until the device says they are
+    /// done, and then keeps how long they took.
+    fn on_done(&self, frames: u64, t0: Instant) {
+        let (in_flight, last) = (self.pacing.in_flight.clone(), self.pacing.last.clone());
+        in_flight.fetch_add(frames, Ordering::AcqRel);
+        self.engine.on_work_done(move || {
+            in_flight.fetch_sub(frames, Ordering::AcqRel);
+            if let Ok(mut l) = last.lock() {
+                *l = Some((frames, t0.elapsed()));
+            }
+        });
+    }
+
+    /// Whether frames submitted by a paced advance are still running on the device.
+    pub fn busy(&self) -> bool {
+        self.pacing.in_flight.load(Ordering::Acquire) > 0
+    }
+
+    /// Runs to `target` without a deadline (and without pacing: the device queues the
+    /// work, and the next readback or frame waits for it).
     pub fn seek(&mut self, target: u64) -> Result<(), String> {
-        while !self.advance_toward(target, Instant::now() + Duration::from_secs(3600))? {}
+        let far = Instant::now() + Duration::from_secs(3600);
+        while !self.advance(target, far, false)? {}
         Ok(())
     }
 
@@ -295,17 +369,27 @@ impl Timeline {
         visited
     }
 
-    /// The bombs the ball has spawned up to the current frame.
-    pub fn spawned_bombs(&mut self) -> Result<Vec<Bomb>, String> {
-        if self.spawned_frame != Some(self.frame) {
-            self.spawned = self.engine.spawned_bombs().map_err(text)?;
-            self.spawned_frame = Some(self.frame);
-        }
-        Ok(self.spawned.clone())
+    /// The bombs the ball and the colliders have spawned up to the current frame, as a
+    /// future that owns what it reads (a device copy with the GPU engine; ready at once
+    /// where the host may wait, else after the page's event loop has run).
+    pub fn spawned_bombs_later(
+        &self,
+    ) -> Result<impl Future<Output = Result<Vec<Bomb>, String>> + 'static, String> {
+        let fut = self.engine.spawned_bombs_later().map_err(text)?;
+        Ok(async move { fut.await.map_err(text) })
+    }
+
+    /// The fragments as they are at the current frame, as a future that owns what it
+    /// reads ([`Timeline::spawned_bombs_later`]).
+    pub fn fragments_later(
+        &self,
+    ) -> Result<impl Future<Output = Result<Fragments, String>> + 'static, String> {
+        let fut = self.engine.fragments_later().map_err(text)?;
+        Ok(async move { fut.await.map_err(text) })
     }
 
     /// The fragments as they are at the current frame (a readback with the GPU
-    /// engine).
+    /// engine, waited for: native targets only).
     pub fn current_fragments(&self) -> Result<Cow<'_, Fragments>, String> {
         self.engine.fragments().map_err(text)
     }

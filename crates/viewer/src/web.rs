@@ -2,8 +2,9 @@
 //! `eframe::WebRunner`, on the device the desktop viewer asks for
 //! ([`crate::device_descriptor`]), WebGPU where the browser has it, else WebGL 2 (where
 //! the 3D view takes the renderer's vertex-buffer path, `exploder_render::DrawPath`: no
-//! shadows, textures, prisms or motion blur). The engine is the CPU's, single-threaded
-//! ([`crate::GPU_ENGINE`]).
+//! shadows, textures, prisms or motion blur). The engine follows the desktop's rule: the
+//! GPU engine on WebGPU with a hardware adapter (or when asked for), else the CPU
+//! engine, single-threaded; WebGL 2 has no compute, so there it is always the CPU's.
 //!
 //! The page's own JS API (`#[wasm_bindgen]`) lives in `crates/web`; this module gives it
 //! [`start`] and a [`WebHandle`] of plain Rust methods.
@@ -56,15 +57,17 @@ fn web_options() -> eframe::WebOptions {
 }
 
 /// Starts the viewer in `canvas` on `loaded`, reading its mesh and colliders under
-/// `options` (a page hands its files in [`LoadOptions::files`]). Fails when the
-/// graphics cannot start or the scene does not build (the message says why).
+/// `options` (a page hands its files in [`LoadOptions::files`]), on `engine`. Fails
+/// when the graphics cannot start or the scene does not build (the message says why).
 pub async fn start(
     canvas: HtmlCanvasElement,
     loaded: LoadedScene,
     options: LoadOptions,
+    engine: exploder_engine::EngineKind,
 ) -> Result<WebHandle, JsValue> {
     let config = AppConfig {
         load: options,
+        engine,
         ..AppConfig::default()
     };
     let ctx: Rc<RefCell<Option<egui::Context>>> = Rc::default();

@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use exploder_engine::EngineKind;
 use exploder_sim::LoadedScene;
 use exploder_sim::mesh::LoadOptions;
 use exploder_viewer::web::WebHandle;
@@ -23,14 +24,19 @@ fn js(e: WebError) -> JsValue {
 }
 
 /// Starts the viewer in the canvas with id `canvas_id` on scene `scene_toml` (named
-/// `name`), its mesh read from `files`.
+/// `name`), its mesh read from `files`, on engine `engine` (`auto`, `cpu` or `gpu`;
+/// `auto`: the GPU engine on a hardware adapter, as on the desktop).
 #[wasm_bindgen(js_name = startViewer)]
 pub async fn start_viewer(
     canvas_id: String,
     scene_toml: String,
     name: String,
     files: JsValue,
+    engine: String,
 ) -> Result<Viewer, JsValue> {
+    let engine: EngineKind = engine
+        .parse()
+        .map_err(|e: <EngineKind as std::str::FromStr>::Err| js(WebError::new(e.to_string())))?;
     let canvas = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.get_element_by_id(&canvas_id))
@@ -43,7 +49,7 @@ pub async fn start_viewer(
         files: Some(Arc::new(files)),
         ..LoadOptions::default()
     };
-    let handle = exploder_viewer::web::start(canvas, loaded, options).await?;
+    let handle = exploder_viewer::web::start(canvas, loaded, options, engine).await?;
     Ok(Viewer { handle })
 }
 

@@ -64,12 +64,13 @@ const exploder = {
   // The shipped scenes: { scenes: [file names], files: {key: Uint8Array} }.
   shipped: shippedFiles,
 
-  // Starts the viewer in the canvas `canvasId` on shipped scene `name`; resolves to the
-  // viewer (describe, stepTo, draw, framesDrawn, openScene, replaceMesh, sceneToml, error).
-  async startViewer(canvasId, name = "two_bombs.toml") {
+  // Starts the viewer in the canvas `canvasId` on shipped scene `name` with engine
+  // `engine` ("auto", "cpu" or "gpu"); resolves to the viewer (describe, stepTo, draw,
+  // framesDrawn, openScene, replaceMesh, sceneToml, error).
+  async startViewer(canvasId, name = "two_bombs.toml", engine = "auto") {
     await ready;
     const [{ files }, text] = await Promise.all([shippedFiles(), exploder.sceneText(name)]);
-    const viewer = await wasm.startViewer(canvasId, text, name, files);
+    const viewer = await wasm.startViewer(canvasId, text, name, files, engine);
     exploder.viewer = viewer;
     return viewer;
   },

@@ -75,12 +75,13 @@ async function exportGltf(viewer, button) {
 try {
   await exploder.ready;
   const { scenes } = await exploder.shipped();
-  const wanted = new URLSearchParams(location.search).get("scene") ?? "two_bombs.toml";
+  const params = new URLSearchParams(location.search);
+  const wanted = params.get("scene") ?? "two_bombs.toml";
   const name = scenes.includes(wanted) ? wanted : "two_bombs.toml";
   for (const s of scenes) menu.add(new Option(s.replace(/\.toml$/, ""), s, false, s === name));
   current.name = name;
   current.files = { ...(await exploder.shipped()).files };
-  const viewer = await exploder.startViewer("viewer", name);
+  const viewer = await exploder.startViewer("viewer", name, params.get("engine") ?? "auto");
   say(viewer.describe());
 
   menu.addEventListener("change", async () => {

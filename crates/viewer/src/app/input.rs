@@ -13,11 +13,20 @@ use crate::document::{FileKind, moved_to, with_mesh, write_scene};
 use crate::export::{ExportJob, ExportSpec};
 use crate::panels::bombs::{add_bomb, color32, remove_bomb};
 use crate::panels::files::FileAction;
-use crate::pick::pick_fragment;
+use crate::pending::Pending;
+use crate::pick::{Ray, pick_fragment};
 use crate::viewport::{DrawSource, Frame, Marker, Overlays, ViewAction};
 
 /// Pick radius of a marker, as a multiple of its drawn radius.
 const GRAB_SCALE: f32 = 1.8;
+
+/// A click that places a bomb once the fragments it was made on have been read.
+pub(super) struct Pick {
+    ray: Ray,
+    /// The time shown when clicked: the bomb goes off then.
+    now: f32,
+    fragments: Pending<Result<exploder_sim::Fragments, String>>,
+}
 
 impl ExploderApp {
     /// Space, arrows, R, F, Delete — unless a text field has the keyboard.
@@ -312,31 +321,50 @@ impl ExploderApp {
                     None => self.move_collider(i - bombs, p),
                 }
             }
-            ViewAction::Place(ray) => {
-                let hit = match self.engine.current_fragments() {
-                    Ok(f) => pick_fragment(&ray, &f).map(|(_, s)| ray.at(s)),
-                    Err(e) => {
-                        self.error = Some(format!("could not read the fragments back: {e}"));
-                        None
-                    }
-                };
-                match hit {
-                    Some(p) => {
-                        let now = self.engine.frame() as f32 / self.doc.scene.simulation.fps;
-                        add_bomb(&mut self.doc.scene, &mut self.selected, p.to_array(), now);
-                        self.info = Some(format!(
-                            "Bomb {} placed at ({:.3}, {:.3}, {:.3}), going off at t = {now:.2} s",
-                            self.doc.scene.bombs.len(),
-                            p.x,
-                            p.y,
-                            p.z
-                        ));
-                    }
-                    None => {
-                        self.info = Some("Click on the mesh itself to place a bomb there".into())
-                    }
+            ViewAction::Place(ray) => match self.engine.fragments_later() {
+                Ok(fut) => {
+                    self.pick = Some(Pick {
+                        ray,
+                        now: self.engine.frame() as f32 / self.doc.scene.simulation.fps,
+                        fragments: Pending::new(fut),
+                    });
+                    self.place_when_read();
                 }
+                Err(e) => self.error = Some(format!("could not read the fragments back: {e}")),
+            },
+        }
+    }
+
+    /// Places the bomb of a click once the fragments it was made on have arrived: where
+    /// the click's ray first meets them, going off at the time shown when clicked.
+    pub(super) fn place_when_read(&mut self) {
+        let Some(pick) = &mut self.pick else {
+            return;
+        };
+        let Some(read) = pick.fragments.poll() else {
+            return;
+        };
+        let (ray, now) = (pick.ray, pick.now);
+        self.pick = None;
+        let hit = match read {
+            Ok(f) => pick_fragment(&ray, &f).map(|(_, s)| ray.at(s)),
+            Err(e) => {
+                self.error = Some(format!("could not read the fragments back: {e}"));
+                return;
             }
+        };
+        match hit {
+            Some(p) => {
+                add_bomb(&mut self.doc.scene, &mut self.selected, p.to_array(), now);
+                self.info = Some(format!(
+                    "Bomb {} placed at ({:.3}, {:.3}, {:.3}), going off at t = {now:.2} s",
+                    self.doc.scene.bombs.len(),
+                    p.x,
+                    p.y,
+                    p.z
+                ));
+            }
+            None => self.info = Some("Click on the mesh itself to place a bomb there".into()),
         }
     }
 

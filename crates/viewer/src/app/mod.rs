@@ -30,6 +30,7 @@ use crate::export::ExportJob;
 use crate::keyframes::DEFAULT_KEYFRAME_BUDGET;
 use crate::panels::files::FileFields;
 use crate::panels::mesh::MeshEdit;
+use crate::pending::Pending;
 use crate::timeline::Timeline;
 use crate::viewport::Viewport;
 
@@ -118,6 +119,10 @@ pub struct ExploderApp {
     shown: (u64, u64, u64),
     /// Bombs the ball has spawned up to the state drawn.
     spawned: Vec<exploder_sim::Bomb>,
+    /// Those bombs on their way from the device.
+    spawned_read: Option<Pending<Result<Vec<exploder_sim::Bomb>, String>>>,
+    /// A click that places a bomb, waiting for the fragments it hits (`app/input.rs`).
+    pick: Option<input::Pick>,
     /// The Physics section comes right after Bombs, open (the opened scene uses docs/model.md
     /// §5), or last and folded (paper scenes: the sections users need most stay in
     /// view). Set when a scene is opened, so the section never jumps while edited.
@@ -186,6 +191,8 @@ impl ExploderApp {
             epoch: 0,
             shown: (0, 0, 0),
             spawned: Vec::new(),
+            spawned_read: None,
+            pick: None,
             physics_first: false,
             colliders_first: false,
         };
@@ -309,6 +316,7 @@ impl ExploderApp {
         let ctx = ui.ctx().clone();
         self.handle_dropped_files(&ctx);
         self.handle_keys(&ctx);
+        self.receive_reads();
         egui::Panel::left("exploder controls")
             .resizable(true)
             .default_size(350.0)
@@ -325,6 +333,9 @@ impl ExploderApp {
         self.frames_drawn += 1;
         let busy = self.playing
             || self.pending_frames() > 0
+            || self.spawned_read.is_some()
+            || self.pick.is_some()
+            || self.engine.busy()
             || self.export.as_ref().is_some_and(|e| !e.progress().finished)
             || self.config.exit_after_frames.is_some();
         if busy {

@@ -19,6 +19,7 @@ use super::ExploderApp;
 use crate::camera::OrbitCamera;
 use crate::document::{absolute_lexical, with_mesh};
 use crate::panels::mesh::{MeshEdit, MeshFacts};
+use crate::pending::{Pending, take_ready};
 use crate::timeline::Timeline;
 
 /// What the engine was built from: compared with the edited scene every frame.
@@ -87,12 +88,25 @@ fn make_engine(
     render_state: Option<&egui_wgpu::RenderState>,
     budget: usize,
 ) -> Result<Timeline, String> {
+    let computes = render_state.is_some_and(|rs| {
+        let flags = rs.adapter.get_downlevel_capabilities().flags;
+        flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+            && rs.device.limits().max_storage_buffers_per_shader_stage
+                >= exploder_gpu::simulation::STORAGE_BUFFERS_NEEDED
+    });
     let ctx = match (kind, render_state) {
         (EngineKind::Gpu, _) if !crate::platform::GPU_ENGINE => {
             return Err("the GPU engine is not in this build: it runs on the CPU".into());
         }
+        (EngineKind::Gpu, Some(_)) if !computes => {
+            return Err(
+                "the GPU engine needs compute shaders, which this device lacks (WebGL 2): \
+                 it runs on the CPU"
+                    .into(),
+            );
+        }
         (EngineKind::Cpu, _) | (EngineKind::Auto, None) => None,
-        (EngineKind::Auto, Some(_)) if !crate::platform::GPU_ENGINE => None,
+        (EngineKind::Auto, Some(_)) if !crate::platform::GPU_ENGINE || !computes => None,
         (EngineKind::Gpu, None) => {
             return Err("the GPU engine needs the window's wgpu device".into());
         }
@@ -416,9 +430,21 @@ impl ExploderApp {
     fn show_state(&mut self) {
         self.version += 1;
         self.last_shown = Instant::now();
-        match self.engine.spawned_bombs() {
-            Ok(s) => self.spawned = s,
+        match self.engine.spawned_bombs_later() {
+            Ok(fut) => self.spawned_read = Some(Pending::new(fut)),
             Err(e) => self.error = Some(e),
         }
+        self.receive_reads();
+    }
+
+    /// Takes the readbacks that have arrived: the spawned bombs, and the fragments a
+    /// click waits for to place a bomb.
+    pub(super) fn receive_reads(&mut self) {
+        match take_ready(&mut self.spawned_read) {
+            Some(Ok(s)) => self.spawned = s,
+            Some(Err(e)) => self.error = Some(e),
+            None => {}
+        }
+        self.place_when_read();
     }
 }

@@ -11,9 +11,9 @@ use exploder_sim::LoadedScene;
 
 use crate::export::{ExportSpec, Progress};
 
-/// Whether the GPU engine may run: not until `exploder-gpu` stops blocking on its
-/// buffer maps, which a browser cannot do. Setting this is the one switch to it.
-pub const GPU_ENGINE: bool = false;
+/// Whether the GPU engine may run (`auto` and `gpu` in the Simulation section): on
+/// WebGPU, where its keyframes stay on the device and readbacks arrive over frames.
+pub const GPU_ENGINE: bool = true;
 
 /// Whether the view's display copy goes through a buffer on wgpu's GL backend: WebGL2
 /// (GLES 3.0) refuses to copy an sRGB texture into a plain one directly.
