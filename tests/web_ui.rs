@@ -1,5 +1,6 @@
-//! The page's viewer in real headless Chromium: it draws two bombs exploding on WebGPU,
-//! and without WebGPU runs the CPU engine and draws the mesh through WebGL2; worked as a
+//! The page's viewer in real headless Chromium: on WebGPU its GPU engine explodes two
+//! bombs as the native CPU engine does (within the parity tolerance) and seeks back
+//! bitwise; without WebGPU it runs the CPU engine and draws the mesh through WebGL2; worked as a
 //! user works it, a mesh picked with the page's file input replaces the scene's, a mouse
 //! click on the mesh in the 3D view places a bomb there, and stepping the timeline shows
 //! the fragments moving. Without Chromium or the web toolchain the tests print a skip
@@ -11,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use exploder_render::output::read_png;
 use exploder_tests::gpu::repo_root;
+use exploder_tests::point_cache::obj_vertices;
 use exploder_tests::web::{StaticServer, chromium, drive};
 use exploder_tests::web_site::site;
 use serde_json::{Value, json};
@@ -40,6 +42,7 @@ const DRAWN: &str = "(async () => { const v = window.exploder.viewer; const n = 
 fn viewer_shots(
     webgpu: bool,
     scene: &str,
+    engine: &str,
     times: &[f32],
     after: &[Value],
     dir: &Path,
@@ -61,7 +64,7 @@ fn viewer_shots(
     }
     steps.extend_from_slice(after);
     let plan = json!({
-        "url": server.url(&format!("index.html?scene={scene}")),
+        "url": server.url(&format!("index.html?scene={scene}&engine={engine}")),
         "webgpu": webgpu,
         "viewport": {"width": 1280, "height": 800},
         "timeout_ms": 300_000,
@@ -95,23 +98,99 @@ fn view_changes(a: &Path, b: &Path) -> (usize, usize) {
     (changed, colours.len())
 }
 
+/// The native CPU engine's corners of shipped scene `name` at `t` (`--dump-obj`).
+fn native_corners(name: &str, t: f32, dir: &Path) -> Vec<f32> {
+    let dump = dir.join(format!("{name}-{t}.obj"));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_exploder-e2e"))
+        .args([
+            "simulate",
+            &format!("assets/scenes/{name}"),
+            "--engine",
+            "cpu",
+        ])
+        .args([
+            "--until",
+            &t.to_string(),
+            "--dump-obj",
+            &dump.display().to_string(),
+        ])
+        .current_dir(repo_root())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    obj_vertices(&dump).into_iter().flatten().collect()
+}
+
+fn floats(path: &Path) -> Vec<f32> {
+    let bytes = std::fs::read(path).unwrap();
+    let f = bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()));
+    f.collect()
+}
+
 #[test]
-fn the_viewer_draws_two_bombs_exploding_on_webgpu() {
+fn the_viewer_explodes_two_bombs_on_the_gpu_engine_in_webgpu() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((steps, shots)) = viewer_shots(true, "two_bombs.toml", &[0.0, 0.5], &[], dir.path())
-    else {
+    let at = |name: &str| dir.path().join(name);
+    // After the shots: the viewer's state at 0.5 s, then at 0.5 s again after 0.9 s (a
+    // seek back, from a keyframe held on the device).
+    let after = [
+        json!({"call": "viewer.positions", "out": at("first.bin")}),
+        json!({"eval": "window.exploder.viewer.stepTo(0.9)"}),
+        json!({"eval": DRAWN}),
+        json!({"eval": "window.exploder.viewer.stepTo(0.5)"}),
+        json!({"call": "viewer.positions", "out": at("again.bin")}),
+        json!({"eval": "window.exploder.viewer.error()"}),
+    ];
+    let Some((steps, shots)) = viewer_shots(
+        true,
+        "two_bombs.toml",
+        "gpu",
+        &[0.0, 0.5],
+        &after,
+        dir.path(),
+    ) else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
+    assert!(
+        status.starts_with("gpu engine; adapter "),
+        "status {status:?}"
+    );
     assert!(status.contains("SwiftShader"), "status {status:?}");
     assert_eq!(steps[3]["value"], 0, "t = 0 is frame 0");
     assert_eq!(steps[6]["value"], 30, "t = 0.5 s is frame 30 at 60 fps");
+    assert_eq!(steps[12]["value"], 30, "back at frame 30");
+    assert_eq!(steps[14]["value"], json!(null), "the viewer shows no error");
     let (changed, colours) = view_changes(&shots[0], &shots[1]);
     // The bunny is shaded (many colours), and by 0.5 s the first bomb has moved fragments.
     assert!(colours > 200, "{colours} colours in the 3D view at t = 0");
     assert!(
         changed > 2_000,
         "only {changed} view pixels changed from t = 0 to 0.5 s"
+    );
+    // The viewer's GPU engine agrees with the native CPU engine within the parity
+    // tolerance (1e-4 × the bounding radius, 1), and seeking back is bitwise.
+    let (first, again) = (floats(&at("first.bin")), floats(&at("again.bin")));
+    let native = native_corners("two_bombs.toml", 0.5, dir.path());
+    assert_eq!(first.len(), native.len(), "9 floats per fragment");
+    let worst = first
+        .iter()
+        .zip(&native)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst <= 1e-4, "worst corner difference {worst}");
+    let rest = native_corners("two_bombs.toml", 0.0, dir.path());
+    let moved = first
+        .iter()
+        .zip(&rest)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(moved > 0.01, "fragments moved by {moved} by 0.5 s");
+    assert_eq!(
+        first, again,
+        "0.5 s after a seek back equals 0.5 s bit for bit"
     );
 }
 
@@ -144,8 +223,14 @@ fn bright_view_pixels(a: &Path) -> usize {
 fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2() {
     let dir = tempfile::tempdir().unwrap();
     let after = [adapter_step("debris.toml")];
-    let Some((steps, shots)) = viewer_shots(false, "debris.toml", &[0.0, 0.5], &after, dir.path())
-    else {
+    let Some((steps, shots)) = viewer_shots(
+        false,
+        "debris.toml",
+        "auto",
+        &[0.0, 0.5],
+        &after,
+        dir.path(),
+    ) else {
         return;
     };
     let status = steps[2]["value"].as_str().unwrap();
@@ -197,7 +282,7 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
     let shot = |name: &str| dir.path().join(name);
     let toml = "window.exploder.viewer.sceneToml()";
     let plan = json!({
-        "url": server.url("index.html?scene=two_bombs.toml"),
+        "url": server.url("index.html?scene=two_bombs.toml&engine=gpu"),
         "webgpu": true,
         "viewport": {"width": PAGE.0, "height": PAGE.1},
         "timeout_ms": 300_000,
@@ -212,12 +297,14 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
             {"screenshot": shot("picked.png"), "selector": "#viewer"},
             // 7: a click on the rock in the 3D view.
             {"click": [VIEW_CENTRE.0, VIEW_CENTRE.1]},
-            {"eval": DRAWN},
+            // The bomb appears once the fragments the click was made on are read back.
+            {"wait": format!("({toml}.match(/\\[\\[bomb\\]\\]/g) ?? []).length === 3"), "timeout_ms": 60_000},
             {"eval": toml},
             {"eval": "window.exploder.viewer.stepTo(0.5)"},
             {"eval": DRAWN},
             {"screenshot": shot("exploded.png"), "selector": "#viewer"},
             {"eval": "window.exploder.viewer.error()"},
+            {"eval": "window.exploder.viewer.describe()"},
         ],
     });
     let run = drive(&browser, &plan);
@@ -233,6 +320,8 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
     assert!(r > 0.1 && r <= 1.0 + 1e-3, "bomb at {p:?}, |p| = {r}");
     assert_eq!(run.value(10), &json!(30), "t = 0.5 s is frame 30");
     assert_eq!(run.value(13), &json!(null), "the viewer shows no error");
+    let status = run.value(14).as_str().unwrap();
+    assert!(status.starts_with("gpu engine"), "{status}");
     let (changed, _) = view_changes(&shot("picked.png"), &shot("exploded.png"));
     assert!(
         changed > 2_000,

@@ -51,6 +51,15 @@ pub fn select_context(kind: EngineKind, ctx: &Arc<GpuContext>) -> Option<Arc<Gpu
     }
 }
 
+/// The three corners of every fragment of `f`, flat for a JS `Float32Array`: 9 floats
+/// per fragment (x, y, z of each corner, in `Fragments::vertices` order), in order.
+pub fn corners(f: &Fragments) -> Vec<f32> {
+    (0..f.len())
+        .flat_map(|i| f.vertices(i))
+        .flat_map(|v| v.to_array())
+        .collect()
+}
+
 /// A simulation on the CPU or on the GPU.
 #[derive(Debug)]
 pub struct Engine {
@@ -277,11 +286,7 @@ impl Engine {
     /// `Float32Array`: 9 floats per fragment (x, y, z of each corner, in
     /// `Fragments::vertices` order), fragments in order (a readback with the GPU engine).
     pub async fn corners_async(&self) -> Result<Vec<f32>, GpuError> {
-        let f = self.fragments_async().await?;
-        Ok((0..f.len())
-            .flat_map(|i| f.vertices(i))
-            .flat_map(|v| v.to_array())
-            .collect())
+        Ok(corners(&*self.fragments_async().await?))
     }
 
     /// [`Engine::corners_async`], waited for.
@@ -318,7 +323,7 @@ impl Engine {
     /// the web after the page's event loop has run), so it may outlive `&self`.
     pub fn fragments_later(
         &self,
-    ) -> Result<impl Future<Output = Result<Fragments, GpuError>> + 'static, GpuError> {
+    ) -> Result<impl Future<Output = Result<Fragments, GpuError>> + 'static + use<>, GpuError> {
         let snap = self.snapshot()?;
         let fragments = self.cpu.fragments.clone();
         Ok(async move {
@@ -333,7 +338,7 @@ impl Engine {
     /// ([`Engine::fragments_later`]).
     pub fn spawned_bombs_later(
         &self,
-    ) -> Result<impl Future<Output = Result<Vec<Bomb>, GpuError>> + 'static, GpuError> {
+    ) -> Result<impl Future<Output = Result<Vec<Bomb>, GpuError>> + 'static + use<>, GpuError> {
         let snap = match &self.gpu {
             Some((_, g)) if self.cpu.has_contacts() => Some(g.spawned_snapshot()?),
             _ => None,

@@ -18,5 +18,5 @@
 pub mod engine;
 pub mod kind;
 
-pub use engine::{Engine, open_context, open_context_async, select_context};
+pub use engine::{Engine, corners, open_context, open_context_async, select_context};
 pub use kind::{Decision, EngineKind, decide};

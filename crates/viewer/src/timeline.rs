@@ -250,6 +250,12 @@ impl Timeline {
         self.advance(target, deadline, paced)
     }
 
+    /// [`Timeline::advance_toward`] without pacing: where the host cannot wait, every
+    /// frame is queued on the device now (the next readback or drawn frame waits).
+    pub fn advance_unpaced(&mut self, target: u64, deadline: Instant) -> Result<bool, String> {
+        self.advance(target, deadline, false)
+    }
+
     fn advance(&mut self, target: u64, deadline: Instant, paced: bool) -> Result<bool, String> {
         let target = target.min(self.frames - 1);
         if paced && self.pacing.in_flight.load(Ordering::Acquire) > 0 {
@@ -333,7 +339,7 @@ impl Timeline {
     /// work, and the next readback or frame waits for it).
     pub fn seek(&mut self, target: u64) -> Result<(), String> {
         let far = Instant::now() + Duration::from_secs(3600);
-        while !self.advance(target, far, false)? {}
+        while !self.advance_unpaced(target, far)? {}
         Ok(())
     }
 
@@ -374,7 +380,7 @@ impl Timeline {
     /// where the host may wait, else after the page's event loop has run).
     pub fn spawned_bombs_later(
         &self,
-    ) -> Result<impl Future<Output = Result<Vec<Bomb>, String>> + 'static, String> {
+    ) -> Result<impl Future<Output = Result<Vec<Bomb>, String>> + 'static + use<>, String> {
         let fut = self.engine.spawned_bombs_later().map_err(text)?;
         Ok(async move { fut.await.map_err(text) })
     }
@@ -383,7 +389,7 @@ impl Timeline {
     /// reads ([`Timeline::spawned_bombs_later`]).
     pub fn fragments_later(
         &self,
-    ) -> Result<impl Future<Output = Result<Fragments, String>> + 'static, String> {
+    ) -> Result<impl Future<Output = Result<Fragments, String>> + 'static + use<>, String> {
         let fut = self.engine.fragments_later().map_err(text)?;
         Ok(async move { fut.await.map_err(text) })
     }

@@ -115,6 +115,23 @@ impl WebHandle {
         self.with_app(|app| app.seek(seconds))
     }
 
+    /// The three corners of every fragment at the frame shown, 9 floats each in the
+    /// vertex order of `exploder simulate --dump-obj`; with the GPU engine a device copy
+    /// made now and read once the page's event loop has run.
+    pub fn positions(
+        &self,
+    ) -> Result<
+        impl std::future::Future<Output = Result<Vec<f32>, JsValue>> + 'static + use<>,
+        JsValue,
+    > {
+        let read = self.with_app(|app| app.engine().fragments_later())?;
+        let read = read.map_err(|e| JsValue::from_str(&e))?;
+        Ok(async move {
+            let f = read.await.map_err(|e| JsValue::from_str(&e))?;
+            Ok(exploder_engine::corners(&f))
+        })
+    }
+
     /// Asks for a frame to be drawn (on the page's next animation frame).
     pub fn draw(&self) {
         if let Some(ctx) = self.ctx.borrow().as_ref() {

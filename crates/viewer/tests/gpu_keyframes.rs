@@ -106,7 +106,10 @@ fn device_keyframes_seek_and_resimulate_bitwise() {
     // Keyframes with the device's spawn buffer are larger than frame 0's: they were
     // spaced out to stay within the budget, on a multiple of the first spacing.
     let every = tl.keyframes().interval();
-    assert!(every > first && every.is_multiple_of(first), "{first} -> {every}");
+    assert!(
+        every > first && every.is_multiple_of(first),
+        "{first} -> {every}"
+    );
     let k = tl.keyframes();
     assert!(k.memory() <= budget, "{} bytes held", k.memory());
     assert_eq!(k.len() as u64, 59 / every + 1, "one keyframe per slot");

@@ -66,6 +66,16 @@ impl Viewer {
         self.handle.step_to(seconds).map(|f| f as f64)
     }
 
+    /// The fragments' corners at the frame shown: a Promise of a `Float32Array`, 9
+    /// floats per fragment as `exploder.positions` gives them.
+    pub fn positions(&self) -> Result<js_sys::Promise, JsValue> {
+        let read = self.handle.positions()?;
+        Ok(wasm_bindgen_futures::future_to_promise(async move {
+            let corners = read.await?;
+            Ok(js_sys::Float32Array::from(&corners[..]).into())
+        }))
+    }
+
     /// Asks for a repaint on the next animation frame.
     pub fn draw(&self) {
         self.handle.draw();

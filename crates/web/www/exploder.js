@@ -65,7 +65,7 @@ const exploder = {
   shipped: shippedFiles,
 
   // Starts the viewer in the canvas `canvasId` on shipped scene `name` with engine
-  // `engine` ("auto", "cpu" or "gpu"); resolves to the viewer (describe, stepTo, draw,
+  // `engine` ("auto", "cpu" or "gpu"); resolves to the viewer (describe, stepTo, positions, draw,
   // framesDrawn, openScene, replaceMesh, sceneToml, error).
   async startViewer(canvasId, name = "two_bombs.toml", engine = "auto") {
     await ready;

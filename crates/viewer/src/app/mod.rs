@@ -306,7 +306,7 @@ impl ExploderApp {
     pub fn settle(&mut self) {
         self.sync();
         let far = Instant::now() + Duration::from_secs(3600);
-        while !self.advance_until(far) {}
+        while !self.advance_until(far, false) {}
     }
 
     /// One frame of the viewer in `ui` (the whole window).

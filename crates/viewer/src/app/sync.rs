@@ -401,12 +401,18 @@ impl ExploderApp {
             .frame
             .unwrap_or_default()
             .min(Duration::from_millis(150));
-        self.advance_until(Instant::now() + self.config.sim_budget.max(frame));
+        self.advance_until(Instant::now() + self.config.sim_budget.max(frame), true);
     }
 
     /// Simulates toward the target until `deadline`; true once there.
-    pub(super) fn advance_until(&mut self, deadline: Instant) -> bool {
-        let done = match self.engine.advance_toward(self.target, deadline) {
+    /// `paced`: where the host cannot wait for the device, submit no more than it has
+    /// finished ([`Timeline::advance_toward`]); else queue every frame now.
+    pub(super) fn advance_until(&mut self, deadline: Instant, paced: bool) -> bool {
+        let advanced = match paced {
+            true => self.engine.advance_toward(self.target, deadline),
+            false => self.engine.advance_unpaced(self.target, deadline),
+        };
+        let done = match advanced {
             Ok(done) => done,
             Err(e) => {
                 self.error = Some(format!("simulation failed: {e}"));

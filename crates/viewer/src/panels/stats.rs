@@ -19,7 +19,8 @@ pub struct Stats {
     pub frame_time: Option<Duration>,
     /// Mean time spent in the viewer's own frame code (simulation included).
     pub ui_time: Option<Duration>,
-    /// Keyframes held, their memory in bytes and their spacing in frames (CPU engine).
+    /// Keyframes held, their memory in bytes (device memory with the GPU engine) and their
+    /// spacing in frames.
     pub keyframes: Option<(usize, usize, u64)>,
     /// Frames still to simulate to reach the current time.
     pub pending_frames: u64,
@@ -64,8 +65,10 @@ pub fn ui(ui: &mut egui::Ui, s: &Stats) {
         ui.label(ms(s.ui_time));
         ui.end_row();
         if let Some((n, bytes, every)) = s.keyframes {
-            ui.label("keyframes")
-                .on_hover_text("Saved states that make scrubbing and re-simulation quick");
+            ui.label("keyframes").on_hover_text(
+                "Saved states that make scrubbing and re-simulation quick \
+                     (in GPU memory with the GPU engine)",
+            );
             ui.label(format!(
                 "{n} × every {every} frames, {:.1} MiB",
                 bytes as f64 / (1024.0 * 1024.0)
