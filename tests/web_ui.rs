@@ -1,6 +1,7 @@
 //! The page's viewer in real headless Chromium: on WebGPU its GPU engine explodes two
 //! bombs as the native CPU engine does (within the parity tolerance) and seeks back
-//! bitwise; without WebGPU it runs the CPU engine and draws the mesh through WebGL2; worked as a
+//! bitwise, and a textured OBJ dropped onto the page replaces the mesh with its texture;
+//! without WebGPU it runs the CPU engine and draws the mesh through WebGL2; worked as a
 //! user works it, a mesh picked with the page's file input replaces the scene's, a mouse
 //! click on the mesh in the 3D view places a bomb there, and stepping the timeline shows
 //! the fragments moving. Without Chromium or the web toolchain the tests print a skip
@@ -142,6 +143,17 @@ fn the_viewer_explodes_two_bombs_on_the_gpu_engine_in_webgpu() {
         json!({"eval": "window.exploder.viewer.stepTo(0.5)"}),
         json!({"call": "viewer.positions", "out": at("again.bin")}),
         json!({"eval": "window.exploder.viewer.error()"}),
+        // 15: played from 0 by the viewer's own clock (batches paced by the device),
+        // paused past frame 45, then the same frame sought from frame 0.
+        json!({"eval": "window.exploder.viewer.stepTo(0)"}),
+        json!({"eval": "window.exploder.viewer.setPlaying(true)"}),
+        json!({"wait": "window.exploder.viewer.frame() >= 45", "timeout_ms": 120_000}),
+        json!({"eval": "window.exploder.viewer.setPlaying(false)"}),
+        json!({"call": "viewer.positions", "out": at("played.bin")}),
+        json!({"eval": "(() => { const v = window.exploder.viewer; const f = v.frame(); \
+            v.stepTo(0); return v.stepTo(f / 60); })()"}),
+        json!({"call": "viewer.positions", "out": at("sought.bin")}),
+        json!({"eval": "window.exploder.viewer.error()"}),
     ];
     let Some((steps, shots)) = viewer_shots(
         true,
@@ -180,6 +192,7 @@ fn the_viewer_explodes_two_bombs_on_the_gpu_engine_in_webgpu() {
         .zip(&native)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0f32, f32::max);
+    eprintln!("viewer GPU engine vs native CPU at 0.5 s: worst corner difference {worst}");
     assert!(worst <= 1e-4, "worst corner difference {worst}");
     let rest = native_corners("two_bombs.toml", 0.0, dir.path());
     let moved = first
@@ -191,6 +204,15 @@ fn the_viewer_explodes_two_bombs_on_the_gpu_engine_in_webgpu() {
     assert_eq!(
         first, again,
         "0.5 s after a seek back equals 0.5 s bit for bit"
+    );
+    let played = steps[18]["value"].as_u64().unwrap();
+    assert!((45..181).contains(&played), "paused at frame {played}");
+    assert_eq!(steps[20]["value"], played, "sought the frame played to");
+    assert_eq!(steps[22]["value"], json!(null), "no error after playing");
+    assert_eq!(
+        floats(&at("played.bin")),
+        floats(&at("sought.bin")),
+        "frame {played} played equals frame {played} sought, bit for bit"
     );
 }
 
@@ -327,4 +349,64 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
         changed > 2_000,
         "only {changed} view pixels changed by t = 0.5 s"
     );
+}
+
+/// Pixels of the 3D view in screenshot `a` with the hue of the textured sphere's checker
+/// (orange 230, 110, 30 and blue 30, 90, 210, at any brightness the lighting gives).
+fn checker_view_pixels(a: &Path) -> (usize, usize) {
+    let a = read_png(a).unwrap();
+    let (mut orange, mut blue) = (0, 0);
+    for y in VIEW_CORNER.1..a.height - 40 {
+        for x in VIEW_CORNER.0..a.width {
+            let i = ((y * a.width + x) * 4) as usize;
+            let [r, g, b] = [0, 1, 2].map(|c| i32::from(a.rgba[i + c]));
+            orange += usize::from(r > 60 && r > 2 * b && g < r);
+            blue += usize::from(b > 60 && b > 2 * r && g < b);
+        }
+    }
+    (orange, blue)
+}
+
+#[test]
+fn a_textured_mesh_dropped_on_the_page_replaces_the_scenes_with_its_texture() {
+    let Some(browser) = chromium() else { return };
+    let Some(site) = site() else { return };
+    let server = StaticServer::serve(&site);
+    let dir = tempfile::tempdir().unwrap();
+    let textured = repo_root().join("assets/textured");
+    let files = ["sphere.obj", "sphere.mtl", "checker.png"].map(|f| textured.join(f));
+    let shot = |name: &str| dir.path().join(name);
+    let toml = "window.exploder.viewer.sceneToml()";
+    let plan = json!({
+        "url": server.url("index.html?scene=two_bombs.toml&engine=gpu"),
+        "webgpu": true,
+        "viewport": {"width": PAGE.0, "height": PAGE.1},
+        "timeout_ms": 300_000,
+        "steps": [
+            {"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000},
+            {"eval": DRAWN},
+            {"screenshot": shot("bunny.png"), "selector": "#viewer"},
+            // 3: the OBJ, its material library and texture, dragged in from a file manager.
+            {"drop": [VIEW_CENTRE.0, VIEW_CENTRE.1], "files": files},
+            {"wait": format!("{toml}.includes('sphere.obj')"), "timeout_ms": 120_000},
+            {"eval": DRAWN},
+            {"screenshot": shot("sphere.png"), "selector": "#viewer"},
+            {"eval": "window.exploder.viewer.error()"},
+            {"eval": "window.exploderStatus"},
+        ],
+    });
+    let run = drive(&browser, &plan);
+    run.assert_clean();
+    assert_eq!(run.value(7), &json!(null), "the viewer shows no error");
+    let status = run.value(8).as_str().unwrap();
+    assert!(status.starts_with("gpu engine"), "{status}");
+    let (orange0, blue0) = checker_view_pixels(&shot("bunny.png"));
+    let (orange, blue) = checker_view_pixels(&shot("sphere.png"));
+    eprintln!("checker pixels: bunny {orange0} / {blue0}, sphere {orange} / {blue}");
+    // The sphere shows both checker colours, which the bunny's plain colour has not.
+    assert!(
+        orange > 5_000 && blue > 5_000,
+        "orange {orange}, blue {blue}"
+    );
+    assert!(orange > 10 * orange0.max(1) || blue > 10 * blue0.max(1));
 }

@@ -139,6 +139,16 @@ async function runStep(page, step, timeoutMs) {
     await page.mouse.click(x, y);
     return { value: true };
   }
+  if (Array.isArray(step.drop)) {
+    // Files dragged from the desktop and dropped at page pixel (x, y): the browser's own
+    // drag events, with real File objects, as from a file manager.
+    const [x, y] = step.drop;
+    const data = { items: [], files: (step.files ?? []).map((f) => resolve(f)), dragOperationsMask: 1 };
+    await page.mouse.dragEnter({ x, y }, data);
+    await page.mouse.dragOver({ x, y }, data);
+    await page.mouse.drop({ x, y }, data);
+    return { value: true };
+  }
   if (typeof step.upload === 'string') {
     // The files picked in the <input type=file> matching the selector (its change event fires).
     const input = await page.$(step.upload);
@@ -150,7 +160,7 @@ async function runStep(page, step, timeoutMs) {
   const [kind, target] =
     typeof step.call === 'string' ? ['call', step.call] :
     typeof step.eval === 'string' ? ['eval', step.eval] : [null, null];
-  if (!kind) throw new Error('a step has one of "call", "eval", "wait", "click", "upload", "screenshot"');
+  if (!kind) throw new Error('a step has one of "call", "eval", "wait", "click", "drop", "upload", "screenshot"');
   const args = encodeArg(step.args ?? []);
   if (!Array.isArray(args)) throw new Error('"args" is a list');
   const r = await page.evaluate(pageStep, kind, target, args, step.as ?? null, step.catch === true);

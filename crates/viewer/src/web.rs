@@ -132,6 +132,19 @@ impl WebHandle {
         })
     }
 
+    /// Plays (`true`) or pauses the animation; returns the frame the engine is at.
+    pub fn set_playing(&self, on: bool) -> Result<u64, JsValue> {
+        self.with_app(|app| {
+            app.set_playing(on);
+            app.frame()
+        })
+    }
+
+    /// The frame the engine is at.
+    pub fn frame(&self) -> Result<u64, JsValue> {
+        self.with_app(|app| app.frame())
+    }
+
     /// Asks for a frame to be drawn (on the page's next animation frame).
     pub fn draw(&self) {
         if let Some(ctx) = self.ctx.borrow().as_ref() {

@@ -76,6 +76,18 @@ impl Viewer {
         }))
     }
 
+    /// Plays (`true`) or pauses the animation, as the timeline's play button does; the
+    /// frame the engine is at.
+    #[wasm_bindgen(js_name = setPlaying)]
+    pub fn set_playing(&self, on: bool) -> Result<f64, JsValue> {
+        self.handle.set_playing(on).map(|f| f as f64)
+    }
+
+    /// The frame the engine is at.
+    pub fn frame(&self) -> Result<f64, JsValue> {
+        self.handle.frame().map(|f| f as f64)
+    }
+
     /// Asks for a repaint on the next animation frame.
     pub fn draw(&self) {
         self.handle.draw();

@@ -65,8 +65,9 @@ const exploder = {
   shipped: shippedFiles,
 
   // Starts the viewer in the canvas `canvasId` on shipped scene `name` with engine
-  // `engine` ("auto", "cpu" or "gpu"); resolves to the viewer (describe, stepTo, positions, draw,
-  // framesDrawn, openScene, replaceMesh, sceneToml, error).
+  // `engine` ("auto", "cpu" or "gpu"); resolves to the viewer (describe, stepTo,
+  // setPlaying, frame, positions, draw, framesDrawn, openScene, replaceMesh, sceneToml,
+  // error).
   async startViewer(canvasId, name = "two_bombs.toml", engine = "auto") {
     await ready;
     const [{ files }, text] = await Promise.all([shippedFiles(), exploder.sceneText(name)]);

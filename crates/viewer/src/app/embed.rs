@@ -80,6 +80,22 @@ impl ExploderApp {
         &self.config.load
     }
 
+    /// Plays the animation from the frame shown (`true`) or pauses it, as the timeline's
+    /// play button does: while playing, the engine advances within each UI frame's
+    /// budget.
+    pub fn set_playing(&mut self, on: bool) {
+        self.playing = on;
+        self.play_accum = 0.0;
+        if !on {
+            self.target = self.engine.frame();
+        }
+    }
+
+    /// The frame the engine is at (what the 3D view shows once drawn).
+    pub fn frame(&self) -> u64 {
+        self.engine.frame()
+    }
+
     /// Pauses at the frame nearest `seconds` (clamped to the animation) and simulates
     /// to it without a time limit; returns that frame (for scripted screenshots).
     pub fn seek(&mut self, seconds: f64) -> u64 {
