@@ -11,22 +11,13 @@ use super::ExploderApp;
 use super::blur::TimelineSubFrames;
 use crate::document::{FileKind, moved_to, with_mesh, write_scene};
 use crate::export::{ExportJob, ExportSpec};
-use crate::panels::bombs::{add_bomb, color32, remove_bomb};
+use crate::panels::bombs::{color32, remove_bomb};
 use crate::panels::files::FileAction;
 use crate::pending::Pending;
-use crate::pick::{Ray, pick_fragment};
 use crate::viewport::{DrawSource, Frame, Marker, Overlays, ViewAction};
 
 /// Pick radius of a marker, as a multiple of its drawn radius.
 const GRAB_SCALE: f32 = 1.8;
-
-/// A click that places a bomb once the fragments it was made on have been read.
-pub(super) struct Pick {
-    ray: Ray,
-    /// The time shown when clicked: the bomb goes off then.
-    now: f32,
-    fragments: Pending<Result<exploder_sim::Fragments, String>>,
-}
 
 impl ExploderApp {
     /// Space, arrows, R, F, Delete — unless a text field has the keyboard.
@@ -60,16 +51,19 @@ impl ExploderApp {
 
     /// Opens the last file dropped on the window.
     pub(super) fn handle_dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped: Vec<std::path::PathBuf> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .map(|f| f.path().to_owned())
-                .collect()
-        });
-        if let Some(path) = dropped.last() {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        if dropped.is_empty() {
+            return;
+        }
+        // A browser gives names and bytes, not paths: read them, then open as a page does.
+        if let Some(read) = crate::platform::read_dropped(&dropped) {
+            self.dropped_read = Some(read);
+            self.receive_reads();
+            return;
+        }
+        if let Some(path) = dropped.last().map(|f| f.path().to_owned()) {
             self.files.open = path.display().to_string();
-            self.open(path);
+            self.open(&path);
         }
     }
 
@@ -323,7 +317,7 @@ impl ExploderApp {
             }
             ViewAction::Place(ray) => match self.engine.fragments_later() {
                 Ok(fut) => {
-                    self.pick = Some(Pick {
+                    self.pick = Some(super::reads::Pick {
                         ray,
                         now: self.engine.frame() as f32 / self.doc.scene.simulation.fps,
                         fragments: Pending::new(fut),
@@ -332,39 +326,6 @@ impl ExploderApp {
                 }
                 Err(e) => self.error = Some(format!("could not read the fragments back: {e}")),
             },
-        }
-    }
-
-    /// Places the bomb of a click once the fragments it was made on have arrived: where
-    /// the click's ray first meets them, going off at the time shown when clicked.
-    pub(super) fn place_when_read(&mut self) {
-        let Some(pick) = &mut self.pick else {
-            return;
-        };
-        let Some(read) = pick.fragments.poll() else {
-            return;
-        };
-        let (ray, now) = (pick.ray, pick.now);
-        self.pick = None;
-        let hit = match read {
-            Ok(f) => pick_fragment(&ray, &f).map(|(_, s)| ray.at(s)),
-            Err(e) => {
-                self.error = Some(format!("could not read the fragments back: {e}"));
-                return;
-            }
-        };
-        match hit {
-            Some(p) => {
-                add_bomb(&mut self.doc.scene, &mut self.selected, p.to_array(), now);
-                self.info = Some(format!(
-                    "Bomb {} placed at ({:.3}, {:.3}, {:.3}), going off at t = {now:.2} s",
-                    self.doc.scene.bombs.len(),
-                    p.x,
-                    p.y,
-                    p.z
-                ));
-            }
-            None => self.info = Some("Click on the mesh itself to place a bomb there".into()),
         }
     }
 

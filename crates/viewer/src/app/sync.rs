@@ -19,7 +19,7 @@ use super::ExploderApp;
 use crate::camera::OrbitCamera;
 use crate::document::{absolute_lexical, with_mesh};
 use crate::panels::mesh::{MeshEdit, MeshFacts};
-use crate::pending::{Pending, take_ready};
+use crate::pending::Pending;
 use crate::timeline::Timeline;
 
 /// What the engine was built from: compared with the edited scene every frame.
@@ -441,16 +441,5 @@ impl ExploderApp {
             Err(e) => self.error = Some(e),
         }
         self.receive_reads();
-    }
-
-    /// Takes the readbacks that have arrived: the spawned bombs, and the fragments a
-    /// click waits for to place a bomb.
-    pub(super) fn receive_reads(&mut self) {
-        match take_ready(&mut self.spawned_read) {
-            Some(Ok(s)) => self.spawned = s,
-            Some(Err(e)) => self.error = Some(e),
-            None => {}
-        }
-        self.place_when_read();
     }
 }

@@ -24,6 +24,13 @@ pub const GPU_ENGINE: bool = true;
 /// GL copies between the sRGB and plain formats directly.
 pub const GL_COPY_VIA_BUFFER: bool = false;
 
+/// Dropped files are opened by their paths here.
+pub(crate) fn read_dropped(
+    _dropped: &[egui::DroppedFileHandle],
+) -> Option<crate::app::DroppedBytes> {
+    None
+}
+
 /// The viewer's SIGINT and SIGTERM handling, installed with the first export: while an
 /// export runs, a signal stops it cleanly (finished frames whole, no temporary file)
 /// and the export thread then ends the process; while none runs, a signal ends the

@@ -19,6 +19,23 @@ pub const GPU_ENGINE: bool = true;
 /// (GLES 3.0) refuses to copy an sRGB texture into a plain one directly.
 pub const GL_COPY_VIA_BUFFER: bool = true;
 
+/// The names and bytes of files dropped on the canvas (the browser gives no paths),
+/// read over the next frames.
+pub(crate) fn read_dropped(
+    dropped: &[egui::DroppedFileHandle],
+) -> Option<crate::app::DroppedBytes> {
+    let files = dropped.to_vec();
+    Some(crate::pending::Pending::new(async move {
+        let mut out = Vec::new();
+        for f in &files {
+            let name = f.path().display().to_string();
+            let bytes = f.bytes_async().await.map_err(|e| format!("{name}: {e}"))?;
+            out.push((name, bytes));
+        }
+        Ok(out)
+    }))
+}
+
 /// Frame export needs threads and a folder to write to.
 pub(crate) fn spawn_export(
     _spec: ExportSpec,
