@@ -270,6 +270,38 @@ mod tests {
         }
     }
 
+    fn keyframe(spawned: usize) -> Keyframe {
+        Keyframe {
+            state: vec![StateBlock::default(); 10],
+            spin: Vec::new(),
+            hit: vec![0; 10],
+            collider_hits: Vec::new(),
+            spawned: vec![bomb(0.0); spawned],
+            steps: 0,
+        }
+    }
+
+    #[test]
+    fn larger_keyframes_widen_the_spacing_to_a_multiple_and_keep_the_budget() {
+        let small = keyframe(0).bytes();
+        let mut k = Keyframes::new(keyframe(0), 100, 10 * small);
+        assert_eq!(k.interval(), 10);
+        for f in [10, 20, 30, 40] {
+            k.insert(f, Held::Host(keyframe(0)));
+        }
+        // Three times as large (spawned bombs): every 30 frames now, 30 kept, 10, 20, 40 gone.
+        let large = keyframe(2 * small / size_of::<Bomb>());
+        assert!(large.bytes() > 2 * small);
+        k.insert(50, Held::Host(large.clone()));
+        assert_eq!(k.interval(), 30);
+        assert_eq!(k.len(), 2, "frames 0 and 30");
+        assert_eq!(k.at_or_before(49).map(|(f, _)| f), Some(30));
+        assert!(!k.wants(50) && k.wants(60));
+        k.insert(60, Held::Host(large.clone()));
+        k.insert(90, Held::Host(large));
+        assert!(k.memory() <= 10 * small + k.at_or_before(0).map_or(0, |(_, h)| h.bytes()));
+    }
+
     #[test]
     fn change_times() {
         let (a, b) = (bomb(0.2), bomb(0.9));
