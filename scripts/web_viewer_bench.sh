@@ -11,10 +11,20 @@ cd "$(dirname "$0")/.."
 port=8792
 python3 -m http.server -d target/web "$port" > /dev/null 2>&1 &
 server=$!
-trap 'kill $server' EXIT
+trap 'kill $server; rm -f "$report"' EXIT
 sleep 1
 timed='(async () => { const v = window.exploder.viewer; const t0 = performance.now();
   v.stepTo(@T@); await v.positions(); return performance.now() - t0; })()'
+report=$(mktemp)
+cat > "$report" <<'PY'
+import json, sys
+r = json.load(sys.stdin)
+if not r["ok"]:
+    sys.exit(f"failed at step {r.get('failed_step')}: {r.get('error')} {r.get('console_errors')}")
+s = [x.get("value") for x in r["steps"]]
+print(f"{s[1]}: frames 1 to 180 in {s[3] / 1000:.2f} s ({179 / (s[3] / 1000):.1f} frames/s), "
+      f"seek back to 1 s {s[4] / 1000:.2f} s, playing 5 s reached frame {s[6]}")
+PY
 for engine in gpu cpu; do
   plan=$(mktemp)
   cat > "$plan" <<JSON
@@ -31,13 +41,6 @@ for engine in gpu cpu; do
 JSON
   # JSON strings cannot hold raw newlines: fold the plan onto one line.
   tr '\n' ' ' < "$plan" > "$plan.json"
-  node tests/web/drive.mjs "$plan.json" | python3 -c '
-import json, sys
-r = json.load(sys.stdin)
-if not r["ok"]:
-    sys.exit(f"failed: {r.get(\"error\")}")
-s = [x.get("value") for x in r["steps"]]
-print(f"{s[1]}: frames 1 to 180 in {s[3]/1000:.2f} s ({179/(s[3]/1000):.1f} frames/s), "
-      f"seek back to 1 s {s[4]/1000:.2f} s, playing 5 s reached frame {s[6]}")'
+  node tests/web/drive.mjs "$plan.json" | python3 "$report"
   rm -f "$plan" "$plan.json"
 done

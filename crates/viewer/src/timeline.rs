@@ -25,6 +25,10 @@ use exploder_sim::{Ball, Bomb, Collider, Fragments, Physics, Simulation};
 
 use crate::keyframes::{Held, Keyframe, Keyframes, change_time};
 
+/// The most frames one GPU batch submits: doubling stops there (a long seek passes
+/// dozens of keyframe slots, and the count must not overflow).
+const MAX_BATCH: u64 = 1 << 10;
+
 /// Frames of a paced batch: how many are on the device unfinished, and the size and
 /// device time of the last batch finished.
 #[derive(Debug, Default)]
@@ -292,7 +296,7 @@ impl Timeline {
                 break;
             }
             if batches && now + t0.elapsed() * 2 < deadline {
-                batch *= 2;
+                batch = (batch * 2).min(MAX_BATCH);
             }
         }
         Ok(self.frame == target)
@@ -307,7 +311,7 @@ impl Timeline {
             let dt = took / (frames * self.substeps).max(1) as u32;
             self.step_time = Some(self.step_time.map_or(dt, |p| (p * 7 + dt) / 8));
             self.pacing.batch = if took * 2 < room {
-                (frames * 2).min(1 << 10)
+                (frames * 2).min(MAX_BATCH)
             } else if took > room {
                 (frames / 2).max(1)
             } else {

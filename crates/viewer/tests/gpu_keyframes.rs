@@ -176,3 +176,19 @@ fn reads_for_the_ui_arrive_as_futures() {
     tl.seek(39).unwrap();
     assert_eq!(pollster::block_on(later).unwrap().state, want.0.state);
 }
+
+#[test]
+fn a_long_seek_past_many_keyframe_slots_runs_through() {
+    let Some(ctx) = context() else {
+        return;
+    };
+    // A keyframe at every frame: the seek passes 199 slots, each cutting a batch, while
+    // the batch size keeps doubling toward its cap.
+    let bombs = vec![bomb(0.02, 1.0)];
+    let mut tl = Timeline::on(Some(ctx.clone()), scene(bombs.clone()), 1, 200, 1 << 30).unwrap();
+    assert_eq!(tl.keyframes().interval(), 1);
+    tl.seek(199).unwrap();
+    assert_eq!(tl.frame(), 199);
+    assert_eq!(tl.keyframes().len(), 200);
+    assert_same(&state_of(&tl), &straight(&ctx, bombs, 199), "frame 199");
+}
