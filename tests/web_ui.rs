@@ -294,6 +294,23 @@ fn without_webgpu_the_page_runs_the_cpu_engine_and_draws_the_mesh_through_webgl2
     );
 }
 
+/// A plan on the page with two_bombs and the GPU engine on WebGPU: waits for the viewer
+/// and a drawn frame, then runs `steps` (so they start at index 2).
+fn gpu_viewer_plan(server: &StaticServer, steps: Value) -> Value {
+    let mut all = vec![
+        json!({"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000}),
+        json!({"eval": DRAWN}),
+    ];
+    all.extend(steps.as_array().cloned().unwrap_or_default());
+    json!({
+        "url": server.url("index.html?scene=two_bombs.toml&engine=gpu"),
+        "webgpu": true,
+        "viewport": {"width": PAGE.0, "height": PAGE.1},
+        "timeout_ms": 300_000,
+        "steps": all,
+    })
+}
+
 #[test]
 fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
     let Some(browser) = chromium() else { return };
@@ -303,14 +320,7 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
     let rock = repo_root().join("assets/meshes/rock.obj");
     let shot = |name: &str| dir.path().join(name);
     let toml = "window.exploder.viewer.sceneToml()";
-    let plan = json!({
-        "url": server.url("index.html?scene=two_bombs.toml&engine=gpu"),
-        "webgpu": true,
-        "viewport": {"width": PAGE.0, "height": PAGE.1},
-        "timeout_ms": 300_000,
-        "steps": [
-            {"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000},
-            {"eval": DRAWN},
+    let steps = json!([
             {"eval": toml},
             // 3: the user picks rock.obj with "Open files…".
             {"upload": "#open", "files": [rock]},
@@ -327,9 +337,8 @@ fn a_picked_mesh_takes_a_clicked_bomb_and_explodes() {
             {"screenshot": shot("exploded.png"), "selector": "#viewer"},
             {"eval": "window.exploder.viewer.error()"},
             {"eval": "window.exploder.viewer.describe()"},
-        ],
-    });
-    let run = drive(&browser, &plan);
+    ]);
+    let run = drive(&browser, &gpu_viewer_plan(&server, steps));
     run.assert_clean();
     let (before, _) = bombs(run.value(2).as_str().unwrap());
     assert_eq!(before, 2, "two_bombs has two bombs");
@@ -377,14 +386,7 @@ fn a_textured_mesh_dropped_on_the_page_replaces_the_scenes_with_its_texture() {
     let files = ["sphere.obj", "sphere.mtl", "checker.png"].map(|f| textured.join(f));
     let shot = |name: &str| dir.path().join(name);
     let toml = "window.exploder.viewer.sceneToml()";
-    let plan = json!({
-        "url": server.url("index.html?scene=two_bombs.toml&engine=gpu"),
-        "webgpu": true,
-        "viewport": {"width": PAGE.0, "height": PAGE.1},
-        "timeout_ms": 300_000,
-        "steps": [
-            {"wait": "window.exploderStatus && window.exploder.viewer", "timeout_ms": 120_000},
-            {"eval": DRAWN},
+    let steps = json!([
             {"screenshot": shot("bunny.png"), "selector": "#viewer"},
             // 3: the OBJ, its material library and texture, dragged in from a file manager.
             {"drop": [VIEW_CENTRE.0, VIEW_CENTRE.1], "files": files},
@@ -393,9 +395,8 @@ fn a_textured_mesh_dropped_on_the_page_replaces_the_scenes_with_its_texture() {
             {"screenshot": shot("sphere.png"), "selector": "#viewer"},
             {"eval": "window.exploder.viewer.error()"},
             {"eval": "window.exploderStatus"},
-        ],
-    });
-    let run = drive(&browser, &plan);
+    ]);
+    let run = drive(&browser, &gpu_viewer_plan(&server, steps));
     run.assert_clean();
     assert_eq!(run.value(7), &json!(null), "the viewer shows no error");
     let status = run.value(8).as_str().unwrap();
