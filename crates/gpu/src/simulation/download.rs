@@ -11,6 +11,26 @@ use crate::layout::{CULL_GRID, Control, CullHeader};
 use crate::platform::{self, wait};
 use crate::readback::read_pod_async;
 
+/// The bomb count in `control` (given plus spawned), an error past `capacity`: of a
+/// simulation's own buffer or of a snapshot's copy (`snapshot.rs`).
+pub(super) async fn bomb_count(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    errors: &std::sync::Arc<crate::context::ErrorSink>,
+    control: &wgpu::Buffer,
+    capacity: u64,
+) -> Result<u64, GpuError> {
+    let c: Vec<Control> = read_pod_async(device, queue, errors, control, 0, 1).await?;
+    let count = c.first().map_or(0, |c| u64::from(c.bomb_count));
+    if count > capacity {
+        return Err(GpuError::SpawnCapacity {
+            needed: count,
+            max: capacity,
+        });
+    }
+    Ok(count)
+}
+
 impl GpuSimulation {
     /// `count` values at the start of `buf`.
     async fn read<T: bytemuck::Pod>(
@@ -23,15 +43,9 @@ impl GpuSimulation {
 
     /// Given plus spawned bombs as the GPU counts them, an error past the capacity.
     pub(super) async fn check_capacity_async(&self) -> Result<u64, GpuError> {
-        let c: Vec<Control> = self.read(&self.buffers.control, 1).await?;
-        let count = c.first().map_or(0, |c| u64::from(c.bomb_count));
-        if count > self.limits.bomb_capacity {
-            return Err(GpuError::SpawnCapacity {
-                needed: count,
-                max: self.limits.bomb_capacity,
-            });
-        }
-        Ok(count)
+        let b = &self.buffers;
+        let (device, queue, errors) = (&self.device, &self.queue, &self.errors);
+        bomb_count(device, queue, errors, &b.control, self.limits.bomb_capacity).await
     }
 
     /// [`GpuSimulation::check_capacity_async`], waited for.

@@ -14,6 +14,7 @@ use exploder_sim::fragments::{Fragments, SpinBlock, StateBlock};
 use exploder_sim::{Bomb, Physics};
 
 use super::GpuSimulation;
+use super::download::bomb_count;
 use crate::collider::CONTACTS_HEADER_BYTES;
 use crate::context::{ErrorSink, scoped};
 use crate::error::GpuError;
@@ -130,10 +131,10 @@ impl GpuSnapshot {
         match &self.spawned {
             Spawned::Known(b) => Ok(b.clone()),
             Spawned::Device { bombs, control } => {
-                let c: Vec<Control> = self.read(control, 1).await?;
-                let count = c.first().map_or(0, |c| c.bomb_count as usize);
-                let fit = (bombs.size / BOMB_BYTES) as usize;
-                let mut all: Vec<Bomb> = self.read(bombs, count.min(fit)).await?;
+                let (device, queue, errors) = (&self.device, &self.queue, &self.errors);
+                let capacity = bombs.size / BOMB_BYTES;
+                let count = bomb_count(device, queue, errors, &control.buffer, capacity).await?;
+                let mut all: Vec<Bomb> = self.read(bombs, count as usize).await?;
                 all.drain(..self.given_bombs.min(all.len()));
                 Ok(all)
             }
